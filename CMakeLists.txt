@@ -54,9 +54,11 @@ function(hevctl_add_test)
 endfunction()
 
 add_subdirectory(src/hevctl/lti)
+add_subdirectory(src/hevctl/robust)
 add_subdirectory(src/hevctl/plant)
 add_subdirectory(src/hevctl/control)
 add_subdirectory(src/hevctl/sim)
+add_subdirectory(src/hevctl/study)
 add_subdirectory(src/hevctl/report)
 add_subdirectory(src/hevctl/cli)
 

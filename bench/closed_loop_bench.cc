@@ -12,7 +12,8 @@ namespace {
 
 using namespace hevctl;
 
-void run_scenario(benchmark::State& state, sim::IntegratorMethod method, double rk4_step) {
+void run_scenario(benchmark::State& state, sim::IntegratorMethod method, double rk4_step,
+                  bool continuous = false) {
   const plant::Parameters p = plant::nominal_parameters();
   const plant::HevModel model(p);
   const control::PiTuning pi = control::tune_throttle_pi(p);
@@ -27,7 +28,9 @@ void run_scenario(benchmark::State& state, sim::IntegratorMethod method, double 
   for (auto _ : state) {
     control::PidController outer(control::paper_pid_parameters());
     control::PidController inner(control::pi_parameters(pi));
-    const sim::ClosedLoopResult r = sim::simulate_cascade(model, &outer, inner, profile, grade, o);
+    const sim::ClosedLoopResult r =
+        continuous ? sim::simulate_cascade_continuous(model, &outer, inner, profile, grade, o)
+                   : sim::simulate_cascade(model, &outer, inner, profile, grade, o);
     iae = r.integral.iae;
     rhs = r.counters.rhs_evals;
     benchmark::DoNotOptimize(iae);
@@ -45,6 +48,13 @@ void BM_PaperScenarioRk4QuarterMs(benchmark::State& state) {
   run_scenario(state, sim::IntegratorMethod::kRk4, 2.5e-4);
 }
 
+// The continuous realization (both PID laws integrated with the plant, as a solve_ivp script
+// with the controller inside its right-hand side computes): the comparison issue 3 asks for.
+void BM_PaperScenarioCvodeContinuous(benchmark::State& state) {
+  run_scenario(state, sim::IntegratorMethod::kCvodeBdf, 1e-3, true);
+}
+
+BENCHMARK(BM_PaperScenarioCvodeContinuous)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperScenarioCvode)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperScenarioRk4OneMs)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperScenarioRk4QuarterMs)->Unit(benchmark::kMillisecond);

@@ -1,15 +1,20 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-add_library(hevctl_cli_lib STATIC system_spec.cc analyze.cc simulate.cc linearize.cc)
+add_library(hevctl_cli_lib STATIC system_spec.cc analyze.cc simulate.cc linearize.cc
+  kharitonov.cc montecarlo.cc)
 target_include_directories(hevctl_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hevctl_cli_lib
-  PUBLIC hevctl::lti hevctl::plant hevctl::control hevctl::sim hevctl::report CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC hevctl::lti hevctl::robust hevctl::study hevctl::plant hevctl::control hevctl::sim hevctl::report CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus hevctl_warnings)
 
 add_executable(hevctl main.cc)
 target_compile_definitions(hevctl PRIVATE HEVCTL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hevctl PRIVATE hevctl_cli_lib hevctl_warnings)
 
-foreach(cli_test analyze simulate)
+# Every test/<name>_test.cc is the test cli_<name>_test, run against the built binary.
+file(GLOB HEVCTL_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cc)
+foreach(test_source ${HEVCTL_CLI_TESTS})
+  get_filename_component(cli_test ${test_source} NAME_WE)
+  string(REGEX REPLACE "_test$" "" cli_test ${cli_test})
   hevctl_add_test(NAME cli_${cli_test}_test SOURCES test/${cli_test}_test.cc LIBS hevctl_cli_lib)
   if(HEVCTL_BUILD_TESTS)
     target_compile_definitions(cli_${cli_test}_test PRIVATE HEVCTL_BINARY="$<TARGET_FILE:hevctl>")

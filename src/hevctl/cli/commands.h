@@ -26,5 +26,9 @@ void register_analyze(CLI::App& app, std::function<int()>& run);
 void register_simulate(CLI::App& app, std::function<int()>& run);
 /// `hevctl linearize`: Jacobian linearization (linmod-compatible or at trim).
 void register_linearize(CLI::App& app, std::function<int()>& run);
+/// `hevctl kharitonov`: interval-polynomial robust stability and the paper's margins.
+void register_kharitonov(CLI::App& app, std::function<int()>& run);
+/// `hevctl montecarlo`: uncertain-parameter sweeps, statistics and worst cases.
+void register_montecarlo(CLI::App& app, std::function<int()>& run);
 
 }  // namespace hevctl::cli

@@ -31,6 +31,8 @@ static int run_main(int argc, char** argv) {
   register_analyze(app, run);
   register_simulate(app, run);
   register_linearize(app, run);
+  register_kharitonov(app, run);
+  register_montecarlo(app, run);
   std::string names;
   bool known = false;
   for (const CLI::App* sub : app.get_subcommands({})) {

@@ -1,0 +1,19 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Robust stability and synthesis: interval polynomials, Kharitonov, the paper's λ-margin,
+# parameter boxes, sampling and box searches (generic: a callable maps a parameter vector to a
+# system), H-inf synthesis. Links only lti (and SLICOT through it): no plant, no ODE solver.
+# Every .cc here is part of the library; every test/<unit>_test.cc is the test robust_<unit>_test.
+file(GLOB HEVCTL_ROBUST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(hevctl_robust ${HEVCTL_ROBUST_SOURCES})
+add_library(hevctl::robust ALIAS hevctl_robust)
+target_include_directories(hevctl_robust PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
+find_package(Threads REQUIRED)
+target_link_libraries(hevctl_robust PUBLIC hevctl::lti Threads::Threads
+                      PRIVATE ${HEVCTL_SLICOT_LIBRARY} hevctl_warnings)
+
+file(GLOB HEVCTL_ROBUST_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cc)
+foreach(test_source ${HEVCTL_ROBUST_TESTS})
+  get_filename_component(unit ${test_source} NAME_WE)
+  hevctl_add_test(NAME robust_${unit} SOURCES ${test_source} LIBS hevctl::robust hevctl::lti)
+endforeach()
