@@ -16,8 +16,8 @@ unsigned resolve_threads(unsigned requested) {
 }
 
 void parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& body) {
-  const unsigned workers =
-      static_cast<unsigned>(std::min<std::size_t>(resolve_threads(threads), std::max<std::size_t>(n, 1)));
+  const unsigned workers = static_cast<unsigned>(
+      std::min<std::size_t>(resolve_threads(threads), std::max<std::size_t>(n, 1)));
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::exception_ptr first_error;

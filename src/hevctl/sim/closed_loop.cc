@@ -255,6 +255,9 @@ struct ContinuousPid {
   }
 };
 
+// Thrown by the step observer to stop a diverging run (the status is set before).
+struct DivergedRun {};
+
 constexpr int kOuterI = kPosition + 1;
 constexpr int kOuterF = kPosition + 2;
 constexpr int kInnerI = kPosition + 3;
@@ -324,31 +327,41 @@ ClosedLoopResult simulate_cascade_continuous(const plant::HevModel& model,
                                  theta_ref, x[HevModel::kAngle], x[HevModel::kCurrent], e_a,
                                  x[HevModel::kForce], grade.beta(t, x[kPosition])});
   };
+  // Integrate from breakpoint to breakpoint of the reference (restarting at each: the
+  // reference has a kink there) with no stop at the log instants: the rows are read off the
+  // solver's dense output after every internal step (a stop at every row would cut CVODE's
+  // steps short). The divergence test runs on every step.
+  const double dt_log = h * options.log_every;
+  long next_row = 1;  // row k is at min(k dt_log, t_final)
+  std::array<double, kContinuousStates> dense_state{};
+  auto observe = [&](double /*t_begin*/, double t_end) {
+    const std::span<const double> xs = integrator.state();
+    if (diverged(xs, t_end, options.divergence_speed, result)) throw DivergedRun{};
+    while (true) {
+      const double t_row = std::min(static_cast<double>(next_row) * dt_log, options.t_final);
+      if (t_row > t_end * (1.0 + 1e-14)) break;
+      integrator.dense(std::min(t_row, t_end), dense_state);
+      log_row(t_row, dense_state.data());
+      result.t_end = t_row;
+      if (t_row >= options.t_final) break;
+      ++next_row;
+    }
+  };
   const auto start = std::chrono::steady_clock::now();
   log_row(0.0, integrator.state().data());
-  for (long k = options.log_every;; k += options.log_every) {
-    const double t_log = std::min(static_cast<double>(k) * h, options.t_final);
-    // Stop exactly at breakpoints of the reference and restart there.
-    double t_target = t_log;
-    while (true) {
+  try {
+    while (integrator.time() < options.t_final) {
       const double bp = reference.next_breakpoint(integrator.time());
-      const double tol = 1e-12 * std::max(1.0, t_target);
-      const bool stop_at_bp = bp <= t_target + tol;
-      const double t_stop = stop_at_bp ? std::min(bp, t_target) : t_target;
-      const OdeResult step = integrator.advance_to(rhs, t_stop);
+      const double t_stop = std::min(bp, options.t_final);
+      const OdeResult step = integrator.advance_to(rhs, t_stop, observe);
       if (!step.ok()) {
         solver_failed(step, result);
         break;
       }
-      if (stop_at_bp) integrator.restart();  // the reference has a kink here
-      if (t_stop >= t_target - tol) break;
+      if (t_stop < options.t_final) integrator.restart();  // the reference has a kink here
     }
-    if (result.status != RunStatus::kOk) break;
-    const std::span<const double> xn = integrator.state();
-    if (diverged(xn, t_log, options.divergence_speed, result)) break;
-    log_row(t_log, xn.data());
-    result.t_end = t_log;
-    if (t_log >= options.t_final) break;
+  } catch (const DivergedRun&) {
+    // diverged() has set the status and message.
   }
   result.elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

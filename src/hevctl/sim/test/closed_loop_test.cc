@@ -104,6 +104,35 @@ TEST(ClosedLoop, ContinuousRealizationApproachesTheSampledLoop) {
   EXPECT_LT(c6.counters.rhs_evals, 100000);
 }
 
+TEST(ClosedLoop, ContinuousRowsComeFromDenseOutputOnTheLogGrid) {
+  // The continuous realization logs from CVODE's dense output without stopping at the rows:
+  // the rows lie on the grid k·h·log_every up to t_final, and a row's speed agrees with a run
+  // whose t_final is that row's time (where the solver does stop) to the tolerance.
+  const plant::Parameters p = plant::nominal_parameters();
+  auto run = [&](double t_final) {
+    Loop l = paper_loop(p);
+    ClosedLoopOptions o = with_solver(IntegratorMethod::kCvodeBdf, 1e-3, 1e-8);
+    o.t_final = t_final;
+    o.log_every = 7;  // 7 ms: the rows do not coincide with the reference's breakpoints
+    return simulate_cascade_continuous(l.model, &l.outer, l.inner, paper_drive_profile(),
+                                       GradeProfile::constant_deg(10.0), o);
+  };
+  const ClosedLoopResult full = run(9.0);
+  ASSERT_EQ(full.status, RunStatus::kOk) << full.message;
+  const std::size_t rows = full.trajectory.size();
+  ASSERT_EQ(rows, 1287U);  // t = 0, 7 ms, ..., 8.995 s (1286 rows), then t_final = 9 s
+  for (std::size_t i = 0; i + 1 < rows; ++i) {
+    EXPECT_NEAR(full.trajectory.t[i], 0.007 * static_cast<double>(i), 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(full.trajectory.t.back(), 9.0);
+  EXPECT_DOUBLE_EQ(full.t_end, 9.0);
+  const std::size_t probe = 1000;  // t = 7.0 s, inside the hold at 32 m/s
+  const ClosedLoopResult stopped = run(full.trajectory.t[probe]);
+  ASSERT_EQ(stopped.status, RunStatus::kOk) << stopped.message;
+  EXPECT_NEAR(full.trajectory.v[probe], stopped.trajectory.v.back(), 1e-5);
+  EXPECT_NEAR(full.trajectory.theta[probe], stopped.trajectory.theta.back(), 1e-5);
+}
+
 TEST(ClosedLoop, InfeasibleStartIsAStatus) {
   // Engine map as written: 6400 N at closed throttle exceeds the resistance at 20 m/s on 10°.
   plant::HevOptions options;
