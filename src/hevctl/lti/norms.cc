@@ -161,6 +161,20 @@ HinfNorm hinf_norm(const StateSpace& sys, double tol) {
   // infinite frequency.
   result.value = gpeak[1] == 0.0 ? kInf : gpeak[0];
   result.peak_frequency = fpeak[1] == 0.0 ? kInf : fpeak[0];
+  if (std::isfinite(result.value)) {
+    // AB13DD's value must be attained at its own peak frequency. On ill-conditioned
+    // realizations (near pole-zero cancellations, poles spread over eight decades, as in the
+    // closed loop of a near-optimal H-inf controller) it can return a level that σ_max never
+    // reaches; then the value attained there is used instead.
+    const double attained = std::isfinite(result.peak_frequency)
+                                ? sigma_max(sys, result.peak_frequency)
+                                : Eigen::JacobiSVD<Eigen::MatrixXd>(sys.d()).singularValues()(0);
+    if (std::abs(attained - result.value) > 1e-6 * std::max(result.value, 1e-300)) {
+      result.message = "AB13DD's peak " + std::to_string(result.value) +
+                       " is not attained at its frequency; using the attained value";
+      result.value = attained;
+    }
+  }
   if (std::isfinite(result.value) && grid.value > result.value) {
     result.value = grid.value;
     result.peak_frequency = grid.frequency;
@@ -169,5 +183,37 @@ HinfNorm hinf_norm(const StateSpace& sys, double tol) {
 }
 
 HinfNorm hinf_norm(const TransferFunction& sys, double tol) { return hinf_norm(ss(sys), tol); }
+
+bool hinf_norm_below(const StateSpace& sys, double gamma) {
+  if (!(gamma > 0.0) || !std::isfinite(gamma)) {
+    throw std::invalid_argument("hinf_norm_below: gamma must be finite and > 0, got " +
+                                std::to_string(gamma));
+  }
+  const int n = sys.nstates();
+  const Eigen::MatrixXd& d = sys.d();
+  const double d_norm =
+      d.size() == 0 ? 0.0 : Eigen::JacobiSVD<Eigen::MatrixXd>(d).singularValues()(0);
+  if (!(d_norm < gamma)) return false;
+  if (n == 0) return true;
+  if (!sys.is_stable()) return false;
+  const Eigen::MatrixXd& a = sys.a();
+  const Eigen::MatrixXd& b = sys.b();
+  const Eigen::MatrixXd& c = sys.c();
+  const Eigen::Index m = b.cols();
+  const Eigen::Index p = c.rows();
+  const Eigen::MatrixXd r = gamma * gamma * Eigen::MatrixXd::Identity(m, m) - d.transpose() * d;
+  const Eigen::LDLT<Eigen::MatrixXd> r_inv(r);
+  const Eigen::MatrixXd a_h = a + b * r_inv.solve(d.transpose() * c);
+  Eigen::MatrixXd h(2 * n, 2 * n);
+  h.topLeftCorner(n, n) = a_h;
+  h.topRightCorner(n, n) = b * r_inv.solve(b.transpose());
+  h.bottomLeftCorner(n, n) =
+      -c.transpose() * (Eigen::MatrixXd::Identity(p, p) + d * r_inv.solve(d.transpose())) * c;
+  h.bottomRightCorner(n, n) = -a_h.transpose();
+  for (const std::complex<double>& lambda : slicot::eigenvalues(h)) {
+    if (std::abs(lambda.real()) <= 1e-8 * (1.0 + std::abs(lambda))) return false;
+  }
+  return true;
+}
 
 }  // namespace hevctl::lti

@@ -30,4 +30,13 @@ struct HinfNorm {
 HinfNorm hinf_norm(const StateSpace& sys, double tol = 1e-10);
 HinfNorm hinf_norm(const TransferFunction& sys, double tol = 1e-10);
 
+/// ‖sys‖∞ < γ for a stable sys, by the bounded-real lemma (Boyd, Balakrishnan & Kabamba,
+/// Math. Control Signals Systems 2, 1989): with R = γ²I − DᵀD > 0, the norm is below γ iff the
+/// Hamiltonian
+///   H = [A + B R⁻¹ DᵀC,  B R⁻¹ Bᵀ;  −Cᵀ(I + D R⁻¹ Dᵀ)C,  −(A + B R⁻¹ DᵀC)ᵀ]
+/// has no eigenvalue on the imaginary axis (|Re λ| ≤ 1e-8 (1 + |λ|) counts as on it). One
+/// 2n×2n eigenvalue problem: the cheap test inside a γ-iteration. False for an unstable sys
+/// or σ_max(D) ≥ γ. Throws std::invalid_argument for γ ≤ 0.
+bool hinf_norm_below(const StateSpace& sys, double gamma);
+
 }  // namespace hevctl::lti
