@@ -30,5 +30,7 @@ void register_linearize(CLI::App& app, std::function<int()>& run);
 void register_kharitonov(CLI::App& app, std::function<int()>& run);
 /// `hevctl montecarlo`: uncertain-parameter sweeps, statistics and worst cases.
 void register_montecarlo(CLI::App& app, std::function<int()>& run);
+/// `hevctl reduce`: controller order reduction and closed-loop re-verification.
+void register_reduce(CLI::App& app, std::function<int()>& run);
 
 }  // namespace hevctl::cli

@@ -33,6 +33,7 @@ static int run_main(int argc, char** argv) {
   register_linearize(app, run);
   register_kharitonov(app, run);
   register_montecarlo(app, run);
+  register_reduce(app, run);
   std::string names;
   bool known = false;
   for (const CLI::App* sub : app.get_subcommands({})) {

@@ -9,7 +9,8 @@ add_library(hevctl_lti
   time_response.cc
   step_info.cc
   frequency.cc
-  loop_analysis.cc)
+  loop_analysis.cc
+  reduction.cc)
 add_library(hevctl::lti ALIAS hevctl_lti)
 target_include_directories(hevctl_lti PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
@@ -26,5 +27,6 @@ hevctl_add_test(NAME lti_time_response_test SOURCES test/time_response_test.cc L
 hevctl_add_test(NAME lti_step_info_test SOURCES test/step_info_test.cc LIBS hevctl::lti)
 hevctl_add_test(NAME lti_frequency_test SOURCES test/frequency_test.cc LIBS hevctl::lti)
 hevctl_add_test(NAME lti_loop_analysis_test SOURCES test/loop_analysis_test.cc LIBS hevctl::lti)
+hevctl_add_test(NAME lti_reduction_test SOURCES test/reduction_test.cc LIBS hevctl::lti)
 hevctl_add_test(NAME lti_octave_reference_test SOURCES test/octave_reference_test.cc
                 LIBS hevctl::lti nlohmann_json::nlohmann_json)

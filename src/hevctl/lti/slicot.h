@@ -83,6 +83,15 @@ void ab09ad_(const char* dico, const char* job, const char* equil, const char* o
              double* dwork, const int* ldwork, int* iwarn, int* info, FortranCharLen dico_len,
              FortranCharLen job_len, FortranCharLen equil_len, FortranCharLen ordsel_len);
 
+// Additive spectral decomposition: A <- inv(U) A U block diagonal, the leading NDIM x NDIM
+// block with the eigenvalues in the domain of interest (STDOM = 'S', DICO = 'C': Re < ALPHA).
+// Argument list from the SLICOT 5.7 source, which lists no revision since the 1998 original
+// (the symbol is in Debian's 5.0 library). LDWORK >= max(1, 3 N) for JOBA = 'G'.
+void tb01kd_(const char* dico, const char* stdom, const char* joba, const int* n, const int* m,
+             const int* p, const double* alpha, double* a, const int* lda, double* b,
+             const int* ldb, double* c, const int* ldc, int* ndim, double* u, const int* ldu,
+             double* wr, double* wi, double* dwork, const int* ldwork, int* info,
+             FortranCharLen dico_len, FortranCharLen stdom_len, FortranCharLen joba_len);
 // Transfer matrix of a state-space system, as row or column polynomial vectors.
 void tb04ad_(const char* rowcol, const int* n, const int* m, const int* p, double* a,
              const int* lda, double* b, const int* ldb, double* c, const int* ldc, double* d,
