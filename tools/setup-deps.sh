@@ -2,7 +2,8 @@
 # Installs every build, test and report dependency of hevctl from Debian packages.
 # Idempotent; run as root (or through sudo). Nothing is downloaded from anywhere else.
 #   tools/setup-deps.sh            build + test + report dependencies
-#   tools/setup-deps.sh --reference  also GNU Octave + octave-control (tools/reference/ scripts)
+#   tools/setup-deps.sh --reference  also GNU Octave + octave-control and Python 3 with scipy and
+#                                    numpy (tools/reference/ scripts)
 set -euo pipefail
 
 packages=(
@@ -17,7 +18,7 @@ packages=(
   clang-format clang-tidy
 )
 if [[ "${1:-}" == "--reference" ]]; then
-  packages+=(octave octave-control)
+  packages+=(octave octave-control python3-scipy python3-numpy)
 fi
 
 missing=()

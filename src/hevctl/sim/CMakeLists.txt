@@ -22,3 +22,4 @@ hevctl_add_test(NAME sim_profiles_test SOURCES test/profiles_test.cc LIBS hevctl
 hevctl_add_test(NAME sim_trajectory_test SOURCES test/trajectory_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_metrics_test SOURCES test/metrics_test.cc LIBS hevctl::sim hevctl::lti)
 hevctl_add_test(NAME sim_closed_loop_test SOURCES test/closed_loop_test.cc LIBS hevctl::sim)
+hevctl_add_test(NAME sim_scipy_reference_test SOURCES test/scipy_reference_test.cc LIBS hevctl::sim nlohmann_json::nlohmann_json)

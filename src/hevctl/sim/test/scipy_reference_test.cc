@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The continuous realization of the paper's cascade (`hevctl simulate --controller pid
+// --params nominal --grade const:10 --realization continuous --rtol 1e-6`) against the
+// independent Python/scipy implementation of the same equations,
+// tools/reference/scipy_closed_loop.py, whose values are read from
+// tools/reference/scipy_closed_loop.json. The reference ("tight") is scipy's Radau at
+// rtol 1e-10, atol 1e-12; LSODA at the same tolerances agrees with it to 2e-9 relative. hevctl
+// at rtol 1e-6 agrees to ~2e-6; the tolerance, 0.1 %, is the one the cross-check asks for and
+// leaves room for the solvers' rtol 1e-6 error and the non-smooth right-hand side (saturations,
+// clamping, stops).
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "hevctl/control/pid.h"
+#include "hevctl/control/tuning.h"
+#include "hevctl/plant/hev_model.h"
+#include "hevctl/plant/trim.h"
+#include "hevctl/sim/closed_loop.h"
+
+namespace hevctl::sim {
+namespace {
+
+using nlohmann::json;
+
+const json& reference() {
+  static const json kData = [] {
+    const char* dir = std::getenv("HEVCTL_SOURCE_DIR");
+    const std::string path =
+        std::string(dir ? dir : ".") + "/tools/reference/scipy_closed_loop.json";
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot open " + path);
+    return json::parse(in);
+  }();
+  return kData;
+}
+
+// The scenario of the script, wired as bench/closed_loop_bench.cc wires it (continuous = true).
+ClosedLoopResult run_scenario() {
+  const plant::Parameters p = plant::nominal_parameters();
+  const plant::HevModel model(p);
+  const control::PiTuning pi = control::tune_throttle_pi(p);
+  const ReferenceProfile profile = paper_drive_profile();
+  const GradeProfile grade = GradeProfile::constant_deg(10.0);
+  ClosedLoopOptions o;
+  o.integrator.method = IntegratorMethod::kCvodeBdf;
+  o.integrator.cvode.rtol = 1e-6;
+  control::PidController outer(control::paper_pid_parameters());
+  control::PidController inner(control::pi_parameters(pi));
+  return simulate_cascade_continuous(model, &outer, inner, profile, grade, o);
+}
+
+// The script's hard-coded inputs are still hevctl's: the same trim and the same inner PI.
+TEST(ScipyReference, ScriptUsesHevctlsTrimAndInnerPi) {
+  const json& scenario = reference().at("scenario");
+  const plant::Parameters p = plant::nominal_parameters();
+  const plant::HevModel model(p);
+  const plant::TrimResult trim = plant::trim(model, 20.0, scenario.at("grade_rad").get<double>());
+  ASSERT_TRUE(trim.feasible()) << trim.message;
+  const json& x = scenario.at("trim_state");
+  const char* names[] = {"i_a", "theta", "omega", "V", "F_e"};
+  for (int i = 0; i < plant::HevModel::kStateSize; ++i) {
+    const double theirs = x.at(names[i]).get<double>();
+    EXPECT_NEAR(trim.state[static_cast<std::size_t>(i)], theirs,
+                1e-12 * std::max(1.0, std::abs(theirs)))
+        << names[i];
+  }
+  EXPECT_NEAR(trim.input.e_a, scenario.at("trim_e_a_V").get<double>(), 1e-12);
+
+  const control::PiTuning pi = control::tune_throttle_pi(p);
+  ASSERT_EQ(pi.status, control::TuningStatus::kOk) << pi.message;
+  const json& inner = scenario.at("inner_pi");
+  EXPECT_NEAR(pi.gains.kp, inner.at("kp").get<double>(), 1e-12 * pi.gains.kp);
+  EXPECT_NEAR(pi.gains.ki, inner.at("ki").get<double>(), 1e-12 * pi.gains.ki);
+}
+
+TEST(ScipyReference, ContinuousRealizationMatchesTightScipyReference) {
+  const json& tight = reference().at("tight");
+  const ClosedLoopResult r = run_scenario();
+  ASSERT_EQ(r.status, RunStatus::kOk) << r.message;
+  const double iae = tight.at("iae").get<double>();
+  const double ise = tight.at("ise").get<double>();
+  EXPECT_NEAR(r.integral.iae, iae, 1e-3 * iae)
+      << "scipy " << tight.at("method") << " rtol " << tight.at("rtol");
+  EXPECT_NEAR(r.integral.ise, ise, 1e-3 * ise)
+      << "scipy " << tight.at("method") << " rtol " << tight.at("rtol");
+}
+
+}  // namespace
+}  // namespace hevctl::sim
