@@ -29,6 +29,9 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_library(HEVCTL_SLICOT_LIBRARY NAMES slicot REQUIRED)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
+# fuzzylite (Debian libfuzzylite-dev) ships a pkg-config module, no CMake package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(fuzzylite REQUIRED IMPORTED_TARGET fuzzylite)
 
 add_library(hevctl_warnings INTERFACE)
 target_compile_options(hevctl_warnings INTERFACE

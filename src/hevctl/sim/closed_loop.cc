@@ -190,6 +190,7 @@ ClosedLoopResult simulate_cascade(const plant::HevModel& model, control::Control
     double theta_ref = r;
     if (speed_loop) theta_ref = outer->update({tk, r, v, reference.derivative(tk)});
     const double e_a = inner.update({tk, theta_ref, theta});
+    if (options.on_sample) options.on_sample(tk, x, speed_loop ? outer : nullptr);
     if (k % options.log_every == 0 || k == samples) {
       result.trajectory.push_back({tk, speed_loop ? r : 0.0, v, theta_ref, theta,
                                    x[HevModel::kCurrent], e_a, x[HevModel::kForce],

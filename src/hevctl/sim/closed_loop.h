@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <functional>
+#include <span>
 #include <string>
 
 #include "hevctl/control/controller.h"
@@ -39,6 +41,13 @@ struct ClosedLoopOptions {
   int log_every = 10;
   /// |V| above this (m/s) or a non-finite state stops the run as diverged.
   double divergence_speed = 1000.0;
+  /// Called at every sampling instant t_k of simulate_cascade (not the continuous realization),
+  /// after both controllers' update(), with the plant state x(t_k) (HevModel's five states
+  /// first) and the outer controller (null in the throttle-only experiment): the hook for
+  /// logging a controller's diagnostics() over time (fuzzy gains, the sliding variable) and
+  /// for metrics on controller-internal signals. Must not throw; may be empty.
+  std::function<void(double t, std::span<const double> x, const control::Controller* outer)>
+      on_sample;
 };
 
 enum class RunStatus { kOk, kInfeasibleStart, kSolverFailure, kDiverged };

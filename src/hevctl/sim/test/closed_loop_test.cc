@@ -133,6 +133,31 @@ TEST(ClosedLoop, ContinuousRowsComeFromDenseOutputOnTheLogGrid) {
   EXPECT_NEAR(full.trajectory.theta[probe], stopped.trajectory.theta.back(), 1e-5);
 }
 
+TEST(ClosedLoop, SampleObserverSeesEverySampleAndTheOuterController) {
+  // 2 s at 1 ms: the hook runs at t_k = 0, 1 ms, ..., 2 s (2001 samples), after the outer PID's
+  // update, so its diagnostics carry the gains of the paper's PID (Kp 9, Ki 0.1, Kd 0.3).
+  const plant::Parameters p = plant::nominal_parameters();
+  Loop l = paper_loop(p);
+  ClosedLoopOptions o = with_solver(IntegratorMethod::kRk4, 2.5e-4);
+  o.t_final = 2.0;
+  long calls = 0;
+  double last_t = -1.0;
+  double kp = 0.0;
+  o.on_sample = [&](double t, std::span<const double> x, const control::Controller* outer) {
+    ++calls;
+    last_t = t;
+    EXPECT_EQ(x.size() >= static_cast<std::size_t>(plant::HevModel::kStateSize), true);
+    ASSERT_NE(outer, nullptr);
+    kp = outer->diagnostics().kp;
+  };
+  const ClosedLoopResult r = simulate_cascade(l.model, &l.outer, l.inner, paper_drive_profile(),
+                                              GradeProfile::constant_deg(10.0), o);
+  ASSERT_EQ(r.status, RunStatus::kOk) << r.message;
+  EXPECT_EQ(calls, 2001);
+  EXPECT_DOUBLE_EQ(last_t, 2.0);
+  EXPECT_DOUBLE_EQ(kp, 9.0);
+}
+
 TEST(ClosedLoop, InfeasibleStartIsAStatus) {
   // Engine map as written: 6400 N at closed throttle exceeds the resistance at 20 m/s on 10°.
   plant::HevOptions options;
