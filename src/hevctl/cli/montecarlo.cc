@@ -1,15 +1,409 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// TEMPORARY placeholder while `hevctl montecarlo` is being written: registers the subcommand so the
-// tree builds; running it is a bad-input error. Not to be committed as done.
-#include <stdexcept>
+// `hevctl montecarlo`: Table 7's "Uncertain" rows by sampling Table 1's box (LTI mode), the
+// IAE/ISE of the nonlinear closed loop over the same samples (nonlinear mode), and the
+// physical-box worst case (--worst-case). Parsing and printing only; the work is in
+// study/monte_carlo.h and study/physical_box.h. See docs/montecarlo.md.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/json_util.h"
+#include "hevctl/cli/system_spec.h"
+#include "hevctl/plant/paper_data.h"
+#include "hevctl/report/atomic_file.h"
+#include "hevctl/study/monte_carlo.h"
+#include "hevctl/study/physical_box.h"
 
 namespace hevctl::cli {
 
+namespace {
+
+struct MonteCarloCliOptions {
+  std::string controller;
+  std::string mode = "lti";
+  std::string samples = "20";
+  std::string seed = "1";
+  unsigned threads = 0;
+  std::string sampling = "uniform";
+  double grade_deg = 10.0;
+  std::string integrator = "rk4";
+  bool worst_case = false;
+  std::string box = "derived";
+  std::string box_samples = "4096";
+  bool progress = false;
+  bool json = false;
+  std::string out;
+};
+
+std::string fmt(double x) {
+  if (std::isnan(x)) return "undefined";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+std::size_t positive_count(const std::string& text, const char* what) {
+  const std::optional<std::uint64_t> n = unsigned_number(text);
+  if (!n || *n == 0) {
+    throw std::invalid_argument(std::string(what) + " '" + text +
+                                "': expected a positive integer number of samples");
+  }
+  return static_cast<std::size_t>(*n);
+}
+
+/// Progress on stderr, at most every 0.5 s, thread-safe (called from the workers).
+class Progress {
+ public:
+  explicit Progress(bool enabled) : enabled_(enabled) {}
+  std::function<void(std::size_t, std::size_t)> callback() {
+    if (!enabled_) return {};
+    return [this](std::size_t done, std::size_t total) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      const auto now = std::chrono::steady_clock::now();
+      if (done != total && now - last_ < std::chrono::milliseconds(500)) return;
+      last_ = now;
+      std::cerr << "montecarlo: " << done << "/" << total << " samples\n";
+    };
+  }
+
+ private:
+  bool enabled_;
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+nlohmann::json stats_json(const robust::Statistics& s) {
+  return {{"min", number(s.min)}, {"max", number(s.max)},      {"median", number(s.median)},
+          {"p05", number(s.p05)}, {"p95", number(s.p95)},      {"mean", number(s.mean)},
+          {"count", s.count},     {"non_finite", s.non_finite}};
+}
+
+nlohmann::json parameters_json(const robust::ParameterBox& box, const robust::ParameterVector& x) {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t i = 0; i < x.size(); ++i) j[box.names()[i]] = number(x[i]);
+  return j;
+}
+
+nlohmann::json figures_json(const study::LoopFigures& f) {
+  return {{"stable", f.stable},
+          {"spectral_abscissa", number(f.spectral_abscissa)},
+          {"overshoot_pct", number(f.overshoot_pct)},
+          {"rise_time_s", number(f.rise_time_s)},
+          {"settling_time_s", number(f.settling_time_s)},
+          {"gain_margin_db", number(f.gain_margin_db)},
+          {"phase_crossover_rad_s", number(f.phase_crossover_rad_s)},
+          {"phase_margin_deg", number(f.phase_margin_deg)},
+          {"gain_crossover_rad_s", number(f.gain_crossover_rad_s)}};
+}
+
+nlohmann::json tf_json(const lti::TransferFunction& tf) {
+  return {{"num", tf.num().coefficients()}, {"den", tf.den().coefficients()}};
+}
+
+/// Table 7's printed rows for the two controllers it reports, else null.
+nlohmann::json paper_table7(const std::string& controller) {
+  std::string key;
+  if (controller == "gain:1e-4" || controller == "gain:0.0001") key = "P";
+  if (controller == "paper:C_hinf") key = "Hinf";
+  if (key.empty()) return nullptr;
+  nlohmann::json j;
+  for (const char* m : {"OS", "RT", "ST", "GM", "PM"}) {
+    const std::string base = "table7." + key;
+    j["nominal"][m] = plant::paper_value(base + ".nominal." + m);
+    j["uncertain"][m] = plant::paper_array(base + ".uncertain." + m);
+  }
+  j["source"] = "Table 7 (20 random samples, Figs 13-16)";
+  return j;
+}
+
+std::string lti_csv(const study::LtiMonteCarloResult& r) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "index";
+  for (const std::string& n : r.box.names()) os << "," << n;
+  os << ",stable,spectral_abscissa,overshoot_pct,rise_time_s,settling_time_s,gain_margin_db,"
+        "phase_margin_deg\n";
+  for (std::size_t i = 0; i < r.samples.size(); ++i) {
+    const study::LtiSample& s = r.samples[i];
+    os << i;
+    for (double x : s.x) os << "," << x;
+    const study::LoopFigures& f = s.figures;
+    os << "," << (f.stable ? 1 : 0) << "," << f.spectral_abscissa << "," << f.overshoot_pct << ","
+       << f.rise_time_s << "," << f.settling_time_s << "," << f.gain_margin_db << ","
+       << f.phase_margin_deg << "\n";
+  }
+  return os.str();
+}
+
+std::string nonlinear_csv(const study::NonlinearMonteCarloResult& r) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "index";
+  for (const std::string& n : r.box.names()) os << "," << n;
+  os << ",status,iae,ise\n";
+  for (std::size_t i = 0; i < r.samples.size(); ++i) {
+    const study::NonlinearSample& s = r.samples[i];
+    os << i;
+    for (double x : s.x) os << "," << x;
+    os << "," << s.status << "," << s.iae << "," << s.ise << "\n";
+  }
+  return os.str();
+}
+
+void print_stats(std::ostream& os, const char* name, const robust::Statistics& s) {
+  char line[200];
+  std::snprintf(line, sizeof line, "  %-18s %10s %10s %10s %10s %10s  (n = %zu)\n", name,
+                fmt(s.min).c_str(), fmt(s.p05).c_str(), fmt(s.median).c_str(), fmt(s.p95).c_str(),
+                fmt(s.max).c_str(), s.count);
+  os << line;
+}
+
+int run_lti(const MonteCarloCliOptions& o, const lti::TransferFunction& controller,
+            const study::MonteCarloOptions& mc) {
+  const study::LtiMonteCarloResult r = study::lti_monte_carlo(controller, mc);
+  if (!o.out.empty()) {
+    report::FileBatch batch;
+    batch.add(std::filesystem::path(o.out) / "samples.csv", lti_csv(r));
+    batch.commit();
+  }
+  const study::LtiSample& worst = r.samples[r.worst_index];
+  if (o.json) {
+    nlohmann::json j;
+    j["mode"] = "lti";
+    j["controller"] = o.controller;
+    j["samples"] = r.samples.size();
+    j["seed"] = mc.seed;
+    j["sampling"] = std::string(robust::to_string(mc.scheme));
+    j["stable_count"] = r.stable_count;
+    j["stable_fraction"] = r.stable_fraction;
+    j["stats"] = {{"overshoot_pct", stats_json(r.overshoot_pct)},
+                  {"rise_time_s", stats_json(r.rise_time_s)},
+                  {"settling_time_s", stats_json(r.settling_time_s)},
+                  {"gain_margin_db", stats_json(r.gain_margin_db)},
+                  {"phase_margin_deg", stats_json(r.phase_margin_deg)},
+                  {"spectral_abscissa", stats_json(r.spectral_abscissa)}};
+    j["worst"] = {{"criterion", "largest closed-loop spectral abscissa"},
+                  {"index", r.worst_index},
+                  {"parameters", parameters_json(r.box, worst.x)},
+                  {"figures", figures_json(worst.figures)}};
+    j["nominal"] = figures_json(r.nominal);
+    nlohmann::json columns = nlohmann::json::array();
+    for (const study::ColumnFigures& c : r.columns) {
+      columns.push_back({{"column", c.column},
+                         {"plant", tf_json(c.plant)},
+                         {"figures", figures_json(c.figures)}});
+    }
+    j["table1_columns"] = columns;
+    j["paper"] = paper_table7(o.controller);
+    j["assumptions"] = r.assumptions;
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << "montecarlo (lti): controller " << o.controller << ", " << r.samples.size()
+            << " samples (" << robust::to_string(mc.scheme) << ", seed " << mc.seed << ")\n"
+            << "stable " << r.stable_count << "/" << r.samples.size() << " ("
+            << fmt(100.0 * r.stable_fraction) << " %)\n"
+            << "  figure                    min        p05     median        p95        max\n";
+  print_stats(std::cout, "overshoot %", r.overshoot_pct);
+  print_stats(std::cout, "rise time s", r.rise_time_s);
+  print_stats(std::cout, "settling time s", r.settling_time_s);
+  print_stats(std::cout, "gain margin dB", r.gain_margin_db);
+  print_stats(std::cout, "phase margin deg", r.phase_margin_deg);
+  std::cout << "least stable sample #" << r.worst_index << ": spectral abscissa "
+            << fmt(worst.figures.spectral_abscissa) << " 1/s\n"
+            << "nominal: GM " << fmt(r.nominal.gain_margin_db) << " dB, PM "
+            << fmt(r.nominal.phase_margin_deg) << " deg, RT " << fmt(r.nominal.rise_time_s)
+            << " s, ST " << fmt(r.nominal.settling_time_s) << " s, OS "
+            << fmt(r.nominal.overshoot_pct) << " %\n";
+  return kExitOk;
+}
+
+int run_nonlinear(const MonteCarloCliOptions& o, const study::MonteCarloOptions& mc) {
+  study::NonlinearOptions nl;
+  nl.grade_deg = o.grade_deg;
+  if (o.integrator == "rk4") {
+    nl.integrator = sim::IntegratorMethod::kRk4;
+  } else if (o.integrator == "cvode") {
+    nl.integrator = sim::IntegratorMethod::kCvodeBdf;
+  } else {
+    throw std::invalid_argument("--integrator '" + o.integrator + "': expected rk4 or cvode");
+  }
+  const study::NonlinearMonteCarloResult r = study::nonlinear_monte_carlo(mc, nl);
+  if (!o.out.empty()) {
+    report::FileBatch batch;
+    batch.add(std::filesystem::path(o.out) / "samples.csv", nonlinear_csv(r));
+    batch.commit();
+  }
+  if (o.json) {
+    nlohmann::json j;
+    j["mode"] = "nonlinear";
+    j["controller"] = o.controller;
+    j["samples"] = r.samples.size();
+    j["seed"] = mc.seed;
+    j["sampling"] = std::string(robust::to_string(mc.scheme));
+    j["ok_count"] = r.ok_count;
+    j["ok_fraction"] = r.ok_fraction;
+    j["stats"] = {{"iae", stats_json(r.iae)}, {"ise", stats_json(r.ise)}};
+    if (r.ok_count > 0) {
+      const study::NonlinearSample& w = r.samples[r.worst_index];
+      j["worst"] = {{"criterion", "largest IAE"},
+                    {"index", r.worst_index},
+                    {"parameters", parameters_json(r.box, w.x)},
+                    {"iae", number(w.iae)},
+                    {"ise", number(w.ise)}};
+    } else {
+      j["worst"] = nullptr;
+    }
+    j["nominal"] = {{"status", r.nominal.status},
+                    {"iae", number(r.nominal.iae)},
+                    {"ise", number(r.nominal.ise)}};
+    j["assumptions"] = r.assumptions;
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << "montecarlo (nonlinear): " << r.samples.size() << " samples ("
+            << robust::to_string(mc.scheme) << ", seed " << mc.seed << "), grade "
+            << fmt(o.grade_deg) << " deg, " << o.integrator << "\n"
+            << "finished ok " << r.ok_count << "/" << r.samples.size() << "\n"
+            << "  figure                    min        p05     median        p95        max\n";
+  print_stats(std::cout, "IAE m", r.iae);
+  print_stats(std::cout, "ISE m^2/s", r.ise);
+  std::cout << "nominal: IAE " << fmt(r.nominal.iae) << " m, ISE " << fmt(r.nominal.ise)
+            << " m^2/s\n";
+  return kExitOk;
+}
+
+int run_worst_case(const MonteCarloCliOptions& o, const lti::TransferFunction& controller) {
+  study::PhysicalBoxOptions po;
+  po.mode = study::lumped_mode_from_string(o.box);
+  po.search.samples = positive_count(o.box_samples, "--box-samples");
+  po.search.threads = o.threads;
+  const std::optional<std::uint64_t> seed = unsigned_number(o.seed);
+  po.search.seed = *seed;
+  const study::PhysicalBoxResult r = study::physical_box_search(controller, o.controller, po);
+  if (!o.out.empty()) {
+    std::ostringstream csv;
+    csv.precision(17);
+    csv << "parameter,value\n";
+    for (std::size_t i = 0; i < r.box.dimension(); ++i)
+      csv << r.box.names()[i] << "," << r.search.worst[i] << "\n";
+    csv << "spectral_abscissa," << r.worst_spectral_abscissa << "\n";
+    report::FileBatch batch;
+    batch.add(std::filesystem::path(o.out) / "worst_case.csv", csv.str());
+    batch.commit();
+  }
+  if (o.json) {
+    nlohmann::json j;
+    j["mode"] = "worst-case";
+    j["controller"] = o.controller;
+    j["box"] = std::string(study::to_string(r.mode));
+    j["dimension"] = r.box.dimension();
+    j["worst"] = {{"parameters", parameters_json(r.box, r.search.worst)},
+                  {"J", number(r.worst_lumped.J)},
+                  {"B", number(r.worst_lumped.B)},
+                  {"spectral_abscissa", number(r.worst_spectral_abscissa)},
+                  {"found_by", std::string(robust::to_string(r.search.stage))},
+                  {"plant", tf_json(r.worst_plant)},
+                  {"closed_loop_poles", complex_list(r.worst_closed_loop_poles)}};
+    j["no_unstable_point_found"] = r.no_unstable_point_found;
+    j["nominal_spectral_abscissa"] = number(r.nominal_spectral_abscissa);
+    j["search"] = {{"vertices_evaluated", r.search.vertices_evaluated},
+                   {"samples_evaluated", r.search.samples_evaluated},
+                   {"sampling", std::string(robust::to_string(po.search.scheme))},
+                   {"local_evaluations", r.search.local_evaluations},
+                   {"best_vertex_value", number(r.search.best_vertex_value)},
+                   {"best_sample_value", number(r.search.best_sample_value)}};
+    j["assumptions"] = {
+        "physical box: Table 1 intervals of the parameters entering eq (16) x eq (27); J, B " +
+            std::string(r.mode == study::LumpedMode::kDerived
+                            ? "from eq (6) at each point"
+                            : "independent in Table 1's printed intervals"),
+        "worst = largest max Re(closed-loop pole) found by all vertices, Sobol' samples and "
+        "compass searches: a search, not a proof"};
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << "worst case over the physical box (" << study::to_string(r.mode) << " J/B, "
+            << r.box.dimension() << " parameters), controller " << o.controller << "\n"
+            << "spectral abscissa " << fmt(r.worst_spectral_abscissa) << " 1/s (nominal "
+            << fmt(r.nominal_spectral_abscissa) << "), found by " << to_string(r.search.stage)
+            << "; "
+            << (r.no_unstable_point_found ? "no unstable point found" : "UNSTABLE points found")
+            << "\n";
+  for (std::size_t i = 0; i < r.box.dimension(); ++i) {
+    std::cout << "  " << r.box.names()[i] << " = " << fmt(r.search.worst[i]) << "\n";
+  }
+  std::cout << "  (J = " << fmt(r.worst_lumped.J) << ", B = " << fmt(r.worst_lumped.B) << ")\n";
+  return kExitOk;
+}
+
+int run_montecarlo(const MonteCarloCliOptions& o) {
+  const lti::TransferFunction controller = resolve_system(o.controller, "--controller");
+  const std::optional<std::uint64_t> seed = unsigned_number(o.seed);
+  if (!seed) {
+    throw std::invalid_argument("--seed '" + o.seed + "': expected a non-negative integer");
+  }
+  if (!o.out.empty()) report::prepare_output_directory(o.out);
+  if (o.worst_case) return run_worst_case(o, controller);
+  study::MonteCarloOptions mc;
+  mc.samples = positive_count(o.samples, "--samples");
+  mc.seed = *seed;
+  mc.threads = o.threads;
+  mc.scheme = robust::sampling_scheme_from_string(o.sampling);
+  Progress progress(o.progress || ::isatty(STDERR_FILENO) == 1);
+  mc.progress = progress.callback();
+  if (o.mode == "lti") return run_lti(o, controller, mc);
+  if (o.mode == "nonlinear") return run_nonlinear(o, mc);
+  throw std::invalid_argument("--mode '" + o.mode + "': expected lti or nonlinear");
+}
+
+}  // namespace
+
 void register_montecarlo(CLI::App& app, std::function<int()>& run) {
-  CLI::App* sub = app.add_subcommand("montecarlo", "(not yet implemented)");
-  sub->callback([&run] { run = [] () -> int { throw std::invalid_argument("hevctl montecarlo is not implemented yet"); }; });
+  auto options = std::make_shared<MonteCarloCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "montecarlo",
+      "Uncertain-parameter sweeps over Table 1's box: Table 7's statistics, IAE/ISE, worst cases");
+  cmd->add_option("--controller", options->controller,
+                  "controller: gain:K, paper:C_hinf or a transfer function string (the nonlinear "
+                  "mode always runs the paper's PID cascade and only labels the run with it)")
+      ->required();
+  cmd->add_option("--mode", options->mode, "lti (eq 16 x eq 27 plants) or nonlinear (simulator)")
+      ->capture_default_str();
+  cmd->add_option("-n,--samples", options->samples, "number of samples (positive)")
+      ->capture_default_str();
+  cmd->add_option("--seed", options->seed, "seed (non-negative integer)")->capture_default_str();
+  cmd->add_option("--threads", options->threads, "worker threads (0 = all cores)")
+      ->capture_default_str();
+  cmd->add_option("--sampling", options->sampling, "uniform | lhs | sobol")->capture_default_str();
+  cmd->add_option("--grade", options->grade_deg, "nonlinear mode: constant road grade, degrees")
+      ->capture_default_str();
+  cmd->add_option("--integrator", options->integrator,
+                  "nonlinear mode: rk4 (1 ms fixed step) or cvode (BDF, rtol 1e-6)")
+      ->capture_default_str();
+  cmd->add_flag("--worst-case", options->worst_case,
+                "search the physical Table 1 box for the least stable closed loop instead");
+  cmd->add_option("--box", options->box,
+                  "worst-case box: derived (J, B from eq 6) or printed (J, B in Table 1's "
+                  "printed intervals)")
+      ->capture_default_str();
+  cmd->add_option("--box-samples", options->box_samples, "worst-case Sobol' samples")
+      ->capture_default_str();
+  cmd->add_flag("--progress", options->progress,
+                "progress lines on stderr (default: only when stderr is a terminal)");
+  cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
+  cmd->add_option("--out", options->out, "write samples.csv (or worst_case.csv) here");
+  cmd->callback([options, &run] { run = [options] { return run_montecarlo(*options); }; });
 }
 
 }  // namespace hevctl::cli

@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/study/monte_carlo.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "hevctl/plant/paper_models.h"
+
+namespace hevctl::study {
+namespace {
+
+// tools/reference/analyze_reference.json, loop "G_N*1e-4" (GNU Octave 7.3 + control 3.4):
+// GM 29.885145 dB at 1.6141488 rad/s, PM 83.466678 deg at 0.098148943 rad/s, rise 19.426347 s,
+// settling 35.666573 s, overshoot 0. Tolerance: the 4 significant digits of `hevctl analyze`'s
+// own test (cli/test/analyze_test.cc).
+TEST(LoopFigures, ReproduceAnalyzeOnThePrintedNominalLoop) {
+  const LoopFigures f =
+      loop_figures(plant::paper_transfer_function("G_N"), lti::TransferFunction(1e-4));
+  EXPECT_TRUE(f.stable);
+  EXPECT_NEAR(f.gain_margin_db, 29.885145, 1e-4 * 29.885);
+  EXPECT_NEAR(f.phase_crossover_rad_s, 1.6141488, 1e-4 * 1.614);
+  EXPECT_NEAR(f.phase_margin_deg, 83.466678, 1e-4 * 83.47);
+  EXPECT_NEAR(f.gain_crossover_rad_s, 0.098148943, 1e-4 * 0.0981);
+  EXPECT_NEAR(f.rise_time_s, 19.426347, 1e-4 * 19.43);
+  EXPECT_NEAR(f.settling_time_s, 35.666573, 1e-4 * 35.67);
+  EXPECT_EQ(f.overshoot_pct, 0.0);
+  // closed_loop_poles of the same reference: slowest -0.11419424525517662.
+  EXPECT_NEAR(f.spectral_abscissa, -0.11419424525517662, 1e-8);
+}
+
+// The sampled family at Table 1 nominal is eq (28) before the paper's rounding to 3-4 digits
+// (its den[1] 691.62 vs printed 691.7): the figures agree with Table 7's "P Nominal" row
+// (GM 29.9 dB, PM 83.5 deg, RT 19.4 s, ST 35.7 s), which the paper computed on the rounded
+// eq (28), to within one unit of its last printed digit (the unrounded family gives GM 29.846,
+// PM 83.449: the rounding of eq 28 alone moves them by 0.04).
+TEST(LoopFigures, SampledFamilyAtNominalIsEq28) {
+  const LtiMonteCarloResult r = [] {
+    MonteCarloOptions o;
+    o.samples = 1;
+    return lti_monte_carlo(lti::TransferFunction(1e-4), o);
+  }();
+  EXPECT_NEAR(r.nominal.gain_margin_db, 29.9, 0.1);
+  EXPECT_NEAR(r.nominal.phase_margin_deg, 83.5, 0.1);
+  EXPECT_NEAR(r.nominal.rise_time_s, 19.4, 0.1);
+  EXPECT_NEAR(r.nominal.settling_time_s, 35.7, 0.2);  // 35.54: eq 28's rounding moves ST most
+  // Eq (29) G_L is the lower column with Table 1's printed J = 0.009, B = 0.082: den
+  // s^5 + 764 s^4 + 1.19e4 s^3 + 9.1e4 s^2 + 2.5e5 s + 200, num 1.87e8 (printed 3 digits).
+  ASSERT_EQ(r.columns.size(), 3U);
+  EXPECT_EQ(r.columns[0].column, "lower");
+  const std::vector<double> den = r.columns[0].plant.normalized().den().coefficients();
+  const double printed[] = {1.0, 764.0, 1.19e4, 9.1e4, 2.5e5, 200.0};
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(den[k], printed[k], 5e-3 * printed[k]) << k;
+}
+
+TEST(MonteCarlo, IdenticalForAnyThreadCount) {
+  MonteCarloOptions o;
+  o.samples = 24;
+  o.seed = 7;
+  o.threads = 1;
+  const LtiMonteCarloResult one = lti_monte_carlo(lti::TransferFunction(1e-4), o);
+  o.threads = 2;
+  const LtiMonteCarloResult two = lti_monte_carlo(lti::TransferFunction(1e-4), o);
+  ASSERT_EQ(one.samples.size(), two.samples.size());
+  for (std::size_t i = 0; i < one.samples.size(); ++i) {
+    EXPECT_EQ(one.samples[i].x, two.samples[i].x);
+    EXPECT_EQ(one.samples[i].figures.gain_margin_db, two.samples[i].figures.gain_margin_db);
+    EXPECT_EQ(one.samples[i].figures.rise_time_s, two.samples[i].figures.rise_time_s);
+  }
+  EXPECT_EQ(one.gain_margin_db.median, two.gain_margin_db.median);
+  EXPECT_EQ(one.worst_index, two.worst_index);
+  for (const LtiSample& s : one.samples) EXPECT_TRUE(one.box.contains(s.x));
+}
+
+TEST(MonteCarlo, Table1BoxHasTheTwentyIntervals) {
+  const robust::ParameterBox box = table1_box();
+  EXPECT_EQ(box.dimension(), 20U);  // Table 1: 24 numeric rows − θ0, g − printed J, B
+  const std::size_t m = box.index_of("m");
+  EXPECT_EQ(box.lower()[m], 750.0);
+  EXPECT_EQ(box.upper()[m], 1250.0);
+}
+
+TEST(MonteCarlo, BadInputThrows) {
+  MonteCarloOptions o;
+  o.samples = 0;
+  EXPECT_THROW((void)lti_monte_carlo(lti::TransferFunction(1e-4), o), std::invalid_argument);
+  EXPECT_THROW((void)nonlinear_monte_carlo(o), std::invalid_argument);
+}
+
+// The nominal nonlinear run finishes and its IAE is positive and finite (the paper's
+// profile, 10° grade). Two samples with 1 and 2 threads give identical numbers.
+TEST(NonlinearMonteCarlo, DeterministicAndFinite) {
+  MonteCarloOptions o;
+  o.samples = 2;
+  o.seed = 3;
+  o.threads = 1;
+  const NonlinearMonteCarloResult one = nonlinear_monte_carlo(o);
+  o.threads = 2;
+  const NonlinearMonteCarloResult two = nonlinear_monte_carlo(o);
+  EXPECT_TRUE(one.nominal.ok) << one.nominal.status;
+  EXPECT_GT(one.nominal.iae, 0.0);
+  EXPECT_TRUE(std::isfinite(one.nominal.ise));
+  for (std::size_t i = 0; i < one.samples.size(); ++i) {
+    EXPECT_EQ(one.samples[i].status, two.samples[i].status);
+    if (one.samples[i].ok) {
+      EXPECT_EQ(one.samples[i].iae, two.samples[i].iae);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hevctl::study
