@@ -12,6 +12,13 @@ namespace hevctl::lti {
 
 namespace {
 
+// |z| without hypot's cost where re² + im² can neither overflow nor underflow (the grid scans);
+// std::abs (hypot) elsewhere.
+double magnitude(std::complex<double> z) {
+  const double m2 = z.real() * z.real() + z.imag() * z.imag();
+  return (m2 > 1e-290 && m2 < 1e290) ? std::sqrt(m2) : std::abs(z);
+}
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kRadToDeg = 180.0 / M_PI;
@@ -116,7 +123,10 @@ Eigen::VectorXd logspace(double lo, double hi, int n) {
                                 ", [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
   Eigen::VectorXd w(n);
-  for (int k = 0; k < n; ++k) w(k) = std::pow(10.0, lo + (hi - lo) * k / (n - 1));
+  const double ln10 = std::log(10.0);
+  for (int k = 0; k < n; ++k) w(k) = std::exp(ln10 * (lo + (hi - lo) * k / (n - 1)));
+  w(0) = std::pow(10.0, lo);  // the ends exactly as 10^lo, 10^hi
+  w(n - 1) = std::pow(10.0, hi);
   return w;
 }
 
@@ -203,14 +213,23 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
   const Eigen::VectorXd grid = default_frequencies(loop, 4000);
   auto im_of = [&](double w) { return loop_at(w).imag(); };
   auto mag_of = [&](double w) { return std::abs(loop_at(w)) - 1.0; };
+  // L on the grid, evaluated once (the scan below and the vector-margin search reuse it).
+  std::vector<std::complex<double>> on_grid(static_cast<std::size_t>(grid.size()));
+  for (Eigen::Index k = 0; k < grid.size(); ++k)
+    on_grid[static_cast<std::size_t>(k)] = loop_at(grid(k));
   for (Eigen::Index k = 0; k + 1 < grid.size(); ++k) {
     const double a = grid(k);
     const double b = grid(k + 1);
-    if ((im_of(a) > 0) != (im_of(b) > 0) && std::isfinite(im_of(a)) && std::isfinite(im_of(b))) {
+    const std::complex<double> la = on_grid[static_cast<std::size_t>(k)];
+    const std::complex<double> lb = on_grid[static_cast<std::size_t>(k + 1)];
+    const double ima = la.imag();
+    const double imb = lb.imag();
+    if ((ima > 0) != (imb > 0) && std::isfinite(ima) && std::isfinite(imb)) {
       merge_frequency(phase_cross, refine_root(im_of, a, b));
     }
-    if ((mag_of(a) > 0) != (mag_of(b) > 0) && std::isfinite(mag_of(a)) &&
-        std::isfinite(mag_of(b))) {
+    const double ma = magnitude(la) - 1.0;
+    const double mb = magnitude(lb) - 1.0;
+    if ((ma > 0) != (mb > 0) && std::isfinite(ma) && std::isfinite(mb)) {
       merge_frequency(gain_cross, refine_root(mag_of, a, b));
     }
   }
@@ -250,8 +269,14 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
   // Vector margin min |1 + L(jω)| on the grid, refined by golden section.
   auto dist = [&](double w) { return std::abs(1.0 + loop_at(w)); };
   Eigen::Index kbest = 0;
-  for (Eigen::Index k = 1; k < grid.size(); ++k)
-    if (dist(grid(k)) < dist(grid(kbest))) kbest = k;
+  double dbest = magnitude(1.0 + on_grid[0]);
+  for (Eigen::Index k = 1; k < grid.size(); ++k) {
+    const double dk = magnitude(1.0 + on_grid[static_cast<std::size_t>(k)]);
+    if (dk < dbest) {
+      dbest = dk;
+      kbest = k;
+    }
+  }
   const double wsm = internal::golden_section_max(
       [&](double w) { return -dist(w); }, grid(std::max<Eigen::Index>(kbest - 1, 0)),
       grid(std::min<Eigen::Index>(kbest + 1, grid.size() - 1)), 1e-13);

@@ -76,6 +76,18 @@ std::complex<double> Polynomial::operator()(std::complex<double> s) const {
   return acc;
 }
 
+std::complex<double> Polynomial::at_jw(double omega) const {
+  // (re + j im)(jω) + x = (x − im ω) + j re ω
+  double re = 0.0;
+  double im = 0.0;
+  for (double x : c_) {
+    const double next_re = x - im * omega;
+    im = re * omega;
+    re = next_re;
+  }
+  return {re, im};
+}
+
 Polynomial Polynomial::derivative() const {
   if (degree() < 1) return {};
   std::vector<double> d(c_.size() - 1);

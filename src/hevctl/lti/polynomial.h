@@ -37,6 +37,8 @@ class Polynomial {
   /// Horner evaluation.
   double operator()(double s) const;
   std::complex<double> operator()(std::complex<double> s) const;
+  /// p(jω) by Horner's rule in real arithmetic (two multiplications per coefficient).
+  std::complex<double> at_jw(double omega) const;
 
   Polynomial derivative() const;
   /// Roots as the eigenvalues of the balanced companion matrix (LAPACK DGEEV, which

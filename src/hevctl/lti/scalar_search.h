@@ -36,4 +36,75 @@ double golden_section_max(F f, double a, double b, double rel_tol, double scale_
   return 0.5 * (a + b);
 }
 
+/// A root of f in [a, b], where f(a) and f(b) differ in sign (or one is zero), by Brent's method
+/// (R. P. Brent, "Algorithms for Minimization without Derivatives", 1973, Ch. 4: inverse
+/// quadratic interpolation or secant steps, falling back to bisection whenever they would not
+/// shrink the bracket fast enough). Keeps a bracket throughout; superlinear on smooth f, never
+/// worse than about twice bisection's evaluations. Stops when the bracket is below
+/// 2·(eps |b| + abs_tol/2).
+template <typename F>
+double brent_root(F f, double a, double b, double abs_tol) {
+  constexpr double eps = 2.220446049250313e-16;
+  double fa = f(a);
+  double fb = f(b);
+  if (fa == 0.0) return a;
+  if (fb == 0.0) return b;
+  double c = a;
+  double fc = fa;
+  double d = b - a;
+  double e = d;
+  for (int iter = 0; iter < 200; ++iter) {
+    if ((fb > 0.0) == (fc > 0.0)) {  // keep the root between b and c
+      c = a;
+      fc = fa;
+      d = e = b - a;
+    }
+    if (std::abs(fc) < std::abs(fb)) {  // b is the best estimate
+      a = b;
+      b = c;
+      c = a;
+      fa = fb;
+      fb = fc;
+      fc = fa;
+    }
+    const double tol = 2.0 * eps * std::abs(b) + 0.5 * abs_tol;
+    const double m = 0.5 * (c - b);
+    if (std::abs(m) <= tol || fb == 0.0) return b;
+    if (std::abs(e) >= tol && std::abs(fa) > std::abs(fb)) {
+      double p;
+      double q;
+      const double s = fb / fa;
+      if (a == c) {  // secant
+        p = 2.0 * m * s;
+        q = 1.0 - s;
+      } else {  // inverse quadratic interpolation
+        const double qa = fa / fc;
+        const double r = fb / fc;
+        p = s * (2.0 * m * qa * (qa - r) - (b - a) * (r - 1.0));
+        q = (qa - 1.0) * (r - 1.0) * (s - 1.0);
+      }
+      if (p > 0.0) {
+        q = -q;
+      } else {
+        p = -p;
+      }
+      if (2.0 * p < std::min(3.0 * m * q - std::abs(tol * q), std::abs(e * q))) {
+        e = d;
+        d = p / q;
+      } else {
+        d = m;
+        e = m;
+      }
+    } else {
+      d = m;
+      e = m;
+    }
+    a = b;
+    fa = fb;
+    b += std::abs(d) > tol ? d : (m > 0.0 ? tol : -tol);
+    fb = f(b);
+  }
+  return b;
+}
+
 }  // namespace hevctl::lti::internal

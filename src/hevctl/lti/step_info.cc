@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <unsupported/Eigen/MatrixFunctions>
+
 #include "hevctl/lti/scalar_search.h"
 #include "hevctl/lti/time_response.h"
 
@@ -18,22 +20,10 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Root of f on [a, b] where f(a) and f(b) have opposite signs (or one is zero).
+// Root of f on [a, b] where f(a) and f(b) have opposite signs (or one is zero): Brent's method
+// to 1e-13 relative (each evaluation is a matrix exponential, so the count matters).
 double bisect(const std::function<double(double)>& f, double a, double b) {
-  double fa = f(a);
-  if (fa == 0.0) return a;
-  for (int i = 0; i < 200 && (b - a) > 1e-13 * std::max(1.0, std::abs(b)); ++i) {
-    const double mid = 0.5 * (a + b);
-    const double fm = f(mid);
-    if (fm == 0.0) return mid;
-    if ((fm > 0) == (fa > 0)) {
-      a = mid;
-      fa = fm;
-    } else {
-      b = mid;
-    }
-  }
-  return 0.5 * (a + b);
+  return internal::brent_root(f, a, b, 1e-13 * std::max(1.0, std::abs(b)));
 }
 
 StepInfo all_nan(StepStatus status, std::string message, double final_value) {
@@ -79,13 +69,30 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
   const double thr = options.settling_threshold;
   // Normalized response z = y / yf, final value 1.
   auto z_of = [&](double t) { return step_value(sys, t) / yf; };
+  // dz/dt = C e^{At} B / yf (the impulse response; D enters only at t = 0).
+  auto dz_of = [&](double t) {
+    const Eigen::MatrixXd e = (sys.a() * t).exp();
+    return (sys.c() * e * sys.b())(0, 0) / yf;
+  };
+  // The time of the extremum of z in [a, b] (a maximum when `maximum`, else a minimum): the
+  // zero of dz/dt, bracketed by the grid, found by bisection (well conditioned, unlike a search
+  // on the flat top of z itself); golden section when dz/dt does not change sign there.
+  auto extremum_time = [&](double a, double b, bool maximum) {
+    const double da = dz_of(a);
+    const double db = dz_of(b);
+    if ((maximum && da >= 0.0 && db <= 0.0) || (!maximum && da <= 0.0 && db >= 0.0)) {
+      return bisect(dz_of, a, b);
+    }
+    return internal::golden_section_max(
+        [&](double t) { return maximum ? std::abs(z_of(t)) : -z_of(t); }, a, b, 1e-12, 1.0);
+  };
 
   Horizon h = default_horizon(sys);
   if (options.tfinal > 0.0) h.tfinal = options.tfinal;
   TimeResponse r;
   Eigen::Index last_out = -1;
   for (int attempt = 0; attempt < 8; ++attempt) {
-    r = step_response(sys, h.tfinal);
+    r = step_response_graded(sys, h.tfinal);
     last_out = -1;
     for (Eigen::Index k = r.t.size() - 1; k >= 0; --k) {
       if (std::abs(r.y(k, 0) / yf - 1.0) > thr) {
@@ -94,7 +101,7 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
       }
     }
     // Settled when the last excursion is well inside the horizon.
-    if (last_out < static_cast<Eigen::Index>(0.9 * static_cast<double>(r.t.size()))) break;
+    if (last_out < 0 || r.t(last_out) < 0.9 * h.tfinal) break;
     if (options.tfinal > 0.0) break;
     h.tfinal *= 2.0;
   }
@@ -140,8 +147,7 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
   double zpeak = std::abs(z(kmax));
   double tpeak = r.t(kmax);
   if (kmax > 0 && kmax < nt - 1) {
-    tpeak = internal::golden_section_max([&](double t) { return std::abs(z_of(t)); }, r.t(kmax - 1),
-                                         r.t(kmax + 1), 1e-12, 1.0);
+    tpeak = extremum_time(r.t(kmax - 1), r.t(kmax + 1), z(kmax) >= 0.0);
     zpeak = std::abs(z_of(tpeak));
   }
   // A response that approaches the final value monotonically attains its supremum only as
@@ -161,8 +167,7 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
     if (z(k) < z(kmin)) kmin = k;
   double zmin = z(kmin);
   if (zmin < 0.0 && kmin > 0 && kmin < nt - 1) {
-    const double tm = internal::golden_section_max([&](double t) { return -z_of(t); },
-                                                   r.t(kmin - 1), r.t(kmin + 1), 1e-12, 1.0);
+    const double tm = extremum_time(r.t(kmin - 1), r.t(kmin + 1), false);
     zmin = std::min(zmin, z_of(tm));
   }
   info.undershoot = 100.0 * std::max(0.0, -zmin);

@@ -179,4 +179,93 @@ double step_value(const StateSpace& sys, double t) {
   return (sys.c() * gamma)(0, 0) + sys.d()(0, 0);
 }
 
+TimeResponse step_response_graded(const StateSpace& sys, double tfinal) {
+  if (sys.ninputs() != 1 || sys.noutputs() != 1) {
+    throw std::invalid_argument("step_response_graded: needs a SISO system, got " +
+                                std::to_string(sys.noutputs()) + "x" +
+                                std::to_string(sys.ninputs()));
+  }
+  if (!(tfinal > 0.0) || !std::isfinite(tfinal)) {
+    throw std::invalid_argument("step_response_graded: tfinal must be finite and > 0, got " +
+                                std::to_string(tfinal));
+  }
+  const int n = sys.nstates();
+  const double coarse = tfinal / kMinPoints;
+  // Segments [edge_j, edge_{j+1}] on which the set of live modes is constant: the edges are
+  // the times 12/|Re p| inside the horizon. Each segment's step resolves its fastest live pole.
+  struct Mode {
+    double until;
+    double magnitude;
+  };
+  std::vector<Mode> modes;
+  for (const std::complex<double>& p : sys.poles()) {
+    const double mag = std::abs(p);
+    if (mag < 1e-12) continue;
+    const double rate = -p.real();
+    modes.push_back({rate > 0.0 ? std::min(tfinal, 12.0 / rate) : tfinal, mag});
+  }
+  std::vector<double> edges = {0.0, tfinal};
+  for (const Mode& m : modes) edges.push_back(m.until);
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  struct Segment {
+    double begin, end, dt;
+    long steps;
+  };
+  std::vector<Segment> segments;
+  long total = 1;
+  for (std::size_t j = 0; j + 1 < edges.size(); ++j) {
+    const double begin = edges[j];
+    const double end = edges[j + 1];
+    if (!(end > begin)) continue;
+    double fastest = 0.0;
+    for (const Mode& m : modes) {
+      if (m.until > begin) fastest = std::max(fastest, m.magnitude);
+    }
+    const double dt = fastest > 0.0 ? std::min(coarse, 1.0 / (20.0 * fastest)) : coarse;
+    const long steps = std::max(1L, static_cast<long>(std::ceil((end - begin) / dt)));
+    segments.push_back({begin, end, (end - begin) / static_cast<double>(steps), steps});
+    total += steps;
+  }
+  if (total > kMaxPoints) {  // very stiff and very slow at once: coarsen uniformly
+    const double f = static_cast<double>(total) / kMaxPoints;
+    total = 1;
+    for (Segment& g : segments) {
+      g.steps = std::max(1L, static_cast<long>(std::floor(static_cast<double>(g.steps) / f)));
+      g.dt = (g.end - g.begin) / static_cast<double>(g.steps);
+      total += g.steps;
+    }
+  }
+  TimeResponse r;
+  r.t.resize(total);
+  r.y.resize(total, 1);
+  const double d = sys.d()(0, 0);
+  r.t(0) = 0.0;
+  r.y(0, 0) = n == 0 ? d : d;  // from rest: y(0) = D
+  if (n == 0) {
+    for (long k = 1; k < total; ++k) r.y(k, 0) = d;
+    long k = 1;
+    for (const Segment& g : segments) {
+      for (long i = 1; i <= g.steps; ++i) r.t(k++) = g.begin + static_cast<double>(i) * g.dt;
+    }
+    return r;
+  }
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd next(n);
+  const Eigen::RowVectorXd c = sys.c();
+  Eigen::MatrixXd phi, gamma;
+  long k = 1;
+  for (const Segment& g : segments) {
+    zoh(sys, g.dt, phi, gamma);
+    for (long i = 1; i <= g.steps; ++i, ++k) {
+      next.noalias() = phi * x;
+      next += gamma.col(0);
+      x.swap(next);
+      r.t(k) = i == g.steps ? g.end : g.begin + static_cast<double>(i) * g.dt;
+      r.y(k, 0) = c.dot(x) + d;
+    }
+  }
+  return r;
+}
+
 }  // namespace hevctl::lti

@@ -42,6 +42,16 @@ TimeResponse step_response(const StateSpace& sys, double tfinal = 0.0, int input
 TimeResponse impulse_response(const StateSpace& sys, double tfinal = 0.0, int input = 0,
                               int npoints = 0);
 
+/// Unit step of a SISO system from rest on a grid graded by the poles, for step metrics (the
+/// grid only has to bracket crossings and extrema, which step_info then refines on the exact
+/// response): a pole p is resolved with 20 samples per 1/|p| while its mode is alive,
+/// t <= 12/|Re p| (e^-12 ≈ 6e-6), and never with fewer than 1,000 samples over [0, tfinal].
+/// A fast electrical pole (−660 rad/s) then costs a few hundred samples near t = 0 instead of
+/// setting the step of a 200-s horizon. Exact at every sample (a zero-order-hold recursion
+/// per segment, the same exponential as forced_response). The stepping allocates nothing.
+/// Throws std::invalid_argument for a non-SISO system or tfinal <= 0.
+TimeResponse step_response_graded(const StateSpace& sys, double tfinal);
+
 /// The exact unit-step response of a SISO system at any time t >= 0:
 /// y(t) = C Γ(t) + D with Γ(t) = ∫0^t e^{Aτ} dτ B, from one augmented matrix exponential.
 double step_value(const StateSpace& sys, double t);

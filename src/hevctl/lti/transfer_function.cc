@@ -119,4 +119,22 @@ TransferFunction minreal(const TransferFunction& sys, double tol) {
   return {Polynomial::from_roots(kept_zeros, gain), Polynomial::from_roots(kept_poles)};
 }
 
+std::complex<double> TransferFunction::freqresp(double omega) const {
+  const std::complex<double> n = num_.at_jw(omega);
+  const std::complex<double> d = den_.at_jw(omega);
+  const double nr = n.real();
+  const double ni = n.imag();
+  const double dr = d.real();
+  const double di = d.imag();
+  if (dr == 0.0 && di == 0.0) return n / d;  // the C99 rules for x/0 (inf, nan)
+  if (std::abs(dr) >= std::abs(di)) {
+    const double r = di / dr;
+    const double t = dr + di * r;
+    return {(nr + ni * r) / t, (ni - nr * r) / t};
+  }
+  const double r = dr / di;
+  const double t = dr * r + di;
+  return {(nr * r + ni) / t, (ni * r - nr) / t};
+}
+
 }  // namespace hevctl::lti

@@ -35,7 +35,10 @@ class TransferFunction {
   /// G(s) at complex s (evalfr).
   std::complex<double> operator()(std::complex<double> s) const { return num_(s) / den_(s); }
   /// G(jω).
-  std::complex<double> freqresp(double omega) const { return (*this)({0.0, omega}); }
+  /// G(jω): both polynomials by real Horner (Polynomial::at_jw) and Smith's complex division
+  /// (R. L. Smith, CACM 5(8), 1962), which avoids overflow in |d|² and the cost of the
+  /// fully general C99 division. Non-finite at a pole on the axis.
+  std::complex<double> freqresp(double omega) const;
 
   std::vector<std::complex<double>> poles() const { return den_.roots(); }
   std::vector<std::complex<double>> zeros() const { return num_.roots(); }

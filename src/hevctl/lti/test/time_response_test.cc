@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hevctl/lti/transfer_function.h"
+
 namespace hevctl::lti {
 namespace {
 
@@ -95,6 +97,35 @@ TEST(TimeResponse, FinalValueEqualsDcGain) {
   const TimeResponse r = step_response(sys);
   EXPECT_NEAR(r.y(r.t.size() - 1, 0), t.dcgain(), 2e-3 * t.dcgain());
   EXPECT_NEAR(step_value(sys, 400.0), t.dcgain(), 1e-9 * t.dcgain());
+}
+
+}  // namespace
+}  // namespace hevctl::lti
+
+namespace hevctl::lti {
+namespace {
+
+TEST(TimeResponse, GradedStepIsExactAndResolvesEveryLiveMode) {
+  // The paper's nominal loop G_N·1e-4 closed (eq 28): poles from about −660 rad/s (electrical)
+  // to about −0.1 rad/s. Every sample equals the exact step value (step_value, one matrix
+  // exponential per time); the grid is fine near t = 0 (≥ 20 samples per 1/660 s while that
+  // mode lives) and coarse later, with far fewer samples than a uniform grid at the fast step.
+  const TransferFunction loop = feedback(
+      TransferFunction::parse("5e3/(s^5 + 691.7s^4 + 1.95e4s^3 + 6.17e4s^2 + 5.08e4s + 25.4)"),
+      TransferFunction(1.0));
+  const StateSpace sys = ss(loop);
+  const double tfinal = 120.0;
+  const TimeResponse r = step_response_graded(sys, tfinal);
+  ASSERT_GT(r.t.size(), 1000);
+  EXPECT_LT(r.t.size(), 20000);  // a uniform 1/(20·660) s grid would need 1.6 million
+  EXPECT_DOUBLE_EQ(r.t(0), 0.0);
+  EXPECT_DOUBLE_EQ(r.t(r.t.size() - 1), tfinal);
+  for (Eigen::Index k = 1; k < r.t.size(); ++k) ASSERT_GT(r.t(k), r.t(k - 1));
+  EXPECT_LE(r.t(1), 1.0 / (20.0 * 600.0));
+  for (Eigen::Index k = 0; k < r.t.size(); k += 97) {
+    EXPECT_NEAR(r.y(k, 0), step_value(sys, r.t(k)), 1e-9) << r.t(k);
+  }
+  EXPECT_THROW(step_response_graded(sys, 0.0), std::invalid_argument);
 }
 
 }  // namespace
