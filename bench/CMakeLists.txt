@@ -18,3 +18,22 @@ if(TARGET hevctl_sim)
   target_link_libraries(hevctl_closed_loop_bench
     PRIVATE hevctl::sim benchmark::benchmark_main hevctl_warnings)
 endif()
+
+# The LTI Monte Carlo of the P loop: 10,000 samples of Table 1's box, margins + step info each
+# (the Monte Carlo issue's performance figure; docs/montecarlo.md).
+if(TARGET hevctl_study)
+  add_executable(hevctl_montecarlo_bench montecarlo_bench.cc)
+  target_link_libraries(hevctl_montecarlo_bench
+    PRIVATE hevctl::study benchmark::benchmark_main hevctl_warnings)
+endif()
+
+# Kharitonov analysis, the λ-margin, the robust gain and the 16-plant test (robust module).
+add_executable(hevctl_robust_bench robust_bench.cc)
+target_link_libraries(hevctl_robust_bench
+  PRIVATE hevctl::robust benchmark::benchmark_main hevctl_warnings)
+
+# The paper's H-infinity synthesis (hinfopt, tol 0.01; mixsyn bisection, tol 1e-3 and 1e-4) and
+# its certificate, against Octave's mixsyn (92 ms; docs/hinf.md).
+add_executable(hevctl_hinf_bench hinf_bench.cc)
+target_link_libraries(hevctl_hinf_bench
+  PRIVATE hevctl::robust hevctl::plant benchmark::benchmark_main hevctl_warnings)

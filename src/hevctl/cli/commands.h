@@ -32,5 +32,7 @@ void register_kharitonov(CLI::App& app, std::function<int()>& run);
 void register_montecarlo(CLI::App& app, std::function<int()>& run);
 /// `hevctl reduce`: controller order reduction and closed-loop re-verification.
 void register_reduce(CLI::App& app, std::function<int()>& run);
+/// `hevctl hinf`: mixed-sensitivity H-inf synthesis (hinfopt emulation or gamma bisection).
+void register_hinf(CLI::App& app, std::function<int()>& run);
 
 }  // namespace hevctl::cli

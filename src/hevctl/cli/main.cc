@@ -34,6 +34,7 @@ static int run_main(int argc, char** argv) {
   register_kharitonov(app, run);
   register_montecarlo(app, run);
   register_reduce(app, run);
+  register_hinf(app, run);
   std::string names;
   bool known = false;
   for (const CLI::App* sub : app.get_subcommands({})) {

@@ -1,0 +1,184 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `hevctl hinf`: the paper's synthesis (Section 5.1, "iteration 7 out of 9 ... vartheta =
+// 0.76563", data/paper.toml [hinf]) end to end, the certificate of the controller it prints,
+// the gamma bisection against Octave's mixsyn (tools/reference/hinf_reference.json), the
+// assumption failure of W1 = 1/s (exit 1), bad input (exit 2, one line) and --out.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+
+namespace {
+
+using hevctl::cli::testing::CommandResult;
+using hevctl::cli::testing::lines;
+using hevctl::cli::testing::run;
+using nlohmann::json;
+
+json octave_reference() {
+  const char* dir = std::getenv("HEVCTL_SOURCE_DIR");
+  std::ifstream in(std::string(dir ? dir : ".") + "/tools/reference/hinf_reference.json");
+  return json::parse(in);
+}
+
+std::string read(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(HinfCli, DefaultRunReproducesThePapersTrace) {
+  const CommandResult r = run("hinf --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j.at("method"), "hinfopt");
+  EXPECT_EQ(j.at("status"), "ok");
+  // Section 5.1: 9 iterations, the best at 7, vartheta = 0.76563 (printed to 5 decimals; the
+  // bisection from 1 on [0, 1] lands on 49/64 = 0.765625 exactly).
+  const json& its = j.at("iterations");
+  ASSERT_EQ(its.size(), 9U);
+  const double expected[] = {1.0,     0.5,      0.75,      0.875,     0.8125,
+                             0.78125, 0.765625, 0.7734375, 0.76953125};
+  const bool feasible[] = {false, true, true, false, false, false, true, false, false};
+  for (std::size_t i = 0; i < 9; ++i) {
+    EXPECT_DOUBLE_EQ(its[i].at("vartheta").get<double>(), expected[i]) << i;
+    EXPECT_EQ(its[i].at("feasible").get<bool>(), feasible[i]) << i;
+    EXPECT_FALSE(its[i].at("verdict").get<std::string>().empty());
+  }
+  EXPECT_EQ(j.at("best_iteration"), 7);
+  EXPECT_DOUBLE_EQ(j.at("scaling").get<double>(), 0.765625);
+  EXPECT_NEAR(j.at("scaling").get<double>(), 0.76563, 0.000005 + 1e-12);
+  EXPECT_DOUBLE_EQ(j.at("gamma").get<double>(), 1.0 / 0.765625);
+  // The certificate (closed-loop poles and AB13DD, independent of SB10FD): ||M||inf <= 1/vartheta.
+  EXPECT_TRUE(j.at("stable").get<bool>());
+  EXPECT_LT(j.at("spectral_abscissa").get<double>(), 0.0);
+  const double norm = j.at("closed_loop_norm").get<double>();
+  EXPECT_LE(norm, (1.0 / 0.765625) * (1.0 + 1e-6));
+  EXPECT_TRUE(j.at("bound_holds").get<bool>());
+  for (const char* channel : {"W1S", "W2KS", "W3T"})
+    EXPECT_LE(j.at("channel_norms").at(channel).get<double>(), norm * (1.0 + 1e-9)) << channel;
+  // The controller has the augmented plant's order, 8 (5 + 2 + 0 + 1; the paper prints 7).
+  const json& k = j.at("controller");
+  EXPECT_EQ(k.at("order"), 8);
+  EXPECT_EQ(k.at("den").size(), 9U);
+  EXPECT_EQ(k.at("num").size(), 8U);
+  EXPECT_GE(j.at("elapsed_s").get<double>(), 0.0);
+  EXPECT_GE(j.at("certify_elapsed_s").get<double>(), 0.0);
+  // The paper block: data/paper.toml [hinf], and eq (56) certified in the same loop: 1.48985
+  // (Octave, tools/reference/hinf_reference.json), above the 1/0.76563 = 1.306 it claims.
+  const json& paper = j.at("paper");
+  EXPECT_DOUBLE_EQ(paper.at("vartheta").get<double>(), 0.76563);
+  EXPECT_EQ(paper.at("iteration"), 7);
+  EXPECT_EQ(paper.at("iterations"), 9);
+  const json ref = octave_reference();
+  EXPECT_NEAR(paper.at("eq56_closed_loop_norm").get<double>(),
+              ref.at("eq56_closed_loop_norm").get<double>(), 1e-4);
+  EXPECT_GT(paper.at("eq56_closed_loop_norm").get<double>(), 1.0 / 0.76563);
+}
+
+TEST(HinfCli, HumanReadableSummary) {
+  const CommandResult r = run("hinf");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("iteration 7 of 9"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("vartheta = 0.765625"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("<- best"), std::string::npos);
+  EXPECT_NE(r.out.find("certificate closed loop stable"), std::string::npos);
+  EXPECT_NE(r.out.find("controller  K(s) = "), std::string::npos);
+  EXPECT_NE(r.out.find("(order 8)"), std::string::npos);
+}
+
+TEST(HinfCli, BisectionAgainstOctave) {
+  // Octave's mixsyn stops at a suboptimal gamma (tools/reference/hinf_reference.m): ours with
+  // tol 1e-3 must not be above it and must agree to 0.5 %.
+  const CommandResult r = run("hinf --method bisection --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  const double gamma = j.at("gamma").get<double>();
+  const double octave = octave_reference().at("mixsyn_gamma").get<double>();
+  EXPECT_LE(gamma, octave);
+  EXPECT_NEAR(gamma, octave, 0.005 * octave);
+  EXPECT_DOUBLE_EQ(j.at("scaling").get<double>(), 1.0 / gamma);
+  EXPECT_TRUE(j.at("stable").get<bool>());
+  EXPECT_LE(j.at("closed_loop_norm").get<double>(), gamma * (1.0 + 1e-6));
+  for (const json& it : j.at("iterations")) {
+    EXPECT_TRUE(it.contains("gamma"));
+    if (it.at("feasible").get<bool>()) {
+      EXPECT_GE(it.at("gamma").get<double>(), gamma);
+    }
+  }
+}
+
+TEST(HinfCli, DroppedChannels) {
+  // W3 = none: two weighted outputs, controller order 5 + 2 + 0 = 7. At vartheta = 1 the
+  // problem is already feasible (||M||inf ~ 0.52), so hinfopt stops at its first iterate, as
+  // the legacy hinfopt does with its default range vartheta <= 1.
+  const CommandResult r = run("hinf --w3 none --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_FALSE(j.at("channel_norms").contains("W3T"));
+  EXPECT_TRUE(j.at("channel_norms").contains("W1S"));
+  EXPECT_TRUE(j.at("channel_norms").contains("W2KS"));
+  EXPECT_EQ(j.at("controller").at("order"), 7);
+  EXPECT_EQ(j.at("iterations").size(), 1U);
+  EXPECT_LE(j.at("closed_loop_norm").get<double>(), 1.0);
+  // W2 = none: with G strictly proper, W3 G has no feedthrough, so D12 = 0 (assumption A2).
+  const CommandResult d12 = run("hinf --w2 none");
+  EXPECT_EQ(d12.status, 1);
+  EXPECT_NE(d12.err.find("D12"), std::string::npos) << d12.err;
+}
+
+TEST(HinfCli, IntegratorWeightNamesTheAssumptionAndTheRemedy) {
+  const CommandResult r = run("hinf --w1 \"1/s\"");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("epsilon"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("assumption"), std::string::npos) << r.err;
+  const CommandResult j = run("hinf --w1 \"1/s\" --method bisection --json");
+  EXPECT_EQ(j.status, 1);
+  EXPECT_EQ(json::parse(j.out).at("status"), "assumption-failed");
+}
+
+TEST(HinfCli, BadInputIsOneLineAndExitTwo) {
+  for (const char* args :
+       {"hinf --w1 \"2/(s^2+\"", "hinf --tol 0", "hinf --tol -1", "hinf --tol abc",
+        "hinf --method newton", "hinf --gamma-min 2 --gamma-max 1",
+        "hinf --method bisection --gamma-min 1 --gamma-max 1", "hinf --gamma-min -1",
+        "hinf --w1 none --w2 none --w3 none", "hinf --plant paper:nope"}) {
+    const CommandResult r = run(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << args;
+  }
+  EXPECT_NE(run("hinf --tol -1").err.find("-1"), std::string::npos);
+  EXPECT_NE(run("hinf --method newton").err.find("newton"), std::string::npos);
+}
+
+TEST(HinfCli, OutWritesControllerAndIterations) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("hevctl_hinf_out_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const CommandResult r = run("hinf --json --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json file = json::parse(read(dir / "controller.json"));
+  const json printed = json::parse(r.out);
+  EXPECT_EQ(file.at("controller"), printed.at("controller"));
+  EXPECT_EQ(file.at("iterations"), printed.at("iterations"));
+  const std::string csv = read(dir / "iterations.csv");
+  EXPECT_EQ(csv.rfind("iteration,vartheta,gamma,feasible,verdict\n", 0), 0U) << csv;
+  EXPECT_EQ(lines(csv), 10);  // header + 9 iterations
+  EXPECT_NE(csv.find("\n7,0.765625,"), std::string::npos) << csv;
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir)) ++files;
+  EXPECT_EQ(files, 2U);  // no temporaries left behind
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
