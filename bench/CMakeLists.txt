@@ -37,3 +37,20 @@ target_link_libraries(hevctl_robust_bench
 add_executable(hevctl_hinf_bench hinf_bench.cc)
 target_link_libraries(hevctl_hinf_bench
   PRIVATE hevctl::robust hevctl::plant benchmark::benchmark_main hevctl_warnings)
+
+# The self-tuning fuzzy PID: a 20-s paper run against the PID's (issue 6: at most 4x), with the
+# surface from the precomputed table and from fuzzylite's engine, and the per-sample costs of
+# the fuzzy evaluation and of one controller update (docs/fuzzy_pid.md).
+if(TARGET hevctl_sim)
+  add_executable(hevctl_fuzzy_bench fuzzy_bench.cc)
+  target_link_libraries(hevctl_fuzzy_bench
+    PRIVATE hevctl::sim hevctl::control benchmark::benchmark_main hevctl_warnings)
+endif()
+
+# The sliding-mode MRAS: a 20-s paper run (RM-1, RM-2) beside the PID's, and one controller
+# update (docs/sm_mras.md).
+if(TARGET hevctl_study)
+  add_executable(hevctl_mras_bench mras_bench.cc)
+  target_link_libraries(hevctl_mras_bench
+    PRIVATE hevctl::study benchmark::benchmark_main hevctl_warnings)
+endif()

@@ -1,0 +1,234 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/study/fuzzy_tables.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+#include "hevctl/control/tuning.h"
+#include "hevctl/plant/hev_model.h"
+#include "hevctl/plant/paper_data.h"
+#include "hevctl/sim/profiles.h"
+
+namespace hevctl::study {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kLogEvery = 10;
+
+sim::ClosedLoopOptions loop_options(const FuzzyScenario& s) {
+  sim::ClosedLoopOptions o;
+  o.sample_period = s.sample_period;
+  o.t_final = s.t_final;
+  o.start = s.start;
+  o.integrator.method = sim::IntegratorMethod::kCvodeBdf;
+  o.integrator.cvode.rtol = s.rtol;
+  o.log_every = kLogEvery;
+  return o;
+}
+
+control::PidController inner_pi(double sample_period) {
+  control::PiTuningSpec spec;
+  spec.sample_period = sample_period;
+  const control::PiTuning pi = control::tune_throttle_pi(plant::nominal_parameters(), spec);
+  return control::PidController(control::pi_parameters(pi));  // throws unless kOk
+}
+
+FuzzyRun run(const plant::Parameters& parameters, const FuzzyScenario& scenario,
+             control::Controller& outer, double gain_min, double gain_span) {
+  const plant::HevModel model(parameters);
+  control::PidController inner = inner_pi(scenario.sample_period);
+  const sim::ReferenceProfile profile = sim::paper_drive_profile();
+  const sim::GradeProfile grade = sim::GradeProfile::constant_deg(scenario.grade_deg);
+  sim::ClosedLoopOptions options = loop_options(scenario);
+  FuzzyRun out;
+  const auto samples = static_cast<std::size_t>(scenario.t_final / scenario.sample_period) + 2;
+  for (std::vector<double>* v : {&out.t, &out.kp, &out.ki, &out.kd, &out.kp_normalized,
+                                 &out.ki_normalized, &out.kd_normalized}) {
+    v->reserve(samples / kLogEvery + 2);
+  }
+  long count = 0;
+  options.on_sample = [&](double t, std::span<const double> /*x*/,
+                          const control::Controller* controller) {
+    if (controller == nullptr || count++ % kLogEvery != 0) return;
+    const control::Diagnostics d = controller->diagnostics();
+    out.t.push_back(t);
+    out.kp.push_back(d.kp);
+    out.ki.push_back(d.ki);
+    out.kd.push_back(d.kd);
+    out.kp_normalized.push_back((d.kp - gain_min) / gain_span);
+    out.ki_normalized.push_back((d.ki - gain_min) / gain_span);
+    out.kd_normalized.push_back((d.kd - gain_min) / gain_span);
+  };
+  out.result = sim::simulate_cascade(model, &outer, inner, profile, grade, options);
+  return out;
+}
+
+control::FuzzyPidOptions fuzzy_options(const FuzzyScenario& scenario) {
+  control::FuzzyPidOptions o = scenario.fuzzy;
+  o.pid.sample_period = scenario.sample_period;
+  return o;
+}
+
+std::string printed(double paper) {
+  std::ostringstream s;
+  s << paper;  // the paper's digits (data/paper.toml stores them as printed)
+  return s.str();
+}
+
+FuzzyTableRow row(std::string table, std::string controller, std::string index,
+                  std::string parameters, std::string unit, double paper, double ours,
+                  std::string note) {
+  FuzzyTableRow r;
+  r.table = std::move(table);
+  r.controller = std::move(controller);
+  r.index = std::move(index);
+  r.parameters = std::move(parameters);
+  r.unit = std::move(unit);
+  r.paper = paper;
+  r.ours = ours;
+  r.status = compare_to_printed(printed(paper), ours);
+  r.note = std::move(note);
+  return r;
+}
+
+std::string run_note(const sim::ClosedLoopResult& r) {
+  return r.status == sim::RunStatus::kOk ? std::string()
+                                         : std::string(sim::to_string(r.status)) + ": " + r.message;
+}
+
+plant::Parameters parameters_of(const std::string& column) {
+  if (column == "lower") return plant::lower_parameters();
+  if (column == "upper") return plant::upper_parameters();
+  return plant::nominal_parameters();
+}
+
+double ok_or_nan(const sim::ClosedLoopResult& r, double value) {
+  return r.status == sim::RunStatus::kOk ? value : kNaN;
+}
+
+}  // namespace
+
+FuzzyRun run_pid(const plant::Parameters& parameters, const FuzzyScenario& scenario) {
+  control::PidController pid(control::paper_pid_parameters(scenario.sample_period));
+  return run(parameters, scenario, pid, scenario.fuzzy.gain_min,
+             scenario.fuzzy.gain_max - scenario.fuzzy.gain_min);
+}
+
+FuzzyRun run_stf_pid(const plant::Parameters& parameters, const FuzzyScenario& scenario,
+                     const control::FuzzyPidController& controller) {
+  control::FuzzyPidController copy = controller;
+  const control::FuzzyPidOptions& o = copy.options();
+  return run(parameters, scenario, copy, o.gain_min, o.gain_max - o.gain_min);
+}
+
+FuzzyRun run_stf_pid(const plant::Parameters& parameters, const FuzzyScenario& scenario) {
+  const control::FuzzyPidController controller(fuzzy_options(scenario));
+  return run_stf_pid(parameters, scenario, controller);
+}
+
+std::vector<FuzzyTableRow> fuzzy_table4(const FuzzyScenario& scenario) {
+  const control::FuzzyPidController stf(fuzzy_options(scenario));
+  std::vector<FuzzyTableRow> rows;
+  for (const char* controller : {"PID", "STF-PID"}) {
+    const std::string key = std::string("table4.") + (controller[0] == 'P' ? "PID" : "STF_PID");
+    std::vector<std::pair<std::string, FuzzyRun>> runs;
+    for (const char* column : {"lower", "nominal", "upper"}) {
+      const plant::Parameters p = parameters_of(column);
+      runs.emplace_back(
+          column, controller[0] == 'P' ? run_pid(p, scenario) : run_stf_pid(p, scenario, stf));
+    }
+    for (const char* index : {"IAE", "ISE"}) {
+      for (const auto& entry : runs) {
+        const sim::ClosedLoopResult& r = entry.second.result;
+        const double ours = ok_or_nan(r, index[1] == 'A' ? r.integral.iae : r.integral.ise);
+        rows.push_back(
+            row("Table 4", controller, index, entry.first, index[1] == 'A' ? "m" : "m^2/s",
+                plant::paper_value(key + "." + index + "." + entry.first), ours, run_note(r)));
+      }
+    }
+  }
+  return rows;
+}
+
+std::vector<FuzzyTableRow> fuzzy_table5(const FuzzyScenario& scenario) {
+  std::vector<FuzzyTableRow> rows;
+  const plant::Parameters nominal = plant::nominal_parameters();
+  for (const char* controller : {"PID", "STF-PID"}) {
+    const bool pid = controller[0] == 'P';
+    const std::string key = std::string("table5.") + (pid ? "PID" : "STF_PID");
+    const FuzzyRun f = pid ? run_pid(nominal, scenario) : run_stf_pid(nominal, scenario);
+    const sim::ClosedLoopResult& r = f.result;
+    std::string note = run_note(r);
+    const std::string step_note =
+        r.step.status == sim::StepMetricsStatus::kOk
+            ? std::string()
+            : std::string(sim::to_string(r.step.status)) + ": " + r.step.message;
+    const struct {
+      const char* index;
+      const char* unit;
+      double value;
+      bool step;
+    } cells[] = {{"IAE", "m", r.integral.iae, false},
+                 {"ISE", "m^2/s", r.integral.ise, false},
+                 {"OS", "%", r.step.overshoot_pct, true},
+                 {"RT", "s", r.step.rise_time, true},
+                 {"ST", "s", r.step.settling_time, true}};
+    for (const auto& c : cells) {
+      rows.push_back(row("Table 5", controller, c.index, "nominal", c.unit,
+                         plant::paper_value(key + "." + c.index), ok_or_nan(r, c.value),
+                         c.step && note.empty() ? step_note : note));
+    }
+  }
+  return rows;
+}
+
+FuzzyFigures fuzzy_figures(const FuzzyScenario& scenario) {
+  FuzzyFigures out;
+  out.pid = run_pid(plant::nominal_parameters(), scenario);
+  out.stf_pid = run_stf_pid(plant::nominal_parameters(), scenario);
+  return out;
+}
+
+std::vector<ScalingSensitivityRow> fuzzy_scaling_sensitivity(const FuzzyScenario& scenario,
+                                                             std::span<const double> factors) {
+  const control::FuzzyPidController prototype(fuzzy_options(scenario));
+  const double ke = prototype.options().error_scale;
+  const double kde = prototype.options().error_rate_scale;
+  const plant::Parameters nominal = plant::nominal_parameters();
+  std::vector<ScalingSensitivityRow> rows;
+  for (const double fe : factors) {
+    for (const double fde : factors) {
+      control::FuzzyPidController c = prototype;
+      c.set_input_scales(fe * ke, fde * kde);
+      const plant::HevModel model(nominal);
+      control::PidController inner = inner_pi(scenario.sample_period);
+      sim::ClosedLoopOptions options = loop_options(scenario);
+      long clamped = 0;
+      long samples = 0;
+      options.on_sample = [&](double, std::span<const double>, const control::Controller*) {
+        const std::array<double, 2> x = c.scaled_inputs();
+        ++samples;
+        if (std::abs(x[0]) >= 0.1 || std::abs(x[1]) >= 0.1) ++clamped;
+      };
+      const sim::ClosedLoopResult r =
+          sim::simulate_cascade(model, &c, inner, sim::paper_drive_profile(),
+                                sim::GradeProfile::constant_deg(scenario.grade_deg), options);
+      ScalingSensitivityRow s;
+      s.error_scale = fe * ke;
+      s.error_rate_scale = fde * kde;
+      s.status = r.status;
+      s.iae = ok_or_nan(r, r.integral.iae);
+      s.ise = ok_or_nan(r, r.integral.ise);
+      s.overshoot_pct = ok_or_nan(r, r.step.overshoot_pct);
+      s.clamped_fraction =
+          samples > 0 ? static_cast<double>(clamped) / static_cast<double>(samples) : kNaN;
+      rows.push_back(s);
+    }
+  }
+  return rows;
+}
+
+}  // namespace hevctl::study
