@@ -20,6 +20,7 @@
 #include "hevctl/cli/system_spec.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/report/atomic_file.h"
+#include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/monte_carlo.h"
 #include "hevctl/study/physical_box.h"
 
@@ -291,6 +292,7 @@ int run_worst_case(const MonteCarloCliOptions& o, const lti::TransferFunction& c
   const std::optional<std::uint64_t> seed = unsigned_number(o.seed);
   po.search.seed = *seed;
   const study::PhysicalBoxResult r = study::physical_box_search(controller, o.controller, po);
+  const study::IntervalPlantVerdict kharitonov = study::verdict_on_paper_interval_plant(controller);
   if (!o.out.empty()) {
     std::ostringstream csv;
     csv.precision(17);
@@ -316,6 +318,10 @@ int run_worst_case(const MonteCarloCliOptions& o, const lti::TransferFunction& c
                   {"plant", tf_json(r.worst_plant)},
                   {"closed_loop_poles", complex_list(r.worst_closed_loop_poles)}};
     j["no_unstable_point_found"] = r.no_unstable_point_found;
+    j["kharitonov"] = {{"robustly_stable", kharitonov.robustly_stable},
+                       {"vertices_stable", kharitonov.vertices_stable},
+                       {"method", kharitonov.method},
+                       {"conservative", !kharitonov.robustly_stable && r.no_unstable_point_found}};
     j["nominal_spectral_abscissa"] = number(r.nominal_spectral_abscissa);
     j["search"] = {{"vertices_evaluated", r.search.vertices_evaluated},
                    {"samples_evaluated", r.search.samples_evaluated},
@@ -344,6 +350,12 @@ int run_worst_case(const MonteCarloCliOptions& o, const lti::TransferFunction& c
     std::cout << "  " << r.box.names()[i] << " = " << fmt(r.search.worst[i]) << "\n";
   }
   std::cout << "  (J = " << fmt(r.worst_lumped.J) << ", B = " << fmt(r.worst_lumped.B) << ")\n";
+  std::cout << "Kharitonov on the coefficient box (eq 61): "
+            << (kharitonov.robustly_stable ? "robustly stable" : "not robustly stable")
+            << (!kharitonov.robustly_stable && r.no_unstable_point_found
+                    ? " -- conservative: the physical box's worst case is stable"
+                    : "")
+            << "\n";
   return kExitOk;
 }
 

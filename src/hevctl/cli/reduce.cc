@@ -18,6 +18,7 @@
 #include "hevctl/lti/reduction.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
+#include "hevctl/study/kharitonov_cases.h"
 
 namespace hevctl::cli {
 
@@ -197,6 +198,7 @@ int run_reduce(const ReduceOptions& o) {
   Reduced r = reduce(controller, method, order);
   const lti::LoopAnalysis full = lti::analyze_loop(plant, controller);
   const lti::LoopAnalysis loop = lti::analyze_loop(plant, r.tf);
+  const study::IntervalPlantVerdict kharitonov = study::verdict_on_paper_interval_plant(r.tf);
   const bool paper_case = o.controller == "paper:C_hinf" && method == Method::kRouth;
 
   if (o.json) {
@@ -215,6 +217,9 @@ int run_reduce(const ReduceOptions& o) {
     j["plant"] = o.plant;
     j["closed_loop"] = closed_loop_json(loop);
     j["closed_loop_full_controller"] = closed_loop_json(full);
+    j["kharitonov"] = {{"robustly_stable", kharitonov.robustly_stable},
+                       {"vertices_stable", kharitonov.vertices_stable},
+                       {"method", kharitonov.method}};
     if (paper_case) j["paper"] = paper_appendix(order);
     j["conventions"] =
         "null = infinite or undefined; num/den highest power first (routh: as read off the "
@@ -235,7 +240,9 @@ int run_reduce(const ReduceOptions& o) {
     }
     std::cout << "closed loop with P = " << o.plant << ":\n"
               << "  reduced   " << closed_loop_text(loop) << "\n"
-              << "  full      " << closed_loop_text(full) << "\n";
+              << "  full      " << closed_loop_text(full) << "\n"
+              << "Kharitonov (reduced controller on eq 61's interval plant): "
+              << (kharitonov.robustly_stable ? "robustly stable" : "not robustly stable") << "\n";
   }
   if (!loop.stable) {
     throw NumericalFailure("the closed loop with the reduced controller is unstable");

@@ -111,4 +111,19 @@ std::vector<KharitonovCase> kharitonov_cases() {
   return {kharitonov_case(1), kharitonov_case(2), kharitonov_case(3)};
 }
 
+IntervalPlantVerdict verdict_on_paper_interval_plant(const lti::TransferFunction& controller) {
+  if (!controller.is_proper()) {
+    throw std::invalid_argument("the controller " + controller.to_string() + " is improper");
+  }
+  const robust::GeneralizedKharitonovAnalysis a =
+      robust::generalized_kharitonov(paper_interval_plant(), controller.num(), controller.den());
+  IntervalPlantVerdict v;
+  v.vertices_stable = a.vertices_stable;
+  v.robustly_stable = a.robustly_stable;
+  v.method =
+      "generalized Kharitonov (Chapellat-Bhattacharyya) on eq (61): 16 vertex and 32 segment "
+      "polynomials of D_c D + N_c N";
+  return v;
+}
+
 }  // namespace hevctl::study

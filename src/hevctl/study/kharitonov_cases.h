@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "hevctl/lti/transfer_function.h"
 #include "hevctl/robust/interval_plant.h"
 #include "hevctl/robust/interval_polynomial.h"
 #include "hevctl/robust/lambda_margin.h"
@@ -52,5 +53,19 @@ KharitonovCase kharitonov_case(int number);
 
 /// Cases 1, 2, 3.
 std::vector<KharitonovCase> kharitonov_cases();
+
+/// A controller's verdict on the paper's interval plant (eq 61) by the generalized Kharitonov
+/// theorem (robust::generalized_kharitonov: 16 vertices, 32 segments); for the reduced
+/// controllers (`hevctl reduce`) and for comparison with the physical-box search
+/// (`hevctl montecarlo --worst-case`): the coefficient box over-bounds the physical one, so a
+/// "not robust" verdict with a stable physical worst case means Kharitonov was conservative.
+struct IntervalPlantVerdict {
+  bool vertices_stable = false;
+  bool robustly_stable = false;
+  std::string method;  ///< what was tested, one line
+};
+/// Throws std::invalid_argument for an improper controller or one whose loop changes degree
+/// over the family.
+IntervalPlantVerdict verdict_on_paper_interval_plant(const lti::TransferFunction& controller);
 
 }  // namespace hevctl::study
