@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <span>
 #include <sstream>
 #include <string>
 
@@ -13,7 +14,9 @@
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/json_util.h"
 #include "hevctl/cli/system_spec.h"
+#include "hevctl/control/fuzzy_pid.h"
 #include "hevctl/control/pid.h"
+#include "hevctl/control/sm_mras.h"
 #include "hevctl/control/tuning.h"
 #include "hevctl/plant/parameter_sets.h"
 #include "hevctl/report/atomic_file.h"
@@ -25,6 +28,10 @@ namespace {
 
 struct SimulateOptions {
   std::string controller = "pid";
+  std::string reference_model = "rm1";  // sm-mras
+  std::string switching = "sign";       // sm-mras: sign | sat
+  double boundary_layer = 0.0;          // sm-mras, with sat
+  std::string fuzzy_rules;              // stf-pid: FLL/FIS file (empty: data/fuzzy/stf_pid.fll)
   std::string params = "nominal";
   std::string grade = "const:10";
   std::string profile = "paper";
@@ -91,6 +98,14 @@ void apply_config(SimulateOptions& o, const CLI::App& cmd) {
     };
     if (key == "controller")
       o.controller = text_value();
+    else if (key == "reference-model")
+      o.reference_model = text_value();
+    else if (key == "switching")
+      o.switching = text_value();
+    else if (key == "boundary-layer")
+      o.boundary_layer = number_value();
+    else if (key == "fuzzy-rules")
+      o.fuzzy_rules = text_value();
     else if (key == "params")
       o.params = text_value();
     else if (key == "grade")
@@ -187,10 +202,15 @@ nlohmann::json metrics_json(const sim::ClosedLoopResult& r) {
 }
 
 int run_simulate(const SimulateOptions& o) {
-  if (o.controller != "pid") {
+  if (o.controller != "pid" && o.controller != "stf-pid" && o.controller != "sm-mras") {
     throw std::invalid_argument("--controller '" + o.controller +
-                                "': unknown controller; available: pid (stf-pid and sm-mras come "
-                                "with a later issue)");
+                                "': unknown controller; available: pid, stf-pid, sm-mras");
+  }
+  if (o.controller != "pid" && o.realization == "continuous") {
+    throw std::invalid_argument(
+        "--realization continuous: only the pid has a continuous-time "
+        "realization; " +
+        o.controller + " runs sampled");
   }
   if (o.solver != "cvode" && o.solver != "rk4") {
     throw std::invalid_argument("--solver '" + o.solver + "': expected cvode or rk4");
@@ -223,6 +243,50 @@ int run_simulate(const SimulateOptions& o) {
   if (pi.status != control::TuningStatus::kOk) throw NumericalFailure("inner PI: " + pi.message);
   control::PidController inner(control::pi_parameters(pi));
   control::PidController outer(control::paper_pid_parameters(o.sample_period));
+  // The outer law: the paper's PID, the self-tuning fuzzy PID (Section 3) or the SM-MRAS
+  // (Section 4), all designed on nominal data and run at the sample period.
+  std::unique_ptr<control::Controller> outer_law;
+  nlohmann::json controller_assumptions =
+      "outer PID Kp 9, Ki 0.1, Kd 0.3 (paper), theta_ref limited to [0, pi/2], "
+      "derivative filter N = 10, clamping anti-windup";
+  control::AdaptationErrorIntegrals adaptation;
+  if (o.controller == "stf-pid") {
+    control::FuzzyPidOptions fo;
+    fo.rules_file = o.fuzzy_rules;
+    fo.pid = control::fuzzy_pid_base_parameters(o.sample_period);
+    outer_law = std::make_unique<control::FuzzyPidController>(fo);
+    controller_assumptions = {
+        {"law",
+         "self-tuning fuzzy PID: Kp, Ki, Kd = 0.1 + 9.9 K' (eq 33), K' from Table 2's 25 "
+         "rules (the same table for each output), Mamdani min/max, centroid"},
+        {"rules_file", fo.rules_file.empty() ? control::default_fuzzy_rules_file().string()
+                                             : fo.rules_file.string()},
+        {"error_scale_per_m_s", fo.error_scale},
+        {"error_rate_scale_s2_per_m", fo.error_rate_scale},
+        {"error_rate_filter_s", fo.error_rate_filter_time_constant},
+        {"surface", std::string(control::to_string(fo.evaluation)) +
+                        " (precomputed 101x101 grid, bilinear; see docs/fuzzy_pid.md)"}};
+  } else if (o.controller == "sm-mras") {
+    control::SmMrasOptions mo = control::paper_sm_mras_options(o.reference_model, o.sample_period);
+    mo.switching = control::parse_switching_function(o.switching);
+    if (mo.switching == control::SwitchingFunction::kSaturation)
+      mo.boundary_layer = o.boundary_layer;
+    outer_law = std::make_unique<control::SmMrasController>(mo);
+    controller_assumptions = {
+        {"law",
+         "sliding-mode MRAS (eqs 34-51): u = u_eq + M sw(s), s = y_e + k int y_e, "
+         "f2 by its numerical value k1 of eq (28); output theta_ref in [0, pi/2]"},
+        {"reference_model", o.reference_model},
+        {"k", mo.k},
+        {"M", mo.hitting_gain},
+        {"switching", o.switching},
+        {"boundary_layer", mo.switching == control::SwitchingFunction::kSaturation
+                               ? number(mo.boundary_layer)
+                               : nlohmann::json(nullptr)},
+        {"metrics", "IAAE/ISAE of y_m - y: exact integrals of the per-sample linear interpolant"}};
+  }
+  control::Controller& outer_ref =
+      outer_law ? *outer_law : static_cast<control::Controller&>(outer);
 
   sim::ClosedLoopOptions loop;
   loop.sample_period = o.sample_period;
@@ -239,10 +303,16 @@ int run_simulate(const SimulateOptions& o) {
     throw std::invalid_argument("--realization '" + o.realization +
                                 "': expected sampled or continuous");
   }
+  if (o.controller == "sm-mras") {
+    loop.on_sample = [&adaptation](double t, std::span<const double>,
+                                   const control::Controller* c) {
+      if (c != nullptr) adaptation.add(t, c->diagnostics().adaptation_error);
+    };
+  }
   const sim::ClosedLoopResult r =
       o.realization == "sampled"
-          ? sim::simulate_cascade(model, throttle_only ? nullptr : &outer, inner, profile, grade,
-                                  loop)
+          ? sim::simulate_cascade(model, throttle_only ? nullptr : &outer_ref, inner, profile,
+                                  grade, loop)
           : sim::simulate_cascade_continuous(model, throttle_only ? nullptr : &outer, inner,
                                              profile, grade, loop);
 
@@ -250,6 +320,10 @@ int run_simulate(const SimulateOptions& o) {
   j["status"] = std::string(sim::to_string(r.status));
   if (!r.message.empty()) j["message"] = r.message;
   j["metrics"] = metrics_json(r);
+  if (o.controller == "sm-mras") {
+    j["metrics"]["iaae"] = number(adaptation.iaae());
+    j["metrics"]["isae"] = number(adaptation.isae());
+  }
   j["solver"] = {{"name", o.solver},
                  {"rtol", o.solver == "cvode" ? number(o.rtol) : nlohmann::json(nullptr)},
                  {"rk4_step_s",
@@ -259,9 +333,8 @@ int run_simulate(const SimulateOptions& o) {
                  {"restarts", r.counters.restarts},
                  {"elapsed_s", r.elapsed_s}};
   j["assumptions"] = {
-      {"controller",
-       "outer PID Kp 9, Ki 0.1, Kd 0.3 (paper), theta_ref limited to [0, pi/2], "
-       "derivative filter N = 10, clamping anti-windup"},
+      {"controller", controller_assumptions},
+      {"controller_name", o.controller},
       {"inner_pi",
        {{"kp", pi.gains.kp},
         {"ki", pi.gains.ki},
@@ -311,7 +384,15 @@ void register_simulate(CLI::App& app, std::function<int()>& run) {
   CLI::App* cmd = app.add_subcommand("simulate", "One nonlinear closed-loop run of the cascade");
   cmd->add_option("--config", o->config,
                   "TOML file with the same keys as the flags (e.g. solver = \"rk4\"); flags win");
-  cmd->add_option("--controller", o->controller, "outer controller: pid")->capture_default_str();
+  cmd->add_option("--controller", o->controller, "outer controller: pid|stf-pid|sm-mras")
+      ->capture_default_str();
+  cmd->add_option("--reference-model", o->reference_model, "sm-mras: rm1|rm2 (Table 3)")
+      ->capture_default_str();
+  cmd->add_option("--switching", o->switching, "sm-mras: sign (paper) | sat (boundary layer)")
+      ->capture_default_str();
+  cmd->add_option("--boundary-layer", o->boundary_layer, "sm-mras with sat: layer width phi");
+  cmd->add_option("--fuzzy-rules", o->fuzzy_rules,
+                  "stf-pid: FLL or FIS rule base (default data/fuzzy/stf_pid.fll)");
   cmd->add_option("--params", o->params, "nominal|lower|upper|sample:SEED|FILE.toml")
       ->capture_default_str();
   cmd->add_option("--grade", o->grade, "none|const:DEG|random:SEED|FILE.csv")

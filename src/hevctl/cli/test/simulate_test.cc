@@ -12,6 +12,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hevctl/control/sm_mras.h"
+#include "hevctl/plant/parameters.h"
+#include "hevctl/study/mras_tables.h"
+
 #include "cli_runner.h"
 
 namespace {
@@ -123,6 +127,29 @@ TEST(LinearizeCli, TrimPointWithCentralDifferences) {
   EXPECT_EQ(json::parse(r.out).at("tf").at("den").size(), 6u);
 }
 
+TEST(SimulateCli, FuzzyPidAndSlidingModeMras) {
+  // STF-PID: the paper's claim (Tables 4-5) that it beats the PID holds in this scenario.
+  const CommandResult pid = run("simulate --controller pid --json");
+  const CommandResult stf = run("simulate --controller stf-pid --json");
+  ASSERT_EQ(pid.status, 0) << pid.err;
+  ASSERT_EQ(stf.status, 0) << stf.err;
+  const json jp = json::parse(pid.out);
+  const json js = json::parse(stf.out);
+  EXPECT_LT(js["metrics"]["iae"].get<double>(), jp["metrics"]["iae"].get<double>());
+  EXPECT_EQ(js["assumptions"]["controller_name"], "stf-pid");
+  EXPECT_TRUE(js["assumptions"]["controller"].contains("rules_file"));
+  // SM-MRAS: the CLI's IAAE/ISAE equal the study's own run of the same scenario (an
+  // independent wiring of controller, hook and integrals: study::run_sm_mras).
+  const CommandResult mras = run("simulate --controller sm-mras --reference-model rm2 --json");
+  ASSERT_EQ(mras.status, 0) << mras.err;
+  const json jm = json::parse(mras.out);
+  const hevctl::study::MrasRun ref = hevctl::study::run_sm_mras(
+      hevctl::plant::nominal_parameters(), hevctl::control::paper_sm_mras_options("rm2"));
+  EXPECT_NEAR(jm["metrics"]["iaae"].get<double>(), ref.iaae, 1e-9 * ref.iaae);
+  EXPECT_NEAR(jm["metrics"]["isae"].get<double>(), ref.isae, 1e-9 * ref.isae);
+  EXPECT_EQ(jm["assumptions"]["controller"]["reference_model"], "rm2");
+}
+
 struct BadInput {
   const char* args;
   const char* needle;
@@ -154,6 +181,18 @@ INSTANTIATE_TEST_SUITE_P(Table, SimulateBadInput,
                                            BadInput{"linearize --subsystem engine", "engine"},
                                            BadInput{"linearize --at trim:speed=abc", "speed=abc"},
                                            BadInput{"linearize --at trim:grade=3", "speed"},
-                                           BadInput{"linearize --method guess", "guess"}));
+                                           BadInput{"linearize --method guess", "guess"},
+                                           BadInput{"simulate --controller sm-mras "
+                                                    "--reference-model rm3",
+                                                    "rm3"},
+                                           BadInput{"simulate --controller sm-mras --switching "
+                                                    "tanh",
+                                                    "tanh"},
+                                           BadInput{"simulate --controller stf-pid --fuzzy-rules "
+                                                    "/nonexistent.fll",
+                                                    "/nonexistent.fll"},
+                                           BadInput{"simulate --controller stf-pid "
+                                                    "--realization continuous",
+                                                    "continuous"}));
 
 }  // namespace
