@@ -1,0 +1,643 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/study/reproduce.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "hevctl/lti/frequency.h"
+#include "hevctl/lti/loop_analysis.h"
+#include "hevctl/lti/reduction.h"
+#include "hevctl/lti/transfer_function.h"
+#include "hevctl/plant/linearize.h"
+#include "hevctl/plant/paper_data.h"
+#include "hevctl/plant/paper_models.h"
+#include "hevctl/plant/parameters.h"
+#include "hevctl/robust/hinf.h"
+#include "hevctl/study/fuzzy_tables.h"
+#include "hevctl/study/kharitonov_cases.h"
+#include "hevctl/study/monte_carlo.h"
+#include "hevctl/study/mras_tables.h"
+
+namespace hevctl::study {
+
+namespace {
+
+using Entries = std::vector<ReproduceEntry>;
+
+// "1.82e+04" -> "1.82e4", "6.82e-05" -> "6.82e-5".
+std::string clean_exponent(std::string s) {
+  const std::size_t e = s.find_first_of("eE");
+  if (e == std::string::npos) return s;
+  std::string mantissa = s.substr(0, e);
+  std::string exponent = s.substr(e + 1);
+  bool negative = false;
+  if (!exponent.empty() && (exponent.front() == '+' || exponent.front() == '-')) {
+    negative = exponent.front() == '-';
+    exponent.erase(0, 1);
+  }
+  while (exponent.size() > 1 && exponent.front() == '0') exponent.erase(0, 1);
+  return mantissa + "e" + (negative ? "-" : "") + exponent;
+}
+
+std::string format_g(double x, int significant) {
+  if (std::isnan(x)) return "NaN";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", significant, x);
+  return clean_exponent(buf);
+}
+
+std::string join(const std::vector<std::string>& parts) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < parts.size(); ++i) s += (i == 0 ? "" : ", ") + parts[i];
+  return s + "]";
+}
+
+std::string power_name(std::size_t index, std::size_t size) {
+  const std::size_t power = size - 1 - index;
+  if (power == 0) return "s^0";
+  return "s^" + std::to_string(power);
+}
+
+// The entry of a coefficient vector: the printed coefficients with their significant figures
+// (data/paper.toml num_sig / den_sig) against ours; reproduced when every coefficient agrees
+// to its printed digits, else differs naming the coefficients that do not.
+ReproduceEntry coefficient_entry(std::string id, const std::string& tf_key, const std::string& part,
+                                 const std::vector<double>& ours, const std::string& what,
+                                 const std::string& why_differs) {
+  const std::vector<double> paper = plant::paper_array("tf." + tf_key + "." + part);
+  const std::vector<double> sig = plant::paper_array("tf." + tf_key + "." + part + "_sig");
+  ReproduceEntry e;
+  e.id = std::move(id);
+  e.ours = ours;
+  e.unit = "1";
+  std::vector<std::string> printed;
+  for (std::size_t i = 0; i < paper.size(); ++i)
+    printed.push_back(printed_number(paper[i], static_cast<int>(sig.at(i))));
+  e.paper = join(printed);
+  if (ours.size() != paper.size()) {
+    e.status = ComparisonStatus::kDiffers;
+    e.note = what + "; degree differs from the paper's (" + std::to_string(ours.size()) +
+             " coefficients, paper " + std::to_string(paper.size()) + "). " + why_differs;
+    return e;
+  }
+  std::string differing;
+  for (std::size_t i = 0; i < paper.size(); ++i) {
+    // An exact printed coefficient (sig 0, e.g. the implicit monic 1) must match to rounding.
+    const ComparisonStatus s =
+        sig[i] == 0.0 ? (std::abs(ours[i] - paper[i]) <= 1e-9 * std::max(1.0, std::abs(paper[i]))
+                             ? ComparisonStatus::kReproduced
+                             : ComparisonStatus::kDiffers)
+                      : compare_to_printed(printed[i], ours[i]);
+    if (s != ComparisonStatus::kReproduced) {
+      differing += (differing.empty() ? "" : ", ") + power_name(i, paper.size()) + " " +
+                   printed[i] + " vs " + format_g(ours[i], 6);
+    }
+  }
+  e.status = differing.empty() ? ComparisonStatus::kReproduced : ComparisonStatus::kDiffers;
+  e.note = what + ".";
+  if (!differing.empty()) e.note += " Differs at " + differing + ". " + why_differs;
+  return e;
+}
+
+std::vector<double> monic(const lti::Polynomial& p, double leading) {
+  std::vector<double> c = p.coefficients();
+  for (double& x : c) x /= leading;
+  return c;
+}
+
+ReproduceEntry number_entry(std::string id, const std::string& paper, double ours, std::string unit,
+                            std::string note) {
+  ReproduceEntry e;
+  e.id = std::move(id);
+  e.paper = paper;
+  e.ours = ours;
+  e.unit = std::move(unit);
+  e.status = paper.empty() ? ComparisonStatus::kNotComparable : compare_to_printed(paper, ours);
+  e.note = std::move(note);
+  return e;
+}
+
+ReproduceEntry bool_entry(std::string id, bool paper, bool ours, std::string note) {
+  ReproduceEntry e;
+  e.id = std::move(id);
+  e.paper = paper ? "true" : "false";
+  e.ours = ours;
+  e.unit = "1";
+  e.status = paper == ours ? ComparisonStatus::kReproduced : ComparisonStatus::kDiffers;
+  e.note = std::move(note);
+  return e;
+}
+
+// --- eqs (17), (27), (28) ----------------------------------------------------------------
+
+void transfer_functions(Entries& out) {
+  const plant::Parameters p = plant::nominal_parameters();
+  const lti::TransferFunction etcs = plant::etcs_transfer_function(p);
+  const double d17 = etcs.den().leading();
+  const std::string etcs_what =
+      "Eq (16) at Table 1 nominal (J = N^2 J_m + J_g, B = N^2 B_m + B_t), monic denominator";
+  const std::string etcs_why =
+      "Eq (16)'s formulas at the printed Table 1 values give these digits; the paper's "
+      "s^2 coefficient 689.7 rounds 689.619 up and its s^1 coefficient 1.82e4 is 0.37 % above "
+      "(R_a B + N^2 K_t K_b + 2 K_sp L_a)/(L_a J) = 1.8133e4 (docs/paper-notes.md)";
+  out.push_back(coefficient_entry("eq17.etcs.num", "G_ETCS", "num", monic(etcs.num(), d17),
+                                  etcs_what, etcs_why));
+  out.push_back(coefficient_entry("eq17.etcs.den", "G_ETCS", "den", monic(etcs.den(), d17),
+                                  etcs_what, etcs_why));
+
+  const lti::TransferFunction vehicle = plant::paper_vehicle_transfer_function(p);
+  const double d27 = vehicle.den().leading();
+  const std::string vehicle_what =
+      "linmod of the nonlinear vehicle model (26) at the origin with delta = 1e-5: "
+      "gamma/(sqrt(delta) m tau_e) / ((s + 1/tau_e)(s + b_w/(r_tire m)))";
+  const std::string vehicle_why =
+      "The paper does not print linmod's operating point; the origin is the one that gives its "
+      "digits (docs/paper-notes.md)";
+  out.push_back(coefficient_entry("eq27.vehicle.num", "G_vehicle", "num", monic(vehicle.num(), d27),
+                                  vehicle_what, vehicle_why));
+  out.push_back(coefficient_entry("eq27.vehicle.den", "G_vehicle", "den", monic(vehicle.den(), d27),
+                                  vehicle_what, vehicle_why));
+
+  const lti::TransferFunction g =
+      plant::paper_plant_transfer_function(plant::TableColumn::kNominal);
+  const double d28 = g.den().leading();
+  const std::string plant_what = "Eq (16) x eq (27) at Table 1 nominal, monic denominator";
+  const std::string plant_why =
+      "Our s^4 coefficient is eq (16)'s 689.62 plus eq (27)'s 2.0005 (eq 17 prints 689.7, see "
+      "eq17.etcs.den). Eq (28) is not even the product of the printed (17) and (27), which "
+      "gives s^3: 19579 and s^2: 61801 where eq (28) prints 1.95e4 and 6.17e4 "
+      "(docs/paper-notes.md)";
+  out.push_back(coefficient_entry("eq28.plant.num", "G_N", "num", monic(g.num(), d28), plant_what,
+                                  plant_why));
+  out.push_back(coefficient_entry("eq28.plant.den", "G_N", "den", monic(g.den(), d28), plant_what,
+                                  plant_why));
+}
+
+// --- Table 3 -------------------------------------------------------------------------------
+
+void table3(Entries& out) {
+  for (const Table3Row& row : table3_reference_models()) {
+    if (row.quantity != "OS" && row.quantity != "ST" && row.quantity != "RT") continue;
+    const std::string model = row.model == "rm1" ? "RM1" : "RM2";
+    std::string note =
+        "Exact step metrics of the continuous reference model (lti::step_info, "
+        "MATLAB stepinfo definitions); textbook estimate " +
+        format_g(row.textbook, 4) + " " + row.unit + ". Agrees with: " + row.matches + ".";
+    if (!row.note.empty()) note += " " + row.note;
+    out.push_back(number_entry("table3." + model + "." + row.quantity, printed_number(row.paper),
+                               row.exact, row.unit, note));
+  }
+}
+
+// --- Table 7 nominal -----------------------------------------------------------------------
+
+struct Table7Loop {
+  const char* name;  // "P", "Hinf"
+  lti::TransferFunction controller;
+};
+
+std::vector<Table7Loop> table7_loops() {
+  return {
+      {"P", lti::TransferFunction(lti::Polynomial::constant(1e-4), lti::Polynomial::constant(1.0))},
+      {"Hinf", plant::paper_transfer_function("C_hinf")}};
+}
+
+std::string table7_unit(const std::string& q) { return plant::paper_string("table7.units." + q); }
+
+void table7_nominal(Entries& out) {
+  const lti::TransferFunction g = plant::paper_transfer_function("G_N");
+  for (const Table7Loop& loop : table7_loops()) {
+    const lti::LoopAnalysis a = lti::analyze_loop(g, loop.controller);
+    const std::string base = std::string("table7.") + loop.name + ".nominal.";
+    const bool p_loop = std::string(loop.name) == "P";
+    const std::string what = std::string("lti::analyze_loop of eq (28) G_N under ") +
+                             (p_loop ? "C = 1e-4 (Sec. 5.3 Case 2)" : "eq (56) C_hinf") +
+                             "; RT 10-90 %, ST 2 % (MATLAB stepinfo).";
+    const std::string hinf_why =
+        " Eq (56) is printed to 1-4 significant digits, which moves the loop's figures by "
+        "about 1 % (docs/paper-notes.md).";
+    const struct {
+      const char* q;
+      double v;
+    } values[] = {{"OS", a.step.overshoot},
+                  {"ST", a.step.settling_time},
+                  {"RT", a.step.rise_time},
+                  {"GM", a.margins.gain_margin_db},
+                  {"PM", a.margins.phase_margin_deg}};
+    for (const auto& [q, v] : values) {
+      const std::string key = base + q;
+      ReproduceEntry e =
+          number_entry(key, printed_number(plant::paper_value(key)), v, table7_unit(q), what);
+      if (e.status == ComparisonStatus::kDiffers) {
+        if (p_loop && std::string(q) == "OS") {
+          e.note +=
+              " The closed loop has five real poles and no zeros, so its step response is "
+              "monotone (OS 0); no single gain gives 2.37 % with RT 19.4 s (docs/paper-notes.md).";
+        } else if (!p_loop) {
+          e.note += hinf_why;
+        }
+      }
+      out.push_back(std::move(e));
+    }
+  }
+}
+
+// --- Table 7 uncertain ---------------------------------------------------------------------
+
+void table7_uncertain(Entries& out, const ReproduceOptions& options) {
+  MonteCarloOptions mc;
+  mc.samples = options.monte_carlo_samples;
+  mc.seed = options.monte_carlo_seed;
+  mc.threads = options.threads;
+  for (const Table7Loop& loop : table7_loops()) {
+    const LtiMonteCarloResult r = lti_monte_carlo(loop.controller, mc);
+    const std::string base = std::string("table7.") + loop.name + ".uncertain.";
+    const struct {
+      const char* q;
+      const robust::Statistics* s;
+    } values[] = {{"OS", &r.overshoot_pct},
+                  {"ST", &r.settling_time_s},
+                  {"RT", &r.rise_time_s},
+                  {"GM", &r.gain_margin_db},
+                  {"PM", &r.phase_margin_deg}};
+    for (const auto& [q, s] : values) {
+      const std::string key = base + q;
+      const std::vector<double> paper = plant::paper_array(key);
+      const std::string lo = printed_number(paper.at(0));
+      const std::string hi = printed_number(paper.at(1));
+      ReproduceEntry e;
+      e.id = key;
+      e.paper = "[";
+      e.paper += lo;
+      e.paper += ", ";
+      e.paper += hi;
+      e.paper += "]";
+      e.ours = ValueRange{s->min, s->max};
+      e.unit = table7_unit(q);
+      const ComparisonStatus smin = compare_to_printed(lo, s->min);
+      const ComparisonStatus smax = compare_to_printed(hi, s->max);
+      if (smin == ComparisonStatus::kNotComparable || smax == ComparisonStatus::kNotComparable) {
+        e.status = ComparisonStatus::kNotComparable;
+      } else if (smin == ComparisonStatus::kReproduced && smax == ComparisonStatus::kReproduced) {
+        e.status = ComparisonStatus::kReproduced;
+      } else {
+        e.status = ComparisonStatus::kDiffers;
+      }
+      e.note = "Range over the stable ones of " + std::to_string(r.samples.size()) +
+               " uniform samples of Table 1's box (seed " +
+               std::to_string(options.monte_carlo_seed) + "; " + std::to_string(r.stable_count) +
+               " stable" +
+               (s->non_finite > 0 ? ", " + std::to_string(s->non_finite) + " non-finite left out"
+                                  : std::string()) +
+               "), plant eq (16) x eq (27) with J, B from eq (6).";
+      if (e.status == ComparisonStatus::kDiffers) {
+        e.note +=
+            " The paper does not say how its 20 samples were drawn; a random sample of 20 "
+            "cannot reproduce another's extremes (its P-loop OS 34.7 % and PM 26.1 deg are not "
+            "reached from Table 1's box even with 10,000 samples; docs/montecarlo.md).";
+      }
+      out.push_back(std::move(e));
+    }
+  }
+}
+
+// --- Kharitonov ----------------------------------------------------------------------------
+
+void kharitonov(Entries& out) {
+  for (const KharitonovCase& c : kharitonov_cases()) {
+    const std::string base = "kharitonov.case" + std::to_string(c.number) + ".";
+    out.push_back(
+        bool_entry(base + "robustly_stable", c.paper_robustly_stable, c.kharitonov.robustly_stable,
+                   "Kharitonov's four polynomials of eq (" + c.equation +
+                       ") as printed (C = " + format_g(c.gain, 4) + "); from eq (61) recomputed: " +
+                       (c.from_plant_robustly_stable ? "robustly stable" : "not robustly stable") +
+                       ". " + c.note));
+    if (!c.paper_lambda) continue;
+    const PaperLambda& pl = *c.paper_lambda;
+    const std::string formula =
+        " (the printed formula: lambda_r3,4 divided by 2 alpha_4; with the corrected 2 beta_4: ";
+    const std::string why =
+        " The printed formula divides lambda_r3,4 by 2 alpha_4 where the theory has 2 beta_4 "
+        "(docs/kharitonov.md).";
+    {
+      ReproduceEntry e =
+          number_entry(base + "margin", printed_number(pl.margin), c.printed.margin, "rad^2/s^2",
+                       "Eq (60) min(lambda1, lambda2, lambda3)" + formula +
+                           format_g(c.corrected.margin, 6) + ").");
+      if (e.status == ComparisonStatus::kDiffers) {
+        e.note += " The paper subtracts its own rounded lambdas (ours " +
+                  format_g(c.printed.margin, 5) + " would print " +
+                  format_g(c.printed.margin, static_cast<int>(e.paper.size()) - 2) + ")." + why;
+      }
+      out.push_back(std::move(e));
+    }
+    const struct {
+      const char* name;
+      double paper, printed, corrected;
+    } lambdas[] = {{"lambda1", pl.lambda1, c.printed.lambda1, c.corrected.lambda1},
+                   {"lambda2", pl.lambda2, c.printed.lambda2, c.corrected.lambda2},
+                   {"lambda3", pl.lambda3, c.printed.lambda3, c.corrected.lambda3}};
+    for (const auto& l : lambdas) {
+      ReproduceEntry e =
+          number_entry(base + l.name, printed_number(l.paper), l.printed, "rad^2/s^2",
+                       std::string("Eq (60)") + formula + format_g(l.corrected, 6) + ").");
+      if (e.status == ComparisonStatus::kDiffers) {
+        e.note +=
+            " The paper computes the lambdas from its rounded lambda_r, lambda_q values." + why;
+      }
+      out.push_back(std::move(e));
+    }
+  }
+}
+
+// --- H-infinity ----------------------------------------------------------------------------
+
+void hinf(Entries& out) {
+  const lti::TransferFunction g = plant::paper_transfer_function("G_N");
+  const robust::MixsynWeights w{plant::paper_transfer_function("W1"),
+                                plant::paper_transfer_function("W2"),
+                                plant::paper_transfer_function("W3")};
+  robust::HinfoptOptions ho;
+  ho.tol = plant::paper_value("hinf.tolerance");
+  const robust::HinfoptResult r = robust::hinfopt(g, w, ho);
+  if (r.status != robust::HinfStatus::kOk) {
+    throw std::runtime_error("hinfopt: " + std::string(robust::to_string(r.status)) + ": " +
+                             r.message);
+  }
+  const std::string trace =
+      "hinfopt emulation on eq (28) with the weights of eq (55), tol " + format_g(ho.tol, 3) +
+      ": best iteration " + std::to_string(r.best_iteration) + " of " +
+      std::to_string(r.iterations.size()) +
+      ", certificate ||M||inf = " + format_g(r.certificate.closed_loop_norm, 7) + " <= 1/vartheta.";
+  out.push_back(number_entry("hinf.vartheta", "0.76563", r.vartheta, "1", trace));
+  out.push_back(number_entry("hinf.iteration", printed_number(plant::paper_value("hinf.iteration")),
+                             static_cast<double>(r.best_iteration), "1", trace));
+  robust::HinfOptions bo;
+  bo.tol = 1e-4;
+  const robust::HinfResult b = robust::mixsyn(g, w, bo);
+  if (b.status != robust::HinfStatus::kOk) {
+    throw std::runtime_error("mixsyn: " + std::string(robust::to_string(b.status)) + ": " +
+                             b.message);
+  }
+  out.push_back(number_entry(
+      "hinf.gamma_opt", "", b.gamma, "1",
+      "Gamma bisection (SB10FD, tol 1e-4) on the same problem; the paper prints only "
+      "1/vartheta = " +
+          format_g(1.0 / plant::paper_value("hinf.vartheta"), 5) +
+          " (hinfopt's tolerance 0.01). Eq (56) itself reaches ||M||inf = 1.49 in this loop, "
+          "14 % above its own bound (docs/hinf.md)."));
+}
+
+// --- Routh reduction -----------------------------------------------------------------------
+
+void routh(Entries& out) {
+  const lti::TransferFunction c = plant::paper_transfer_function("C_hinf");
+  const std::string why =
+      "The Appendix rounds each Routh row before computing the next (replaying its rounded rows "
+      "gives its numbers; docs/reduction.md).";
+  for (int order : {2, 1, 0}) {
+    const lti::RouthReduction r = lti::routh_table_reduction(c, order);
+    const std::string key = "C_hinf_r" + std::to_string(order);
+    const std::string base = "routh.order" + std::to_string(order) + ".";
+    const std::string what = "Routh-table reduction (Krishnamurthy-Seshadri) of eq (56) to order " +
+                             std::to_string(order) + ", unnormalized as in the Appendix";
+    out.push_back(
+        coefficient_entry(base + "num", key, "num", r.reduced.num().coefficients(), what, why));
+    out.push_back(
+        coefficient_entry(base + "den", key, "den", r.reduced.den().coefficients(), what, why));
+    if (order == 0) {
+      out.push_back(number_entry(
+          "routh.order0.gain", printed_number(plant::paper_value("routh_tables.reduced_gain"), 3),
+          r.reduced.dcgain(), "V/(m/s)",
+          "The zeroth-order reduction is the dc gain of eq (56), 770.2/1.13e7."));
+    }
+  }
+}
+
+// --- root locus ----------------------------------------------------------------------------
+
+void root_locus(Entries& out) {
+  const lti::StableGainRanges r = lti::stable_gain_ranges(plant::paper_transfer_function("G_N"));
+  ReproduceEntry e = number_entry(
+      "rootlocus.marginal_gain", printed_number(plant::paper_value("root_locus.marginal_gain")),
+      r.max_stable_gain, "V/(m/s)",
+      "Largest K with K G_N stable for all gains in (0, K), exact (jw-axis crossings, Routh).");
+  if (e.status == ComparisonStatus::kDiffers) {
+    e.note +=
+        " The paper reads 'nearly 0.002' off a root locus; its own Table 7 GM of 29.9 dB at "
+        "C = 1e-4 implies 1e-4 x 10^(29.9/20) = 0.0031 (docs/paper-notes.md).";
+  }
+  out.push_back(std::move(e));
+}
+
+// --- Tables 4, 5 (STF-PID) and 6 (SM-MRAS) ---------------------------------------------------
+
+constexpr const char* kScenarioWhy =
+    " Not expected to reproduce: the inner PI gains, the manifold-pressure map, the start "
+    "condition, the grade signal and the Simulink diagrams are not given, and the printed engine "
+    "map cannot hold the profile (docs/paper-notes.md).";
+
+void fuzzy_rows(Entries& out, const std::vector<FuzzyTableRow>& rows, bool with_column) {
+  for (const FuzzyTableRow& row : rows) {
+    const std::string table = row.table == "Table 4" ? "table4" : "table5";
+    std::string id = table + "." + row.controller + "." + row.index;
+    if (with_column) id += "." + row.parameters;
+    ReproduceEntry e;
+    e.id = id;
+    e.paper = printed_number(row.paper);
+    e.ours = row.ours;
+    e.unit = row.unit;
+    e.status = row.status;
+    e.note =
+        "Nonlinear cascade (study::fuzzy_tables: paper drive profile, constant 10 deg "
+        "grade, steady start, tuned inner PI, 1-ms sampling, CVODE) at Table 1's " +
+        row.parameters + " column.";
+    if (!row.note.empty()) e.note += " " + row.note + ".";
+    if (e.status == ComparisonStatus::kDiffers) {
+      e.note += std::string(kScenarioWhy) +
+                " The STF-PID scaling gains are not given either "
+                "(docs/fuzzy_pid.md).";
+    }
+    out.push_back(std::move(e));
+  }
+}
+
+void table4(Entries& out) { fuzzy_rows(out, fuzzy_table4(), true); }
+void table5(Entries& out) { fuzzy_rows(out, fuzzy_table5(), false); }
+
+void table6(Entries& out) {
+  for (const Table6Row& row : table6_sm_mras()) {
+    const std::string base = "table6." + std::string(row.model == "rm1" ? "RM1" : "RM2") + ".";
+    const bool ok = row.status == sim::RunStatus::kOk;
+    std::string note =
+        "SM-MRAS run (study::table6_sm_mras: paper options k = 2e10, M = 0.01, paper drive "
+        "profile, 10 deg grade) at Table 1's " +
+        row.column + " column; throttle reference saturated in " +
+        format_g(100.0 * row.saturated_fraction, 3) + " % of the samples.";
+    if (!ok) note += " Run failed: " + row.message + ".";
+    const struct {
+      const char* index;
+      double paper, ours;
+      const char* unit;
+    } values[] = {{"IAAE", row.iaae_paper, row.iaae, "m"},
+                  {"ISAE", row.isae_paper, row.isae, "m^2/s"}};
+    for (const auto& v : values) {
+      ReproduceEntry e = number_entry(base + v.index + "." + row.column, printed_number(v.paper),
+                                      ok ? v.ours : std::nan(""), v.unit, note);
+      if (e.status == ComparisonStatus::kDiffers) {
+        e.note +=
+            " With k/f2 = 400 rad per m/s the outer law is a relay and the cascade settles into "
+            "a limit cycle of about +-2 m/s around y_m (docs/sm_mras.md)." +
+            std::string(kScenarioWhy);
+      }
+      out.push_back(std::move(e));
+    }
+  }
+}
+
+// --- stages --------------------------------------------------------------------------------
+
+struct Stage {
+  const char* name;
+  std::vector<std::string> prefixes;  // the ids it produces start with one of these
+  std::function<void(Entries&, const ReproduceOptions&)> run;
+};
+
+std::vector<Stage> stages() {
+  return {
+      {"eq17-28 transfer functions",
+       {"eq17.", "eq27.", "eq28."},
+       [](Entries& e, const ReproduceOptions&) { transfer_functions(e); }},
+      {"table3 reference models",
+       {"table3."},
+       [](Entries& e, const ReproduceOptions&) { table3(e); }},
+      {"table7 nominal",
+       {"table7.P.nominal.", "table7.Hinf.nominal."},
+       [](Entries& e, const ReproduceOptions&) { table7_nominal(e); }},
+      {"table7 uncertain (Monte Carlo)",
+       {"table7.P.uncertain.", "table7.Hinf.uncertain."},
+       [](Entries& e, const ReproduceOptions& o) { table7_uncertain(e, o); }},
+      {"kharitonov cases",
+       {"kharitonov."},
+       [](Entries& e, const ReproduceOptions&) { kharitonov(e); }},
+      {"hinf synthesis", {"hinf."}, [](Entries& e, const ReproduceOptions&) { hinf(e); }},
+      {"routh reduction", {"routh."}, [](Entries& e, const ReproduceOptions&) { routh(e); }},
+      {"root locus gain",
+       {"rootlocus."},
+       [](Entries& e, const ReproduceOptions&) { root_locus(e); }},
+      {"table4 STF-PID robustness",
+       {"table4."},
+       [](Entries& e, const ReproduceOptions&) { table4(e); }},
+      {"table5 STF-PID nominal",
+       {"table5."},
+       [](Entries& e, const ReproduceOptions&) { table5(e); }},
+      {"table6 SM-MRAS", {"table6."}, [](Entries& e, const ReproduceOptions&) { table6(e); }},
+  };
+}
+
+bool starts_with(std::string_view s, std::string_view prefix) {
+  return s.substr(0, prefix.size()) == prefix;
+}
+
+bool selected(const Stage& stage, std::string_view only) {
+  if (only.empty()) return true;
+  return std::any_of(stage.prefixes.begin(), stage.prefixes.end(), [&](const std::string& p) {
+    return starts_with(p, only) || starts_with(only, p);
+  });
+}
+
+}  // namespace
+
+std::string printed_number(double value, int significant) {
+  if (!std::isfinite(value)) return format_g(value, 6);
+  if (significant > 0) return format_g(value, significant);
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, value);
+  return clean_exponent(std::string(buf, r.ptr));
+}
+
+std::string format_value(const ReproduceValue& value, int significant) {
+  struct Visitor {
+    int sig;
+    std::string operator()(std::monostate) const { return ""; }
+    std::string operator()(double x) const { return format_g(x, sig); }
+    std::string operator()(const ValueRange& r) const {
+      return "[" + format_g(r.min, sig) + ", " + format_g(r.max, sig) + "]";
+    }
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(const std::vector<double>& v) const {
+      std::vector<std::string> parts;
+      parts.reserve(v.size());
+      for (double x : v) parts.push_back(format_g(x, sig));
+      return join(parts);
+    }
+  };
+  return std::visit(Visitor{significant}, value);
+}
+
+std::vector<std::string> reproduce_stage_names() {
+  std::vector<std::string> names;
+  for (const Stage& s : stages()) names.emplace_back(s.name);
+  return names;
+}
+
+ReproduceResult reproduce(const ReproduceOptions& options, const ReproduceProgress& progress) {
+  std::vector<Stage> run;
+  for (Stage& s : stages())
+    if (selected(s, options.only)) run.push_back(std::move(s));
+  ReproduceResult result;
+  for (std::size_t i = 0; i < run.size(); ++i) {
+    if (progress) progress(i + 1, run.size(), run[i].name);
+    const auto start = std::chrono::steady_clock::now();
+    Entries entries;
+    try {
+      run[i].run(entries, options);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("reproduce stage '" + std::string(run[i].name) + "': " + e.what());
+    }
+    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+    result.timings.push_back({run[i].name, elapsed.count()});
+    for (ReproduceEntry& e : entries)
+      if (starts_with(e.id, options.only)) result.entries.push_back(std::move(e));
+  }
+  result.assumptions = {
+      {"parameters",
+       "Table 1 as printed, in SI units (r_tire in m); J and B of the lower column "
+       "as Table 1 prints them (0.009, 0.082) for eq (29)"},
+      {"engine_map",
+       "idle-as-braking: F_e1 = -F_i tanh^3(V/0.25) + gamma sqrt(theta) (the printed map cannot "
+       "hold the drive profile); linearizations (eqs 27-30) unchanged"},
+      {"vehicle_linearization", "eq (27) is linmod of the vehicle at the origin, delta = 1e-5"},
+      {"inner_pi", "inner throttle PI tuned on the nominal eq (16) (PM 70 deg), applied unchanged"},
+      {"scenario",
+       "paper drive profile over 20 s, constant 10 deg grade, steady start at the "
+       "trim of 20 m/s, 1-ms sampling, CVODE rtol 1e-6"},
+      {"step_metrics", "MATLAB stepinfo definitions: RT 10-90 %, ST 2 % band"},
+      {"table7_P_controller", "Table 7's P controller is C = 1e-4 (Sec. 5.3 Case 2)"},
+      {"monte_carlo", std::to_string(options.monte_carlo_samples) +
+                          " uniform samples of Table 1's box, seed " +
+                          std::to_string(options.monte_carlo_seed) +
+                          ", plant eq (16) x eq (27) with J, B from eq (6)"},
+      {"status",
+       "reproduced: |ours - paper| <= half a unit in the paper's last printed digit; "
+       "differs: outside it (see note); not-comparable: no printed value or ours is "
+       "not finite"},
+  };
+  return result;
+}
+
+std::vector<ReproduceEntry> reproduce_entries(const ReproduceOptions& options,
+                                              const ReproduceProgress& progress) {
+  return reproduce(options, progress).entries;
+}
+
+}  // namespace hevctl::study
