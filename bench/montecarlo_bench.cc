@@ -27,9 +27,9 @@ void BM_LtiMonteCarloPLoop(benchmark::State& state) {
 }
 
 const lti::TransferFunction& nominal_loop() {
-  static const lti::TransferFunction l =
+  static const lti::TransferFunction kLoop =
       lti::TransferFunction(1e-4) * study::sampled_plant(plant::nominal_parameters());
-  return l;
+  return kLoop;
 }
 
 void BM_OneSampleMargins(benchmark::State& state) {

@@ -44,7 +44,7 @@ double golden_section_max(F f, double a, double b, double rel_tol, double scale_
 /// 2·(eps |b| + abs_tol/2).
 template <typename F>
 double brent_root(F f, double a, double b, double abs_tol) {
-  constexpr double eps = 2.220446049250313e-16;
+  constexpr double kEps = 2.220446049250313e-16;
   double fa = f(a);
   double fb = f(b);
   if (fa == 0.0) return a;
@@ -67,7 +67,7 @@ double brent_root(F f, double a, double b, double abs_tol) {
       fb = fc;
       fc = fa;
     }
-    const double tol = 2.0 * eps * std::abs(b) + 0.5 * abs_tol;
+    const double tol = 2.0 * kEps * std::abs(b) + 0.5 * abs_tol;
     const double m = 0.5 * (c - b);
     if (std::abs(m) <= tol || fb == 0.0) return b;
     if (std::abs(e) >= tol && std::abs(fa) > std::abs(fb)) {

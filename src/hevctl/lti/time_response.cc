@@ -241,7 +241,7 @@ TimeResponse step_response_graded(const StateSpace& sys, double tfinal) {
   r.y.resize(total, 1);
   const double d = sys.d()(0, 0);
   r.t(0) = 0.0;
-  r.y(0, 0) = n == 0 ? d : d;  // from rest: y(0) = D
+  r.y(0, 0) = d;  // from rest: y(0) = D
   if (n == 0) {
     for (long k = 1; k < total; ++k) r.y(k, 0) = d;
     long k = 1;

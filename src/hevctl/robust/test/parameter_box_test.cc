@@ -20,8 +20,8 @@ TEST(ParameterBox, RejectsBadBoxesNamingTheCoordinate) {
   EXPECT_THROW(ParameterBox({}, {}, {}), std::invalid_argument);
   EXPECT_THROW(ParameterBox({"a", "a"}, {0.0, 0.0}, {1.0, 1.0}), std::invalid_argument);
   try {
-    ParameterBox({"R_a"}, {2.5}, {1.5});
-    FAIL() << "expected std::invalid_argument";
+    const ParameterBox bad({"R_a"}, {2.5}, {1.5});
+    FAIL() << "expected std::invalid_argument, got a box of dimension " << bad.dimension();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("R_a"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("2.5"), std::string::npos) << e.what();
