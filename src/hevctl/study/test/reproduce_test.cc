@@ -19,11 +19,11 @@ namespace {
 
 // The whole run once (about 10-20 s: the nonlinear tables dominate).
 const ReproduceResult& full_run() {
-  static const ReproduceResult r = [] {
+  static const ReproduceResult kRun = [] {
     ReproduceOptions o;
     return reproduce(o);
   }();
-  return r;
+  return kRun;
 }
 
 const ReproduceEntry* find(const std::vector<ReproduceEntry>& entries, const std::string& id) {
