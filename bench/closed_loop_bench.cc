@@ -13,7 +13,7 @@ namespace {
 using namespace hevctl;
 
 void run_scenario(benchmark::State& state, sim::IntegratorMethod method, double rk4_step,
-                  bool continuous = false) {
+                  bool continuous = false, bool locate_events = true) {
   const plant::Parameters p = plant::nominal_parameters();
   const plant::HevModel model(p);
   const control::PiTuning pi = control::tune_throttle_pi(p);
@@ -23,8 +23,10 @@ void run_scenario(benchmark::State& state, sim::IntegratorMethod method, double 
   o.integrator.method = method;
   o.integrator.cvode.rtol = 1e-6;
   o.integrator.rk4.step = rk4_step;
+  o.locate_events = locate_events;
   double iae = 0.0;
-  long rhs = 0;
+  sim::OdeCounters counters;
+  long events = 0;
   for (auto _ : state) {
     control::PidController outer(control::paper_pid_parameters());
     control::PidController inner(control::pi_parameters(pi));
@@ -32,10 +34,13 @@ void run_scenario(benchmark::State& state, sim::IntegratorMethod method, double 
         continuous ? sim::simulate_cascade_continuous(model, &outer, inner, profile, grade, o)
                    : sim::simulate_cascade(model, &outer, inner, profile, grade, o);
     iae = r.integral.iae;
-    rhs = r.counters.rhs_evals;
+    counters = r.counters;
+    events = r.events;
     benchmark::DoNotOptimize(iae);
   }
-  state.counters["rhs_evals"] = static_cast<double>(rhs);
+  state.counters["rhs_evals"] = static_cast<double>(counters.rhs_evals);
+  state.counters["steps"] = static_cast<double>(counters.steps);
+  state.counters["events"] = static_cast<double>(events);
 }
 
 void BM_PaperScenarioCvode(benchmark::State& state) {
@@ -49,12 +54,19 @@ void BM_PaperScenarioRk4QuarterMs(benchmark::State& state) {
 }
 
 // The continuous realization (both PID laws integrated with the plant, as a solve_ivp script
-// with the controller inside its right-hand side computes): the comparison issue 3 asks for.
+// with the controller inside its right-hand side computes): the comparison issue 3 asks for
+// (tools/reference/scipy_closed_loop.py: LSODA at rtol 1e-6, 0.12 s). By default the switches
+// (saturations, clamping, stop contacts, θ = 0) are located as events and each smooth piece
+// is integrated with them frozen (docs/simulator.md); AcrossSwitches integrates through them.
 void BM_PaperScenarioCvodeContinuous(benchmark::State& state) {
   run_scenario(state, sim::IntegratorMethod::kCvodeBdf, 1e-3, true);
 }
+void BM_PaperScenarioCvodeContinuousAcrossSwitches(benchmark::State& state) {
+  run_scenario(state, sim::IntegratorMethod::kCvodeBdf, 1e-3, true, false);
+}
 
 BENCHMARK(BM_PaperScenarioCvodeContinuous)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperScenarioCvodeContinuousAcrossSwitches)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperScenarioCvode)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperScenarioRk4OneMs)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperScenarioRk4QuarterMs)->Unit(benchmark::kMillisecond);

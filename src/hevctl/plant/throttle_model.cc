@@ -137,16 +137,53 @@ void ThrottleModel::stop_torque_slopes(double theta, double omega, double& d_the
   }
 }
 
-void ThrottleModel::derivatives(const double* x, double e_a, double* dxdt) const {
+StopContact ThrottleModel::stop_contact(double theta, double omega) const {
+  if (theta < kClosedAngle && stop_k_ * (kClosedAngle - theta) - stop_c_ * omega > 0.0) {
+    return StopContact::kClosed;
+  }
+  if (theta > kOpenAngle && stop_k_ * (theta - kOpenAngle) + stop_c_ * omega > 0.0) {
+    return StopContact::kOpen;
+  }
+  return StopContact::kNone;
+}
+
+double ThrottleModel::stop_torque(double theta, double omega, StopContact contact) const {
+  switch (contact) {
+    case StopContact::kClosed:
+      return stop_k_ * (kClosedAngle - theta) - stop_c_ * omega;
+    case StopContact::kOpen:
+      return -(stop_k_ * (theta - kOpenAngle) + stop_c_ * omega);
+    case StopContact::kNone:
+      break;
+  }
+  return 0.0;
+}
+
+std::array<double, 4> ThrottleModel::stop_surfaces(double theta, double omega) const {
+  return {theta - kClosedAngle, stop_k_ * (kClosedAngle - theta) - stop_c_ * omega,
+          theta - kOpenAngle, stop_k_ * (theta - kOpenAngle) + stop_c_ * omega};
+}
+
+void ThrottleModel::derivatives_with_stop(const double* x, double e_a, double stop,
+                                          double* dxdt) const {
   const double i_a = x[kCurrent];
   const double theta = x[kAngle];
   const double omega = x[kRate];
   const double n = p_.N;
   dxdt[kCurrent] = (-p_.R_a * i_a - p_.K_b * n * omega + e_a) * inv_l_a_;
   dxdt[kAngle] = omega;
-  const double torque = -b_ * omega + n * p_.K_t * i_a - spring_torque(theta) -
-                        airflow_torque(theta) + stop_torque(theta, omega);
+  const double torque =
+      -b_ * omega + n * p_.K_t * i_a - spring_torque(theta) - airflow_torque(theta) + stop;
   dxdt[kRate] = torque * inv_j_;
+}
+
+void ThrottleModel::derivatives(const double* x, double e_a, double* dxdt) const {
+  derivatives_with_stop(x, e_a, stop_torque(x[kAngle], x[kRate]), dxdt);
+}
+
+void ThrottleModel::derivatives(const double* x, double e_a, StopContact contact,
+                                double* dxdt) const {
+  derivatives_with_stop(x, e_a, stop_torque(x[kAngle], x[kRate], contact), dxdt);
 }
 
 void ThrottleModel::derivatives(const State& x, double e_a, State& dxdt) const {

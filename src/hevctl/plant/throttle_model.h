@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -68,6 +69,10 @@ struct ThrottleOptions {
   std::optional<LumpedMechanics> lumped;
 };
 
+/// Which mechanical stop the throttle plate is in contact with (ThrottleOptions): the plate
+/// penetrates it (θ < 0 or θ > π/2) and the contact pushes (k p + c dp/dt > 0).
+enum class StopContact { kNone, kClosed, kOpen };
+
 /// Throws std::invalid_argument naming the offending option and its value unless
 /// atmospheric_pressure > 0, idle_pressure_ratio in [0, 1], stop_stiffness > 0,
 /// stop_damping_ratio >= 0, and (when set) lumped J > 0 and B >= 0, all finite.
@@ -120,6 +125,11 @@ class ThrottleModel {
   void derivatives(const State& x, double e_a, State& dxdt) const;
   /// The same on raw arrays of kStateSize doubles in the order (i_a, θ, ω).
   void derivatives(const double* x, double e_a, double* dxdt) const;
+  /// The same with the contact state of the stops given instead of read off (θ, ω): the
+  /// torque of stop_torque(θ, ω, contact). It equals derivatives(x, e_a, dxdt) wherever
+  /// contact == stop_contact(θ, ω), and is smooth in x for a fixed contact: the mode-frozen
+  /// right-hand side of an integration that locates the contact's start and end as events.
+  void derivatives(const double* x, double e_a, StopContact contact, double* dxdt) const;
 
   /// T_sp(θ) = K_sp (θ + θ0), N m (eq 7).
   double spring_torque(double theta) const { return k_sp_ * (theta + theta_0_); }
@@ -133,6 +143,17 @@ class ThrottleModel {
   double airflow_torque_slope(double theta) const;
   /// T_stop(θ, ω), N m: zero inside [0, π/2] (see ThrottleOptions).
   double stop_torque(double theta, double omega) const;
+  /// The contact state at (θ, ω); a point on the boundary (p = 0 or k p + c dp/dt = 0) is
+  /// out of contact, as stop_torque() is zero there.
+  StopContact stop_contact(double theta, double omega) const;
+  /// The torque of the stop in `contact` without the no-pull clamp and the region test: the
+  /// closed stop's k (0 − θ) − c ω, the open stop's −(k (θ − π/2) + c ω), 0 for kNone. Equals
+  /// stop_torque(θ, ω) where contact == stop_contact(θ, ω).
+  double stop_torque(double theta, double omega, StopContact contact) const;
+  /// The functions whose zeros bound the contacts: {θ − 0, k (0 − θ) − c ω, θ − π/2,
+  /// k (θ − π/2) + c ω}; the closed stop is in contact where the first is negative and the
+  /// second positive, the open one where the third and fourth are positive.
+  std::array<double, 4> stop_surfaces(double theta, double omega) const;
   /// ∂T_stop/∂θ and ∂T_stop/∂ω at (θ, ω), N m/rad and N m s/rad (one-sided values on the
   /// contact boundary: those of the side the point lies on, zero exactly at a limit).
   void stop_torque_slopes(double theta, double omega, double& d_theta, double& d_omega) const;
@@ -154,6 +175,8 @@ class ThrottleModel {
   double stop_damping() const { return stop_c_; }
 
  private:
+  void derivatives_with_stop(const double* x, double e_a, double stop, double* dxdt) const;
+
   Parameters p_;
   ThrottleOptions options_;
   double j_, b_;

@@ -39,6 +39,13 @@ struct ClosedLoopOptions {
   RestartPolicy restart = RestartPolicy::kOnInputChange;
   /// Trajectory rows are logged every `log_every` samples (1 = every sample).
   int log_every = 10;
+  /// simulate_cascade_continuous with CVODE only: locate the switches of the laws and the
+  /// plant (saturations, clamping, the stops' contact and release, θ = 0) as events and
+  /// integrate each smooth piece between them with the switches frozen, restarting CVODE at
+  /// each (docs/simulator.md). false: integrate across the switches, read off the state in
+  /// the right-hand side (the same model, several times slower). Ignored by RK4 and by the
+  /// sampled loop.
+  bool locate_events = true;
   /// |V| above this (m/s) or a non-finite state stops the run as diverged.
   double divergence_speed = 1000.0;
   /// Called at every sampling instant t_k of simulate_cascade (not the continuous realization),
@@ -64,6 +71,8 @@ struct ClosedLoopResult {
   double elapsed_s = 0.0;        ///< wall time of the integration loop alone
   plant::TrimResult start_trim;  ///< the trim used for a steady start
   double t_end = 0.0;            ///< where the run stopped (t_final when ok)
+  /// Mode changes located as events (simulate_cascade_continuous with locate_events).
+  long events = 0;
 };
 
 /// Runs the cascade. `outer` may be null (throttle-only experiment). Controllers are reset at

@@ -245,6 +245,9 @@ struct CvodeIntegrator::Impl {
   // The callables of the advance_to() call in progress.
   RhsFunction rhs;
   JacobianFunction jacobian;
+  RootFunction roots;
+  std::vector<int> root_directions;  // CVodeGetRootInfo after a root return
+  long root_returns = 0;
   std::exception_ptr pending;  // thrown by rhs/jacobian inside CVODE, rethrown after
 
   long rhs_evals = 0;         // counted by the trampoline: includes difference-quotient Jacobians
@@ -341,6 +344,23 @@ struct CvodeIntegrator::Impl {
     return 0;
   }
 
+  // Root functions of the call in progress; none (g = 1) outside advance_to_event().
+  static int roots_trampoline(sunrealtype t, N_Vector y, sunrealtype* g, void* user_data) {
+    auto* self = static_cast<Impl*>(user_data);
+    const int m = static_cast<int>(self->root_directions.size());
+    if (!self->roots) {
+      std::fill(g, g + m, 1.0);
+      return 0;
+    }
+    try {
+      self->roots(t, N_VGetArrayPointer(y), g);
+    } catch (...) {
+      self->pending = std::current_exception();
+      return -1;  // CVode returns CV_RTFUNC_FAIL
+    }
+    return 0;
+  }
+
   static void error_handler(int /*error_code*/, const char* module, const char* function, char* msg,
                             void* user_data) {
     auto* self = static_cast<Impl*>(user_data);
@@ -422,6 +442,9 @@ CvodeIntegrator::CvodeIntegrator(int n, double t0, std::span<const double> x0,
   if (!(options.state_limit > 0.0)) {
     bad("state_limit = " + number(options.state_limit) + " must be > 0");
   }
+  if (options.root_count < 0) {
+    bad("root_count = " + std::to_string(options.root_count) + " < 0");
+  }
 
   Impl& m = *impl_;
   m.n = n;
@@ -465,6 +488,13 @@ CvodeIntegrator::CvodeIntegrator(int n, double t0, std::span<const double> x0,
   if (options.initial_step > 0.0) {
     m.check(CVodeSetInitStep(m.mem, options.initial_step), "CVodeSetInitStep");
   }
+  if (options.root_count > 0) {
+    m.root_directions.assign(static_cast<std::size_t>(options.root_count), 0);
+    m.check(CVodeRootInit(m.mem, options.root_count, &Impl::roots_trampoline), "CVodeRootInit");
+    // A root function that is identically zero over a step (an inactive event surface) is
+    // not an error here.
+    m.check(CVodeSetNoInactiveRootWarn(m.mem), "CVodeSetNoInactiveRootWarn");
+  }
   // CVODE allocates its saved copy of the Jacobian lazily, in the first CVode call. One
   // throw-away step of dx/dt = 0, then a ReInit back to (t0, x0), moves that allocation into
   // the constructor, so that no advance_to() allocates. Its outcome does not matter: a
@@ -492,16 +522,31 @@ std::span<const double> CvodeIntegrator::state() const {
 }
 
 OdeResult CvodeIntegrator::advance_to(RhsFunction rhs, double t_out, StepObserver observer) {
-  return advance(rhs, {}, t_out, observer);
+  return advance(rhs, {}, {}, t_out, observer);
 }
 
 OdeResult CvodeIntegrator::advance_to(RhsFunction rhs, JacobianFunction jacobian, double t_out,
                                       StepObserver observer) {
-  return advance(rhs, jacobian, t_out, observer);
+  return advance(rhs, jacobian, {}, t_out, observer);
 }
 
-OdeResult CvodeIntegrator::advance(RhsFunction rhs, JacobianFunction jacobian, double t_out,
-                                   StepObserver observer) {
+OdeResult CvodeIntegrator::advance_to_event(RhsFunction rhs, JacobianFunction jacobian,
+                                            RootFunction roots, double t_out,
+                                            StepObserver observer) {
+  if (impl_->root_directions.empty()) {
+    throw std::invalid_argument(
+        "CvodeIntegrator::advance_to_event: no root functions (CvodeOptions::root_count = 0)");
+  }
+  if (!roots) throw std::invalid_argument("CvodeIntegrator::advance_to_event: empty roots");
+  return advance(rhs, jacobian, roots, t_out, observer);
+}
+
+std::span<const int> CvodeIntegrator::root_directions() const { return impl_->root_directions; }
+
+long CvodeIntegrator::root_returns() const { return impl_->root_returns; }
+
+OdeResult CvodeIntegrator::advance(RhsFunction rhs, JacobianFunction jacobian, RootFunction roots,
+                                   double t_out, StepObserver observer) {
   if (!rhs) throw std::invalid_argument("CvodeIntegrator::advance_to: empty right-hand side");
   check_forward("CvodeIntegrator::advance_to", t_, t_out);
   Impl& m = *impl_;
@@ -509,6 +554,12 @@ OdeResult CvodeIntegrator::advance(RhsFunction rhs, JacobianFunction jacobian, d
 
   m.rhs = rhs;
   m.jacobian = jacobian;
+  m.roots = roots;
+  // Outside advance_to_event() the root functions read g = 1: no roots.
+  struct ClearRoots {
+    Impl& m;
+    ~ClearRoots() { m.roots = {}; }
+  } clear_roots{m};
   m.check(CVodeSetStopTime(m.mem, t_out), "CVodeSetStopTime");
 
   const auto failure = [&](OdeStatus status, std::string_view flag_name, int flag,
@@ -579,6 +630,14 @@ OdeResult CvodeIntegrator::advance(RhsFunction rhs, JacobianFunction jacobian, d
                          " at t = " + number(t_) + "; state " + format_state(x));
     }
     if (observer) observer(t_begin, t_);
+    if (flag == CV_ROOT_RETURN) {
+      // Outside advance_to_event() (g = 1), a root can only be a sign change against the
+      // values of an earlier advance_to_event() call: not an event of this one.
+      if (!roots) continue;
+      CVodeGetRootInfo(m.mem, m.root_directions.data());
+      ++m.root_returns;
+      return {.t = t_, .root_found = true};
+    }
     if (flag == CV_TSTOP_RETURN || t_ >= t_out) break;
   }
   t_ = t_out;  // CVODE returns exactly tstop with CV_TSTOP_RETURN

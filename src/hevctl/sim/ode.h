@@ -89,6 +89,13 @@ using RhsFunction = FunctionRef<void(double t, const double* x, double* dxdt)>;
 /// jac[i + j n] = ∂f_i/∂x_j. It is zeroed before the call, so only non-zeros need writing.
 using JacobianFunction = FunctionRef<void(double t, const double* x, double* jac)>;
 
+/// g(t, x) → the values of the root functions g_0 … g_{m−1} (m = CvodeOptions::root_count),
+/// written into g: CvodeIntegrator::advance_to_event() stops where one changes sign. Each must
+/// be continuous in t along the solution (the event surfaces of a hybrid system, e.g. a
+/// saturation's unsaturated output minus its limit). Same rules as RhsFunction: allocates
+/// nothing, may throw.
+using RootFunction = FunctionRef<void(double t, const double* x, double* g)>;
+
 /// Called after every internal step that ends inside the advance_to() interval, with the
 /// step's interval [t_begin, t_end]; during the call, dense(t, ...) is valid for t in it.
 /// This is the hook for event-free evaluation between steps (quadrature of a non-smooth
@@ -124,6 +131,9 @@ struct OdeResult {
   double t = 0.0;
   std::vector<double> state{};
   std::string message{};
+  /// advance_to_event() only: the run stopped at a root of the root functions, at time t
+  /// (before t_out); CvodeIntegrator::root_directions() says which.
+  bool root_found = false;
 
   bool ok() const { return status == OdeStatus::kOk; }
 };
@@ -171,6 +181,9 @@ struct CvodeOptions {
   double initial_step = 0.0;
   /// A step whose state has some |x_i| > state_limit ends the integration with kStateLimit.
   double state_limit = std::numeric_limits<double>::infinity();
+  /// Number of root functions advance_to_event() watches (CVodeRootInit, at construction);
+  /// 0: none.
+  int root_count = 0;
 };
 
 /// CVODE BDF with dense direct linear algebra. Construction allocates everything (SUNDIALS
@@ -179,8 +192,8 @@ struct CvodeOptions {
 /// stepping allocates nothing.
 /// Movable, not copyable. Throws std::invalid_argument for n < 1, x0 of the wrong size or
 /// non-finite, rtol < 0, atol < 0, atol_per_state of the wrong size, max_steps < 1,
-/// max_order outside 1..5, negative max_step or initial_step; std::runtime_error if
-/// SUNDIALS cannot set up (out of memory).
+/// max_order outside 1..5, negative max_step or initial_step, negative root_count;
+/// std::runtime_error if SUNDIALS cannot set up (out of memory).
 class CvodeIntegrator {
  public:
   CvodeIntegrator(int n, double t0, std::span<const double> x0, const CvodeOptions& options = {});
@@ -209,6 +222,26 @@ class CvodeIntegrator {
   /// Restarts from a new state (t, x): x must have n finite entries.
   void reinit(double t, std::span<const double> x);
 
+  /// As advance_to(), but also watches the CvodeOptions::root_count root functions and stops
+  /// at the first t in (time(), t_out] where one changes sign (CVODE's root finding: a
+  /// sign change of g over an internal step, located on the dense output by the Illinois
+  /// secant method to within about 100 U (|t| + |h|); CVODE user guide §2.4). Then the result
+  /// has root_found set and t the root, time() and state() are the root and the interpolated
+  /// x there, root_directions() tells which g_i crossed, and the observer has seen the step
+  /// up to the root only. CVODE's own last step may reach beyond the root: restart() there
+  /// when the right-hand side changes at the event (the usual case: integrate each smooth
+  /// piece of a hybrid system with its mode frozen, and restart at each mode change); or call
+  /// advance_to_event() again with the same t_out to carry on past a root that changes
+  /// nothing. Roots at the start of an interval (g_i = 0 at time()) are not reported.
+  /// Throws std::invalid_argument when root_count is 0.
+  OdeResult advance_to_event(RhsFunction rhs, JacobianFunction jacobian, RootFunction roots,
+                             double t_out, StepObserver observer = {});
+  /// After a root_found result: +1 for each g_i that crossed zero rising, −1 falling, 0 for
+  /// the others (CVodeGetRootInfo); root_count entries.
+  std::span<const int> root_directions() const;
+  /// Root returns since construction (across restarts).
+  long root_returns() const;
+
   /// The interpolated solution (k = 0) or its k-th derivative at t, from CVODE's Nordsieck
   /// array (CVodeGetDky), into out (size n). Valid for t in dense_interval() and
   /// 0 <= k <= current order; throws std::invalid_argument otherwise, naming t, k and the
@@ -227,7 +260,7 @@ class CvodeIntegrator {
 
  private:
   struct Impl;
-  OdeResult advance(RhsFunction rhs, JacobianFunction jacobian, double t_out,
+  OdeResult advance(RhsFunction rhs, JacobianFunction jacobian, RootFunction roots, double t_out,
                     StepObserver observer);
   std::unique_ptr<Impl> impl_;
   int n_ = 0;

@@ -2,6 +2,7 @@
 #include "hevctl/plant/throttle_model.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -164,6 +165,34 @@ ThrottleModel::State simulate(const ThrottleModel& model, ThrottleModel::State x
     theta_max = std::max(theta_max, x.theta);
   }
   return x;
+}
+
+TEST(ThrottleModel, FrozenContactAgreesWithTheStopsWhereItHolds) {
+  // The mode-frozen torque and derivatives (event-located integration) equal the one-sided
+  // ones wherever the frozen contact is the actual one, and the contact is exactly where
+  // stop_surfaces() says: closed for (θ < 0, push > 0), open for (θ > π/2, push > 0).
+  const ThrottleModel m(nominal_parameters());
+  for (double theta : {-3e-3, -1e-5, 0.0, 0.4, ThrottleModel::kOpenAngle, 1.5709, 1.575}) {
+    for (double omega : {-20.0, -1e-3, 0.0, 1e-3, 20.0}) {
+      SCOPED_TRACE(std::to_string(theta) + ", " + std::to_string(omega));
+      const StopContact contact = m.stop_contact(theta, omega);
+      EXPECT_EQ(m.stop_torque(theta, omega, contact), m.stop_torque(theta, omega));
+      const std::array<double, 4> g = m.stop_surfaces(theta, omega);
+      EXPECT_EQ(contact == StopContact::kClosed, g[0] < 0.0 && g[1] > 0.0);
+      EXPECT_EQ(contact == StopContact::kOpen, g[2] > 0.0 && g[3] > 0.0);
+      const double x[3] = {1.5, theta, omega};
+      double frozen[3];
+      double plain[3];
+      m.derivatives(x, 6.0, contact, frozen);
+      m.derivatives(x, 6.0, plain);
+      for (int i = 0; i < 3; ++i) EXPECT_EQ(frozen[i], plain[i]);
+    }
+  }
+  // Frozen in contact, the closed stop keeps pushing (and pulling) past its boundary: the
+  // smooth continuation k (0 − θ) − c ω.
+  EXPECT_DOUBLE_EQ(m.stop_torque(1e-3, 2.0, StopContact::kClosed),
+                   -m.options().stop_stiffness * 1e-3 - m.stop_damping() * 2.0);
+  EXPECT_EQ(m.stop_torque(-1e-3, -2.0, StopContact::kNone), 0.0);
 }
 
 TEST(ThrottleModel, StopsHoldThePlateUnderSaturatedVoltage) {

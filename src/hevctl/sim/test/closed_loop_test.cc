@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hevctl/sim/closed_loop.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -131,6 +132,73 @@ TEST(ClosedLoop, ContinuousRowsComeFromDenseOutputOnTheLogGrid) {
   ASSERT_EQ(stopped.status, RunStatus::kOk) << stopped.message;
   EXPECT_NEAR(full.trajectory.v[probe], stopped.trajectory.v.back(), 1e-5);
   EXPECT_NEAR(full.trajectory.theta[probe], stopped.trajectory.theta.back(), 1e-5);
+}
+
+TEST(ClosedLoop, EventLocatedContinuousRunAgreesWithIntegrationAcrossTheSwitches) {
+  // The continuous realization integrated piecewise with its switches located as events
+  // (the default) and across the switches (locate_events = false) is the same model: the
+  // metrics agree to the tolerance's level, with the tight event-located run (rtol 1e-10) as
+  // the reference. The event sequence is the model's, not the solver's: the same number of
+  // mode changes at rtol 1e-6 and 1e-10 (the paper's PID drives θ_ref bang-bang between
+  // its limits: about 12 switches per 2.2-s cycle of the limit cycle).
+  const plant::Parameters p = plant::nominal_parameters();
+  auto run = [&](double rtol, bool events) {
+    Loop l = paper_loop(p);
+    ClosedLoopOptions o = with_solver(IntegratorMethod::kCvodeBdf, 1e-3, rtol);
+    o.locate_events = events;
+    return simulate_cascade_continuous(l.model, &l.outer, l.inner, paper_drive_profile(),
+                                       GradeProfile::constant_deg(10.0), o);
+  };
+  const ClosedLoopResult tight = run(1e-10, true);
+  const ClosedLoopResult located = run(1e-6, true);
+  const ClosedLoopResult across = run(1e-6, false);
+  for (const ClosedLoopResult* r : {&tight, &located, &across})
+    ASSERT_EQ(r->status, RunStatus::kOk) << r->message;
+  const IntegralMetrics& ref = tight.integral;
+  for (const ClosedLoopResult* r : {&located, &across}) {
+    EXPECT_NEAR(r->integral.iae, ref.iae, 2e-5 * ref.iae);
+    EXPECT_NEAR(r->integral.ise, ref.ise, 2e-5 * ref.ise);
+    EXPECT_NEAR(r->integral.itae, ref.itae, 2e-5 * ref.itae);
+    EXPECT_NEAR(r->integral.effort_abs, ref.effort_abs, 2e-5 * ref.effort_abs);
+    EXPECT_NEAR(r->integral.effort_sq, ref.effort_sq, 2e-5 * ref.effort_sq);
+    EXPECT_NEAR(r->integral.throttle_travel, ref.throttle_travel, 2e-5 * ref.throttle_travel);
+    EXPECT_NEAR(r->final_error, tight.final_error, 1e-4);
+  }
+  EXPECT_EQ(located.events, tight.events);
+  EXPECT_GT(located.events, 100);
+  EXPECT_LT(located.events, 160);
+  EXPECT_EQ(across.events, 0);
+  EXPECT_EQ(located.trajectory.size(), across.trajectory.size());
+  // The rows agree too: to 5e-4 m/s, i.e. 1.6e-5 of 30 m/s, rtol 1e-6's error accumulated over
+  // 20 s of a loop that is never at rest.
+  double worst = 0.0;
+  for (std::size_t i = 0; i < located.trajectory.size(); ++i) {
+    worst = std::max(worst, std::abs(located.trajectory.v[i] - tight.trajectory.v[i]));
+  }
+  EXPECT_LT(worst, 5e-4);
+}
+
+TEST(ClosedLoop, EventLocatedStandingStartFindsTheClosedStop) {
+  // From rest (θ = ω = 0, on the closed stop's boundary, where the spring pushes the plate
+  // into the stop at once) the event-located run starts in contact and agrees with the run
+  // across the switches.
+  const plant::Parameters p = plant::nominal_parameters();
+  auto run = [&](bool events) {
+    Loop l = paper_loop(p);
+    ClosedLoopOptions o = with_solver(IntegratorMethod::kCvodeBdf, 1e-3, 1e-8);
+    o.start = StartMode::kStanding;
+    o.t_final = 8.0;
+    o.locate_events = events;
+    return simulate_cascade_continuous(l.model, &l.outer, l.inner, paper_drive_profile(),
+                                       GradeProfile::constant_deg(10.0), o);
+  };
+  const ClosedLoopResult located = run(true);
+  const ClosedLoopResult across = run(false);
+  ASSERT_EQ(located.status, RunStatus::kOk) << located.message;
+  ASSERT_EQ(across.status, RunStatus::kOk) << across.message;
+  EXPECT_NEAR(located.integral.iae, across.integral.iae, 1e-4 * across.integral.iae);
+  // Never deeper in the closed stop than its resting penetration under the spring.
+  for (double theta : located.trajectory.theta) EXPECT_GT(theta, -1e-3);
 }
 
 TEST(ClosedLoop, SampleObserverSeesEverySampleAndTheOuterController) {

@@ -9,12 +9,16 @@
 
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 #include <cstdlib>
 #include <new>
 
 #include <gtest/gtest.h>
 
+#include "hevctl/control/pid.h"
+#include "hevctl/control/tuning.h"
+#include "hevctl/sim/closed_loop.h"
 #include "hevctl/sim/metrics.h"
 #include "hevctl/sim/ode.h"
 #include "hevctl/sim/profiles.h"
@@ -182,6 +186,69 @@ TEST(NoAllocation, CvodeReinitFromNewState) {
     ASSERT_TRUE(cv.advance_to(f, k * 0.1 + 0.05).ok());
   }
   EXPECT_EQ(count.mallocs() + count.news(), 0);
+}
+
+TEST(NoAllocation, CvodeRootFindingAndRestartsAtEvents) {
+  // A relay oscillator with its sign frozen between switches (as the continuous closed loop
+  // integrates its saturations and stops): advance_to_event, root_directions, restart.
+  skip_without_counting();
+  const std::array<double, 2> x0 = {1.0, 0.0};
+  CvodeIntegrator cv(2, 0.0, x0, {.rtol = 1e-8, .atol = 1e-10, .root_count = 2});
+  double relay = -1.0;
+  const auto f = [&](double, const double* x, double* dx) {
+    dx[0] = x[1];
+    dx[1] = relay - 0.1 * x[1];
+  };
+  const auto g = [](double t, const double* x, double* out) {
+    out[0] = x[0];
+    out[1] = std::sin(10.0 * t);  // roots that change nothing: integrated past
+  };
+  std::array<double, 2> dense{};
+  const auto observe = [&](double t0, double t1) { cv.dense(0.5 * (t0 + t1), dense); };
+  long switches = 0;
+  CountAllocations count;
+  while (cv.time() < 20.0) {
+    const OdeResult r = cv.advance_to_event(f, {}, g, 20.0, observe);
+    ASSERT_TRUE(r.ok());
+    if (r.root_found && cv.root_directions()[0] != 0) {
+      relay = -relay;
+      cv.restart();
+      ++switches;
+    }
+  }
+  EXPECT_EQ(count.mallocs() + count.news(), 0);
+  EXPECT_GT(switches, 5);
+}
+
+TEST(NoAllocation, ContinuousClosedLoopAllocatesOnlyInItsSetUp) {
+  // The event-located continuous cascade (the paper's scenario) makes the same number of
+  // allocations for a 13-s and a 20-s run (trim, integrator, the trajectory's reserve, and the
+  // step metrics of the same first step, 6–12 s): its integration loop, with some 50 more
+  // events, restarts and 2000 more steps in the long run, allocates nothing.
+  skip_without_counting();
+  const plant::Parameters p = plant::nominal_parameters();
+  const plant::HevModel model(p);
+  const control::PiTuning pi = control::tune_throttle_pi(p);
+  const ReferenceProfile profile = paper_drive_profile();
+  const GradeProfile grade = GradeProfile::constant_deg(10.0);
+  auto allocations = [&](double t_final, long& events) {
+    control::PidController outer(control::paper_pid_parameters());
+    control::PidController inner(control::pi_parameters(pi));
+    ClosedLoopOptions o;
+    o.t_final = t_final;
+    CountAllocations count;
+    const ClosedLoopResult r = simulate_cascade_continuous(model, &outer, inner, profile, grade, o);
+    const long n = count.mallocs() + count.news();
+    EXPECT_EQ(r.status, RunStatus::kOk) << r.message;
+    events = r.events;
+    return n;
+  };
+  long short_events = 0;
+  long long_events = 0;
+  const long short_run = allocations(13.0, short_events);
+  const long long_run = allocations(20.0, long_events);
+  EXPECT_EQ(long_run, short_run);
+  EXPECT_GT(long_events, short_events + 40);
 }
 
 TEST(NoAllocation, Rk4AndTheRunTimeChoice) {

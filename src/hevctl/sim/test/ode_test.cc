@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hevctl/sim/ode.h"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -422,6 +423,61 @@ TEST(Cvode, ExceptionFromRightHandSideCrossesCvodeAndLeavesItUsable) {
   EXPECT_NEAR(cv.state()[0], std::exp(-1.0), 1e-5);
   EXPECT_GE(cv.counters().restarts, 1);
   (void)t_now;
+}
+
+// ---- Root finding ---------------------------------------------------------------------------
+// The relay oscillator x'' = −sgn(x), x(0) = 1, x'(0) = 0, integrated with the relay's sign
+// frozen between its switches (x = 0) and a restart at each: exact solution piecewise
+// parabolic, x = 1 − t²/2 until t = √2, where x' = −√2; the switches are at (2k + 1) √2 and
+// the motion repeats with period 4√2. Each piece is a quadratic, which BDF integrates to
+// roundoff, so the located switching times are limited by the root finder alone.
+TEST(Cvode, RootFindingLocatesTheSwitchesOfAFrozenModeRelay) {
+  const std::array<double, 2> x0 = {1.0, 0.0};
+  CvodeIntegrator cv(2, 0.0, x0, {.rtol = 1e-10, .atol = 1e-12, .root_count = 1});
+  double relay = -1.0;  // −sgn(x), frozen
+  const auto f = [&](double, const double* x, double* dx) {
+    dx[0] = x[1];
+    dx[1] = relay;
+  };
+  const auto g = [](double, const double* x, double* out) { out[0] = x[0]; };
+  std::vector<double> switches;
+  const double period = 4.0 * std::numbers::sqrt2;
+  while (cv.time() < period) {
+    const OdeResult r = cv.advance_to_event(f, {}, g, period);
+    ASSERT_TRUE(r.ok()) << r.message;
+    if (!r.root_found) break;
+    EXPECT_EQ(cv.root_directions()[0], relay < 0.0 ? -1 : 1);
+    switches.push_back(r.t);
+    relay = -relay;
+    cv.restart();
+  }
+  ASSERT_EQ(switches.size(), 2U);
+  EXPECT_NEAR(switches[0], std::numbers::sqrt2, 1e-9);
+  EXPECT_NEAR(switches[1], 3.0 * std::numbers::sqrt2, 1e-9);
+  EXPECT_NEAR(cv.state()[0], 1.0, 1e-8);  // back to the start after one period
+  EXPECT_NEAR(cv.state()[1], 0.0, 1e-8);
+  EXPECT_EQ(cv.root_returns(), 2);
+}
+
+TEST(Cvode, RootThatChangesNothingCanBeIntegratedPast) {
+  // x' = 1 from x = −1 with g = x: the root at t = 1 is reported, and a second call carries on
+  // (no restart) to t_out with the same solution.
+  const double x0 = -1.0;
+  CvodeIntegrator cv(1, 0.0, {&x0, 1}, {.rtol = 1e-8, .atol = 1e-10, .root_count = 1});
+  const auto f = [](double, const double*, double* dx) { dx[0] = 1.0; };
+  const auto g = [](double, const double* x, double* out) { out[0] = x[0]; };
+  OdeResult r = cv.advance_to_event(f, {}, g, 3.0);
+  ASSERT_TRUE(r.ok() && r.root_found);
+  EXPECT_NEAR(r.t, 1.0, 1e-10);
+  EXPECT_EQ(cv.root_directions()[0], 1);
+  r = cv.advance_to_event(f, {}, g, 3.0);
+  ASSERT_TRUE(r.ok());
+  EXPECT_FALSE(r.root_found);
+  EXPECT_DOUBLE_EQ(cv.time(), 3.0);
+  EXPECT_NEAR(cv.state()[0], 2.0, 1e-9);
+  // Without root functions, advance_to_event() is a usage error.
+  CvodeIntegrator plain(1, 0.0, {&x0, 1});
+  EXPECT_THROW(plain.advance_to_event(f, {}, g, 1.0), std::invalid_argument);
 }
 
 TEST(Ode, BadInputThrowsNamingTheValue) {
