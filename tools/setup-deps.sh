@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every build, test and report dependency of hevctl from Debian packages.
+# Installs every build, test and report dependency of hevctl from Debian packages (chromium:
+# the test that loads report.html headless).
 # Idempotent; run as root (or through sudo). Nothing is downloaded from anywhere else.
 #   tools/setup-deps.sh            build + test + report dependencies
 #   tools/setup-deps.sh --reference  also GNU Octave + octave-control and Python 3 with scipy and
@@ -14,7 +15,7 @@ packages=(
   libfuzzylite-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox
+  gnuplot-nox chromium
   clang-format clang-tidy
 )
 if [[ "${1:-}" == "--reference" ]]; then

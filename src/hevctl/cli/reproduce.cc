@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `hevctl reproduce`: every number of the paper that hevctl computes, the paper's value beside
 // ours with a status (study::reproduce), as a summary table on stdout and, under --out,
-// results.json, report.md and tables/*.csv written atomically (report::FileBatch).
+// results.json, report.html, report.md, tables/*.csv and figures/ written atomically.
 #include "hevctl/study/reproduce.h"
 
+#include <chrono>
 #include <cstddef>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +20,8 @@
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/json_util.h"
 #include "hevctl/report/atomic_file.h"
+#include "hevctl/report/figures.h"
+#include "hevctl/report/reproduce_report.h"
 
 // The version is defined for the hevctl target only (src/hevctl/cli/CMakeLists.txt).
 #ifdef HEVCTL_VERSION
@@ -35,9 +38,10 @@ struct ReproduceCliOptions {
   std::string out = "hevctl-out";
   bool json = false;
   std::string only;
+  bool full = false;
+  bool no_figures = false;
+  unsigned threads = 0;
 };
-
-std::string section_of(const std::string& id) { return id.substr(0, id.find('.')); }
 
 nlohmann::json ours_json(const study::ReproduceValue& v) {
   if (const auto* x = std::get_if<double>(&v)) return number(*x);
@@ -65,74 +69,6 @@ nlohmann::json results_json(const study::ReproduceResult& r) {
   return {{"entries", entries}, {"assumptions", assumptions}, {"version", HEVCTL_VERSION_TEXT}};
 }
 
-// Markdown cells: no raw '|' or newlines.
-std::string md_cell(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '|') {
-      out += "\\|";
-    } else if (c == '\n') {
-      out += ' ';
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-std::string csv_cell(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-std::string with_unit(const std::string& text, const std::string& unit) {
-  if (text.empty() || unit.empty() || unit == "1") return text;
-  return text + " " + unit;
-}
-
-// Entries grouped by section, in first-appearance order.
-std::vector<std::pair<std::string, std::vector<const study::ReproduceEntry*>>> sections(
-    const study::ReproduceResult& r) {
-  std::vector<std::pair<std::string, std::vector<const study::ReproduceEntry*>>> out;
-  for (const study::ReproduceEntry& e : r.entries) {
-    const std::string s = section_of(e.id);
-    if (out.empty() || out.back().first != s) out.push_back({s, {}});
-    out.back().second.push_back(&e);
-  }
-  return out;
-}
-
-std::string report_md(const study::ReproduceResult& r) {
-  std::ostringstream os;
-  os << "# hevctl reproduce: the paper's numbers beside ours\n\n"
-     << "Status: `reproduced` agrees to the paper's printed digits, `differs` does not (the note "
-        "says why), `not-comparable` has no printed value.\n";
-  for (const auto& [name, entries] : sections(r)) {
-    os << "\n## " << name << "\n\n| id | paper | ours | status | note |\n|---|---|---|---|---|\n";
-    for (const study::ReproduceEntry* e : entries) {
-      os << "| " << e->id << " | " << md_cell(with_unit(e->paper, e->unit)) << " | "
-         << md_cell(with_unit(study::format_value(e->ours), e->unit)) << " | "
-         << study::to_string(e->status) << " | " << md_cell(e->note) << " |\n";
-    }
-  }
-  os << "\n## Assumptions\n\n";
-  for (const auto& [key, text] : r.assumptions) os << "- **" << key << "**: " << text << "\n";
-  os << "\nhevctl " << HEVCTL_VERSION_TEXT << "\n";
-  return os.str();
-}
-
-std::string section_csv(const std::vector<const study::ReproduceEntry*>& entries) {
-  std::ostringstream os;
-  os << "id,paper,ours,unit,status,note\n";
-  for (const study::ReproduceEntry* e : entries) {
-    os << e->id << "," << csv_cell(e->paper) << "," << csv_cell(study::format_value(e->ours, 10))
-       << "," << csv_cell(e->unit) << "," << study::to_string(e->status) << "," << csv_cell(e->note)
-       << "\n";
-  }
-  return os.str();
-}
-
 void print_summary(std::ostream& os, const study::ReproduceResult& r) {
   std::map<study::ComparisonStatus, int> counts;
   char buf[512];
@@ -154,8 +90,12 @@ int run_reproduce(const ReproduceCliOptions& o) {
   const std::filesystem::path dir(o.out);
   report::prepare_output_directory(dir);
   report::prepare_output_directory(dir / "tables");
+  if (!o.no_figures) report::prepare_output_directory(dir / "figures");
   study::ReproduceOptions options;
   options.only = o.only;
+  options.threads = o.threads;
+  options.figures = !o.no_figures;
+  if (o.full) options.large_monte_carlo_samples = 10000;
   study::ReproduceResult r;
   try {
     r = study::reproduce(options, [](std::size_t i, std::size_t n, std::string_view name) {
@@ -164,27 +104,48 @@ int run_reproduce(const ReproduceCliOptions& o) {
   } catch (const std::exception& e) {
     throw NumericalFailure(e.what());
   }
+  double figures_s = 0.0;
+  if (!o.no_figures && !r.figures.empty()) {
+    std::cerr << "reproduce: rendering " << r.figures.size() << " figures (gnuplot) ...\n";
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      report::render_figures(r.figures, dir / "figures");
+    } catch (const report::RenderError& e) {
+      throw NumericalFailure(std::string("figures: ") + e.what());
+    }
+    figures_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
   for (const study::StageTiming& t : r.timings) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "reproduce: %-32s %8.3f s\n", t.name.c_str(), t.elapsed_s);
+    std::snprintf(buf, sizeof buf, "reproduce: %-40s %8.3f s\n", t.name.c_str(), t.elapsed_s);
+    std::cerr << buf;
+  }
+  if (!o.no_figures) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "reproduce: %-40s %8.3f s\n", "figures (gnuplot)", figures_s);
     std::cerr << buf;
   }
   const nlohmann::json j = results_json(r);
   nlohmann::json timings = nlohmann::json::array();
   for (const study::StageTiming& t : r.timings)
     timings.push_back({{"stage", t.name}, {"elapsed_s", t.elapsed_s}});
+  if (!o.no_figures) timings.push_back({{"stage", "figures (gnuplot)"}, {"elapsed_s", figures_s}});
+  const bool with_figures = !o.no_figures;
   report::FileBatch batch;
   batch.add(dir / "results.json", j.dump(2) + "\n");
   batch.add(dir / "timings.json", nlohmann::json{{"stages", timings}}.dump(2) + "\n");
-  batch.add(dir / "report.md", report_md(r));
-  for (const auto& [name, entries] : sections(r))
-    batch.add(dir / "tables" / (name + ".csv"), section_csv(entries));
+  batch.add(dir / "report.md", report::reproduce_markdown(r, HEVCTL_VERSION_TEXT, with_figures));
+  batch.add(dir / "report.html", report::reproduce_html(r, HEVCTL_VERSION_TEXT, with_figures));
+  for (const auto& [name, entries] : report::reproduce_sections(r))
+    batch.add(dir / "tables" / (name + ".csv"), report::reproduce_section_csv(entries));
   batch.commit();
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
     print_summary(std::cout, r);
-    std::cout << "report: " << (dir / "report.md").string() << "\n";
+    std::cout << "report: " << (dir / "report.html").string() << " (and report.md, results.json";
+    if (with_figures) std::cout << ", " << r.figures.size() << " figures in figures/";
+    std::cout << ")\n";
   }
   return kExitOk;
 }
@@ -195,14 +156,22 @@ void register_reproduce(CLI::App& app, std::function<int()>& run) {
   auto options = std::make_shared<ReproduceCliOptions>();
   CLI::App* cmd = app.add_subcommand(
       "reproduce",
-      "Regenerate the paper's tables: the paper's value beside ours with a status "
+      "Regenerate the paper's tables and figures: the paper's value beside ours with a status "
       "(reproduced / differs / not-comparable) and the reason where they differ; writes "
-      "results.json, report.md and tables/*.csv under --out");
+      "results.json, report.html, report.md, tables/*.csv and figures/ under --out");
   cmd->add_option("--out", options->out, "output directory (created if needed)")
       ->capture_default_str();
   cmd->add_flag("--json", options->json, "print results.json to stdout instead of the summary");
   cmd->add_option("--only", options->only,
-                  "only the entries whose id starts with this prefix (e.g. table7, hinf.)");
+                  "only the entries and figures whose id starts with this prefix (e.g. table7, "
+                  "hinf., fig13)");
+  cmd->add_flag("--full", options->full,
+                "the Monte Carlo beyond the paper with 10,000 samples instead of 1,000");
+  cmd->add_flag("--no-figures", options->no_figures,
+                "skip the figures (no gnuplot needed): tables, results.json and reports only");
+  cmd->add_option("--threads", options->threads,
+                  "worker threads (0 = all cores; the results do not depend on it)")
+      ->capture_default_str();
   cmd->callback([options, &run] { run = [options] { return run_reproduce(*options); }; });
 }
 

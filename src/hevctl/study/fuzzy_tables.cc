@@ -2,6 +2,7 @@
 #include "hevctl/study/fuzzy_tables.h"
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <sstream>
 #include <utility>
@@ -9,6 +10,7 @@
 #include "hevctl/control/tuning.h"
 #include "hevctl/plant/hev_model.h"
 #include "hevctl/plant/paper_data.h"
+#include "hevctl/robust/parallel.h"
 #include "hevctl/sim/profiles.h"
 
 namespace hevctl::study {
@@ -109,6 +111,37 @@ double ok_or_nan(const sim::ClosedLoopResult& r, double value) {
   return r.status == sim::RunStatus::kOk ? value : kNaN;
 }
 
+constexpr const char* kColumnNames[] = {"lower", "nominal", "upper"};
+
+plant::TableColumn column_of(std::size_t i) {
+  return i == 0 ? plant::TableColumn::kLower
+                : (i == 1 ? plant::TableColumn::kNominal : plant::TableColumn::kUpper);
+}
+
+void table5_rows(std::vector<FuzzyTableRow>& rows, const char* controller, const std::string& key,
+                 const sim::ClosedLoopResult& r) {
+  const std::string note = run_note(r);
+  const std::string step_note =
+      r.step.status == sim::StepMetricsStatus::kOk
+          ? std::string()
+          : std::string(sim::to_string(r.step.status)) + ": " + r.step.message;
+  const struct {
+    const char* index;
+    const char* unit;
+    double value;
+    bool step;
+  } cells[] = {{"IAE", "m", r.integral.iae, false},
+               {"ISE", "m^2/s", r.integral.ise, false},
+               {"OS", "%", r.step.overshoot_pct, true},
+               {"RT", "s", r.step.rise_time, true},
+               {"ST", "s", r.step.settling_time, true}};
+  for (const auto& c : cells) {
+    rows.push_back(row("Table 5", controller, c.index, "nominal", c.unit,
+                       plant::paper_value(key + "." + c.index), ok_or_nan(r, c.value),
+                       c.step && note.empty() ? step_note : note));
+  }
+}
+
 }  // namespace
 
 FuzzyRun run_pid(const plant::Parameters& parameters, const FuzzyScenario& scenario) {
@@ -130,27 +163,7 @@ FuzzyRun run_stf_pid(const plant::Parameters& parameters, const FuzzyScenario& s
 }
 
 std::vector<FuzzyTableRow> fuzzy_table4(const FuzzyScenario& scenario) {
-  const control::FuzzyPidController stf(fuzzy_options(scenario));
-  std::vector<FuzzyTableRow> rows;
-  for (const char* controller : {"PID", "STF-PID"}) {
-    const std::string key = std::string("table4.") + (controller[0] == 'P' ? "PID" : "STF_PID");
-    std::vector<std::pair<std::string, FuzzyRun>> runs;
-    for (const char* column : {"lower", "nominal", "upper"}) {
-      const plant::Parameters p = parameters_of(column);
-      runs.emplace_back(
-          column, controller[0] == 'P' ? run_pid(p, scenario) : run_stf_pid(p, scenario, stf));
-    }
-    for (const char* index : {"IAE", "ISE"}) {
-      for (const auto& entry : runs) {
-        const sim::ClosedLoopResult& r = entry.second.result;
-        const double ours = ok_or_nan(r, index[1] == 'A' ? r.integral.iae : r.integral.ise);
-        rows.push_back(
-            row("Table 4", controller, index, entry.first, index[1] == 'A' ? "m" : "m^2/s",
-                plant::paper_value(key + "." + index + "." + entry.first), ours, run_note(r)));
-      }
-    }
-  }
-  return rows;
+  return fuzzy_table4(fuzzy_column_runs(scenario, 1));
 }
 
 std::vector<FuzzyTableRow> fuzzy_table5(const FuzzyScenario& scenario) {
@@ -160,27 +173,7 @@ std::vector<FuzzyTableRow> fuzzy_table5(const FuzzyScenario& scenario) {
     const bool pid = controller[0] == 'P';
     const std::string key = std::string("table5.") + (pid ? "PID" : "STF_PID");
     const FuzzyRun f = pid ? run_pid(nominal, scenario) : run_stf_pid(nominal, scenario);
-    const sim::ClosedLoopResult& r = f.result;
-    std::string note = run_note(r);
-    const std::string step_note =
-        r.step.status == sim::StepMetricsStatus::kOk
-            ? std::string()
-            : std::string(sim::to_string(r.step.status)) + ": " + r.step.message;
-    const struct {
-      const char* index;
-      const char* unit;
-      double value;
-      bool step;
-    } cells[] = {{"IAE", "m", r.integral.iae, false},
-                 {"ISE", "m^2/s", r.integral.ise, false},
-                 {"OS", "%", r.step.overshoot_pct, true},
-                 {"RT", "s", r.step.rise_time, true},
-                 {"ST", "s", r.step.settling_time, true}};
-    for (const auto& c : cells) {
-      rows.push_back(row("Table 5", controller, c.index, "nominal", c.unit,
-                         plant::paper_value(key + "." + c.index), ok_or_nan(r, c.value),
-                         c.step && note.empty() ? step_note : note));
-    }
+    table5_rows(rows, controller, key, f.result);
   }
   return rows;
 }
@@ -227,6 +220,56 @@ std::vector<ScalingSensitivityRow> fuzzy_scaling_sensitivity(const FuzzyScenario
           samples > 0 ? static_cast<double>(clamped) / static_cast<double>(samples) : kNaN;
       rows.push_back(s);
     }
+  }
+  return rows;
+}
+
+FuzzyColumnRuns fuzzy_column_runs(const FuzzyScenario& scenario, unsigned threads) {
+  // Controllers are built here, on the calling thread, and each worker runs on its own copy.
+  control::FuzzyPidOptions options = scenario.fuzzy;
+  options.pid.sample_period = scenario.sample_period;
+  const control::FuzzyPidController prototype(options);
+  std::vector<control::FuzzyPidController> copies(3, prototype);
+  FuzzyColumnRuns out;
+  out.pid.resize(3);
+  out.stf_pid.resize(3);
+  robust::parallel_for(6, threads, [&](std::size_t k) {
+    const std::size_t column = k % 3;
+    const plant::Parameters p = plant::table1_parameters(column_of(column));
+    if (k < 3) {
+      out.pid[column] = run_pid(p, scenario);
+    } else {
+      out.stf_pid[column] = run_stf_pid(p, scenario, copies[column]);
+    }
+  });
+  return out;
+}
+
+std::vector<FuzzyTableRow> fuzzy_table4(const FuzzyColumnRuns& runs) {
+  std::vector<FuzzyTableRow> rows;
+  for (const char* controller : {"PID", "STF-PID"}) {
+    const std::string key = std::string("table4.") + (controller[0] == 'P' ? "PID" : "STF_PID");
+    const std::vector<FuzzyRun>& column_runs = controller[0] == 'P' ? runs.pid : runs.stf_pid;
+    for (const char* index : {"IAE", "ISE"}) {
+      for (std::size_t c = 0; c < column_runs.size(); ++c) {
+        const char* column = kColumnNames[c];
+        const sim::ClosedLoopResult& r = column_runs[c].result;
+        const double ours = ok_or_nan(r, index[1] == 'A' ? r.integral.iae : r.integral.ise);
+        rows.push_back(row("Table 4", controller, index, column, index[1] == 'A' ? "m" : "m^2/s",
+                           plant::paper_value(key + "." + index + "." + column), ours,
+                           run_note(r)));
+      }
+    }
+  }
+  return rows;
+}
+
+std::vector<FuzzyTableRow> fuzzy_table5(const FuzzyColumnRuns& runs) {
+  std::vector<FuzzyTableRow> rows;
+  for (const char* controller : {"PID", "STF-PID"}) {
+    const bool pid = controller[0] == 'P';
+    const std::string key = std::string("table5.") + (pid ? "PID" : "STF_PID");
+    table5_rows(rows, controller, key, (pid ? runs.pid : runs.stf_pid).at(1).result);
   }
   return rows;
 }

@@ -67,6 +67,19 @@ std::vector<FuzzyTableRow> fuzzy_table4(const FuzzyScenario& scenario = {});
 /// sim::step_metrics on the run's first step window (sim::first_step_window).
 std::vector<FuzzyTableRow> fuzzy_table5(const FuzzyScenario& scenario = {});
 
+/// The runs behind Table 4 (and Table 5, Figs 8–10): the paper's PID and the STF-PID at
+/// Table 1's lower, nominal and upper columns, in that order.
+struct FuzzyColumnRuns {
+  std::vector<FuzzyRun> pid;      ///< lower, nominal, upper
+  std::vector<FuzzyRun> stf_pid;  ///< lower, nominal, upper
+};
+/// The six runs, spread over `threads` workers (0 = all cores; results do not depend on it).
+FuzzyColumnRuns fuzzy_column_runs(const FuzzyScenario& scenario = {}, unsigned threads = 0);
+/// Table 4's rows from the runs (as fuzzy_table4(scenario) computes them).
+std::vector<FuzzyTableRow> fuzzy_table4(const FuzzyColumnRuns& runs);
+/// Table 5's rows from the nominal runs (as fuzzy_table5(scenario) computes them).
+std::vector<FuzzyTableRow> fuzzy_table5(const FuzzyColumnRuns& runs);
+
 /// Figs 8–10 (nominal parameters): the PID run (Fig. 8), the STF-PID run with its gains K′
 /// over time (Fig. 9), both speeds together (Fig. 10).
 struct FuzzyFigures {

@@ -14,6 +14,7 @@
 #include "hevctl/lti/step_info.h"
 #include "hevctl/plant/hev_model.h"
 #include "hevctl/plant/paper_data.h"
+#include "hevctl/robust/parallel.h"
 #include "hevctl/study/comparison.h"
 
 namespace hevctl::study {
@@ -222,6 +223,39 @@ std::vector<MrasFigureRun> fig11_12_sm_mras(const MrasScenario& scenario) {
     }
   }
   return runs;
+}
+
+std::vector<MrasFigureRun> sm_mras_column_runs(const MrasScenario& scenario, unsigned threads) {
+  std::vector<MrasFigureRun> runs(6);
+  robust::parallel_for(6, threads, [&](std::size_t k) {
+    const char* model = k < 3 ? "rm1" : "rm2";
+    const std::size_t column = k % 3;
+    const control::SmMrasOptions options =
+        control::paper_sm_mras_options(model, scenario.loop.sample_period);
+    runs[k] = {model, column_name(kColumns[column]),
+               run_sm_mras(plant::table1_parameters(kColumns[column]), options, scenario)};
+  });
+  return runs;
+}
+
+std::vector<Table6Row> table6_sm_mras(const std::vector<MrasFigureRun>& runs) {
+  std::vector<Table6Row> rows;
+  for (const MrasFigureRun& r : runs) {
+    const std::string key = std::string("table6.") + (r.model == "rm1" ? "RM1" : "RM2");
+    Table6Row row;
+    row.model = r.model;
+    row.column = r.column;
+    row.iaae_paper = plant::paper_value(key + ".IAAE." + r.column);
+    row.isae_paper = plant::paper_value(key + ".ISAE." + r.column);
+    row.iaae = r.run.iaae;
+    row.isae = r.run.isae;
+    row.status = r.run.loop.status;
+    row.message = r.run.loop.message;
+    row.saturated_fraction = r.run.saturated_fraction;
+    row.switching_rate = r.run.switching_rate;
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 }  // namespace hevctl::study

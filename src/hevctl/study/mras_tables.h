@@ -118,4 +118,11 @@ struct MrasFigureRun {
 };
 std::vector<MrasFigureRun> fig11_12_sm_mras(const MrasScenario& scenario = {});
 
+/// The SM-MRAS runs of Table 6 and Figs 11–12 (RM-1 then RM-2, each lower, nominal, upper),
+/// spread over `threads` workers.
+std::vector<MrasFigureRun> sm_mras_column_runs(const MrasScenario& scenario = {},
+                                               unsigned threads = 0);
+/// Table 6's rows from those runs (as table6_sm_mras(scenario) computes them).
+std::vector<Table6Row> table6_sm_mras(const std::vector<MrasFigureRun>& runs);
+
 }  // namespace hevctl::study

@@ -25,12 +25,21 @@
 #include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/monte_carlo.h"
 #include "hevctl/study/mras_tables.h"
+#include "hevctl/study/paper_figures.h"
+#include "hevctl/study/physical_box.h"
+#include "hevctl/study/uncertain_figures.h"
 
 namespace hevctl::study {
 
 namespace {
 
 using Entries = std::vector<ReproduceEntry>;
+
+// What a stage produces.
+struct StageOutput {
+  Entries entries;
+  std::vector<Figure> figures;
+};
 
 // "1.82e+04" -> "1.82e4", "6.82e-05" -> "6.82e-5".
 std::string clean_exponent(std::string s) {
@@ -135,6 +144,18 @@ ReproduceEntry bool_entry(std::string id, bool paper, bool ours, std::string not
   e.status = paper == ours ? ComparisonStatus::kReproduced : ComparisonStatus::kDiffers;
   e.note = std::move(note);
   return e;
+}
+
+void out_range(Entries& out, std::string id, const robust::Statistics& s, std::string unit,
+               std::string note) {
+  ReproduceEntry e;
+  e.id = std::move(id);
+  e.ours = ValueRange{s.min, s.max};
+  e.unit = std::move(unit);
+  e.status = ComparisonStatus::kNotComparable;
+  e.note = std::move(note);
+  if (s.non_finite > 0) e.note += " " + std::to_string(s.non_finite) + " non-finite left out.";
+  out.push_back(std::move(e));
 }
 
 // --- eqs (17), (27), (28) ----------------------------------------------------------------
@@ -253,11 +274,32 @@ void table7_nominal(Entries& out) {
 
 // --- Table 7 uncertain ---------------------------------------------------------------------
 
-void table7_uncertain(Entries& out, const ReproduceOptions& options) {
+void table7_uncertain(StageOutput& stage, const ReproduceOptions& options) {
+  Entries& out = stage.entries;
   MonteCarloOptions mc;
   mc.samples = options.monte_carlo_samples;
   mc.seed = options.monte_carlo_seed;
   mc.threads = options.threads;
+  if (options.figures) {
+    // Figs 13-16: the same samples (same seed, same uniform draws) as the statistics below.
+    const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(801, 0.0, 200.0);
+    const Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(401, -4.0, 4.0).unaryExpr([](double e) {
+      return std::pow(10.0, e);
+    });
+    const UncertainLoopCurves p =
+        uncertain_loop_curves(table7_loops()[0].controller, mc.samples, mc.seed, t, w);
+    const Eigen::VectorXd th = Eigen::VectorXd::LinSpaced(801, 0.0, 20.0);
+    const UncertainLoopCurves h =
+        uncertain_loop_curves(table7_loops()[1].controller, mc.samples, mc.seed, th, w);
+    stage.figures.push_back(
+        uncertain_step_figure(p, "13", "fig13-uncertain-step-p", "the P controller C = 1e-4"));
+    stage.figures.push_back(
+        uncertain_bode_figure(p, "14", "fig14-uncertain-bode-p", "the P controller C = 1e-4"));
+    stage.figures.push_back(uncertain_step_figure(h, "15", "fig15-uncertain-step-hinf",
+                                                  "the H-infinity controller of eq (56)"));
+    stage.figures.push_back(uncertain_bode_figure(h, "16", "fig16-uncertain-bode-hinf",
+                                                  "the H-infinity controller of eq (56)"));
+  }
   for (const Table7Loop& loop : table7_loops()) {
     const LtiMonteCarloResult r = lti_monte_carlo(loop.controller, mc);
     const std::string base = std::string("table7.") + loop.name + ".uncertain.";
@@ -361,7 +403,8 @@ void kharitonov(Entries& out) {
 
 // --- H-infinity ----------------------------------------------------------------------------
 
-void hinf(Entries& out) {
+void hinf(StageOutput& stage, const ReproduceOptions& options) {
+  Entries& out = stage.entries;
   const lti::TransferFunction g = plant::paper_transfer_function("G_N");
   const robust::MixsynWeights w{plant::paper_transfer_function("W1"),
                                 plant::paper_transfer_function("W2"),
@@ -379,6 +422,10 @@ void hinf(Entries& out) {
       std::to_string(r.iterations.size()) +
       ", certificate ||M||inf = " + format_g(r.certificate.closed_loop_norm, 7) + " <= 1/vartheta.";
   out.push_back(number_entry("hinf.vartheta", "0.76563", r.vartheta, "1", trace));
+  if (options.figures) {
+    stage.figures.push_back(hinfopt_trace_figure(r));
+    stage.figures.push_back(fig17_figure(fig17_singular_values()));
+  }
   out.push_back(number_entry("hinf.iteration", printed_number(plant::paper_value("hinf.iteration")),
                              static_cast<double>(r.best_iteration), "1", trace));
   robust::HinfOptions bo;
@@ -471,11 +518,25 @@ void fuzzy_rows(Entries& out, const std::vector<FuzzyTableRow>& rows, bool with_
   }
 }
 
-void table4(Entries& out) { fuzzy_rows(out, fuzzy_table4(), true); }
-void table5(Entries& out) { fuzzy_rows(out, fuzzy_table5(), false); }
+void fuzzy_stage(StageOutput& stage, const ReproduceOptions& options) {
+  const FuzzyColumnRuns runs = fuzzy_column_runs({}, options.threads);
+  fuzzy_rows(stage.entries, fuzzy_table4(runs), true);
+  fuzzy_rows(stage.entries, fuzzy_table5(runs), false);
+  if (options.figures) {
+    stage.figures.push_back(fig8_figure(runs));
+    stage.figures.push_back(fig9_figure(runs));
+    stage.figures.push_back(fig10_figure(runs));
+  }
+}
 
-void table6(Entries& out) {
-  for (const Table6Row& row : table6_sm_mras()) {
+void table6(StageOutput& stage, const ReproduceOptions& options) {
+  Entries& out = stage.entries;
+  const std::vector<MrasFigureRun> runs = sm_mras_column_runs({}, options.threads);
+  if (options.figures) {
+    stage.figures.push_back(fig11_figure(runs));
+    stage.figures.push_back(fig12_figure(runs));
+  }
+  for (const Table6Row& row : table6_sm_mras(runs)) {
     const std::string base = "table6." + std::string(row.model == "rm1" ? "RM1" : "RM2") + ".";
     const bool ok = row.status == sim::RunStatus::kOk;
     std::string note =
@@ -504,43 +565,107 @@ void table6(Entries& out) {
   }
 }
 
+// --- beyond the paper: Monte Carlo at scale, the physical box --------------------------------
+
+void monte_carlo_at_scale(StageOutput& stage, const ReproduceOptions& options) {
+  MonteCarloOptions mc;
+  mc.samples = options.large_monte_carlo_samples;
+  mc.seed = options.monte_carlo_seed;
+  mc.threads = options.threads;
+  for (const Table7Loop& loop : table7_loops()) {
+    const LtiMonteCarloResult r = lti_monte_carlo(loop.controller, mc);
+    const std::string base = std::string("montecarlo.") + loop.name + ".";
+    const std::string what = std::to_string(r.samples.size()) +
+                             " uniform samples of Table 1's box (seed " + std::to_string(mc.seed) +
+                             "), " + std::to_string(r.stable_count) +
+                             " stable; range over the stable ones. Beyond the paper (Table 7 "
+                             "draws 20); `hevctl reproduce --full` draws 10,000.";
+    out_range(stage.entries, base + "OS", r.overshoot_pct, "%", what);
+    out_range(stage.entries, base + "ST", r.settling_time_s, "s", what);
+    out_range(stage.entries, base + "RT", r.rise_time_s, "s", what);
+    out_range(stage.entries, base + "GM", r.gain_margin_db, "dB", what);
+    out_range(stage.entries, base + "PM", r.phase_margin_deg, "deg", what);
+    stage.entries.push_back(
+        number_entry(base + "stable_fraction", "", r.stable_fraction, "1", what));
+    if (options.figures) {
+      const bool p = std::string(loop.name) == "P";
+      stage.figures.push_back(monte_carlo_histogram_figure(
+          r, p ? "mc-histograms-p" : "mc-histograms-hinf",
+          p ? "the P controller C = 1e-4" : "the H-infinity controller of eq (56)"));
+    }
+  }
+}
+
+void physical_box_stage(StageOutput& stage, const ReproduceOptions& options) {
+  PhysicalBoxOptions o;
+  o.search.threads = options.threads;
+  const std::vector<PhysicalBoxResult> cases = paper_physical_box_cases(o);
+  for (const PhysicalBoxResult& c : cases) {
+    std::string key = c.controller_label;
+    for (char& ch : key)
+      if (ch == ':' || ch == '.' || ch == '-') ch = '_';
+    stage.entries.push_back(number_entry(
+        "physical_box." + key + ".worst_abscissa", "", c.worst_spectral_abscissa, "1/s",
+        "Largest closed-loop spectral abscissa of " + c.controller_label +
+            " over Table 1's physical box (J, B from eq 6): every vertex, Sobol' samples, "
+            "compass searches; nominal " +
+            format_g(c.nominal_spectral_abscissa, 5) + " 1/s. " +
+            (c.no_unstable_point_found ? "No unstable point found (a search, not a proof)."
+                                       : "An unstable point exists.")));
+  }
+  if (options.figures) stage.figures.push_back(physical_box_figure(cases));
+}
+
+void fig6c(StageOutput& stage, const ReproduceOptions&) {
+  stage.figures.push_back(fig6c_figure(fig6c_singular_values()));
+}
+
+void fig7(StageOutput& stage, const ReproduceOptions&) {
+  stage.figures.push_back(fig7_figure(fig7_throttle_tracking_run()));
+}
+
 // --- stages --------------------------------------------------------------------------------
 
 struct Stage {
   const char* name;
-  std::vector<std::string> prefixes;  // the ids it produces start with one of these
-  std::function<void(Entries&, const ReproduceOptions&)> run;
+  std::vector<std::string> prefixes;  // the entry and figure ids it produces start with one
+  bool figures_only;                  // skipped when ReproduceOptions::figures is false
+  std::function<void(StageOutput&, const ReproduceOptions&)> run;
 };
+
+// A stage that produces only entries.
+std::function<void(StageOutput&, const ReproduceOptions&)> entries_only(void (*f)(Entries&)) {
+  return [f](StageOutput& s, const ReproduceOptions&) { f(s.entries); };
+}
 
 std::vector<Stage> stages() {
   return {
       {"eq17-28 transfer functions",
        {"eq17.", "eq27.", "eq28."},
-       [](Entries& e, const ReproduceOptions&) { transfer_functions(e); }},
-      {"table3 reference models",
-       {"table3."},
-       [](Entries& e, const ReproduceOptions&) { table3(e); }},
+       false,
+       entries_only(transfer_functions)},
+      {"table3 reference models", {"table3."}, false, entries_only(table3)},
+      {"fig6c singular values", {"fig06c"}, true, fig6c},
+      {"fig7 throttle tracking", {"fig07"}, true, fig7},
       {"table7 nominal",
        {"table7.P.nominal.", "table7.Hinf.nominal."},
-       [](Entries& e, const ReproduceOptions&) { table7_nominal(e); }},
-      {"table7 uncertain (Monte Carlo)",
-       {"table7.P.uncertain.", "table7.Hinf.uncertain."},
-       [](Entries& e, const ReproduceOptions& o) { table7_uncertain(e, o); }},
-      {"kharitonov cases",
-       {"kharitonov."},
-       [](Entries& e, const ReproduceOptions&) { kharitonov(e); }},
-      {"hinf synthesis", {"hinf."}, [](Entries& e, const ReproduceOptions&) { hinf(e); }},
-      {"routh reduction", {"routh."}, [](Entries& e, const ReproduceOptions&) { routh(e); }},
-      {"root locus gain",
-       {"rootlocus."},
-       [](Entries& e, const ReproduceOptions&) { root_locus(e); }},
-      {"table4 STF-PID robustness",
-       {"table4."},
-       [](Entries& e, const ReproduceOptions&) { table4(e); }},
-      {"table5 STF-PID nominal",
-       {"table5."},
-       [](Entries& e, const ReproduceOptions&) { table5(e); }},
-      {"table6 SM-MRAS", {"table6."}, [](Entries& e, const ReproduceOptions&) { table6(e); }},
+       false,
+       entries_only(table7_nominal)},
+      {"table7 uncertain, figs 13-16",
+       {"table7.P.uncertain.", "table7.Hinf.uncertain.", "fig13", "fig14", "fig15", "fig16"},
+       false,
+       table7_uncertain},
+      {"monte carlo at scale", {"montecarlo.", "mc-"}, false, monte_carlo_at_scale},
+      {"physical box worst case", {"physical_box.", "physical-box"}, false, physical_box_stage},
+      {"kharitonov cases", {"kharitonov."}, false, entries_only(kharitonov)},
+      {"hinf synthesis, fig 17", {"hinf.", "hinfopt", "fig17"}, false, hinf},
+      {"routh reduction", {"routh."}, false, entries_only(routh)},
+      {"root locus gain", {"rootlocus."}, false, entries_only(root_locus)},
+      {"tables 4-5, figs 8-10 (PID, STF-PID)",
+       {"table4.", "table5.", "fig08", "fig09", "fig10"},
+       false,
+       fuzzy_stage},
+      {"table6, figs 11-12 (SM-MRAS)", {"table6.", "fig11", "fig12"}, false, table6},
   };
 }
 
@@ -593,21 +718,24 @@ std::vector<std::string> reproduce_stage_names() {
 ReproduceResult reproduce(const ReproduceOptions& options, const ReproduceProgress& progress) {
   std::vector<Stage> run;
   for (Stage& s : stages())
-    if (selected(s, options.only)) run.push_back(std::move(s));
+    if (selected(s, options.only) && (options.figures || !s.figures_only))
+      run.push_back(std::move(s));
   ReproduceResult result;
   for (std::size_t i = 0; i < run.size(); ++i) {
     if (progress) progress(i + 1, run.size(), run[i].name);
     const auto start = std::chrono::steady_clock::now();
-    Entries entries;
+    StageOutput output;
     try {
-      run[i].run(entries, options);
+      run[i].run(output, options);
     } catch (const std::exception& e) {
       throw std::runtime_error("reproduce stage '" + std::string(run[i].name) + "': " + e.what());
     }
     const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
     result.timings.push_back({run[i].name, elapsed.count()});
-    for (ReproduceEntry& e : entries)
+    for (ReproduceEntry& e : output.entries)
       if (starts_with(e.id, options.only)) result.entries.push_back(std::move(e));
+    for (Figure& f : output.figures)
+      if (starts_with(f.id, options.only)) result.figures.push_back(std::move(f));
   }
   result.assumptions = {
       {"parameters",

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "hevctl/study/comparison.h"
+#include "hevctl/study/figure.h"
 
 namespace hevctl::study {
 
@@ -46,7 +47,13 @@ struct ReproduceOptions {
   std::string only;
   std::size_t monte_carlo_samples = 20;  ///< Table 7 "Uncertain" (the paper's 20)
   std::uint64_t monte_carlo_seed = 1;
-  unsigned threads = 0;  ///< for the Monte Carlo; 0 = all cores (results do not depend on it)
+  unsigned threads = 0;  ///< for the Monte Carlo and the nonlinear runs; 0 = all cores
+                         ///< (results do not depend on it)
+  /// The Monte Carlo beyond the paper (histograms, montecarlo.* entries): 1,000 samples by
+  /// default, 10,000 with `hevctl reproduce --full`.
+  std::size_t large_monte_carlo_samples = 1000;
+  /// Build the figures (the stages that produce only figures are skipped when false).
+  bool figures = true;
 };
 
 /// Called before each stage that runs: (1-based index, number of stages to run, stage name).
@@ -60,6 +67,8 @@ struct StageTiming {
 
 struct ReproduceResult {
   std::vector<ReproduceEntry> entries;
+  /// The paper's figures (6c, 7-17) and those of the studies beyond it, in stage order.
+  std::vector<Figure> figures;
   std::vector<StageTiming> timings;
   /// The modelling choices behind the numbers: (key, sentence).
   std::vector<std::pair<std::string, std::string>> assumptions;

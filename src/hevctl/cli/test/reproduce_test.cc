@@ -1,7 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// `hevctl reproduce` end to end, on fast prefixes only (the full run is study_reproduce_test's).
+// `hevctl reproduce` end to end: fast prefixes, and the full run twice (1 and 2 threads) with
+// every output file compared byte for byte and report.html loaded in headless Chromium
+// (Debian chromium, installed by tools/setup-deps.sh), which must report every image loaded.
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -63,6 +69,160 @@ TEST(CliReproduce, JsonGoesToStdoutAndRerunsAreIdentical) {
   const auto b = run("reproduce --json --only hinf --out " + dir.string());
   ASSERT_EQ(b.status, 0) << b.err;
   EXPECT_EQ(read(dir / "results.json"), first);
+  std::filesystem::remove_all(dir);
+}
+
+std::map<std::string, std::string> files_under(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    out[std::filesystem::relative(e.path(), dir).string()] = ss.str();
+  }
+  return out;
+}
+
+// The golden file of results.json (src/hevctl/cli/test/data/results.golden.json): every
+// entry's id, paper, unit and status exactly, and our values to 7 significant digits (4 for the
+// nonlinear simulations of Tables 4-6, whose last digits move with the integrator's
+// tolerance-level details), as in SUNDIALS' answer files. Regenerate after a deliberate change
+// with HEVCTL_UPDATE_GOLDEN=1 and review the diff.
+const std::filesystem::path kGolden =
+    std::filesystem::path(HEVCTL_SOURCE_DIR) / "src/hevctl/cli/test/data/results.golden.json";
+
+nlohmann::json rounded(const nlohmann::json& v, int digits) {
+  if (v.is_number()) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v.get<double>());
+    return nlohmann::json::parse(buf);
+  }
+  if (v.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& x : v) out.push_back(rounded(x, digits));
+    return out;
+  }
+  return v;
+}
+
+int golden_digits(const std::string& id) {
+  for (const char* p : {"table4.", "table5.", "table6."})
+    if (id.rfind(p, 0) == 0) return 4;
+  return 7;
+}
+
+nlohmann::json golden_of(const nlohmann::json& results) {
+  nlohmann::json entries = nlohmann::json::array();
+  for (const auto& e : results["entries"]) {
+    const std::string id = e["id"];
+    entries.push_back({{"id", id},
+                       {"paper", e["paper"]},
+                       {"unit", e["unit"]},
+                       {"status", e["status"]},
+                       {"ours", rounded(e["ours"], golden_digits(id))}});
+  }
+  return {{"entries", entries}};
+}
+
+void expect_matches_golden(const nlohmann::json& results) {
+  const nlohmann::json ours = golden_of(results);
+  if (std::getenv("HEVCTL_UPDATE_GOLDEN") != nullptr) {
+    std::ofstream(kGolden) << ours.dump(1) << "\n";
+    GTEST_SKIP() << "golden file rewritten: " << kGolden;
+  }
+  ASSERT_TRUE(std::filesystem::exists(kGolden)) << kGolden;
+  const nlohmann::json golden = nlohmann::json::parse(read(kGolden));
+  const auto& g = golden["entries"];
+  const auto& o = ours["entries"];
+  ASSERT_EQ(o.size(), g.size()) << "entries added or removed: update the golden file";
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    EXPECT_EQ(o[i], g[i]) << "entry " << i;
+  }
+}
+
+// Loads `html` in headless Chromium and returns the #render-check element's data-loaded and
+// data-total attributes (set by the page's script once every image has loaded or failed).
+std::pair<int, int> images_loaded_in_chromium(const std::filesystem::path& html,
+                                              const std::filesystem::path& profile) {
+  const std::filesystem::path dom = profile / "dom.html";
+  const std::string cmd =
+      "timeout 120 chromium --headless --no-sandbox --disable-gpu --no-first-run "
+      "--allow-file-access-from-files --virtual-time-budget=10000 --user-data-dir=" +
+      profile.string() + " --dump-dom file://" + std::filesystem::absolute(html).string() + " > " +
+      dom.string() + " 2>/dev/null";
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(rc, 0) << cmd;
+  const std::string text = read(dom);
+  std::smatch m;
+  const std::regex re("id=\"render-check\" data-loaded=\"([0-9]+)\" data-total=\"([0-9]+)\"");
+  if (!std::regex_search(text, m, re)) {
+    ADD_FAILURE() << "no #render-check in Chromium's DOM: " << text.substr(0, 400);
+    return {-1, -1};
+  }
+  return {std::stoi(m[1]), std::stoi(m[2])};
+}
+
+TEST(CliReproduce, FullRunIsByteIdenticalForAnyThreadCountAndRendersInChromium) {
+  const std::filesystem::path a = fresh_dir("full_a");
+  const std::filesystem::path b = fresh_dir("full_b");
+  const auto ra = run("reproduce --threads 2 --out " + a.string());
+  ASSERT_EQ(ra.status, 0) << ra.err;
+  EXPECT_NE(ra.out.find("report: " + (a / "report.html").string()), std::string::npos) << ra.out;
+  expect_matches_golden(nlohmann::json::parse(read(a / "results.json")));
+  const auto rb = run("reproduce --threads 1 --out " + b.string());
+  ASSERT_EQ(rb.status, 0) << rb.err;
+  EXPECT_EQ(ra.out.substr(0, ra.out.find("report: ")), rb.out.substr(0, rb.out.find("report: ")));
+  auto fa = files_under(a);
+  auto fb = files_under(b);
+  // Only the wall-clock timings may differ.
+  ASSERT_TRUE(fa.erase("timings.json"));
+  ASSERT_TRUE(fb.erase("timings.json"));
+  ASSERT_EQ(fa.size(), fb.size());
+  int figures = 0;
+  for (const auto& [name, bytes] : fa) {
+    ASSERT_TRUE(fb.count(name)) << name;
+    EXPECT_TRUE(bytes == fb.at(name)) << name << " differs between the runs";
+    figures += name.size() > 4 && name.substr(name.size() - 4) == ".svg";
+  }
+  // Every figure the issue asks for: 6(c), 7-17 and the studies beyond the paper.
+  for (const char* stem :
+       {"fig06c", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13", "fig14", "fig15",
+        "fig16", "fig17", "mc-histograms", "physical-box", "hinfopt"}) {
+    bool found = false;
+    for (const auto& [name, bytes] : fa) found |= name.find("figures/" + std::string(stem)) == 0;
+    EXPECT_TRUE(found) << stem;
+  }
+  EXPECT_GE(figures, 16);
+  for (const auto& [name, bytes] : fa) {
+    if (name.rfind("figures/", 0) == 0 && name.ends_with(".svg")) {
+      const std::string stem = name.substr(0, name.size() - 4);
+      EXPECT_TRUE(fa.count(stem + ".png")) << stem;
+      EXPECT_TRUE(fa.count(stem + ".csv")) << stem;
+    }
+  }
+
+  const std::filesystem::path profile = fresh_dir("chromium");
+  std::filesystem::create_directories(profile);
+  const auto [loaded, total] = images_loaded_in_chromium(a / "report.html", profile);
+  EXPECT_EQ(total, figures);
+  EXPECT_EQ(loaded, total);
+  // The check is real: with one image gone, Chromium reports it missing.
+  std::filesystem::remove(b / "figures" / "fig13-uncertain-step-p.svg");
+  const auto [loaded_b, total_b] = images_loaded_in_chromium(b / "report.html", profile);
+  EXPECT_EQ(total_b, figures);
+  EXPECT_EQ(loaded_b, figures - 1);
+  std::filesystem::remove_all(profile);
+  std::filesystem::remove_all(a);
+  std::filesystem::remove_all(b);
+}
+
+TEST(CliReproduce, NoFiguresNeedsNoGnuplot) {
+  const std::filesystem::path dir = fresh_dir("nofig");
+  const auto r = run("reproduce --no-figures --only fig --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "figures"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "report.html"));
   std::filesystem::remove_all(dir);
 }
 

@@ -97,7 +97,11 @@ TEST(Reproduce, RangeAndVectorStatusesFollowTheirParts) {
   for (const ReproduceEntry& e : full_run().entries) {
     if (const auto* r = std::get_if<ValueRange>(&e.ours)) {
       EXPECT_LE(r->min, r->max) << e.id;
-      EXPECT_EQ(e.paper.front(), '[') << e.id;
+      if (e.paper.empty()) {
+        EXPECT_EQ(e.status, ComparisonStatus::kNotComparable) << e.id;  // montecarlo.*
+      } else {
+        EXPECT_EQ(e.paper.front(), '[') << e.id;
+      }
     }
     if (std::holds_alternative<std::vector<double>>(e.ours) &&
         e.status == ComparisonStatus::kDiffers) {

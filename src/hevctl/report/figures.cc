@@ -1,0 +1,318 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/report/figures.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "hevctl/report/atomic_file.h"
+
+extern char** environ;  // NOLINT(readability-identifier-naming): POSIX's name
+
+namespace hevctl::report {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Okabe-Ito: distinguishable for colour-blind readers; slot 7 is the grey of references.
+constexpr const char* kPalette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                    "#E69F00", "#56B4E9", "#000000", "#7F7F7F"};
+constexpr int kPaletteSize = sizeof kPalette / sizeof kPalette[0];
+
+std::string shortest(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return {buf, r.ptr};
+}
+
+std::string csv_quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+// A gnuplot double-quoted string literal (backslash escapes are processed in these).
+std::string gp_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string series_name(const study::FigureSeries& s, std::size_t index) {
+  return s.label.empty() ? "series " + std::to_string(index + 1) : s.label;
+}
+
+void check(const study::Figure& f) {
+  if (f.panels.empty()) {
+    throw std::invalid_argument("figure '" + f.id + "': no panels");
+  }
+  for (const study::FigurePanel& p : f.panels) {
+    for (const study::FigureSeries& s : p.series) {
+      if (s.x.size() != s.y.size()) {
+        throw std::invalid_argument("figure '" + f.id + "', series '" + s.label +
+                                    "': " + std::to_string(s.x.size()) + " x values but " +
+                                    std::to_string(s.y.size()) + " y values");
+      }
+    }
+  }
+}
+
+bool finite_point(const study::FigureSeries& s, std::size_t i) {
+  return std::isfinite(s.x[i]) && std::isfinite(s.y[i]);
+}
+
+std::string block_name(std::size_t panel, std::size_t series) {
+  return "$p" + std::to_string(panel) + "s" + std::to_string(series);
+}
+
+std::string style_spec(const study::FigureSeries& s, std::size_t index) {
+  const int slot = (s.color >= 0 ? s.color : static_cast<int>(index)) % kPaletteSize;
+  const std::string colour = std::string("lc rgb \"") + kPalette[slot] + "\"";
+  switch (s.style) {
+    case study::SeriesStyle::kLine:
+      return "with lines " + colour + " lw 1.5";
+    case study::SeriesStyle::kDashed:
+      return "with lines " + colour + " lw 1.5 dt 2";
+    case study::SeriesStyle::kPoints:
+      return "with points " + colour + " pt 7 ps 0.7";
+    case study::SeriesStyle::kBoxes:
+      return "with boxes " + colour + " fs solid 0.6 border lc rgb \"#333333\"";
+    case study::SeriesStyle::kSteps:
+      return "with steps " + colour + " lw 1.5";
+  }
+  return "with lines " + colour;
+}
+
+// The plot commands of the figure (terminal and output set by the caller).
+std::string plot_commands(const study::Figure& f) {
+  std::ostringstream os;
+  const std::string title =
+      f.paper_number.empty() ? f.title : "Fig. " + f.paper_number + " - " + f.title;
+  os << "set multiplot layout " << f.panels.size() << ",1 title " << gp_string(title)
+     << " font \",12\"\n";
+  for (std::size_t p = 0; p < f.panels.size(); ++p) {
+    const study::FigurePanel& panel = f.panels[p];
+    os << "set title " << gp_string(panel.title) << "\n"
+       << "set xlabel " << gp_string(panel.xlabel) << "\n"
+       << "set ylabel " << gp_string(panel.ylabel) << "\n";
+    if (panel.log_x) {
+      os << "set logscale x\nset format x \"%g\"\n";
+    } else {
+      os << "unset logscale x\nset format x \"% h\"\n";
+    }
+    if (panel.y_range) {
+      os << "set yrange [" << shortest(panel.y_range->first) << ":"
+         << shortest(panel.y_range->second) << "]\n";
+    } else {
+      os << "set autoscale y\n";
+    }
+    std::vector<std::string> parts;
+    for (std::size_t s = 0; s < panel.series.size(); ++s) {
+      const study::FigureSeries& series = panel.series[s];
+      bool any = false;
+      for (std::size_t i = 0; i < series.x.size() && !any; ++i) any = finite_point(series, i);
+      if (!any) continue;
+      parts.push_back(
+          block_name(p, s) + " using 1:2 " + style_spec(series, s) + " " +
+          (series.label.empty() ? std::string("notitle") : "title " + gp_string(series.label)));
+    }
+    if (parts.empty()) {
+      // Nothing finite to draw: an empty frame with a note rather than a gnuplot error.
+      os << "set label 1 \"no data\" at graph 0.5, graph 0.5 center\n"
+         << "set xrange [0:1]\nset yrange [0:1]\nplot NaN notitle\n"
+         << "unset label 1\nset autoscale x\n";
+      continue;
+    }
+    os << "plot ";
+    for (std::size_t k = 0; k < parts.size(); ++k) os << (k == 0 ? "" : ", \\\n     ") << parts[k];
+    os << "\n";
+  }
+  os << "unset multiplot\n";
+  return os.str();
+}
+
+std::string tail_of_file(const fs::path& path, std::size_t max_chars) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string s = ss.str();
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  if (s.size() > max_chars) s = "..." + s.substr(s.size() - max_chars);
+  for (char& c : s)
+    if (c == '\n') c = ' ';
+  return s;
+}
+
+// Runs `program script` with stdout and stderr to `log`; returns the wait status, or throws
+// RenderError when the program cannot be started.
+int run_program(const std::string& program, const fs::path& script, const fs::path& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  std::string arg0 = program;
+  std::string arg1 = script.string();
+  char* argv[] = {arg0.data(), arg1.data(), nullptr};
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) {
+    throw RenderError("cannot run '" + program + "' (" + std::strerror(rc) +
+                      "): figures need gnuplot (Debian gnuplot-nox, installed by "
+                      "tools/setup-deps.sh); --no-figures skips them");
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR)
+      throw RenderError("waiting for gnuplot: " + std::string(std::strerror(errno)));
+  }
+  return status;
+}
+
+}  // namespace
+
+std::string figure_csv(const study::Figure& figure) {
+  check(figure);
+  std::string out = "panel,series,x,y\n";
+  for (std::size_t p = 0; p < figure.panels.size(); ++p) {
+    const study::FigurePanel& panel = figure.panels[p];
+    for (std::size_t s = 0; s < panel.series.size(); ++s) {
+      const study::FigureSeries& series = panel.series[s];
+      const std::string prefix =
+          std::to_string(p + 1) + "," + csv_quoted(series_name(series, s)) + ",";
+      for (std::size_t i = 0; i < series.x.size(); ++i) {
+        out += prefix;
+        out += shortest(series.x[i]);
+        out += ',';
+        out += shortest(series.y[i]);
+        out += '\n';
+      }
+    }
+  }
+  return out;
+}
+
+std::string gnuplot_script(const study::Figure& figure, const fs::path& svg, const fs::path& png,
+                           const RenderOptions& options) {
+  check(figure);
+  std::ostringstream os;
+  os << "# " << figure.id << ": written by hevctl (report::gnuplot_script)\n";
+  for (std::size_t p = 0; p < figure.panels.size(); ++p) {
+    for (std::size_t s = 0; s < figure.panels[p].series.size(); ++s) {
+      const study::FigureSeries& series = figure.panels[p].series[s];
+      os << block_name(p, s) << " << EOD\n";
+      for (std::size_t i = 0; i < series.x.size(); ++i) {
+        if (!finite_point(series, i)) continue;
+        char buf[80];
+        std::snprintf(buf, sizeof buf, "%.10g %.10g\n", series.x[i], series.y[i]);
+        os << buf;
+      }
+      os << "EOD\n";
+    }
+  }
+  const int height = 60 + options.panel_height * static_cast<int>(figure.panels.size());
+  const std::string plot = plot_commands(figure);
+  os << "reset\nset grid lc rgb \"#dddddd\"\nset key top right opaque box lc rgb \"#bbbbbb\"\n"
+     << "set border lc rgb \"#444444\"\nset mxtics\n";
+  os << "set terminal svg size " << options.width << "," << height
+     << " noenhanced font \"sans,11\" background rgb \"white\"\n"
+     << "set output " << gp_string(svg.string()) << "\n"
+     << plot << "set output\n";
+  if (options.png) {
+    os << "set terminal pngcairo size " << options.width << "," << height
+       << " noenhanced font \"sans,10\" background rgb \"white\"\n"
+       << "set output " << gp_string(png.string()) << "\n"
+       << plot << "set output\n";
+  }
+  os << "undefine $*\n";
+  return os.str();
+}
+
+std::vector<fs::path> render_figures(const std::vector<study::Figure>& figures, const fs::path& dir,
+                                     const RenderOptions& options) {
+  prepare_output_directory(dir);
+  std::vector<fs::path> written;
+  if (figures.empty()) return written;
+  std::string tmpl = (dir / ".hevctl-figures-XXXXXX").string();
+  if (::mkdtemp(tmpl.data()) == nullptr) {
+    throw OutputError("cannot create a temporary directory in '" + dir.string() +
+                      "': " + std::strerror(errno));
+  }
+  const fs::path tmp(tmpl);
+  struct Cleanup {
+    fs::path path;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  } cleanup{tmp};
+
+  std::string script;
+  std::vector<std::string> csv;
+  for (const study::Figure& f : figures) {
+    script += gnuplot_script(f, tmp / (f.id + ".svg"), tmp / (f.id + ".png"), options);
+    csv.push_back(figure_csv(f));
+  }
+  const fs::path script_path = tmp / "figures.gp";
+  const fs::path log_path = tmp / "gnuplot.log";
+  write_file_atomic(script_path, script);
+  const int status = run_program(options.gnuplot, script_path, log_path);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw RenderError("gnuplot failed (" +
+                      (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                         : std::string("killed by a signal")) +
+                      "): " + tail_of_file(log_path, 400));
+  }
+  std::vector<std::string> extensions = {".svg"};
+  if (options.png) extensions.emplace_back(".png");
+  for (const study::Figure& f : figures) {
+    for (const std::string& ext : extensions) {
+      std::error_code ec;
+      const fs::path image = tmp / (f.id + ext);
+      if (!fs::is_regular_file(image, ec) || fs::file_size(image, ec) == 0) {
+        throw RenderError("gnuplot wrote no " + image.filename().string() + ": " +
+                          tail_of_file(log_path, 400));
+      }
+    }
+  }
+  for (std::size_t k = 0; k < figures.size(); ++k) {
+    const study::Figure& f = figures[k];
+    for (const std::string& ext : extensions) {
+      const fs::path target = dir / (f.id + ext);
+      std::error_code ec;
+      fs::rename(tmp / (f.id + ext), target, ec);
+      if (ec) throw OutputError("cannot write '" + target.string() + "': " + ec.message());
+      written.push_back(target);
+    }
+    const fs::path data = dir / (f.id + ".csv");
+    write_file_atomic(data, csv[k]);
+    written.push_back(data);
+  }
+  return written;
+}
+
+}  // namespace hevctl::report

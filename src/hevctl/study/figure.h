@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+// A figure as data: panels of labelled curves, with axis labels (units included) and the
+// paper's figure number. Studies fill these; report renders them (gnuplot, CSV, HTML). Data
+// only: nothing here knows about files or plotting programs.
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace hevctl::study {
+
+enum class SeriesStyle {
+  kLine,    ///< solid line
+  kDashed,  ///< dashed line (references, bounds, weights)
+  kPoints,  ///< markers only
+  kBoxes,   ///< histogram bars centred at x, height y
+  kSteps,   ///< staircase (value held from x_i to x_{i+1})
+};
+
+/// One curve: x[i], y[i] (same length). An empty label keeps it out of the legend (e.g. the
+/// 19 other samples of an uncertain family drawn in one colour).
+struct FigureSeries {
+  std::string label;
+  std::vector<double> x;
+  std::vector<double> y;
+  SeriesStyle style = SeriesStyle::kLine;
+  /// Colour slot (0-based, into report's palette); -1: the series' index in its panel.
+  int color = -1;
+};
+
+/// One set of axes.
+struct FigurePanel {
+  std::string title;   ///< e.g. "(a) RM-1"; may be empty
+  std::string xlabel;  ///< with the unit, e.g. "time t (s)"
+  std::string ylabel;  ///< e.g. "speed V (m/s)"
+  bool log_x = false;
+  std::optional<std::pair<double, double>> y_range;  ///< autoscaled when empty
+  std::vector<FigureSeries> series;
+};
+
+/// A figure: panels stacked vertically.
+struct Figure {
+  /// The file stem: "fig06c-singular-values", "fig13-uncertain-step-p", "mc-histograms-p".
+  std::string id;
+  /// The paper's figure number as printed ("6(c)", "13"); empty for studies beyond the paper.
+  std::string paper_number;
+  std::string title;
+  /// What is drawn and how it was computed (and how it relates to the paper's figure).
+  std::string caption;
+  std::vector<FigurePanel> panels;
+};
+
+}  // namespace hevctl::study

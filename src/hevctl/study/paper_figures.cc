@@ -1,0 +1,472 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/study/paper_figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hevctl/control/fuzzy_pid.h"
+#include "hevctl/control/pid.h"
+#include "hevctl/control/sm_mras.h"
+#include "hevctl/control/tuning.h"
+#include "hevctl/lti/state_space.h"
+#include "hevctl/lti/time_response.h"
+#include "hevctl/plant/hev_model.h"
+#include "hevctl/plant/linearize.h"
+#include "hevctl/plant/paper_data.h"
+#include "hevctl/plant/parameters.h"
+#include "hevctl/robust/parallel.h"
+#include "hevctl/sim/profiles.h"
+
+namespace hevctl::study {
+
+namespace {
+
+constexpr const char* kColumns[] = {"lower", "nominal", "upper"};
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+FigureSeries series(std::string label, std::vector<double> x, std::vector<double> y,
+                    SeriesStyle style = SeriesStyle::kLine, int color = -1) {
+  FigureSeries s;
+  s.label = std::move(label);
+  s.x = std::move(x);
+  s.y = std::move(y);
+  s.style = style;
+  s.color = color;
+  return s;
+}
+
+std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+std::vector<double> scaled(const std::vector<double>& v, double factor) {
+  std::vector<double> out(v);
+  for (double& x : out) x *= factor;
+  return out;
+}
+
+FigurePanel panel(std::string title, std::string xlabel, std::string ylabel) {
+  FigurePanel p;
+  p.title = std::move(title);
+  p.xlabel = std::move(xlabel);
+  p.ylabel = std::move(ylabel);
+  return p;
+}
+
+const char* kTime = "time t (s)";
+const char* kSpeed = "speed V (m/s)";
+
+std::string status_suffix(const sim::ClosedLoopResult& r) {
+  return r.status == sim::RunStatus::kOk ? std::string()
+                                         : " (" + std::string(sim::to_string(r.status)) + ")";
+}
+
+}  // namespace
+
+// --- runs -----------------------------------------------------------------------------------
+
+sim::ClosedLoopResult fig7_throttle_tracking_run() {
+  const plant::Parameters p = plant::nominal_parameters();
+  const plant::HevModel model(p);
+  control::PiTuningSpec spec;
+  spec.sample_period = 1e-3;
+  const control::PiTuning pi = control::tune_throttle_pi(p, spec);
+  if (pi.status != control::TuningStatus::kOk) {
+    throw std::runtime_error("inner PI tuning failed: " + pi.message);
+  }
+  control::PidController inner(control::pi_parameters(pi));
+  sim::ClosedLoopOptions o;
+  o.sample_period = 1e-3;
+  o.t_final = 6.0;
+  o.start = sim::StartMode::kStanding;
+  o.integrator.method = sim::IntegratorMethod::kCvodeBdf;
+  o.integrator.cvode.rtol = 1e-6;
+  o.log_every = 5;
+  return sim::simulate_cascade(model, nullptr, inner, sim::throttle_sine_reference(),
+                               sim::GradeProfile::none(), o);
+}
+
+// --- the paper's figures ----------------------------------------------------------------------
+
+Figure fig6c_figure(const FrequencyFigure& data) {
+  Figure f;
+  f.id = "fig06c-singular-values";
+  f.paper_number = "6(c)";
+  f.title = "Singular values of the nominal and perturbed plants and the inverse weights";
+  f.caption =
+      "sigma_max of G_N (eq 28), G_L (eq 29), G_U (eq 30) and of 1/W1, 1/W3 (eq 55) in dB. "
+      "The sensitivity must lie below 1/W1 and the complementary sensitivity below 1/W3.";
+  FigurePanel p = panel("", "frequency w (rad/s)", "singular value (dB)");
+  p.log_x = true;
+  int color = 0;
+  for (const FrequencySeries& s : data.series) {
+    const bool weight = s.name.rfind("1/", 0) == 0;
+    p.series.push_back(series(s.name, data.omega, s.magnitude_db,
+                              weight ? SeriesStyle::kDashed : SeriesStyle::kLine, color++));
+  }
+  f.panels.push_back(std::move(p));
+  return f;
+}
+
+Figure fig7_figure(const sim::ClosedLoopResult& run) {
+  Figure f;
+  f.id = "fig07-throttle-tracking";
+  f.paper_number = "7";
+  f.title = "Throttle-angle tracking of the inner PI loop" + status_suffix(run);
+  f.caption =
+      "The inner loop alone (PI tuned on the nominal eq 16, phase margin 70 deg, 1-ms "
+      "sampling) tracking hevctl's sinusoidal reference 0.75 + 0.7 sin(pi t - pi/2) rad; the "
+      "paper does not give its sinusoid or its PI gains (docs/paper-notes.md).";
+  const sim::Trajectory& tr = run.trajectory;
+  FigurePanel a = panel("(a) throttle angle", kTime, "throttle angle (rad)");
+  a.series.push_back(series("reference theta_ref", tr.t, tr.theta_ref, SeriesStyle::kDashed, 0));
+  a.series.push_back(series("throttle theta", tr.t, tr.theta, SeriesStyle::kLine, 1));
+  FigurePanel b = panel("(b) armature voltage", kTime, "armature voltage e_a (V)");
+  b.series.push_back(series("e_a", tr.t, tr.e_a, SeriesStyle::kLine, 2));
+  f.panels.push_back(std::move(a));
+  f.panels.push_back(std::move(b));
+  return f;
+}
+
+namespace {
+
+FigurePanel speed_panel(const std::string& title, const std::vector<FuzzyRun>& runs) {
+  FigurePanel p = panel(title, kTime, kSpeed);
+  if (!runs.empty()) {
+    const sim::Trajectory& tr = runs[1].result.trajectory;
+    p.series.push_back(series("reference", tr.t, tr.v_ref, SeriesStyle::kDashed, 7));
+  }
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const sim::Trajectory& tr = runs[i].result.trajectory;
+    p.series.push_back(series(std::string(kColumns[i]) + status_suffix(runs[i].result), tr.t, tr.v,
+                              SeriesStyle::kLine, static_cast<int>(i)));
+  }
+  return p;
+}
+
+const char* kFuzzyScenario =
+    "Nonlinear cascade: the paper's drive profile, constant 10 deg grade, steady start at the "
+    "trim of 20 m/s, inner PI tuned on the nominal throttle, 1-ms sampling, CVODE rtol 1e-6, "
+    "at Table 1's lower, nominal and upper columns.";
+
+}  // namespace
+
+Figure fig8_figure(const FuzzyColumnRuns& runs) {
+  Figure f;
+  f.id = "fig08-pid-speed";
+  f.paper_number = "8";
+  f.title = "Speed response with the paper's PID (Kp 9, Ki 0.1, Kd 0.3)";
+  f.caption = std::string(kFuzzyScenario) + " The numbers are Table 4's PID row.";
+  f.panels.push_back(speed_panel("", runs.pid));
+  FigurePanel th = panel("throttle angle (nominal)", kTime, "throttle angle theta (rad)");
+  const sim::Trajectory& tr = runs.pid[1].result.trajectory;
+  th.series.push_back(series("theta_ref", tr.t, tr.theta_ref, SeriesStyle::kDashed, 0));
+  th.series.push_back(series("theta", tr.t, tr.theta, SeriesStyle::kLine, 1));
+  f.panels.push_back(std::move(th));
+  return f;
+}
+
+Figure fig9_figure(const FuzzyColumnRuns& runs) {
+  Figure f;
+  f.id = "fig09-stf-pid-speed";
+  f.paper_number = "9";
+  f.title = "Speed response with the self-tuning fuzzy PID";
+  f.caption = std::string(kFuzzyScenario) +
+              " Lower panel: the normalized gains K'_p, K'_i, K'_d (eq 32) of the nominal run.";
+  f.panels.push_back(speed_panel("", runs.stf_pid));
+  FigurePanel g = panel("fuzzy gains (nominal)", kTime, "normalized gain K' (1)");
+  const FuzzyRun& n = runs.stf_pid[1];
+  g.series.push_back(series("K'_p", n.t, n.kp_normalized, SeriesStyle::kLine, 0));
+  g.series.push_back(series("K'_i", n.t, n.ki_normalized, SeriesStyle::kLine, 1));
+  g.series.push_back(series("K'_d", n.t, n.kd_normalized, SeriesStyle::kDashed, 2));
+  g.y_range = std::pair{-0.05, 1.05};
+  f.panels.push_back(std::move(g));
+  return f;
+}
+
+Figure fig10_figure(const FuzzyColumnRuns& runs) {
+  Figure f;
+  f.id = "fig10-pid-vs-stf-pid";
+  f.paper_number = "10";
+  f.title = "PID and STF-PID at the nominal parameters";
+  f.caption = std::string(kFuzzyScenario) + " Nominal column only; lower panel: speed error.";
+  const sim::Trajectory& pid = runs.pid[1].result.trajectory;
+  const sim::Trajectory& stf = runs.stf_pid[1].result.trajectory;
+  FigurePanel p = panel("", kTime, kSpeed);
+  p.series.push_back(series("reference", pid.t, pid.v_ref, SeriesStyle::kDashed, 7));
+  p.series.push_back(series("PID", pid.t, pid.v, SeriesStyle::kLine, 0));
+  p.series.push_back(series("STF-PID", stf.t, stf.v, SeriesStyle::kLine, 1));
+  FigurePanel e = panel("", kTime, "speed error v_ref - V (m/s)");
+  std::vector<double> e_pid(pid.t.size());
+  std::vector<double> e_stf(stf.t.size());
+  for (std::size_t i = 0; i < pid.t.size(); ++i) e_pid[i] = pid.v_ref[i] - pid.v[i];
+  for (std::size_t i = 0; i < stf.t.size(); ++i) e_stf[i] = stf.v_ref[i] - stf.v[i];
+  e.series.push_back(series("PID", pid.t, e_pid, SeriesStyle::kLine, 0));
+  e.series.push_back(series("STF-PID", stf.t, e_stf, SeriesStyle::kLine, 1));
+  f.panels.push_back(std::move(p));
+  f.panels.push_back(std::move(e));
+  return f;
+}
+
+namespace {
+
+const char* kMrasScenario =
+    "SM-MRAS (eqs 34-51, k = 2e10, M = 0.01, sign switching) outside the tuned inner PI; the "
+    "paper's drive profile, constant 10 deg grade, steady start, 1-ms sampling, CVODE.";
+
+}  // namespace
+
+Figure fig11_figure(const std::vector<MrasFigureRun>& runs) {
+  Figure f;
+  f.id = "fig11-sm-mras-speed";
+  f.paper_number = "11";
+  f.title = "SM-MRAS speed response for RM-1 and RM-2";
+  f.caption = std::string(kMrasScenario) +
+              " y_m is the reference model's output (Table 3), V the vehicle speed at Table 1's "
+              "lower, nominal and upper columns.";
+  for (const char* model : {"rm1", "rm2"}) {
+    FigurePanel p = panel(std::string(model) == "rm1" ? "(a) RM-1" : "(b) RM-2", kTime, kSpeed);
+    bool first = true;
+    int color = 0;
+    for (const MrasFigureRun& r : runs) {
+      if (r.model != model) continue;
+      const MrasSeries& s = r.run.series;
+      if (first && r.column == "nominal") {
+        p.series.push_back(series("reference r", s.t, s.reference, SeriesStyle::kDashed, 7));
+        p.series.push_back(series("model output y_m", s.t, s.model_output, SeriesStyle::kLine, 6));
+        first = false;
+      }
+      p.series.push_back(series("V, " + r.column + status_suffix(r.run.loop), s.t, s.speed,
+                                SeriesStyle::kLine, color++));
+    }
+    f.panels.push_back(std::move(p));
+  }
+  return f;
+}
+
+Figure fig12_figure(const std::vector<MrasFigureRun>& runs) {
+  Figure f;
+  f.id = "fig12-adaptation-error";
+  f.paper_number = "12";
+  f.title = "Adaptation error y_m - V and road grade";
+  f.caption = std::string(kMrasScenario) +
+              " Nominal parameters. The paper's random grade (variance pi/10 rad^2) is "
+              "available as `hevctl simulate --grade random:SEED`; Tables 4-6 and these runs use "
+              "the constant 10 deg of its Fig. 2.";
+  FigurePanel e = panel("(a) adaptation error", kTime, "y_m - V (m/s)");
+  FigurePanel g = panel("(b) road grade", kTime, "grade beta (deg)");
+  int color = 0;
+  for (const MrasFigureRun& r : runs) {
+    if (r.column != "nominal") continue;
+    const MrasSeries& s = r.run.series;
+    const std::string name = r.model == "rm1" ? "RM-1" : "RM-2";
+    e.series.push_back(series(name, s.t, s.adaptation_error, SeriesStyle::kLine, color));
+    if (color == 0) g.series.push_back(series("beta", s.t, scaled(s.grade, kDegPerRad)));
+    ++color;
+  }
+  f.panels.push_back(std::move(e));
+  f.panels.push_back(std::move(g));
+  return f;
+}
+
+Figure uncertain_step_figure(const UncertainLoopCurves& curves, const std::string& paper_number,
+                             const std::string& id, const std::string& controller_label) {
+  Figure f;
+  f.id = id;
+  f.paper_number = paper_number;
+  f.title = "Step response of the uncertain system with " + controller_label;
+  f.caption = std::to_string(curves.step.size()) +
+              " uniform samples of Table 1's box (seed 1; the samples of Table 7 'Uncertain'), "
+              "plant eq (16) x eq (27) with J, B from eq (6); closed-loop unit step of "
+              "C P/(1 + C P).";
+  FigurePanel p = panel("", kTime, "speed V (m/s per m/s)");
+  const std::vector<double> t = to_vector(curves.t);
+  for (std::size_t i = 0; i < curves.step.size(); ++i) {
+    p.series.push_back(
+        series(i == 0 ? "samples" : "", t, to_vector(curves.step[i]), SeriesStyle::kLine, 0));
+  }
+  f.panels.push_back(std::move(p));
+  return f;
+}
+
+Figure uncertain_bode_figure(const UncertainLoopCurves& curves, const std::string& paper_number,
+                             const std::string& id, const std::string& controller_label) {
+  Figure f;
+  f.id = id;
+  f.paper_number = paper_number;
+  f.title = "Bode plot of the uncertain loop with " + controller_label;
+  f.caption = "Open loop L = C P over the same " + std::to_string(curves.step.size()) +
+              " samples as the step figure (phase unwrapped).";
+  FigurePanel m = panel("(a) magnitude", "frequency w (rad/s)", "|L(jw)| (dB)");
+  FigurePanel ph = panel("(b) phase", "frequency w (rad/s)", "arg L(jw) (deg)");
+  m.log_x = true;
+  ph.log_x = true;
+  const std::vector<double> w = to_vector(curves.omega);
+  for (std::size_t i = 0; i < curves.magnitude_db.size(); ++i) {
+    const std::string label = i == 0 ? "samples" : "";
+    m.series.push_back(series(label, w, to_vector(curves.magnitude_db[i]), SeriesStyle::kLine, 0));
+    ph.series.push_back(series(label, w, to_vector(curves.phase_deg[i]), SeriesStyle::kLine, 0));
+  }
+  f.panels.push_back(std::move(m));
+  f.panels.push_back(std::move(ph));
+  return f;
+}
+
+Figure fig17_figure(const Fig17Data& data) {
+  Figure f;
+  f.id = "fig17-reduced-controllers";
+  f.paper_number = "17";
+  f.title = "Singular values of the original and reduced H-infinity controllers";
+  f.caption =
+      "C56 is eq (56); C_ours our hinfopt controller on eqs (28), (55); C_r2, C_r1, C_r0 the "
+      "Routh-table reductions of eq (56) (Appendix). Lower panel: the loops with G_N.";
+  FigurePanel c = panel("(a) controllers", "frequency w (rad/s)", "singular value (dB)");
+  FigurePanel l = panel("(b) loops G_N C", "frequency w (rad/s)", "singular value (dB)");
+  c.log_x = true;
+  l.log_x = true;
+  int cc = 0;
+  int lc = 0;
+  for (const FrequencySeries& s : data.figure.series) {
+    const bool loop = s.name.rfind("G_N*", 0) == 0;
+    const bool reduced = s.name.find("_r") != std::string::npos;
+    FigurePanel& p = loop ? l : c;
+    int& color = loop ? lc : cc;
+    p.series.push_back(series(s.name, data.figure.omega, s.magnitude_db,
+                              reduced ? SeriesStyle::kDashed : SeriesStyle::kLine, color++));
+  }
+  f.panels.push_back(std::move(c));
+  f.panels.push_back(std::move(l));
+  return f;
+}
+
+// --- beyond the paper -------------------------------------------------------------------------
+
+FigureSeries histogram_series(const std::vector<double>& values, int bins, std::string label) {
+  if (bins < 1) throw std::invalid_argument("histogram_series: bins must be >= 1");
+  std::vector<double> finite;
+  for (double v : values)
+    if (std::isfinite(v)) finite.push_back(v);
+  FigureSeries s;
+  s.label = std::move(label);
+  s.style = SeriesStyle::kBoxes;
+  if (finite.empty()) return s;
+  const auto [lo_it, hi_it] = std::minmax_element(finite.begin(), finite.end());
+  double lo = *lo_it;
+  double hi = *hi_it;
+  if (hi - lo <= 1e-12 * std::max(1.0, std::abs(lo))) {
+    lo -= 0.5;
+    hi += 0.5;
+    bins = 1;
+  }
+  const double width = (hi - lo) / bins;
+  std::vector<double> counts(static_cast<std::size_t>(bins), 0.0);
+  for (double v : finite) {
+    auto k = static_cast<std::size_t>((v - lo) / width);
+    k = std::min(k, counts.size() - 1);
+    counts[k] += 1.0;
+  }
+  for (int k = 0; k < bins; ++k) s.x.push_back(lo + (k + 0.5) * width);
+  s.y = std::move(counts);
+  return s;
+}
+
+Figure monte_carlo_histogram_figure(const LtiMonteCarloResult& result, const std::string& id,
+                                    const std::string& controller_label) {
+  Figure f;
+  f.id = id;
+  f.title = "Monte Carlo over Table 1's box: " + controller_label;
+  f.caption = std::to_string(result.samples.size()) +
+              " uniform samples of Table 1's box (seed 1), " + std::to_string(result.stable_count) +
+              " with a stable loop; histograms over the stable ones (30 bins). Beyond the paper, "
+              "which draws 20 (Table 7).";
+  const struct {
+    const char* title;
+    const char* xlabel;
+    double LoopFigures::*field;
+  } panels[] = {{"(a) overshoot", "overshoot OS (%)", &LoopFigures::overshoot_pct},
+                {"(b) settling time", "settling time ST, 2 % (s)", &LoopFigures::settling_time_s},
+                {"(c) gain margin", "gain margin GM (dB)", &LoopFigures::gain_margin_db},
+                {"(d) phase margin", "phase margin PM (deg)", &LoopFigures::phase_margin_deg}};
+  int color = 0;
+  for (const auto& spec : panels) {
+    std::vector<double> v;
+    v.reserve(result.samples.size());
+    for (const LtiSample& s : result.samples)
+      if (s.figures.stable) v.push_back(s.figures.*spec.field);
+    FigurePanel p = panel(spec.title, spec.xlabel, "samples (count)");
+    FigureSeries h = histogram_series(v, 30, "");
+    h.color = color++;
+    p.series.push_back(std::move(h));
+    f.panels.push_back(std::move(p));
+  }
+  return f;
+}
+
+Figure physical_box_figure(const std::vector<PhysicalBoxResult>& cases) {
+  Figure f;
+  f.id = "physical-box-worst-case";
+  f.title = "Least stable closed loop over the physical parameter box";
+  f.caption =
+      "For each loop: the closed-loop unit-step response at Table 1 nominal and at the point of "
+      "the physical box (J, B derived from eq 6) with the largest closed-loop spectral "
+      "abscissa, found over every vertex, 4096 Sobol' samples and compass searches. Beyond the "
+      "paper, whose Kharitonov analysis bounds the polynomial coefficients instead.";
+  const plant::Parameters nominal = plant::nominal_parameters();
+  const lti::TransferFunction nominal_plant =
+      plant::paper_plant_transfer_function(nominal, plant::derived_lumped_mechanics(nominal));
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(601, 0.0, 300.0);
+  for (const PhysicalBoxResult& c : cases) {
+    char title[160];
+    std::snprintf(title, sizeof title, "%s: worst spectral abscissa %.4g 1/s (nominal %.4g 1/s)",
+                  c.controller_label.c_str(), c.worst_spectral_abscissa,
+                  c.nominal_spectral_abscissa);
+    FigurePanel p = panel(title, kTime, "speed V (m/s per m/s)");
+    const lti::TransferFunction* plants[] = {&nominal_plant, &c.worst_plant};
+    for (int which = 0; which < 2; ++which) {
+      const lti::StateSpace closed =
+          lti::ss(lti::feedback(c.controller * *plants[which], lti::TransferFunction(1.0)));
+      std::vector<double> y(static_cast<std::size_t>(t.size()));
+      for (Eigen::Index k = 0; k < t.size(); ++k)
+        y[static_cast<std::size_t>(k)] = lti::step_value(closed, t(k));
+      p.series.push_back(series(which == 0 ? "nominal" : "worst point", to_vector(t), y,
+                                which == 0 ? SeriesStyle::kDashed : SeriesStyle::kLine, which));
+    }
+    f.panels.push_back(std::move(p));
+  }
+  return f;
+}
+
+Figure hinfopt_trace_figure(const robust::HinfoptResult& result) {
+  Figure f;
+  f.id = "hinfopt-trace";
+  f.title = "hinfopt's bisection on vartheta = 1/gamma";
+  f.caption =
+      "Each iteration of the hinfopt emulation (SB10FD at gamma = 1/vartheta, then the "
+      "closed-loop stability and bounded-real-lemma checks) on eqs (28), (55). The paper "
+      "reports vartheta = 0.76563 at iteration 7 of 9.";
+  FigurePanel p = panel("", "iteration", "vartheta = 1/gamma (1)");
+  FigureSeries ok = series("feasible", {}, {}, SeriesStyle::kPoints, 2);
+  FigureSeries bad = series("infeasible", {}, {}, SeriesStyle::kPoints, 1);
+  FigureSeries all = series("trial", {}, {}, SeriesStyle::kLine, 7);
+  for (const robust::HinfoptIterate& it : result.iterations) {
+    FigureSeries& s = it.feasible ? ok : bad;
+    s.x.push_back(it.iteration);
+    s.y.push_back(it.vartheta);
+    all.x.push_back(it.iteration);
+    all.y.push_back(it.vartheta);
+  }
+  p.series.push_back(std::move(all));
+  p.series.push_back(std::move(ok));
+  p.series.push_back(std::move(bad));
+  f.panels.push_back(std::move(p));
+  return f;
+}
+
+}  // namespace hevctl::study
