@@ -60,8 +60,8 @@ FigurePanel panel(std::string title, std::string xlabel, std::string ylabel) {
   return p;
 }
 
-const char* kTime = "time t (s)";
-const char* kSpeed = "speed V (m/s)";
+constexpr const char* kTime = "time t (s)";
+constexpr const char* kSpeed = "speed V (m/s)";
 
 std::string status_suffix(const sim::ClosedLoopResult& r) {
   return r.status == sim::RunStatus::kOk ? std::string()
@@ -151,7 +151,7 @@ FigurePanel speed_panel(const std::string& title, const std::vector<FuzzyRun>& r
   return p;
 }
 
-const char* kFuzzyScenario =
+constexpr const char* kFuzzyScenario =
     "Nonlinear cascade: the paper's drive profile, constant 10 deg grade, steady start at the "
     "trim of 20 m/s, inner PI tuned on the nominal throttle, 1-ms sampling, CVODE rtol 1e-6, "
     "at Table 1's lower, nominal and upper columns.";
@@ -217,7 +217,7 @@ Figure fig10_figure(const FuzzyColumnRuns& runs) {
 
 namespace {
 
-const char* kMrasScenario =
+constexpr const char* kMrasScenario =
     "SM-MRAS (eqs 34-51, k = 2e10, M = 0.01, sign switching) outside the tuned inner PI; the "
     "paper's drive profile, constant 10 deg grade, steady start, 1-ms sampling, CVODE.";
 

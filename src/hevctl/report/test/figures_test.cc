@@ -44,7 +44,7 @@ study::Figure two_panel_figure() {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir =
+  fs::path dir =
       fs::temp_directory_path() / ("hevctl_figures_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir;
