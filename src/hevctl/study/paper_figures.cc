@@ -251,27 +251,52 @@ Figure fig11_figure(const std::vector<MrasFigureRun>& runs) {
   return f;
 }
 
-Figure fig12_figure(const std::vector<MrasFigureRun>& runs) {
+std::vector<MrasFigureRun> fig12_random_grade_runs(std::uint64_t seed, unsigned threads) {
+  MrasScenario scenario;
+  scenario.grade = sim::GradeProfile::random(seed);
+  std::vector<MrasFigureRun> runs(2);
+  robust::parallel_for(2, threads, [&](std::size_t k) {
+    const char* model = k == 0 ? "rm1" : "rm2";
+    runs[k] = {
+        model, "nominal",
+        run_sm_mras(plant::nominal_parameters(),
+                    control::paper_sm_mras_options(model, scenario.loop.sample_period), scenario)};
+  });
+  return runs;
+}
+
+Figure fig12_figure(const std::vector<MrasFigureRun>& runs,
+                    const std::vector<MrasFigureRun>& random_grade_runs) {
   Figure f;
   f.id = "fig12-adaptation-error";
   f.paper_number = "12";
   f.title = "Adaptation error y_m - V and road grade";
   f.caption = std::string(kMrasScenario) +
-              " Nominal parameters. The paper's random grade (variance pi/10 rad^2) is "
-              "available as `hevctl simulate --grade random:SEED`; Tables 4-6 and these runs use "
-              "the constant 10 deg of its Fig. 2.";
-  FigurePanel e = panel("(a) adaptation error", kTime, "y_m - V (m/s)");
-  FigurePanel g = panel("(b) road grade", kTime, "grade beta (deg)");
+              " Nominal parameters. (a) under the constant 10 deg grade of Tables 4-6; (b) under "
+              "the paper's random grade (variance pi/10 rad^2, clipped to Table 1's +-30 deg, "
+              "seed 1; its spectrum is hevctl's choice, sim/profiles.h), shown in (c).";
+  FigurePanel e = panel("(a) adaptation error, constant 10 deg grade", kTime, "y_m - V (m/s)");
+  FigurePanel er = panel("(b) adaptation error, random grade", kTime, "y_m - V (m/s)");
+  FigurePanel g = panel("(c) random road grade", kTime, "grade beta (deg)");
   int color = 0;
   for (const MrasFigureRun& r : runs) {
     if (r.column != "nominal") continue;
     const MrasSeries& s = r.run.series;
     const std::string name = r.model == "rm1" ? "RM-1" : "RM-2";
-    e.series.push_back(series(name, s.t, s.adaptation_error, SeriesStyle::kLine, color));
+    e.series.push_back(series(name + status_suffix(r.run.loop), s.t, s.adaptation_error,
+                              SeriesStyle::kLine, color++));
+  }
+  color = 0;
+  for (const MrasFigureRun& r : random_grade_runs) {
+    const MrasSeries& s = r.run.series;
+    const std::string name = r.model == "rm1" ? "RM-1" : "RM-2";
+    er.series.push_back(series(name + status_suffix(r.run.loop), s.t, s.adaptation_error,
+                               SeriesStyle::kLine, color));
     if (color == 0) g.series.push_back(series("beta", s.t, scaled(s.grade, kDegPerRad)));
     ++color;
   }
   f.panels.push_back(std::move(e));
+  f.panels.push_back(std::move(er));
   f.panels.push_back(std::move(g));
   return f;
 }

@@ -5,6 +5,7 @@
 // data built from the studies' results. Every builder is a pure function of its input, so
 // `hevctl reproduce` builds each figure from the very runs its tables come from.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,14 @@ Figure fig8_figure(const FuzzyColumnRuns& runs);
 Figure fig9_figure(const FuzzyColumnRuns& runs);
 Figure fig10_figure(const FuzzyColumnRuns& runs);
 Figure fig11_figure(const std::vector<MrasFigureRun>& runs);
-Figure fig12_figure(const std::vector<MrasFigureRun>& runs);
+/// `runs` as for Fig. 11; `random_grade_runs`: RM-1 and RM-2 at nominal under the paper's
+/// random grade (fig12_random_grade_runs).
+Figure fig12_figure(const std::vector<MrasFigureRun>& runs,
+                    const std::vector<MrasFigureRun>& random_grade_runs);
+/// Fig. 12's second experiment: SM-MRAS with RM-1 and RM-2 on Table 1's nominal parameters
+/// under the paper's random grade (sim::GradeProfile::random(seed), variance pi/10 rad^2,
+/// clipped to +-30 deg), otherwise as MrasScenario; over `threads` workers.
+std::vector<MrasFigureRun> fig12_random_grade_runs(std::uint64_t seed = 1, unsigned threads = 0);
 /// Figs 13/15 (step) or 14/16 (Bode) of the uncertain family under `controller_label`.
 Figure uncertain_step_figure(const UncertainLoopCurves& curves, const std::string& paper_number,
                              const std::string& id, const std::string& controller_label);

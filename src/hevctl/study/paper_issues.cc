@@ -56,8 +56,10 @@ const std::vector<PaperIssue>& paper_known_issues() {
        "hevctl tracks 0.75 + 0.7 sin(pi t - pi/2) rad with the PI tuned for a 70 deg phase "
        "margin on eq (16)."},
       {"fig12-adaptation-error", "The random grade's spectrum is not given",
-       "The paper says only 'variance pi/10 rad'; hevctl's band-limited, clipped random grade is "
-       "documented in sim/profiles.h and used by `hevctl simulate --grade random:SEED`."},
+       "The paper says only 'variance pi/10 rad'; hevctl's band-limited (Gauss-Markov, "
+       "correlation time 2 s), clipped random grade is documented in sim/profiles.h and used by "
+       "Fig. 12 (b) and `hevctl simulate --grade random:SEED`; Tables 4-6 use the constant "
+       "10 deg of Fig. 2."},
   };
   return kIssues;
 }

@@ -534,7 +534,7 @@ void table6(StageOutput& stage, const ReproduceOptions& options) {
   const std::vector<MrasFigureRun> runs = sm_mras_column_runs({}, options.threads);
   if (options.figures) {
     stage.figures.push_back(fig11_figure(runs));
-    stage.figures.push_back(fig12_figure(runs));
+    stage.figures.push_back(fig12_figure(runs, fig12_random_grade_runs(1, options.threads)));
   }
   for (const Table6Row& row : table6_sm_mras(runs)) {
     const std::string base = "table6." + std::string(row.model == "rm1" ? "RM1" : "RM2") + ".";
