@@ -1,21 +1,24 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Runs clang-tidy (checks and options: .clang-tidy) on hevctl's own .cc files, in parallel.
-#   tools/run-clang-tidy.sh [-p BUILD_DIR] [-j JOBS] [FILE.cc ...]
+#   tools/run-clang-tidy.sh [-p BUILD_DIR] [-j JOBS] [-T] [FILE.cc ...]
 # BUILD_DIR (default build/) must hold compile_commands.json: configure first, e.g.
 # `cmake --preset default`. Without FILEs, every .cc under src/ and bench/ that the
-# compilation database lists (generated sources in the build directory are skipped).
+# compilation database lists (generated sources in the build directory are skipped);
+# -T leaves out the tests (src/hevctl/*/test/, about 45 % of the files and of the time).
 # Exit status 0 when clean, 1 when clang-tidy reported an error (every enabled check is one).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$root/build"
 jobs=2
-while getopts "p:j:h" opt; do
+skip_tests=0
+while getopts "p:j:Th" opt; do
   case "$opt" in
     p) build_dir="$(cd "$OPTARG" && pwd)" ;;
     j) jobs="$OPTARG" ;;
-    *) sed -n '3,8p' "${BASH_SOURCE[0]}"; exit 2 ;;
+    T) skip_tests=1 ;;
+    *) sed -n '3,9p' "${BASH_SOURCE[0]}"; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -33,6 +36,9 @@ else
   # anything generated into a build directory.
   mapfile -t files < <(grep -o '"file": *"[^"]*"' "$db" | sed 's/.*"file": *"\(.*\)"/\1/' |
     grep -E "^$root/(src|bench)/.*\.cc$" | sort -u)
+  if ((skip_tests == 1)); then
+    mapfile -t files < <(printf '%s\n' "${files[@]}" | grep -v -E "^$root/src/.*/test/")
+  fi
 fi
 ((${#files[@]} > 0)) || { echo "run-clang-tidy: no files to check" >&2; exit 2; }
 

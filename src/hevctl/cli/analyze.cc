@@ -189,6 +189,11 @@ int run_analyze(const AnalyzeOptions& o) {
     throw NumericalFailure("the closed loop is unstable (closed-loop poles " +
                            poles_text(sorted(a.closed_loop_poles)) + ")");
   }
+  // A stable loop whose step response does not settle within any horizon step_info tries
+  // (poles practically on the imaginary axis) has no step characteristics to report.
+  if (a.step.status == lti::StepStatus::kNotSettled) {
+    throw NumericalFailure("step response: " + a.step.message);
+  }
   if (!a.hinf_s.ok || !a.hinf_t.ok) {
     throw NumericalFailure("H-inf norm computation failed: " + a.hinf_s.message + " " +
                            a.hinf_t.message);

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -229,7 +230,12 @@ int run_lti(const MonteCarloCliOptions& o, const lti::TransferFunction& controll
   return kExitOk;
 }
 
-int run_nonlinear(const MonteCarloCliOptions& o, const study::MonteCarloOptions& mc) {
+study::NonlinearOptions nonlinear_options(const MonteCarloCliOptions& o) {
+  if (!(std::abs(o.grade_deg) < 90.0)) {
+    std::ostringstream msg;
+    msg << "--grade " << o.grade_deg << ": a grade must lie strictly between -90 and 90 degrees";
+    throw std::invalid_argument(msg.str());
+  }
   study::NonlinearOptions nl;
   nl.grade_deg = o.grade_deg;
   if (o.integrator == "rk4") {
@@ -239,6 +245,11 @@ int run_nonlinear(const MonteCarloCliOptions& o, const study::MonteCarloOptions&
   } else {
     throw std::invalid_argument("--integrator '" + o.integrator + "': expected rk4 or cvode");
   }
+  return nl;
+}
+
+int run_nonlinear(const MonteCarloCliOptions& o, const study::MonteCarloOptions& mc,
+                  const study::NonlinearOptions& nl) {
   const study::NonlinearMonteCarloResult r = study::nonlinear_monte_carlo(mc, nl);
   if (!o.out.empty()) {
     report::FileBatch batch;
@@ -291,6 +302,7 @@ int run_worst_case(const MonteCarloCliOptions& o, const lti::TransferFunction& c
   po.search.threads = o.threads;
   const std::optional<std::uint64_t> seed = unsigned_number(o.seed);
   po.search.seed = *seed;
+  if (!o.out.empty()) report::prepare_output_directory(o.out);
   const study::PhysicalBoxResult r = study::physical_box_search(controller, o.controller, po);
   const study::IntervalPlantVerdict kharitonov = study::verdict_on_paper_interval_plant(controller);
   if (!o.out.empty()) {
@@ -365,18 +377,22 @@ int run_montecarlo(const MonteCarloCliOptions& o) {
   if (!seed) {
     throw std::invalid_argument("--seed '" + o.seed + "': expected a non-negative integer");
   }
-  if (!o.out.empty()) report::prepare_output_directory(o.out);
   if (o.worst_case) return run_worst_case(o, controller);
+  if (o.mode != "lti" && o.mode != "nonlinear") {
+    throw std::invalid_argument("--mode '" + o.mode + "': expected lti or nonlinear");
+  }
   study::MonteCarloOptions mc;
   mc.samples = positive_count(o.samples, "--samples");
   mc.seed = *seed;
   mc.threads = o.threads;
   mc.scheme = robust::sampling_scheme_from_string(o.sampling);
+  const std::optional<study::NonlinearOptions> nl =
+      o.mode == "nonlinear" ? std::optional(nonlinear_options(o)) : std::nullopt;
+  // Every option is valid by now: only then does --out come into existence.
+  if (!o.out.empty()) report::prepare_output_directory(o.out);
   Progress progress(o.progress || ::isatty(STDERR_FILENO) == 1);
   mc.progress = progress.callback();
-  if (o.mode == "lti") return run_lti(o, controller, mc);
-  if (o.mode == "nonlinear") return run_nonlinear(o, mc);
-  throw std::invalid_argument("--mode '" + o.mode + "': expected lti or nonlinear");
+  return nl ? run_nonlinear(o, mc, *nl) : run_lti(o, controller, mc);
 }
 
 }  // namespace

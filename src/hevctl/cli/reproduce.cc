@@ -151,6 +151,11 @@ void print_summary(std::ostream& os, const study::ReproduceResult& r) {
 }
 
 int run_reproduce(const ReproduceCliOptions& o) {
+  try {
+    study::check_reproduce_selection(o.only);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--only: ") + e.what());
+  }
   const std::filesystem::path dir(o.out);
   report::prepare_output_directory(dir);
   report::prepare_output_directory(dir / "tables");

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `hevctl simulate`: one nonlinear closed-loop run of the paper's cascade (Fig. 3).
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -140,6 +141,16 @@ void apply_config(SimulateOptions& o, const CLI::App& cmd) {
   }
 }
 
+// An option's value as the user may have typed it (%g: "1e-06", "nan", "inf"), for messages.
+std::string as_typed(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+// A number for the summary: "undefined" for NaN, never "nan".
+std::string fmt(double x) { return std::isnan(x) ? "undefined" : as_typed(x); }
+
 double parse_number(std::string_view text, std::string_view what) {
   const std::optional<double> x = finite_number(text);
   if (!x) {
@@ -212,19 +223,28 @@ int run_simulate(const SimulateOptions& o) {
         "realization; " +
         o.controller + " runs sampled");
   }
+  if (o.realization != "sampled" && o.realization != "continuous") {
+    throw std::invalid_argument("--realization '" + o.realization +
+                                "': expected sampled or continuous");
+  }
   if (o.solver != "cvode" && o.solver != "rk4") {
     throw std::invalid_argument("--solver '" + o.solver + "': expected cvode or rk4");
   }
   if (!(o.rtol > 0.0 && o.rtol < 1.0)) {
-    throw std::invalid_argument("--rtol " + std::to_string(o.rtol) + ": expected 0 < rtol < 1");
+    throw std::invalid_argument("--rtol " + as_typed(o.rtol) + ": expected 0 < rtol < 1");
   }
   if (!(o.sample_period > 0.0 && o.sample_period <= 0.1)) {
-    throw std::invalid_argument("--sample-period " + std::to_string(o.sample_period) +
+    throw std::invalid_argument("--sample-period " + as_typed(o.sample_period) +
                                 ": expected 0 < h <= 0.1 s");
   }
   if (!(o.t_final > 0.0 && o.t_final <= 1e5)) {
-    throw std::invalid_argument("--t-final " + std::to_string(o.t_final) +
+    throw std::invalid_argument("--t-final " + as_typed(o.t_final) +
                                 ": expected 0 < t_final <= 1e5 s");
+  }
+  if (!(o.rk4_step >= 0.0 && o.rk4_step <= o.sample_period)) {
+    throw std::invalid_argument("--rk4-step " + as_typed(o.rk4_step) +
+                                ": expected 0 <= h <= the sample period " +
+                                as_typed(o.sample_period) + " s (0: a quarter of it)");
   }
   const plant::Parameters params = plant::parameters_from_spec(o.params);
   plant::HevOptions model_options;
@@ -232,7 +252,6 @@ int run_simulate(const SimulateOptions& o) {
   const sim::ReferenceProfile profile = profile_from_spec(o.profile);
   const sim::GradeProfile grade = grade_from_spec(o.grade, o.t_final);
   const bool throttle_only = o.profile == "throttle-sine";
-  if (!o.out.empty()) report::prepare_output_directory(o.out);
 
   const plant::HevModel model(params, model_options);
   control::PiTuningSpec spec;
@@ -299,16 +318,14 @@ int run_simulate(const SimulateOptions& o) {
   // contact mode is near 1270 rad/s): a quarter period keeps IAE within ~0.1 % of CVODE.
   loop.integrator.rk4.step = o.rk4_step > 0.0 ? o.rk4_step : o.sample_period / 4.0;
   loop.log_every = std::max(1, static_cast<int>(std::lround(0.01 / o.sample_period)));
-  if (o.realization != "sampled" && o.realization != "continuous") {
-    throw std::invalid_argument("--realization '" + o.realization +
-                                "': expected sampled or continuous");
-  }
   if (o.controller == "sm-mras") {
     loop.on_sample = [&adaptation](double t, std::span<const double>,
                                    const control::Controller* c) {
       if (c != nullptr) adaptation.add(t, c->diagnostics().adaptation_error);
     };
   }
+  // Every option is valid by now: only then does --out come into existence.
+  if (!o.out.empty()) report::prepare_output_directory(o.out);
   const sim::ClosedLoopResult r =
       o.realization == "sampled"
           ? sim::simulate_cascade(model, throttle_only ? nullptr : &outer_ref, inner, profile,
@@ -366,13 +383,27 @@ int run_simulate(const SimulateOptions& o) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "status            " << j["status"].get<std::string>() << "\n"
-              << "IAE               " << r.integral.iae << " m\n"
-              << "ISE               " << r.integral.ise << " m^2/s\n"
-              << "ITAE              " << r.integral.itae << " m s\n"
-              << "final error       " << r.final_error << " m/s\n"
-              << "solver            " << o.solver << ", " << r.counters.steps << " steps, "
-              << r.counters.rhs_evals << " rhs evaluations, " << r.elapsed_s << " s\n";
+              << "IAE               " << fmt(r.integral.iae) << " m\n"
+              << "ISE               " << fmt(r.integral.ise) << " m^2/s\n"
+              << "ITAE              " << fmt(r.integral.itae) << " m s\n"
+              << "final error       " << fmt(r.final_error) << " m/s\n";
+    // A run that could not start has no step to describe.
+    if (r.status != sim::RunStatus::kInfeasibleStart) {
+      std::cout << "first step        ";
+      if (r.step.status == sim::StepMetricsStatus::kOk) {
+        std::cout << "overshoot " << fmt(r.step.overshoot_pct) << " %, rise "
+                  << fmt(r.step.rise_time) << " s, settling " << fmt(r.step.settling_time)
+                  << " s\n";
+      } else {
+        std::cout << sim::to_string(r.step.status)
+                  << (r.step.message.empty() ? "" : ": " + r.step.message) << "\n";
+      }
+    }
+    std::cout << "solver            " << o.solver << ", " << r.counters.steps << " steps, "
+              << r.counters.rhs_evals << " rhs evaluations, " << fmt(r.elapsed_s) << " s\n";
   }
+  // The step metrics' status is reported, not failed on: the paper's own scenario does not
+  // settle in the 2 % band within its first step's window (6-12 s) with any of the controllers.
   if (r.status != sim::RunStatus::kOk) throw NumericalFailure(r.message);
   return kExitOk;
 }

@@ -23,9 +23,10 @@
 // - An implicit product right after a divisor is rejected as ambiguous: "1/2s" could mean
 //   (1/2)s (the left-associative reading) or 1/(2s) (what is usually meant), and likewise
 //   "10/(s+1)(s+2)". Write the divisor in parentheses or use '*'.
-// - Exponents are integer literals 0..64; x^0 = 1 for every x (also 0^0). "s^2^3" is rejected.
+// - Exponents are integer literals 0..1024; x^0 = 1 for every x (also 0^0). "s^2^3" is rejected.
 // - The degree of any intermediate polynomial is limited to 1024 and parentheses/unary signs
-//   to 200 levels, so that no input can exhaust time or stack.
+//   to 200 levels, so that no input can exhaust time or stack. The exponent limit is the degree
+//   limit, so that to_string() of anything parse() accepts (up to s^1024) parses again.
 // - A coefficient that overflows to inf/NaN, a number outside the double range, a product whose
 //   leading coefficient underflows to zero (which would silently lower its degree), and division
 //   by an identically zero divisor ("1/0", "1/(s-s)") are errors at the operator or operand
@@ -43,6 +44,7 @@
 #include <string_view>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 #include "hevctl/lti/polynomial.h"
 #include "hevctl/lti/transfer_function.h"
@@ -50,8 +52,8 @@
 namespace hevctl::lti {
 namespace {
 
-constexpr int kMaxExponent = 64;
 constexpr int kMaxDegree = 1024;
+constexpr int kMaxExponent = kMaxDegree;
 constexpr int kMaxDepth = 200;
 
 struct Rational {
@@ -478,8 +480,16 @@ class Parser {
         const std::size_t caret = tok_.begin;
         advance();
         const int n = exponent();
-        r = Rational{Polynomial::constant(1.0), Polynomial::constant(1.0)};
-        for (int k = 0; k < n; ++k) r = multiply(r, base, caret);
+        if (base.num == Polynomial{1.0, 0.0} && base.den == Polynomial::constant(1.0)) {
+          // s^n directly, in O(n): to_string() writes every term as c s^k, and reading a
+          // degree-1024 polynomial back must not cost O(n^3).
+          std::vector<double> c(static_cast<std::size_t>(n) + 1, 0.0);
+          c.front() = 1.0;
+          r = Rational{Polynomial(std::move(c)), base.den};
+        } else {
+          r = Rational{Polynomial::constant(1.0), Polynomial::constant(1.0)};
+          for (int k = 0; k < n; ++k) r = multiply(r, base, caret);
+        }
         if (tok_.kind == Kind::kCaret) {
           fail(tok_.begin, "chained '^'", "group with parentheses, as in (s^2)^3");
         }
@@ -508,7 +518,7 @@ class Parser {
     const std::size_t first = std::min(digits.find_first_not_of('0'), digits.size());
     const std::string significant = digits.substr(first);
     const int n = significant.empty()      ? 0
-                  : significant.size() > 3 ? kMaxExponent + 1
+                  : significant.size() > 4 ? kMaxExponent + 1
                                            : std::stoi(significant);
     if (n > kMaxExponent) {
       fail(t.begin, "the exponent " + digits + " is too large", hint);

@@ -590,7 +590,19 @@ std::vector<std::string> reproduce_stage_names() {
   return names;
 }
 
+void check_reproduce_selection(std::string_view only) {
+  const std::vector<Stage> all = stages();
+  if (std::any_of(all.begin(), all.end(), [&](const Stage& s) { return selected(s, only); })) {
+    return;
+  }
+  std::vector<std::string> prefixes;
+  for (const Stage& s : all) prefixes.insert(prefixes.end(), s.prefixes.begin(), s.prefixes.end());
+  throw std::invalid_argument("no entry id starts with '" + std::string(only) +
+                              "'; the ids start with " + join(prefixes));
+}
+
 ReproduceResult reproduce(const ReproduceOptions& options, const ReproduceProgress& progress) {
+  check_reproduce_selection(options.only);
   std::vector<Stage> run;
   for (Stage& s : stages())
     if (selected(s, options.only)) run.push_back(std::move(s));

@@ -68,8 +68,14 @@ struct ReproduceResult {
 /// The stage names in run order ("eq17-28 transfer functions", "table7 nominal", ...).
 std::vector<std::string> reproduce_stage_names();
 
-/// Runs the stages selected by options.only, in order. A stage whose study throws makes this
-/// throw std::runtime_error naming the stage and the study's message.
+/// Throws std::invalid_argument quoting `only` and the stages' id prefixes ("eq17.",
+/// "table7.", ...) when a non-empty `only` selects no stage: a stage is selected when `only` is
+/// a prefix of one of its id prefixes or starts with one.
+void check_reproduce_selection(std::string_view only);
+
+/// Runs the stages selected by options.only, in order (check_reproduce_selection first). A stage
+/// whose study throws makes this throw std::runtime_error naming the stage and the study's
+/// message.
 ReproduceResult reproduce(const ReproduceOptions& options, const ReproduceProgress& progress = {});
 
 /// reproduce(options, progress).entries.

@@ -32,10 +32,10 @@ namespace plant = hevctl::plant;
 // 5e5 -> 1, 770.2 -> 4).
 int printed_digits(double printed) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.15g", std::abs(printed));
+  std::snprintf(buf, sizeof buf, "%.15g", std::fabs(printed));
   std::string mantissa(buf);
   const auto e = mantissa.find('e');
-  if (e != std::string::npos) mantissa = mantissa.substr(0, e);
+  if (e != std::string::npos) mantissa.resize(e);
   std::string digits;
   for (char ch : mantissa) {
     if (ch >= '0' && ch <= '9') digits += ch;

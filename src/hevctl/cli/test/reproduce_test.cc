@@ -66,11 +66,16 @@ TEST(CliReproduce, JsonGoesToStdoutAndRerunsAreIdentical) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(CliReproduce, UnknownPrefixGivesAnEmptyResult) {
+// A prefix that selects nothing is a typo, not an empty report: bad input (DESIGN.md), before
+// --out is created.
+TEST(CliReproduce, UnknownPrefixIsBadInputInOneLine) {
   const std::filesystem::path dir = fresh_dir("none");
   const auto r = run("reproduce --json --only no-such-id --out " + dir.string());
-  ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_TRUE(nlohmann::json::parse(r.out)["entries"].empty());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("'no-such-id'"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir));
   std::filesystem::remove_all(dir);
 }
 

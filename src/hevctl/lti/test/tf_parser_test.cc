@@ -214,7 +214,7 @@ const std::vector<ErrorCase> kErrorCases = {
     {"s^1.5", 3, "the exponent '1.5' is not a non-negative integer"},
     {"s^2.0", 3, "not a non-negative integer"},
     {"s^1e1", 3, "not a non-negative integer"},
-    {"s^65", 3, "the exponent 65 is too large"},
+    {"s^1025", 3, "the exponent 1025 is too large"},
     {"s^99999999999999999999999", 3, "too large"},
     {"s^", 3, "expected an integer exponent after '^', found the end of the input"},
     {"s^s", 3, "found 's'"},
@@ -309,6 +309,18 @@ TEST(TfParserTest, RoundTripExact) {
     EXPECT_EQ(back.num().coefficients(), g.num().coefficients());
     EXPECT_EQ(back.den().coefficients(), g.den().coefficients());
   }
+}
+
+// Products may reach degree 1024 (tf_parser.cc), and to_string() writes such a degree as one
+// power: the exponent limit is the degree limit, so the text parses again. Before, exponents
+// stopped at 64 and this input, found by fuzz/tf_parser_fuzzer.cc, did not read back.
+TEST(TfParserTest, RoundTripOfAHighDegreeProduct) {
+  const TransferFunction g = TransferFunction::parse("(s+1)^6/(s^2+2s+s^6s^52)^3");
+  EXPECT_EQ(g.den().degree(), 174);
+  const TransferFunction back = TransferFunction::parse(g.to_string());
+  EXPECT_EQ(back.num().coefficients(), g.num().coefficients());
+  EXPECT_EQ(back.den().coefficients(), g.den().coefficients());
+  EXPECT_EQ(TransferFunction::parse("s^1024").num().degree(), 1024);
 }
 
 // Arbitrary coefficients come back to the 6 significant digits printed.

@@ -107,14 +107,14 @@ class CountAllocations {
   long news() const { return g_news.load(); }
 };
 
-void skip_without_counting() {
-#if !HEVCTL_COUNT_ALLOCATIONS
-  GTEST_SKIP() << "allocation counting is disabled under AddressSanitizer";
-#endif
-}
+// GTEST_SKIP() returns from the function it is written in, so each test writes
+//   if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
+// itself: a skip inside a helper would let the test body run on (and fail under ASan).
+constexpr bool kCountAllocations = HEVCTL_COUNT_ALLOCATIONS != 0;
+constexpr const char* kNotCounting = "allocation counting is disabled under AddressSanitizer";
 
 TEST(AllocationCounter, SeesMallocAndNew) {
-  skip_without_counting();
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
   long mallocs = 0;
   long news = 0;
   {
@@ -154,7 +154,7 @@ void sampled_loop(Integ& integ, InputHold& hold, RestartPolicy policy, int sampl
 }
 
 TEST(NoAllocation, CvodeSteppingRestartsAndDenseOutput) {
-  skip_without_counting();
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
   const std::array<double, 5> x0{};
   for (const RestartPolicy policy :
        {RestartPolicy::kEverySample, RestartPolicy::kOnInputChange, RestartPolicy::kNever}) {
@@ -170,7 +170,7 @@ TEST(NoAllocation, CvodeSteppingRestartsAndDenseOutput) {
 }
 
 TEST(NoAllocation, CvodeReinitFromNewState) {
-  skip_without_counting();
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
   const std::array<double, 5> x0{};
   const std::array<double, 5> x1 = {0.1, 0.2, 0.0, 100.0, 20.0};
   CvodeIntegrator cv(5, 0.0, x0, {.rtol = 1e-6, .atol = 1e-9});
@@ -185,7 +185,7 @@ TEST(NoAllocation, CvodeReinitFromNewState) {
 }
 
 TEST(NoAllocation, Rk4AndTheRunTimeChoice) {
-  skip_without_counting();
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
   const std::array<double, 5> x0{};
   Rk4Integrator rk4(5, 0.0, x0, {.step = 5e-4});
   Integrator either(5, 0.0, x0, {.method = IntegratorMethod::kCvodeBdf});
@@ -197,7 +197,7 @@ TEST(NoAllocation, Rk4AndTheRunTimeChoice) {
 }
 
 TEST(NoAllocation, ProfilesQuadratureAndLogging) {
-  skip_without_counting();
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
   const ReferenceProfile drive = paper_drive_profile();
   const ReferenceProfile sine = throttle_sine_reference();
   const GradeProfile grade = GradeProfile::random(42);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
@@ -137,7 +138,10 @@ TEST(Reproduce, OnlySelectsByPrefix) {
   EXPECT_EQ(r.entries.size(), 5U);
   for (const ReproduceEntry& e : r.entries) EXPECT_EQ(e.id.rfind("table7.P.nominal", 0), 0U);
   o.only = "no-such-id";
-  EXPECT_TRUE(reproduce(o).entries.empty());
+  EXPECT_THROW(reproduce(o), std::invalid_argument);
+  EXPECT_THROW(check_reproduce_selection("no-such-id"), std::invalid_argument);
+  EXPECT_NO_THROW(check_reproduce_selection("table7"));
+  EXPECT_NO_THROW(check_reproduce_selection(""));
 }
 
 TEST(Reproduce, PrintedNumber) {
