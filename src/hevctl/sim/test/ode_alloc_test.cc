@@ -191,7 +191,7 @@ TEST(NoAllocation, CvodeReinitFromNewState) {
 TEST(NoAllocation, CvodeRootFindingAndRestartsAtEvents) {
   // A relay oscillator with its sign frozen between switches (as the continuous closed loop
   // integrates its saturations and stops): advance_to_event, root_directions, restart.
-  skip_without_counting();
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
   const std::array<double, 2> x0 = {1.0, 0.0};
   CvodeIntegrator cv(2, 0.0, x0, {.rtol = 1e-8, .atol = 1e-10, .root_count = 2});
   double relay = -1.0;
@@ -225,7 +225,7 @@ TEST(NoAllocation, ContinuousClosedLoopAllocatesOnlyInItsSetUp) {
   // allocations for a 13-s and a 20-s run (trim, integrator, the trajectory's reserve, and the
   // step metrics of the same first step, 6–12 s): its integration loop, with some 50 more
   // events, restarts and 2000 more steps in the long run, allocates nothing.
-  skip_without_counting();
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
   const plant::Parameters p = plant::nominal_parameters();
   const plant::HevModel model(p);
   const control::PiTuning pi = control::tune_throttle_pi(p);
