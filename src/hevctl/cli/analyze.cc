@@ -9,12 +9,12 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/json_util.h"
-#include "hevctl/cli/system_spec.h"
 #include "hevctl/lti/frequency.h"
 #include "hevctl/lti/loop_analysis.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/time_response.h"
 #include "hevctl/report/atomic_file.h"
+#include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
 
@@ -169,8 +169,8 @@ std::string bode_csv(const lti::LoopAnalysis& a) {
 }
 
 int run_analyze(const AnalyzeOptions& o) {
-  const lti::TransferFunction plant = resolve_system(o.plant, "--plant");
-  const lti::TransferFunction controller = resolve_system(o.controller, "--controller");
+  const lti::TransferFunction plant = study::resolve_system(o.plant, "--plant");
+  const lti::TransferFunction controller = study::resolve_system(o.controller, "--controller");
   if (!o.out.empty()) report::prepare_output_directory(o.out);
   const lti::LoopAnalysis a = lti::analyze_loop(plant, controller);
   if (!o.out.empty()) {

@@ -20,11 +20,11 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/json_util.h"
-#include "hevctl/cli/system_spec.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
 #include "hevctl/report/atomic_file.h"
+#include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
 
@@ -63,7 +63,7 @@ Method parse_method(const std::string& text) {
 
 std::optional<double> parse_number(const std::string& text, const char* flag) {
   if (text.empty()) return std::nullopt;
-  const std::optional<double> x = finite_number(text);
+  const std::optional<double> x = study::finite_number(text);
   if (!x) throw std::invalid_argument(std::string(flag) + " '" + text + "': not a finite number");
   return x;
 }
@@ -78,7 +78,7 @@ std::string fmt(double x, const char* format = "%.6g") {
 
 std::optional<lti::TransferFunction> resolve_weight(const std::string& spec, const char* flag) {
   if (spec == "none") return std::nullopt;
-  return resolve_system(spec, flag);
+  return study::resolve_system(spec, flag);
 }
 
 // The problem after parsing: plant, weights, method and its options.
@@ -94,7 +94,7 @@ struct Problem {
 Problem parse_problem(const HinfCliOptions& o) {
   Problem p;
   p.method = parse_method(o.method);
-  p.g = resolve_system(o.plant, "--plant");
+  p.g = study::resolve_system(o.plant, "--plant");
   p.weights.w1 = resolve_weight(o.w1, "--w1");
   p.weights.w2 = resolve_weight(o.w2, "--w2");
   p.weights.w3 = resolve_weight(o.w3, "--w3");

@@ -15,11 +15,11 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/json_util.h"
-#include "hevctl/cli/system_spec.h"
 #include "hevctl/robust/interval_plant.h"
 #include "hevctl/robust/interval_polynomial.h"
 #include "hevctl/robust/lambda_margin.h"
 #include "hevctl/study/kharitonov_cases.h"
+#include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
 
@@ -53,7 +53,7 @@ std::vector<double> parse_list(const std::string& text, const char* option) {
   while (true) {
     const auto comma = rest.find(',');
     const std::string_view item = rest.substr(0, comma);
-    const std::optional<double> x = finite_number(item);
+    const std::optional<double> x = study::finite_number(item);
     if (!x) {
       throw std::invalid_argument(std::string(option) + " '" + text + "': '" + std::string(item) +
                                   "' is not a finite number (expected a_n,...,a_0)");
@@ -79,7 +79,7 @@ struct Problem {
 
 robust::IntervalPlant resolve_interval_plant(const std::string& spec) {
   if (spec == "paper:G_interval") return study::paper_interval_plant();
-  const lti::TransferFunction g = resolve_system(spec, "--plant");
+  const lti::TransferFunction g = study::resolve_system(spec, "--plant");
   return robust::IntervalPlant(robust::IntervalPolynomial::point(g.num()),
                                robust::IntervalPolynomial::point(g.den()));
 }
@@ -132,7 +132,7 @@ Problem build_problem(const KharitonovOptions& o) {
   if (o.plant == "paper:G_interval") p.plant_equation = "61";
   p.plant = resolve_interval_plant(o.plant);
   const std::string cspec = o.controller.empty() ? "gain:1" : o.controller;
-  p.controller = resolve_system(cspec, "--controller");
+  p.controller = study::resolve_system(cspec, "--controller");
   if (p.controller->num().degree() <= 0 && p.controller->den().degree() == 0) {
     p.gain = p.controller->num().is_zero()
                  ? 0.0

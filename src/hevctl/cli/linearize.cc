@@ -10,8 +10,8 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/json_util.h"
-#include "hevctl/cli/system_spec.h"
 #include "hevctl/plant/parameter_sets.h"
+#include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
 
@@ -54,7 +54,7 @@ plant::OperatingPoint point_from_spec(const plant::HevModel& model, std::string_
     const std::string_view key = item.substr(0, eq);
     const std::string_view text =
         eq == std::string_view::npos ? std::string_view{} : item.substr(eq + 1);
-    const std::optional<double> parsed = finite_number(text);
+    const std::optional<double> parsed = study::finite_number(text);
     if (eq == std::string_view::npos || !parsed) {
       throw std::invalid_argument("--at '" + std::string(spec) + "': '" + std::string(item) +
                                   "' is not key=number");

@@ -18,26 +18,40 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/json_util.h"
-#include "hevctl/cli/system_spec.h"
+#include "hevctl/cli/scenario_options.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/report/atomic_file.h"
+#include "hevctl/study/controller_spec.h"
 #include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/monte_carlo.h"
 #include "hevctl/study/physical_box.h"
+#include "hevctl/study/scenario.h"
+#include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
 
 namespace {
 
+// The nonlinear mode's scenario defaults differ from simulate's in the solver only: RK4 at
+// 1 ms, ~5x faster than CVODE on this loop (bench/closed_loop_bench.cc) and the same IAE to
+// ~1e-4 relative at the 1 ms sample period.
+study::Scenario montecarlo_scenario_defaults() {
+  study::Scenario s;
+  s.solver = "rk4";
+  s.rk4_step = 1e-3;
+  return s;
+}
+
 struct MonteCarloCliOptions {
   std::string controller;
   std::string mode = "lti";
+  study::Scenario scenario = montecarlo_scenario_defaults();
+  std::string grade = "const:10";
   std::string samples = "20";
   std::string seed = "1";
   unsigned threads = 0;
   std::string sampling = "uniform";
-  double grade_deg = 10.0;
-  std::string integrator = "rk4";
+  std::string integrator;  // the legacy spelling of --solver
   bool worst_case = false;
   std::string box = "derived";
   std::string box_samples = "4096";
@@ -55,7 +69,7 @@ std::string fmt(double x) {
 }
 
 std::size_t positive_count(const std::string& text, const char* what) {
-  const std::optional<std::uint64_t> n = unsigned_number(text);
+  const std::optional<std::uint64_t> n = study::unsigned_number(text);
   if (!n || *n == 0) {
     throw std::invalid_argument(std::string(what) + " '" + text +
                                 "': expected a positive integer number of samples");
@@ -230,27 +244,35 @@ int run_lti(const MonteCarloCliOptions& o, const lti::TransferFunction& controll
   return kExitOk;
 }
 
-study::NonlinearOptions nonlinear_options(const MonteCarloCliOptions& o) {
-  if (!(std::abs(o.grade_deg) < 90.0)) {
-    std::ostringstream msg;
-    msg << "--grade " << o.grade_deg << ": a grade must lie strictly between -90 and 90 degrees";
-    throw std::invalid_argument(msg.str());
-  }
-  study::NonlinearOptions nl;
-  nl.grade_deg = o.grade_deg;
-  if (o.integrator == "rk4") {
-    nl.integrator = sim::IntegratorMethod::kRk4;
-  } else if (o.integrator == "cvode") {
-    nl.integrator = sim::IntegratorMethod::kCvodeBdf;
+// The nonlinear mode's scenario: every simulate option, --grade also as a plain number of
+// degrees (the older spelling) or random:per-sample (a random grade per sample).
+study::Scenario nonlinear_scenario(const MonteCarloCliOptions& o, bool& per_sample_grade) {
+  study::Scenario s = o.scenario;
+  s.controller = o.controller;
+  per_sample_grade = o.grade == "random:per-sample";
+  if (per_sample_grade) {
+    s.grade = "none";  // replaced sample by sample
+  } else if (const std::optional<double> deg = study::finite_number(o.grade)) {
+    s.grade = "const:" + o.grade;
+    if (!(std::abs(*deg) < 90.0)) {
+      throw std::invalid_argument("--grade " + o.grade +
+                                  ": a grade must lie strictly between -90 and 90 degrees");
+    }
   } else {
-    throw std::invalid_argument("--integrator '" + o.integrator + "': expected rk4 or cvode");
+    s.grade = o.grade;
   }
-  return nl;
+  if (!o.integrator.empty()) {
+    if (o.integrator != "rk4" && o.integrator != "cvode") {
+      throw std::invalid_argument("--integrator '" + o.integrator + "': expected rk4 or cvode");
+    }
+    s.solver = o.integrator;
+  }
+  return s;
 }
 
 int run_nonlinear(const MonteCarloCliOptions& o, const study::MonteCarloOptions& mc,
-                  const study::NonlinearOptions& nl) {
-  const study::NonlinearMonteCarloResult r = study::nonlinear_monte_carlo(mc, nl);
+                  const study::PreparedScenario& scenario, const study::NonlinearOptions& nl) {
+  const study::NonlinearMonteCarloResult r = study::nonlinear_monte_carlo(scenario, mc, nl);
   if (!o.out.empty()) {
     report::FileBatch batch;
     batch.add(std::filesystem::path(o.out) / "samples.csv", nonlinear_csv(r));
@@ -265,6 +287,9 @@ int run_nonlinear(const MonteCarloCliOptions& o, const study::MonteCarloOptions&
     j["sampling"] = std::string(robust::to_string(mc.scheme));
     j["ok_count"] = r.ok_count;
     j["ok_fraction"] = r.ok_fraction;
+    j["loop"] = std::string(sim::to_string(scenario.topology()));
+    j["realization"] = scenario.scenario().realization;
+    j["grade"] = o.grade;
     j["stats"] = {{"iae", stats_json(r.iae)}, {"ise", stats_json(r.ise)}};
     if (r.ok_count > 0) {
       const study::NonlinearSample& w = r.samples[r.worst_index];
@@ -284,8 +309,10 @@ int run_nonlinear(const MonteCarloCliOptions& o, const study::MonteCarloOptions&
     return kExitOk;
   }
   std::cout << "montecarlo (nonlinear): " << r.samples.size() << " samples ("
-            << robust::to_string(mc.scheme) << ", seed " << mc.seed << "), grade "
-            << fmt(o.grade_deg) << " deg, " << o.integrator << "\n"
+            << robust::to_string(mc.scheme) << ", seed " << mc.seed << "), controller "
+            << o.controller << " (" << sim::to_string(scenario.topology()) << " loop, "
+            << scenario.scenario().realization << "), grade " << o.grade << ", "
+            << scenario.scenario().solver << "\n"
             << "finished ok " << r.ok_count << "/" << r.samples.size() << "\n"
             << "  figure                    min        p05     median        p95        max\n";
   print_stats(std::cout, "IAE m", r.iae);
@@ -300,7 +327,7 @@ int run_worst_case(const MonteCarloCliOptions& o, const lti::TransferFunction& c
   po.mode = study::lumped_mode_from_string(o.box);
   po.search.samples = positive_count(o.box_samples, "--box-samples");
   po.search.threads = o.threads;
-  const std::optional<std::uint64_t> seed = unsigned_number(o.seed);
+  const std::optional<std::uint64_t> seed = study::unsigned_number(o.seed);
   po.search.seed = *seed;
   if (!o.out.empty()) report::prepare_output_directory(o.out);
   const study::PhysicalBoxResult r = study::physical_box_search(controller, o.controller, po);
@@ -372,8 +399,32 @@ int run_worst_case(const MonteCarloCliOptions& o, const lti::TransferFunction& c
 }
 
 int run_montecarlo(const MonteCarloCliOptions& o) {
-  const lti::TransferFunction controller = resolve_system(o.controller, "--controller");
-  const std::optional<std::uint64_t> seed = unsigned_number(o.seed);
+  if (o.mode == "nonlinear" && !o.worst_case) {
+    const std::optional<std::uint64_t> seed = study::unsigned_number(o.seed);
+    if (!seed) {
+      throw std::invalid_argument("--seed '" + o.seed + "': expected a non-negative integer");
+    }
+    study::MonteCarloOptions mc;
+    mc.samples = positive_count(o.samples, "--samples");
+    mc.seed = *seed;
+    mc.threads = o.threads;
+    mc.scheme = robust::sampling_scheme_from_string(o.sampling);
+    study::NonlinearOptions nl;
+    std::optional<study::PreparedScenario> scenario;
+    try {
+      scenario.emplace(nonlinear_scenario(o, nl.random_grade_per_sample));
+    } catch (const study::NumericalSetupError& e) {
+      throw NumericalFailure(e.what());
+    }
+    // Every option is valid by now: only then does --out come into existence.
+    if (!o.out.empty()) report::prepare_output_directory(o.out);
+    Progress progress(o.progress || ::isatty(STDERR_FILENO) == 1);
+    mc.progress = progress.callback();
+    return run_nonlinear(o, mc, *scenario, nl);
+  }
+  const lti::TransferFunction controller = study::controller_transfer_function(
+      study::parse_controller_spec(o.controller, "--controller"), "--controller");
+  const std::optional<std::uint64_t> seed = study::unsigned_number(o.seed);
   if (!seed) {
     throw std::invalid_argument("--seed '" + o.seed + "': expected a non-negative integer");
   }
@@ -386,13 +437,11 @@ int run_montecarlo(const MonteCarloCliOptions& o) {
   mc.seed = *seed;
   mc.threads = o.threads;
   mc.scheme = robust::sampling_scheme_from_string(o.sampling);
-  const std::optional<study::NonlinearOptions> nl =
-      o.mode == "nonlinear" ? std::optional(nonlinear_options(o)) : std::nullopt;
   // Every option is valid by now: only then does --out come into existence.
   if (!o.out.empty()) report::prepare_output_directory(o.out);
   Progress progress(o.progress || ::isatty(STDERR_FILENO) == 1);
   mc.progress = progress.callback();
-  return nl ? run_nonlinear(o, mc, *nl) : run_lti(o, controller, mc);
+  return run_lti(o, controller, mc);
 }
 
 }  // namespace
@@ -403,8 +452,9 @@ void register_montecarlo(CLI::App& app, std::function<int()>& run) {
       "montecarlo",
       "Uncertain-parameter sweeps over Table 1's box: Table 7's statistics, IAE/ISE, worst cases");
   cmd->add_option("--controller", options->controller,
-                  "controller: gain:K, paper:C_hinf or a transfer function string (the nonlinear "
-                  "mode always runs the paper's PID cascade and only labels the run with it)")
+                  "controller (one grammar with simulate): gain:K, paper:NAME, a transfer "
+                  "function, FILE.json from hinf/reduce --out; nonlinear mode also pid, "
+                  "stf-pid, sm-mras")
       ->required();
   cmd->add_option("--mode", options->mode, "lti (eq 16 x eq 27 plants) or nonlinear (simulator)")
       ->capture_default_str();
@@ -414,11 +464,14 @@ void register_montecarlo(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--threads", options->threads, "worker threads (0 = all cores)")
       ->capture_default_str();
   cmd->add_option("--sampling", options->sampling, "uniform | lhs | sobol")->capture_default_str();
-  cmd->add_option("--grade", options->grade_deg, "nonlinear mode: constant road grade, degrees")
+  cmd->add_option("--grade", options->grade,
+                  "nonlinear mode: none | const:DEG | DEG | random:SEED | random:per-sample (a "
+                  "random grade per sample, seeded from the sample) | FILE.csv")
       ->capture_default_str();
   cmd->add_option("--integrator", options->integrator,
-                  "nonlinear mode: rk4 (1 ms fixed step) or cvode (BDF, rtol 1e-6)")
-      ->capture_default_str();
+                  "nonlinear mode: rk4 or cvode (the older spelling of --solver)");
+  // The nonlinear mode takes every simulate option (the scenario); it varies the parameters.
+  add_scenario_options(*cmd, options->scenario, {"--controller", "--grade", "--params"});
   cmd->add_flag("--worst-case", options->worst_case,
                 "search the physical Table 1 box for the least stable closed loop instead");
   cmd->add_option("--box", options->box,

@@ -13,12 +13,12 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/json_util.h"
-#include "hevctl/cli/system_spec.h"
 #include "hevctl/lti/loop_analysis.h"
 #include "hevctl/lti/reduction.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
 #include "hevctl/study/kharitonov_cases.h"
+#include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
 
@@ -187,8 +187,8 @@ std::string closed_loop_text(const lti::LoopAnalysis& a) {
 
 int run_reduce(const ReduceOptions& o) {
   const Method method = parse_method(o.method);
-  const lti::TransferFunction controller = resolve_system(o.controller, "--controller");
-  const lti::TransferFunction plant = resolve_system(o.plant, "--plant");
+  const lti::TransferFunction controller = study::resolve_system(o.controller, "--controller");
+  const lti::TransferFunction plant = study::resolve_system(o.plant, "--plant");
   const int n = controller.den().degree();
   if (n < 1) {
     throw std::invalid_argument("--controller '" + o.controller +

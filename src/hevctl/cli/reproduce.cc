@@ -100,7 +100,10 @@ int run_reproduce(const ReproduceCliOptions& o) {
   options.only = o.only;
   options.threads = o.threads;
   options.figures = !o.no_figures;
-  if (o.full) options.large_monte_carlo_samples = 10000;
+  if (o.full) {
+    options.large_monte_carlo_samples = 10000;
+    options.nonlinear_monte_carlo_samples = 1000;
+  }
   study::ReproduceResult r;
   try {
     r = study::reproduce(options, [](std::size_t i, std::size_t n, std::string_view name) {

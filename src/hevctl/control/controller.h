@@ -10,6 +10,8 @@
 
 namespace hevctl::control {
 
+class ContinuousLaw;
+
 /// The default controller sample period h, s (1 ms; issue 3: "controllers run at a fixed
 /// period (default 1 ms, configurable) with zero-order hold").
 inline constexpr double kDefaultSamplePeriod = 1e-3;
@@ -72,13 +74,12 @@ struct Diagnostics {
 /// returned value constant until the next sample (zero-order hold). A control law never sees
 /// the integrator: its state advances only in update().
 ///
-/// Continuous-time realization. A linear time-invariant law can instead be integrated by the
-/// simulator together with the plant: continuous_state_space() gives (A, B, C, D) from the error
-/// e = r − y to u, and the simulator appends ẋ_c = A x_c + B e, u = C x_c + D e to the plant's
-/// ODE (see Pid::continuous_state_space_two_dof() for the two-input form with setpoint weights
-/// and for how the output limits and the anti-windup enter). The sampled form is the default
-/// because it is what a throttle ECU runs; the continuous one is there for analysis (margins,
-/// closed-loop poles) and for checking the sampled loop against its h → 0 limit.
+/// Continuous-time realization. A law that has one (PID, LTI controllers) also returns a
+/// ContinuousLaw from continuous_law(): its states are integrated by the simulator together
+/// with the plant, from the same parameters as the sampled update() (one law, two
+/// realizations, as Drake's PidController serves both). The sampled form is the default
+/// because it is what a throttle ECU runs; the continuous one is there for analysis and for
+/// checking the sampled loop against its h → 0 limit.
 ///
 /// Implementations allocate nothing in update(); invalid parameters throw std::invalid_argument
 /// from constructors and setters, quoting the offending values.
@@ -107,6 +108,11 @@ class Controller {
   /// The linear law from e = r − y to u, ignoring output limits, when the law is linear and
   /// time-invariant; std::nullopt for nonlinear or adaptive laws.
   virtual std::optional<lti::StateSpace> continuous_state_space() const { return std::nullopt; }
+
+  /// The law's continuous-time realization (states integrated with the plant; see
+  /// ContinuousLaw), or null when it has none (adaptive and fuzzy laws, which run sampled).
+  /// Owned by this controller.
+  virtual const ContinuousLaw* continuous_law() const { return nullptr; }
 
   /// A copy of this controller in its current state (for Monte Carlo runs over one configured law).
   virtual std::unique_ptr<Controller> clone() const = 0;

@@ -9,6 +9,8 @@
 #include <string>
 #include <utility>
 
+#include "hevctl/control/name_table.h"
+
 namespace hevctl::control {
 namespace {
 
@@ -17,9 +19,6 @@ std::string format_value(double x) {
   std::snprintf(buffer, sizeof buffer, "%.10g", x);
   return buffer;
 }
-
-template <typename Enum, std::size_t n>
-using NameTable = std::array<std::pair<Enum, std::string_view>, n>;
 
 constexpr NameTable<AntiWindup, 3> kAntiWindupNames = {{
     {AntiWindup::kNone, "none"},
@@ -36,30 +35,6 @@ constexpr NameTable<DerivativeOn, 2> kDerivativeOnNames = {{
     {DerivativeOn::kError, "error"},
     {DerivativeOn::kMeasurement, "measurement"},
 }};
-
-template <typename Enum, std::size_t n>
-std::string_view name_of(const NameTable<Enum, n>& table, Enum value) {
-  for (const auto& [v, name] : table) {
-    if (v == value) return name;
-  }
-  return "(invalid)";
-}
-
-template <typename Enum, std::size_t n>
-bool is_valid(const NameTable<Enum, n>& table, Enum value) {
-  return name_of(table, value) != "(invalid)";
-}
-
-template <typename Enum, std::size_t n>
-Enum parse_name(const NameTable<Enum, n>& table, std::string_view text, const char* what) {
-  std::string valid;
-  for (const auto& [v, name] : table) {
-    if (name == text) return v;
-    valid += (valid.empty() ? "" : ", ") + std::string(name);
-  }
-  throw std::invalid_argument(std::string("unknown ") + what + " '" + std::string(text) +
-                              "'; valid names: " + valid);
-}
 
 [[noreturn]] void fail(const std::string& message) {
   throw std::invalid_argument("PidParameters: " + message);
@@ -322,6 +297,45 @@ std::string PidController::name() const { return constructed_with_derivative_ ? 
 
 std::unique_ptr<Controller> PidController::clone() const {
   return std::make_unique<PidController>(*this);
+}
+
+const ContinuousLaw* PidController::continuous_law() const {
+  // Kd > 0 with Tf = 0 is an unfiltered derivative: improper, no continuous realization.
+  const bool improper = parameters_.gains.kd > 0.0 && !(tf_ > 0.0);
+  return improper ? nullptr : this;
+}
+
+void PidController::continuous_initial_state(const ControllerInit& init,
+                                             std::span<double> xc) const {
+  // The same start as reset() (which validates the same way): a copy keeps this const.
+  PidController start = *this;
+  start.reset(init);
+  xc[0] = start.integrator_;
+  if (has_filter_state()) xc[1] = c_effective_ * init.reference - init.measurement;
+}
+
+double PidController::continuous_unsaturated(double r, double y, const double* xc) const {
+  const PidGains& g = parameters_.gains;
+  double v = g.kp * (parameters_.setpoint_weight_b * r - y) + xc[0];
+  if (has_filter_state()) v += g.kd / tf_ * ((c_effective_ * r - y) - xc[1]);
+  return v;
+}
+
+double PidController::continuous_evaluate(double r, double y, const double* xc, double v,
+                                          OutputMode mode, double* dxc) const {
+  const PidParameters& p = parameters_;
+  const double u = mode.saturation > 0 ? p.u_max : (mode.saturation < 0 ? p.u_min : v);
+  const double e = r - y;
+  if (clamping()) {
+    dxc[0] = mode.holding ? 0.0 : p.gains.ki * e;
+  } else if (p.anti_windup == AntiWindup::kBackCalculation && p.gains.ki > 0.0 &&
+             std::isfinite(tt_)) {
+    dxc[0] = p.gains.ki * e + (u - v) / tt_;
+  } else {
+    dxc[0] = p.gains.ki * e;
+  }
+  if (has_filter_state()) dxc[1] = ((c_effective_ * r - y) - xc[1]) / tf_;
+  return u;
 }
 
 void PidController::set_gains(const PidGains& gains) {

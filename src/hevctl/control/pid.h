@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "hevctl/control/continuous_law.h"
 #include "hevctl/control/controller.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/transfer_function.h"
@@ -139,7 +140,16 @@ PidParameters pi_parameters(const PiGains& gains, double u_min, double u_max,
 
 /// The sampled PID (or PI, with Kd = 0) of PidParameters. A regular value type: copy it to
 /// duplicate a law with its state. update() allocates nothing.
-class PidController final : public Controller {
+///
+/// Continuous-time realization (continuous_law(), defined unless Kd > 0 with Tf = 0): states
+/// x_c = [I, x_f] (x_f only with a derivative term), the two-degree-of-freedom law of
+/// continuous_state_space_two_dof() with the same b, c, derivative source, limits and
+/// anti-windup as the sampled law:
+///   v = Kp (b r − y) + I + (Kd/Tf)((c r − y) − x_f),  u = sat(v),
+///   dI/dt = Ki (r − y) (+ (u − v)/Tt for back-calculation; 0 while clamping holds),
+///   dx_f/dt = ((c r − y) − x_f)/Tf.
+/// The start matches reset(): I = u0 − Kp (b r0 − y0) when bumpless (else 0), x_f = c r0 − y0.
+class PidController final : public Controller, public ContinuousLaw {
  public:
   /// Validates (see validate()) and starts from rest, reset({}).
   explicit PidController(const PidParameters& parameters);
@@ -161,6 +171,19 @@ class PidController final : public Controller {
   /// form). Throws std::domain_error when Kd > 0 and Tf = 0 (C is then improper).
   std::optional<lti::StateSpace> continuous_state_space() const override;
   std::unique_ptr<Controller> clone() const override;
+  /// This controller, or null when Kd > 0 and Tf = 0 (the law is then improper).
+  const ContinuousLaw* continuous_law() const override;
+
+  int continuous_state_size() const override { return has_filter_state() ? 2 : 1; }
+  void continuous_initial_state(const ControllerInit& init, std::span<double> xc) const override;
+  double continuous_unsaturated(double r, double y, const double* xc) const override;
+  double continuous_evaluate(double r, double y, const double* xc, double v, OutputMode mode,
+                             double* dxc) const override;
+  double lower_limit() const override { return parameters_.u_min; }
+  double upper_limit() const override { return parameters_.u_max; }
+  bool clamping() const override {
+    return parameters_.anti_windup == AntiWindup::kClamping && parameters_.gains.ki > 0.0;
+  }
 
   /// The two-degree-of-freedom law, inputs [r, y], one output:
   ///   u = Kp (b r − y) + I + (Kd/Tf)((c r − y) − x_f),  dI/dt = Ki (r − y),
@@ -194,6 +217,7 @@ class PidController final : public Controller {
 
  private:
   void derive_time_constants();
+  bool has_filter_state() const { return parameters_.gains.kd > 0.0 && tf_ > 0.0; }
 
   PidParameters parameters_;
   bool constructed_with_derivative_ = false;

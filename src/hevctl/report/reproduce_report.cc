@@ -76,6 +76,7 @@ const std::map<std::string, std::string>& section_titles() {
       {"table7", "Table 7: P and H-infinity loops, nominal and uncertain (Figs 13-16)"},
       {"montecarlo", "Beyond the paper: Monte Carlo at scale"},
       {"physical_box", "Beyond the paper: the physical parameter box"},
+      {"nonlinear", "Beyond the paper: Table 7's controllers on the nonlinear plant"},
       {"kharitonov", "Kharitonov robust stability (Section 5.2, eqs 57-67)"},
       {"hinf", "Mixed-sensitivity H-infinity design (Section 5.1, eqs 52-56; Fig. 6c)"},
       {"routh", "Routh approximation of the H-infinity controller (Appendix; Fig. 17)"},
@@ -148,11 +149,22 @@ std::vector<std::pair<std::string, std::vector<const study::ReproduceEntry*>>> r
 
 std::string figure_section(const std::string& id) {
   static const std::pair<std::string_view, std::string_view> kPrefixes[] = {
-      {"fig06c", "hinf"},  {"hinfopt", "hinf"},   {"fig07", "table4"},
-      {"fig08", "table4"}, {"fig09", "table4"},   {"fig10", "table4"},
-      {"fig11", "table6"}, {"fig12", "table6"},   {"fig13", "table7"},
-      {"fig14", "table7"}, {"fig15", "table7"},   {"fig16", "table7"},
-      {"fig17", "routh"},  {"mc-", "montecarlo"}, {"physical-box", "physical_box"},
+      {"fig06c", "hinf"},
+      {"hinfopt", "hinf"},
+      {"fig07", "table4"},
+      {"fig08", "table4"},
+      {"fig09", "table4"},
+      {"fig10", "table4"},
+      {"fig11", "table6"},
+      {"fig12", "table6"},
+      {"fig13", "table7"},
+      {"fig14", "table7"},
+      {"fig15", "table7"},
+      {"fig16", "table7"},
+      {"fig17", "routh"},
+      {"mc-", "montecarlo"},
+      {"physical-box", "physical_box"},
+      {"nonlinear-table7", "nonlinear"},
   };
   for (const auto& [prefix, section] : kPrefixes) {
     if (std::string_view(id).substr(0, prefix.size()) == prefix) return std::string(section);

@@ -7,7 +7,10 @@ add_library(hevctl_sim
   profiles.cc
   trajectory.cc
   metrics.cc
-  closed_loop.cc)
+  closed_loop.cc
+  loop_support.cc
+  sampled_loop.cc
+  continuous_loop.cc)
 add_library(hevctl::sim ALIAS hevctl_sim)
 target_include_directories(hevctl_sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
@@ -22,4 +25,5 @@ hevctl_add_test(NAME sim_profiles_test SOURCES test/profiles_test.cc LIBS hevctl
 hevctl_add_test(NAME sim_trajectory_test SOURCES test/trajectory_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_metrics_test SOURCES test/metrics_test.cc LIBS hevctl::sim hevctl::lti)
 hevctl_add_test(NAME sim_closed_loop_test SOURCES test/closed_loop_test.cc LIBS hevctl::sim)
+hevctl_add_test(NAME sim_loop_convergence_test SOURCES test/loop_convergence_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_scipy_reference_test SOURCES test/scipy_reference_test.cc LIBS hevctl::sim nlohmann_json::nlohmann_json)

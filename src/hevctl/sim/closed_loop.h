@@ -75,29 +75,62 @@ struct ClosedLoopResult {
   long events = 0;
 };
 
-/// Runs the cascade. `outer` may be null (throttle-only experiment). Controllers are reset at
-/// the start (bumpless to the trim for a steady start). Throws std::invalid_argument for bad
-/// options (non-positive period, t_final < period, log_every < 1).
+/// The control laws of a closed loop, which also fix its topology (Fig. 3 and Table 7):
+/// - speed and throttle: the cascade — speed maps (v_ref, V) to θ_ref, throttle maps
+///   (θ_ref, θ) to the armature voltage e_a;
+/// - speed only: the single loop of Table 7 — speed maps (v_ref, V) straight to e_a (the
+///   loop the P and H∞ controllers were designed for on G_N = eq 28). For a steady start the
+///   law is reset bumplessly to the trim's e_a* (LtiController: a bias b = e_a*, so it acts on
+///   deviations from the trim, e_a = e_a* + u), and e_a is what it outputs, saturated by its
+///   own limits (the supply voltage); the trajectory's θ_ref column is NaN (there is none);
+/// - throttle only: the throttle-tracking experiment of Fig. 7 — the reference profile is
+///   θ_ref itself, the integral metrics are on θ and the trajectory's v_ref column is 0.
+/// The laws are not owned; the simulator resets them at the start.
+struct LoopLaws {
+  control::Controller* speed = nullptr;
+  control::Controller* throttle = nullptr;
+};
+
+enum class LoopTopology { kCascade, kSingle, kThrottleOnly };
+std::string_view to_string(LoopTopology topology);
+/// The topology the laws present (see LoopLaws); throws std::invalid_argument when both are
+/// null.
+LoopTopology topology_of(const control::Controller* speed, const control::Controller* throttle);
+
+/// The sampled-data loop: every law updated every sample period h (each law's own
+/// sample_period() must equal options.sample_period), e_a held (zero-order hold) in between.
+/// Throws std::invalid_argument for bad options, no law, or a law whose period differs.
+ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& laws,
+                               const ReferenceProfile& reference, const GradeProfile& grade,
+                               const ClosedLoopOptions& options);
+
+/// The same loop with every law realized in continuous time (control::ContinuousLaw: PID and
+/// LTI controllers) and integrated with the plant: no zero-order hold; the laws' states are
+/// ODE states. With CVODE and options.locate_events, the switches of the laws (saturation,
+/// clamping) and of the plant (the stops, θ = 0) are located as events and each smooth piece
+/// is integrated with its mode frozen (docs/simulator.md); the sample period sets only the log
+/// grid. Throws std::invalid_argument as simulate_loop(), and when a law has no continuous
+/// realization (the self-tuning fuzzy PID and the SM-MRAS run sampled only), naming it.
+/// The laws are only read (their parameters); their sampled state is not touched.
+ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
+                                          const control::Controller* speed,
+                                          const control::Controller* throttle,
+                                          const ReferenceProfile& reference,
+                                          const GradeProfile& grade,
+                                          const ClosedLoopOptions& options);
+
+/// simulate_loop() of the cascade; `outer` may be null (throttle-only experiment).
+/// Controllers are reset at the start (bumpless to the trim for a steady start). Throws
+/// std::invalid_argument for bad options (non-positive period, t_final < period,
+/// log_every < 1).
 ClosedLoopResult simulate_cascade(const plant::HevModel& model, control::Controller* outer,
                                   control::Controller& inner, const ReferenceProfile& reference,
                                   const GradeProfile& grade, const ClosedLoopOptions& options);
 
-/// The same cascade with both PID laws realized in continuous time and integrated with the
-/// plant (`hevctl simulate --realization continuous`): what a Simulink diagram with continuous
-/// PID blocks, as the paper's Figs 2–5 suggest, computes. With the controller parameters of
-/// `outer`/`inner` (gains, derivative filter Tf, limits, and their anti-windup: clamping stops
-/// dI/dt while the output is saturated and the error drives it further out; back-calculation
-/// adds (sat(v) − v)/Tt):
-///   e_o = r − V,  v_o = Kp e_o + I_o + (Kd/Tf)(e_o − x_f),  θ_ref = sat(v_o),
-///   dI_o/dt = Ki e_o (+ anti-windup),  dx_f/dt = (e_o − x_f)/Tf,
-///   e_i = θ_ref − θ,  v_i = Kp e_i + I_i,  e_a = sat(v_i),  dI_i/dt = Ki e_i (+ anti-windup).
-/// No zero-order hold: the integrator restarts only at the reference's breakpoints, so CVODE
-/// takes long steps (the sampled loop restarts every millisecond). Logging every
-/// `sample_period · log_every` from the solver's dense output. The sample period sets only the
-/// log grid here.
+/// simulate_loop_continuous() of the cascade (`outer` null: the throttle-only experiment).
 ClosedLoopResult simulate_cascade_continuous(const plant::HevModel& model,
-                                             const control::PidController* outer,
-                                             const control::PidController& inner,
+                                             const control::Controller* outer,
+                                             const control::Controller& inner,
                                              const ReferenceProfile& reference,
                                              const GradeProfile& grade,
                                              const ClosedLoopOptions& options);

@@ -9,7 +9,7 @@ target_include_directories(hevctl_study PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hevctl_study
   PUBLIC hevctl::robust hevctl::sim hevctl::control hevctl::plant hevctl::lti
-  PRIVATE hevctl_warnings)
+  PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus hevctl_warnings)
 
 file(GLOB HEVCTL_STUDY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cc)
 foreach(test_source ${HEVCTL_STUDY_TESTS})

@@ -49,12 +49,12 @@ std::vector<double> negated(std::vector<double> v) {
   return v;
 }
 
+}  // namespace
+
 robust::MixsynWeights paper_weights() {
   return {plant::paper_transfer_function("W1"), plant::paper_transfer_function("W2"),
           plant::paper_transfer_function("W3")};
 }
-
-}  // namespace
 
 const FrequencySeries& FrequencyFigure::at(std::string_view name) const {
   for (const FrequencySeries& s : series) {

@@ -13,6 +13,7 @@
 
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/transfer_function.h"
+#include "hevctl/robust/hinf.h"
 
 namespace hevctl::study {
 
@@ -35,6 +36,9 @@ struct FrequencyFigure {
 /// covering W1's poles (0.0101, 0.99 rad/s), W3's corner (0.01, 100) and the plants' fastest
 /// pole (about 660 rad/s).
 Eigen::VectorXd hinf_figure_frequencies();
+
+/// The mixed-sensitivity weights of Section 5.1 (eq 55): W1, W2, W3 from data/paper.toml.
+robust::MixsynWeights paper_weights();
 
 /// Fig. 6(c): G_N (eq 28), G_L (eq 29), G_U (eq 30), 1/W1 and 1/W3 (eq 55), each in dB.
 /// Throws std::invalid_argument for an empty grid or a frequency that is not finite and >= 0.

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 #include "hevctl/control/pid.h"
@@ -172,46 +174,39 @@ LtiMonteCarloResult lti_monte_carlo(const lti::TransferFunction& controller,
 
 namespace {
 
-NonlinearSample run_nonlinear(const plant::Parameters& p, const NonlinearOptions& o) {
+NonlinearSample run_nonlinear(const PreparedScenario& scenario, const plant::Parameters& p,
+                              const sim::GradeProfile* grade) {
   NonlinearSample s;
-  const control::PiTuning pi = control::tune_throttle_pi(p);
-  if (pi.status != control::TuningStatus::kOk) {
-    s.status = "pi-tuning-failed";
-    return s;
-  }
-  const plant::HevModel model(p);
-  control::PidController outer(control::paper_pid_parameters());
-  control::PidController inner(control::pi_parameters(pi));
-  sim::ClosedLoopOptions co;
-  co.integrator.method = o.integrator;
-  co.integrator.rk4.step = o.rk4_step;
-  co.integrator.cvode.rtol = o.cvode_rtol;
-  co.log_every = 1000;
-  const sim::ClosedLoopResult r =
-      sim::simulate_cascade(model, &outer, inner, sim::paper_drive_profile(),
-                            sim::GradeProfile::constant_deg(o.grade_deg), co);
+  const sim::ClosedLoopResult r = scenario.run(p, grade).result;
   s.ok = r.status == sim::RunStatus::kOk;
   s.status = std::string(sim::to_string(r.status));
   if (s.ok) {
     s.iae = r.integral.iae;
     s.ise = r.integral.ise;
+    if (r.step.status == sim::StepMetricsStatus::kOk) {
+      s.overshoot_pct = r.step.overshoot_pct;
+      s.rise_time_s = r.step.rise_time;
+      s.settling_time_s = r.step.settling_time;
+    }
   }
   return s;
 }
 
+std::string g_text(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+constexpr std::uint64_t kGradeStream = 0x67726164;  // "grad"
+
 }  // namespace
 
-NonlinearMonteCarloResult nonlinear_monte_carlo(const MonteCarloOptions& options,
+NonlinearMonteCarloResult nonlinear_monte_carlo(const PreparedScenario& scenario,
+                                                const MonteCarloOptions& options,
                                                 const NonlinearOptions& nonlinear) {
   if (options.samples == 0) {
     throw std::invalid_argument("montecarlo: the number of samples must be positive, got 0");
-  }
-  if (!(nonlinear.rk4_step > 0.0) || !(nonlinear.cvode_rtol > 0.0) ||
-      !std::isfinite(nonlinear.grade_deg)) {
-    throw std::invalid_argument("montecarlo: bad nonlinear options (rk4 step " +
-                                std::to_string(nonlinear.rk4_step) + " s, rtol " +
-                                std::to_string(nonlinear.cvode_rtol) + ", grade " +
-                                std::to_string(nonlinear.grade_deg) + " deg)");
   }
   NonlinearMonteCarloResult r;
   const std::vector<robust::ParameterVector> points =
@@ -219,8 +214,18 @@ NonlinearMonteCarloResult nonlinear_monte_carlo(const MonteCarloOptions& options
   r.samples.resize(points.size());
   std::atomic<std::size_t> done{0};
   robust::parallel_for(points.size(), options.threads, [&](std::size_t i) {
-    r.samples[i] = run_nonlinear(parameters_at(r.box, points[i]), nonlinear);
+    std::uint64_t grade_seed = 0;
+    std::optional<sim::GradeProfile> grade;
+    if (nonlinear.random_grade_per_sample) {
+      grade_seed = robust::sample_generator(options.seed ^ kGradeStream, i).next();
+      sim::RandomGradeOptions go;
+      go.duration_s = scenario.scenario().t_final;
+      grade = sim::GradeProfile::random(grade_seed, go);
+    }
+    r.samples[i] =
+        run_nonlinear(scenario, parameters_at(r.box, points[i]), grade ? &*grade : nullptr);
     r.samples[i].x = points[i];
+    r.samples[i].grade_seed = grade_seed;
     const std::size_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
     if (options.progress) options.progress(d, points.size());
   });
@@ -240,18 +245,22 @@ NonlinearMonteCarloResult nonlinear_monte_carlo(const MonteCarloOptions& options
   r.ok_fraction = static_cast<double>(r.ok_count) / static_cast<double>(r.samples.size());
   r.iae = robust::summarize(iae);
   r.ise = robust::summarize(ise);
-  r.nominal = run_nonlinear(plant::nominal_parameters(), nonlinear);
+  r.nominal = run_nonlinear(scenario, plant::nominal_parameters(), nullptr);
+  const Scenario& sc = scenario.scenario();
   r.assumptions = {
       "per sample p (Table 1 box, " + std::string(robust::to_string(options.scheme)) + ", seed " +
-          std::to_string(options.seed) +
-          "): the nonlinear HevModel(p) (default HevOptions), outer PID Kp 9 Ki 0.1 Kd 0.3 "
-          "(paper_pid_parameters), inner PI tune_throttle_pi(p) (lambda rule, PM 70 deg, 12 V), "
-          "sampled at 1 ms, paper drive profile 20 s, steady start at its trim",
-      "constant grade " + std::to_string(nonlinear.grade_deg) + " deg; integrator " +
-          std::string(sim::to_string(nonlinear.integrator)) +
-          (nonlinear.integrator == sim::IntegratorMethod::kRk4
-               ? " step " + std::to_string(nonlinear.rk4_step) + " s"
-               : " rtol " + std::to_string(nonlinear.cvode_rtol)),
+          std::to_string(options.seed) + "): the nonlinear HevModel(p), engine map " +
+          sc.engine_map +
+          ", with the scenario's controllers designed once on the nominal "
+          "parameters and applied unchanged: controller " +
+          sc.controller + " in the " + std::string(sim::to_string(scenario.topology())) +
+          " loop (" + scenario.loop_description() + ")",
+      "profile " + scenario.profile().name() + ", " + g_text(sc.t_final) + " s" + ", start " +
+          sc.start + ", " + sc.realization + " realization, sample period " +
+          g_text(sc.sample_period) + " s" + ", solver " + sc.solver,
+      nonlinear.random_grade_per_sample
+          ? "grade: a random grade per sample (the paper's spectrum), seeded from (seed, index)"
+          : "grade: " + scenario.grade().description() + " for every sample",
       "IAE = int |v_ref - V| dt (m), ISE = int (v_ref - V)^2 dt (m^2/s) from the quadrature "
       "states; statistics over the runs that finished ok (infeasible starts, divergence and "
       "solver failures are counted, not errors); numpy-linear percentiles",

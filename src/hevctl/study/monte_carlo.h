@@ -14,6 +14,7 @@
 #include "hevctl/robust/parameter_box.h"
 #include "hevctl/robust/sampling.h"
 #include "hevctl/sim/closed_loop.h"
+#include "hevctl/study/scenario.h"
 
 namespace hevctl::study {
 
@@ -107,14 +108,12 @@ struct LtiMonteCarloResult {
 LtiMonteCarloResult lti_monte_carlo(const lti::TransferFunction& controller,
                                     const MonteCarloOptions& options);
 
-/// The nonlinear closed loop of each sample.
+/// How the nonlinear Monte Carlo varies a sample beyond its parameters.
 struct NonlinearOptions {
-  double grade_deg = 10.0;  ///< constant road grade, degrees (the paper's Fig. 2 value)
-  /// RK4 at rk4_step by default: ~5x faster than CVODE on this loop (bench/closed_loop_bench.cc)
-  /// and, at the 1 ms sample period, the same IAE to ~1e-4 relative.
-  sim::IntegratorMethod integrator = sim::IntegratorMethod::kRk4;
-  double rk4_step = 1e-3;
-  double cvode_rtol = 1e-6;
+  /// false: every sample runs the scenario's own grade; true: sample i runs a random grade
+  /// (sim::GradeProfile::random, the paper's spectrum) seeded from
+  /// robust::sample_generator(seed ^ 0x67726164, i), the same sample in any run or thread count.
+  bool random_grade_per_sample = false;
 };
 
 struct NonlinearSample {
@@ -123,6 +122,11 @@ struct NonlinearSample {
   std::string status;  ///< "ok", the sim::RunStatus name, or "pi-tuning-failed"
   double iae = std::numeric_limits<double>::quiet_NaN();  ///< ∫|v_ref − V| dt, m
   double ise = std::numeric_limits<double>::quiet_NaN();  ///< ∫(v_ref − V)² dt, m²/s
+  /// The first step's figures (sim::step_metrics; NaN where undefined).
+  double overshoot_pct = std::numeric_limits<double>::quiet_NaN();
+  double rise_time_s = std::numeric_limits<double>::quiet_NaN();
+  double settling_time_s = std::numeric_limits<double>::quiet_NaN();
+  std::uint64_t grade_seed = 0;  ///< the random grade's seed (random_grade_per_sample only)
 };
 
 struct NonlinearMonteCarloResult {
@@ -136,11 +140,12 @@ struct NonlinearMonteCarloResult {
   std::vector<std::string> assumptions;
 };
 
-/// Per sample p: HevModel(p), the outer control::paper_pid_parameters() PID, the inner
-/// control::tune_throttle_pi(p) PI, sim::paper_drive_profile(), a constant grade, the steady
-/// start, and sim::simulate_cascade (the wiring of bench/closed_loop_bench.cc). Throws
-/// std::invalid_argument for samples = 0 or bad options.
-NonlinearMonteCarloResult nonlinear_monte_carlo(const MonteCarloOptions& options,
+/// Per sample p of table1_box(): `scenario` run on HevModel(p) (PreparedScenario::run), with
+/// the scenario's controllers designed once on the nominal parameters — the robustness
+/// experiment. The nominal run uses plant::nominal_parameters(). Throws std::invalid_argument
+/// for samples = 0.
+NonlinearMonteCarloResult nonlinear_monte_carlo(const PreparedScenario& scenario,
+                                                const MonteCarloOptions& options,
                                                 const NonlinearOptions& nonlinear = {});
 
 }  // namespace hevctl::study

@@ -38,6 +38,14 @@ const std::vector<PaperIssue>& paper_known_issues() {
        "with 10,000 samples, and the nominal P loop has five real closed-loop poles and no zeros, "
        "so its OS is 0, not 2.37 %. Eq (56) is printed to 1-4 digits, which moves the H-infinity "
        "loop's figures by about 1 %."},
+      {"nonlinear", "Table 7's controllers were designed on the origin linearization",
+       "The P and H-infinity controllers were designed on G_N = eq (28), the linmod "
+       "linearization at V = 0, theta = 0, whose vehicle gain 7906 comes from linmod's "
+       "one-sided step across the infinite slope of gamma sqrt(theta) at theta = 0. At a real "
+       "operating point (20 m/s, 10 deg) the plant's gain near the loop's crossover is hundreds "
+       "of times smaller, so on the nonlinear plant these controllers hardly move the throttle "
+       "and the speed is not tracked. Their robustness figures describe G_N, not the vehicle; "
+       "the fair comparison is a design on the trim linearization (nonlinear.hinf_trim)."},
       {"kharitonov", "The printed lambda_r3,4 formula divides by 2 alpha_4",
        "Its discriminant uses beta_0 beta_4, so the theory has 2 beta_4; the paper's numbers "
        "follow the printed formula (hevctl gives both). The paper's margins subtract its own "

@@ -25,6 +25,7 @@
 #include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/monte_carlo.h"
 #include "hevctl/study/mras_tables.h"
+#include "hevctl/study/nonlinear_table7.h"
 #include "hevctl/study/paper_figures.h"
 #include "hevctl/study/physical_box.h"
 #include "hevctl/study/uncertain_figures.h"
@@ -616,6 +617,94 @@ void physical_box_stage(StageOutput& stage, const ReproduceOptions& options) {
   if (options.figures) stage.figures.push_back(physical_box_figure(cases));
 }
 
+// --- beyond the paper: Table 7's controllers on the nonlinear plant ---------------------------
+
+void nonlinear_table7_stage(StageOutput& stage, const ReproduceOptions& options) {
+  NonlinearTable7Options o;
+  o.monte_carlo_samples = options.nonlinear_monte_carlo_samples;
+  o.seed = options.monte_carlo_seed;
+  o.threads = options.threads;
+  const NonlinearTable7Result r = nonlinear_table7(o);
+  const TrimHinfDesign& trim = r.trim;
+  const std::string why =
+      " Table 7's controllers were designed on G_N = eq (28), the linmod linearization at the "
+      "origin (V = 0, theta = 0), where d(gamma sqrt(theta))/dtheta is infinite and linmod's "
+      "one-sided step makes it 7906: at the real operating point (20 m/s, 10 deg) the plant's "
+      "gain at the loop's crossover " +
+      format_g(trim.crossover_rad_s, 3) + " rad/s is " + format_g(trim.trim_gain_at_crossover, 3) +
+      " (m/s)/V against G_N's " + format_g(trim.origin_gain_at_crossover, 3) + ", " +
+      format_g(trim.origin_gain_at_crossover / trim.trim_gain_at_crossover, 3) +
+      " times smaller, so the designed gains barely act and the speed falls away from the "
+      "reference; the same weights on the trim linearization give the hinf_trim controller.";
+  for (const NonlinearControllerStudy& c : r.controllers) {
+    const std::string base =
+        "nonlinear." + std::string(c.id == "hinf_trim" ? "hinf_trim" : "table7." + c.id) + ".";
+    for (const NonlinearColumnRun& run : c.columns) {
+      const sim::ClosedLoopResult& res = run.result;
+      const std::string what =
+          c.label + " (" + c.spec + ") in the single loop (speed error -> e_a = e_a* + u, " +
+          "+-12 V) of the nonlinear model at Table 1 " + run.column +
+          ", paper profile, 10 deg grade, steady start, sampled at 1 ms (RK4 h/4); status " +
+          std::string(sim::to_string(res.status)) +
+          (res.message.empty() ? "" : ": " + res.message) + ".";
+      const bool ok = res.status == sim::RunStatus::kOk;
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      const std::string step_note =
+          res.step.status == sim::StepMetricsStatus::kOk
+              ? std::string()
+              : " First step: " + std::string(sim::to_string(res.step.status)) + " (" +
+                    res.step.message + ").";
+      const std::string prefix = base + run.column + ".";
+      stage.entries.push_back(
+          number_entry(prefix + "IAE", "", ok ? res.integral.iae : nan, "m", what + why));
+      stage.entries.push_back(
+          number_entry(prefix + "ISE", "", ok ? res.integral.ise : nan, "m^2/s", what));
+      const bool step = ok && res.step.status == sim::StepMetricsStatus::kOk;
+      stage.entries.push_back(number_entry(prefix + "OS", "", step ? res.step.overshoot_pct : nan,
+                                           "%", what + step_note));
+      stage.entries.push_back(
+          number_entry(prefix + "RT", "", step ? res.step.rise_time : nan, "s", what + step_note));
+      stage.entries.push_back(number_entry(prefix + "ST", "", step ? res.step.settling_time : nan,
+                                           "s", what + step_note));
+    }
+    const NonlinearMonteCarloResult& mc = c.monte_carlo;
+    const std::string mc_what =
+        std::to_string(mc.samples.size()) + " uniform samples of Table 1's box (seed " +
+        std::to_string(options.monte_carlo_seed) + "), each on the nonlinear plant with " +
+        c.label + " in the single loop (continuous realization, CVODE), paper profile, 10 deg; " +
+        std::to_string(mc.ok_count) +
+        " finished; range over those. `hevctl reproduce --full` "
+        "draws 1,000.";
+    out_range(stage.entries, base + "mc.IAE", mc.iae, "m", mc_what);
+    out_range(stage.entries, base + "mc.ISE", mc.ise, "m^2/s", mc_what);
+    stage.entries.push_back(
+        number_entry(base + "mc.ok_fraction", "", mc.ok_fraction, "1", mc_what));
+  }
+  stage.entries.push_back(number_entry(
+      "nonlinear.hinf_trim.plant_gain_at_crossover", "", trim.trim_gain_at_crossover, "(m/s)/V",
+      "|G(jw_c)| of the plant linearized at the trim (20 m/s, 10 deg, central differences) at "
+      "w_c = " +
+          format_g(trim.crossover_rad_s, 4) +
+          " rad/s, the gain crossover of C_hinf G_N; "
+          "G_N's is " +
+          format_g(trim.origin_gain_at_crossover, 4) + "." + why));
+  stage.entries.push_back(number_entry("nonlinear.hinf_trim.plant_dcgain", "", trim.trim_dcgain,
+                                       "(m/s)/V",
+                                       "DC gain of the trim linearization; G_N's (eq 28) is " +
+                                           format_g(trim.origin_dcgain, 4) + "."));
+  stage.entries.push_back(number_entry(
+      "nonlinear.hinf_trim.gamma", "",
+      trim.ok ? trim.gamma : std::numeric_limits<double>::quiet_NaN(), "1",
+      trim.ok ? "1/vartheta of the hinfopt emulation (Section 5.1's method and weights W1, W2, W3 "
+                "of eq 55) on the trim linearization; the paper's design on G_N reached "
+                "1/0.765625 = 1.306."
+              : "the synthesis on the trim linearization failed: " + trim.message));
+  if (options.figures) {
+    stage.figures.push_back(nonlinear_table7_figure(r));
+    stage.figures.push_back(nonlinear_table7_monte_carlo_figure(r));
+  }
+}
+
 void fig6c(StageOutput& stage, const ReproduceOptions&) {
   stage.figures.push_back(fig6c_figure(fig6c_singular_values()));
 }
@@ -666,6 +755,10 @@ std::vector<Stage> stages() {
        false,
        fuzzy_stage},
       {"table6, figs 11-12 (SM-MRAS)", {"table6.", "fig11", "fig12"}, false, table6},
+      {"table7 controllers on the nonlinear plant",
+       {"nonlinear.", "nonlinear-table7"},
+       false,
+       nonlinear_table7_stage},
   };
 }
 

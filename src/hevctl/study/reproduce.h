@@ -52,6 +52,9 @@ struct ReproduceOptions {
   /// The Monte Carlo beyond the paper (histograms, montecarlo.* entries): 1,000 samples by
   /// default, 10,000 with `hevctl reproduce --full`.
   std::size_t large_monte_carlo_samples = 1000;
+  /// The nonlinear Monte Carlo of Table 7's controllers (nonlinear.*.mc entries): 200 samples
+  /// per controller by default, 1,000 with `hevctl reproduce --full`.
+  std::size_t nonlinear_monte_carlo_samples = 200;
   /// Build the figures (the stages that produce only figures are skipped when false).
   bool figures = true;
 };

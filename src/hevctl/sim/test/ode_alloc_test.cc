@@ -16,8 +16,11 @@
 
 #include <gtest/gtest.h>
 
+#include "hevctl/control/lti_controller.h"
 #include "hevctl/control/pid.h"
 #include "hevctl/control/tuning.h"
+#include "hevctl/lti/discretize.h"
+#include "hevctl/plant/paper_models.h"
 #include "hevctl/sim/closed_loop.h"
 #include "hevctl/sim/metrics.h"
 #include "hevctl/sim/ode.h"
@@ -249,6 +252,39 @@ TEST(NoAllocation, ContinuousClosedLoopAllocatesOnlyInItsSetUp) {
   const long long_run = allocations(20.0, long_events);
   EXPECT_EQ(long_run, short_run);
   EXPECT_GT(long_events, short_events + 40);
+}
+
+TEST(NoAllocation, LtiControllerLoopsAllocateOnlyInTheirSetUp) {
+  // The 7th-order H-infinity controller of eq (56) in the single loop, sampled (Tustin, Hanus
+  // anti-windup: LtiController::update) and continuous (its states integrated with the plant):
+  // a 13-s and a 20-s run make the same number of allocations, so neither the law's update
+  // nor its continuous derivatives allocate.
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
+  const plant::HevModel model(plant::nominal_parameters());
+  const ReferenceProfile profile = paper_drive_profile();
+  const GradeProfile grade = GradeProfile::constant_deg(10.0);
+  control::LtiControllerParameters lp;
+  lp.law = lti::balanced_realization(plant::paper_transfer_function("C_hinf"));
+  lp.u_min = -12.0;
+  lp.u_max = 12.0;
+  lp.anti_windup = control::LtiAntiWindup::kHanus;
+  auto allocations = [&](double t_final, bool continuous) {
+    control::LtiController law(lp);
+    ClosedLoopOptions o;
+    o.t_final = t_final;
+    o.integrator.method = IntegratorMethod::kRk4;
+    o.integrator.rk4.step = 2.5e-4;
+    if (continuous) o.integrator.method = IntegratorMethod::kCvodeBdf;
+    CountAllocations count;
+    const ClosedLoopResult r =
+        continuous ? simulate_loop_continuous(model, &law, nullptr, profile, grade, o)
+                   : simulate_loop(model, LoopLaws{&law, nullptr}, profile, grade, o);
+    const long n = count.mallocs() + count.news();
+    EXPECT_EQ(r.status, RunStatus::kOk) << r.message;
+    return n;
+  };
+  EXPECT_EQ(allocations(20.0, false), allocations(13.0, false));
+  EXPECT_EQ(allocations(20.0, true), allocations(13.0, true));
 }
 
 TEST(NoAllocation, Rk4AndTheRunTimeChoice) {

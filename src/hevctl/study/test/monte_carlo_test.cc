@@ -80,11 +80,21 @@ TEST(MonteCarlo, Table1BoxHasTheTwentyIntervals) {
   EXPECT_EQ(box.upper()[m], 1250.0);
 }
 
+// The paper's scenario with RK4 at 1 ms (the montecarlo command's default solver).
+Scenario fast_scenario(const std::string& controller) {
+  Scenario s;
+  s.controller = controller;
+  s.solver = "rk4";
+  s.rk4_step = 1e-3;
+  return s;
+}
+
 TEST(MonteCarlo, BadInputThrows) {
   MonteCarloOptions o;
   o.samples = 0;
   EXPECT_THROW((void)lti_monte_carlo(lti::TransferFunction(1e-4), o), std::invalid_argument);
-  EXPECT_THROW((void)nonlinear_monte_carlo(o), std::invalid_argument);
+  EXPECT_THROW((void)nonlinear_monte_carlo(PreparedScenario(fast_scenario("pid")), o),
+               std::invalid_argument);
 }
 
 // The nominal nonlinear run finishes and its IAE is positive and finite (the paper's
@@ -94,9 +104,10 @@ TEST(NonlinearMonteCarlo, DeterministicAndFinite) {
   o.samples = 2;
   o.seed = 3;
   o.threads = 1;
-  const NonlinearMonteCarloResult one = nonlinear_monte_carlo(o);
+  const PreparedScenario scenario(fast_scenario("pid"));
+  const NonlinearMonteCarloResult one = nonlinear_monte_carlo(scenario, o);
   o.threads = 2;
-  const NonlinearMonteCarloResult two = nonlinear_monte_carlo(o);
+  const NonlinearMonteCarloResult two = nonlinear_monte_carlo(scenario, o);
   EXPECT_TRUE(one.nominal.ok) << one.nominal.status;
   EXPECT_GT(one.nominal.iae, 0.0);
   EXPECT_TRUE(std::isfinite(one.nominal.ise));
@@ -106,6 +117,34 @@ TEST(NonlinearMonteCarlo, DeterministicAndFinite) {
       EXPECT_EQ(one.samples[i].iae, two.samples[i].iae);
     }
   }
+}
+
+// Every controller runs on the nonlinear plant: the H∞ controller of eq (56) in the single loop
+// gives statistics of its own (not the PID's), deterministic for 1 and 2 threads, and a random
+// grade per sample gives each sample its own seed.
+TEST(NonlinearMonteCarlo, RunsTheScenariosController) {
+  MonteCarloOptions o;
+  o.samples = 3;
+  o.seed = 5;
+  o.threads = 1;
+  const PreparedScenario hinf(fast_scenario("paper:C_hinf"));
+  EXPECT_EQ(hinf.topology(), sim::LoopTopology::kSingle);
+  const NonlinearMonteCarloResult one = nonlinear_monte_carlo(hinf, o);
+  o.threads = 2;
+  const NonlinearMonteCarloResult two = nonlinear_monte_carlo(hinf, o);
+  const NonlinearMonteCarloResult pid =
+      nonlinear_monte_carlo(PreparedScenario(fast_scenario("pid")), o);
+  ASSERT_TRUE(one.nominal.ok) << one.nominal.status;
+  ASSERT_TRUE(pid.nominal.ok) << pid.nominal.status;
+  EXPECT_NE(one.nominal.iae, pid.nominal.iae);
+  for (std::size_t i = 0; i < one.samples.size(); ++i) {
+    EXPECT_EQ(one.samples[i].status, two.samples[i].status);
+    EXPECT_EQ(one.samples[i].iae, two.samples[i].iae);
+  }
+  NonlinearOptions per_sample;
+  per_sample.random_grade_per_sample = true;
+  const NonlinearMonteCarloResult graded = nonlinear_monte_carlo(hinf, o, per_sample);
+  EXPECT_NE(graded.samples[0].grade_seed, graded.samples[1].grade_seed);
 }
 
 }  // namespace

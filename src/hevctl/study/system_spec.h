@@ -8,7 +8,7 @@
 
 #include "hevctl/lti/transfer_function.h"
 
-namespace hevctl::cli {
+namespace hevctl::study {
 
 /// A plant or controller named on the command line:
 /// - `paper:NAME` — a published transfer function (paper:G_N, paper:G_L, paper:G_U,
@@ -25,4 +25,4 @@ std::optional<double> finite_number(std::string_view text);
 /// The whole of `text` as a non-negative integer (a seed), or nullopt.
 std::optional<std::uint64_t> unsigned_number(std::string_view text);
 
-}  // namespace hevctl::cli
+}  // namespace hevctl::study

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hevctl/cli/system_spec.h"
+#include "hevctl/study/system_spec.h"
 
 #include <charconv>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "hevctl/plant/paper_models.h"
 
-namespace hevctl::cli {
+namespace hevctl::study {
 
 std::optional<double> finite_number(std::string_view text) {
   double x = 0.0;
@@ -51,4 +51,4 @@ lti::TransferFunction resolve_system(std::string_view spec, std::string_view wha
   }
 }
 
-}  // namespace hevctl::cli
+}  // namespace hevctl::study

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/cli/scenario_options.h"
+
+#include <algorithm>
+
+namespace hevctl::cli {
+
+void add_scenario_options(CLI::App& cmd, study::Scenario& s, const std::vector<std::string>& skip) {
+  auto wanted = [&](const char* flag) {
+    return std::find(skip.begin(), skip.end(), flag) == skip.end();
+  };
+  auto text = [&](const char* flag, std::string& value, const char* help) {
+    if (wanted(flag)) cmd.add_option(flag, value, help)->capture_default_str();
+  };
+  auto number = [&](const char* flag, double& value, const char* help) {
+    if (wanted(flag)) cmd.add_option(flag, value, help)->capture_default_str();
+  };
+  text("--controller", s.controller,
+       "pid | stf-pid | sm-mras | gain:K | paper:NAME (e.g. paper:C_hinf, paper:C_hinf_r2) | a "
+       "transfer function | FILE.json from hinf/reduce --out");
+  text("--loop", s.loop,
+       "auto | cascade (controller -> theta_ref -> inner PI -> e_a) | single (controller -> e_a, "
+       "Table 7's loop); auto: cascade for pid/stf-pid/sm-mras, single for LTI controllers");
+  text("--reference-model", s.reference_model, "sm-mras: rm1|rm2 (Table 3)");
+  text("--switching", s.switching, "sm-mras: sign (paper) | sat (boundary layer)");
+  number("--boundary-layer", s.boundary_layer, "sm-mras with sat: layer width phi");
+  text("--fuzzy-rules", s.fuzzy_rules,
+       "stf-pid: FLL or FIS rule base (default data/fuzzy/stf_pid.fll)");
+  text("--discretization", s.discretization,
+       "LTI controllers, sampled: zoh | foh | tustin | matched | backward-euler");
+  number("--prewarp", s.prewarp, "LTI controllers, tustin: prewarp frequency, rad/s (0: none)");
+  text("--anti-windup", s.anti_windup,
+       "LTI controllers: auto | none | hanus | clamping (auto: hanus if D != 0 and minimum "
+       "phase, else clamping)");
+  text("--params", s.params, "nominal|lower|upper|sample:SEED|FILE.toml");
+  text("--grade", s.grade, "none|const:DEG|random:SEED|FILE.csv");
+  text("--profile", s.profile, "paper|throttle-sine|FILE.csv");
+  text("--start", s.start, "steady|standing");
+  text("--engine-map", s.engine_map, "as-written|idle-as-braking|regenerative");
+  text("--solver", s.solver, "cvode|rk4");
+  text("--realization", s.realization,
+       "sampled (controllers at the sample period, ZOH) | continuous (PID/LTI laws as ODE "
+       "states)");
+  number("--rtol", s.rtol, "CVODE relative tolerance");
+  number("--sample-period", s.sample_period, "controller period, s");
+  number("--t-final", s.t_final, "run length, s");
+  if (wanted("--rk4-step")) {
+    cmd.add_option("--rk4-step", s.rk4_step,
+                   "RK4 step, s (default: a quarter of the sample period)");
+  }
+}
+
+}  // namespace hevctl::cli

@@ -1,0 +1,124 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The sampled-data realization of the loop: every law updated at t_k = k h, e_a held.
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "hevctl/sim/closed_loop.h"
+#include "hevctl/sim/loop_support.h"
+
+namespace hevctl::sim {
+
+namespace {
+
+using plant::HevModel;
+
+constexpr int kQuadrature = HevModel::kStateSize;                 // first quadrature index
+constexpr int kPosition = kQuadrature + MetricQuadrature::kSize;  // travelled distance, m
+constexpr int kStates = kPosition + 1;
+
+void check_period(const control::Controller* law, double h) {
+  if (law == nullptr) return;
+  const double p = law->sample_period();
+  if (std::abs(p - h) > 1e-12 * h) {
+    throw std::invalid_argument("the " + law->name() + " controller was discretized at " +
+                                std::to_string(p) + " s but the loop samples every " +
+                                std::to_string(h) + " s");
+  }
+}
+
+}  // namespace
+
+ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& laws,
+                               const ReferenceProfile& reference, const GradeProfile& grade,
+                               const ClosedLoopOptions& options) {
+  detail::check_options(options);
+  const LoopTopology topology = topology_of(laws.speed, laws.throttle);
+  const double h = options.sample_period;
+  check_period(laws.speed, h);
+  check_period(laws.throttle, h);
+  const bool speed_loop = topology != LoopTopology::kThrottleOnly;
+  ClosedLoopResult result;
+
+  detail::LoopStart start;
+  if (!detail::initial_state(model, reference, grade, options.start, topology, start, result)) {
+    return result;
+  }
+  std::array<double, kStates> x0{};
+  for (int i = 0; i < HevModel::kStateSize; ++i) x0[i] = start.plant[static_cast<std::size_t>(i)];
+  const detail::LawInits inits = detail::law_inits(topology, reference, start, options.start);
+  if (laws.speed != nullptr) laws.speed->reset(inits.speed);
+  if (laws.throttle != nullptr) laws.throttle->reset(inits.throttle);
+
+  const long samples = std::lround(options.t_final / h);
+  result.trajectory.reserve(static_cast<std::size_t>(samples / options.log_every + 2));
+  Integrator integrator(kStates, 0.0, x0, options.integrator);
+  InputHold hold(1);
+  double held_voltage = 0.0;
+  const int output_index = speed_loop ? HevModel::kSpeed : HevModel::kAngle;
+
+  auto rhs = [&](double t, const double* x, double* dx) {
+    const double beta = grade.beta(t, x[kPosition]);
+    model.derivatives(x, plant::HevInput{held_voltage, beta}, dx);
+    const double e = reference.value(t) - x[output_index];
+    MetricQuadrature::derivatives(t, e, held_voltage, x[HevModel::kRate], dx + kQuadrature);
+    dx[kPosition] = x[HevModel::kSpeed];
+  };
+
+  const auto clock_start = std::chrono::steady_clock::now();
+  for (long k = 0; k <= samples; ++k) {
+    const double tk = static_cast<double>(k) * h;
+    const std::span<const double> x = integrator.state();
+    const double v = x[HevModel::kSpeed];
+    const double theta = x[HevModel::kAngle];
+    const double r = reference.value(tk);
+    double theta_ref = std::numeric_limits<double>::quiet_NaN();
+    double e_a = 0.0;
+    switch (topology) {
+      case LoopTopology::kCascade:
+        theta_ref = laws.speed->update({tk, r, v, reference.derivative(tk)});
+        e_a = laws.throttle->update({tk, theta_ref, theta});
+        break;
+      case LoopTopology::kSingle:
+        e_a = laws.speed->update({tk, r, v, reference.derivative(tk)});
+        break;
+      case LoopTopology::kThrottleOnly:
+        theta_ref = r;
+        e_a = laws.throttle->update({tk, r, theta});
+        break;
+    }
+    if (options.on_sample) options.on_sample(tk, x, laws.speed);
+    if (k % options.log_every == 0 || k == samples) {
+      result.trajectory.push_back({tk, speed_loop ? r : 0.0, v, theta_ref, theta,
+                                   x[HevModel::kCurrent], e_a, x[HevModel::kForce],
+                                   grade.beta(tk, x[kPosition])});
+    }
+    result.t_end = tk;
+    if (k == samples) break;
+    const bool changed = hold.update(std::span<const double>(&e_a, 1));
+    held_voltage = e_a;
+    const double t_next = static_cast<double>(k + 1) * h;
+    // A kink of the reference at t_k (within half a sample): restart so no step spans it.
+    const bool at_breakpoint = reference.next_breakpoint(tk - 0.5 * h) <= tk + 0.5 * h;
+    if (k > 0 && (InputHold::needs_restart(options.restart, changed) || at_breakpoint)) {
+      integrator.restart();
+    }
+    const OdeResult step = integrator.advance_to(rhs, t_next);
+    if (!step.ok()) {
+      detail::solver_failed(step, result);
+      break;
+    }
+    if (detail::diverged(integrator.state(), t_next, options.divergence_speed, result)) break;
+  }
+  result.elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  detail::finish(result, integrator.state(),
+                 MetricQuadrature::metrics(integrator.state().data() + kQuadrature),
+                 integrator.counters(), reference, output_index, speed_loop, x0[HevModel::kSpeed]);
+  return result;
+}
+
+}  // namespace hevctl::sim

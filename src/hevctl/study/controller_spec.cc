@@ -1,0 +1,168 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/study/controller_spec.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hevctl/control/pid.h"
+#include "hevctl/control/tuning.h"
+#include "hevctl/lti/discretize.h"
+#include "hevctl/study/system_spec.h"
+
+namespace hevctl::study {
+
+namespace {
+
+Eigen::MatrixXd matrix_from_json(const nlohmann::json& j, const std::string& path,
+                                 const char* name) {
+  if (!j.contains(name) || !j.at(name).is_array()) {
+    throw std::invalid_argument("controller file '" + path + "': realization." + name +
+                                " must be an array of rows");
+  }
+  const nlohmann::json& rows = j.at(name);
+  const auto n_rows = static_cast<Eigen::Index>(rows.size());
+  Eigen::Index n_cols = -1;
+  Eigen::MatrixXd m;
+  for (Eigen::Index i = 0; i < n_rows; ++i) {
+    const nlohmann::json& row = rows.at(static_cast<std::size_t>(i));
+    if (!row.is_array()) {
+      throw std::invalid_argument("controller file '" + path + "': realization." + name + " row " +
+                                  std::to_string(i) + " is not an array");
+    }
+    if (n_cols < 0) {
+      n_cols = static_cast<Eigen::Index>(row.size());
+      m.resize(n_rows, n_cols);
+    } else if (static_cast<Eigen::Index>(row.size()) != n_cols) {
+      throw std::invalid_argument("controller file '" + path + "': realization." + name +
+                                  " has rows of different lengths");
+    }
+    for (Eigen::Index k = 0; k < n_cols; ++k) {
+      const nlohmann::json& x = row.at(static_cast<std::size_t>(k));
+      if (!x.is_number()) {
+        throw std::invalid_argument("controller file '" + path + "': realization." + name +
+                                    " has a non-numeric entry");
+      }
+      m(i, k) = x.get<double>();
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+std::string_view to_string(ControllerFamily family) {
+  switch (family) {
+    case ControllerFamily::kPid:
+      return "pid";
+    case ControllerFamily::kStfPid:
+      return "stf-pid";
+    case ControllerFamily::kSmMras:
+      return "sm-mras";
+    case ControllerFamily::kLti:
+      return "lti";
+  }
+  return "unknown";
+}
+
+lti::StateSpace read_controller_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("controller file '" + path + "': cannot read the file");
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument("controller file '" + path + "': not JSON (" + e.what() + ")");
+  }
+  if (!doc.is_object() || !doc.contains("realization") || !doc.at("realization").is_object()) {
+    throw std::invalid_argument("controller file '" + path +
+                                "': no \"realization\" object (write it with hevctl hinf --out "
+                                "or hevctl reduce --out)");
+  }
+  const nlohmann::json& r = doc.at("realization");
+  Eigen::MatrixXd a = matrix_from_json(r, path, "a");
+  Eigen::MatrixXd b = matrix_from_json(r, path, "b");
+  Eigen::MatrixXd c = matrix_from_json(r, path, "c");
+  Eigen::MatrixXd d = matrix_from_json(r, path, "d");
+  // A static gain has no states: a, b, c may be empty arrays.
+  const Eigen::Index n = a.rows();
+  if (n == 0) {
+    a.resize(0, 0);
+    b.resize(0, d.cols());
+    c.resize(d.rows(), 0);
+  }
+  try {
+    return lti::StateSpace(a, b, c, d);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("controller file '" + path + "': " + e.what());
+  }
+}
+
+ControllerSpec parse_controller_spec(std::string_view text, std::string_view what) {
+  ControllerSpec spec;
+  spec.text = std::string(text);
+  const std::string where(what);
+  if (text == "pid") {
+    spec.family = ControllerFamily::kPid;
+    const control::PidController pid(control::paper_pid_parameters());
+    spec.law = pid.continuous_state_space();
+    spec.source = "the paper's PID (Section 6): Kp 9, Ki 0.1, Kd 0.3, derivative filter N = 10";
+    return spec;
+  }
+  if (text == "stf-pid" || text == "sm-mras") {
+    spec.family = text == "stf-pid" ? ControllerFamily::kStfPid : ControllerFamily::kSmMras;
+    spec.source = text == "stf-pid" ? "the self-tuning fuzzy PID (Section 3)"
+                                    : "the sliding-mode MRAS (Section 4)";
+    return spec;
+  }
+  spec.family = ControllerFamily::kLti;
+  if (text.ends_with(".json")) {
+    const std::string path(text);
+    if (!std::filesystem::exists(path)) {
+      throw std::invalid_argument(where + " '" + path + "': no such controller file");
+    }
+    spec.law = read_controller_file(path);
+    if (spec.law->ninputs() != 1 || spec.law->noutputs() != 1) {
+      throw std::invalid_argument(where + " '" + path + "': the controller must be SISO");
+    }
+    spec.source = "controller file " + path;
+    return spec;
+  }
+  const lti::TransferFunction g = resolve_system(text, what);
+  if (g.num().degree() > g.den().degree()) {
+    throw std::invalid_argument(where + " '" + std::string(text) +
+                                "': an improper controller cannot be realized");
+  }
+  // A static gain needs no realization; anything else is balanced (polynomial coefficients
+  // of high-order controllers span many decades: docs/discretize.md).
+  spec.law = g.den().degree() == 0
+                 ? lti::StateSpace(Eigen::MatrixXd::Constant(
+                       1, 1, g.num().coefficients()[0] / g.den().coefficients()[0]))
+                 : lti::balanced_realization(g);
+  spec.source = text.starts_with("paper:")  ? "published transfer function " + std::string(text)
+                : text.starts_with("gain:") ? "static gain"
+                                            : "transfer function";
+  return spec;
+}
+
+lti::TransferFunction controller_transfer_function(const ControllerSpec& spec,
+                                                   std::string_view what) {
+  if (!spec.law) {
+    throw std::invalid_argument(std::string(what) + " '" + spec.text + "': the " +
+                                std::string(to_string(spec.family)) +
+                                " law is nonlinear or adaptive and has no transfer function");
+  }
+  if (spec.family == ControllerFamily::kLti && !spec.text.ends_with(".json")) {
+    // The spec's own transfer function, without a round trip through the realization.
+    return resolve_system(spec.text, what);
+  }
+  return lti::tf(*spec.law);
+}
+
+}  // namespace hevctl::study

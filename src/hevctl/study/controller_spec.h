@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "hevctl/lti/state_space.h"
+#include "hevctl/lti/transfer_function.h"
+
+namespace hevctl::study {
+
+/// What kind of law a controller spec names.
+enum class ControllerFamily {
+  kPid,     ///< "pid": the paper's PID (Section 6, paper_pid_parameters)
+  kStfPid,  ///< "stf-pid": the self-tuning fuzzy PID (Section 3), sampled only
+  kSmMras,  ///< "sm-mras": the sliding-mode MRAS (Section 4), sampled only
+  kLti,     ///< any proper LTI controller: gain:K, paper:NAME, a TF string, a controller file
+};
+std::string_view to_string(ControllerFamily family);
+
+/// A controller as named on the command line or in a scenario — one grammar for analyze,
+/// simulate, montecarlo, reduce and discretize:
+/// - `pid`, `stf-pid`, `sm-mras` — the paper's laws;
+/// - `gain:K` — the static gain K (Table 7's P controllers: gain:1e-4, gain:6.82e-5);
+/// - `paper:NAME` — a published controller (paper:C_hinf = eq 56, its Routh reductions
+///   paper:C_hinf_r2, _r1, _r0 of the Appendix; any name of plant::paper_transfer_function);
+/// - `FILE.json` — a controller file written by `hevctl hinf --out` or `hevctl reduce --out`
+///   (its top-level "realization": {"a", "b", "c", "d"}, the controller's state space);
+/// - anything else — a transfer-function string, e.g. "(100s+1)/(s+100)".
+struct ControllerSpec {
+  std::string text;  ///< as given
+  ControllerFamily family = ControllerFamily::kPid;
+  /// The continuous LTI law from e to u (kLti: the file's realization, or a balanced
+  /// realization of the transfer function; kPid: the paper PID's C(s) with its filter).
+  std::optional<lti::StateSpace> law;
+  /// Where the law comes from, for the assumptions ("paper eq (56)", "file x.json (hinf)").
+  std::string source;
+};
+
+/// Parses `text` (see ControllerSpec). Throws std::invalid_argument whose message names
+/// `what` ("--controller") and the offending text: an unknown paper name, a malformed gain
+/// or transfer function, an improper transfer function, an unreadable controller file or one
+/// without a valid "realization".
+ControllerSpec parse_controller_spec(std::string_view text, std::string_view what = "--controller");
+
+/// The transfer function of an LTI spec (kLti or kPid); throws std::invalid_argument naming
+/// `what` for the sampled-only laws (stf-pid, sm-mras), which have none.
+lti::TransferFunction controller_transfer_function(const ControllerSpec& spec,
+                                                   std::string_view what = "--controller");
+
+/// Reads a controller file's "realization" (see ControllerSpec); throws
+/// std::invalid_argument naming the file and what is wrong.
+lti::StateSpace read_controller_file(const std::string& path);
+
+}  // namespace hevctl::study

@@ -1,0 +1,469 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/study/scenario.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include <toml++/toml.h>
+
+#include "hevctl/control/fuzzy_pid.h"
+#include "hevctl/control/lti_controller.h"
+#include "hevctl/control/sm_mras.h"
+#include "hevctl/lti/discretize.h"
+#include "hevctl/plant/parameter_sets.h"
+#include "hevctl/plant/vehicle_model.h"
+#include "hevctl/study/system_spec.h"
+
+namespace hevctl::study {
+
+namespace {
+
+// A value as the user may have typed it (%g: "1e-06", "nan", "inf"), for messages.
+std::string as_typed(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+double parse_number(std::string_view text, std::string_view what) {
+  const std::optional<double> x = finite_number(text);
+  if (!x) {
+    throw std::invalid_argument(std::string(what) + ": '" + std::string(text) +
+                                "' is not a finite number");
+  }
+  return *x;
+}
+
+void validate_numbers(const Scenario& s) {
+  if (!(s.rtol > 0.0 && s.rtol < 1.0)) {
+    throw std::invalid_argument("--rtol " + as_typed(s.rtol) + ": expected 0 < rtol < 1");
+  }
+  if (!(s.sample_period > 0.0 && s.sample_period <= 0.1)) {
+    throw std::invalid_argument("--sample-period " + as_typed(s.sample_period) +
+                                ": expected 0 < h <= 0.1 s");
+  }
+  if (!(s.t_final > 0.0 && s.t_final <= 1e5)) {
+    throw std::invalid_argument("--t-final " + as_typed(s.t_final) +
+                                ": expected 0 < t_final <= 1e5 s");
+  }
+  if (!(s.rk4_step >= 0.0 && s.rk4_step <= s.sample_period)) {
+    throw std::invalid_argument("--rk4-step " + as_typed(s.rk4_step) +
+                                ": expected 0 <= h <= the sample period " +
+                                as_typed(s.sample_period) + " s (0: a quarter of it)");
+  }
+  if (!(s.prewarp >= 0.0) || !std::isfinite(s.prewarp)) {
+    throw std::invalid_argument("--prewarp " + as_typed(s.prewarp) +
+                                ": expected a finite frequency >= 0 rad/s (0: none)");
+  }
+  if (!(s.boundary_layer >= 0.0) || !std::isfinite(s.boundary_layer)) {
+    throw std::invalid_argument("--boundary-layer " + as_typed(s.boundary_layer) +
+                                ": expected a finite width >= 0");
+  }
+}
+
+void validate_names(const Scenario& s) {
+  if (s.realization != "sampled" && s.realization != "continuous") {
+    throw std::invalid_argument("--realization '" + s.realization +
+                                "': expected sampled or continuous");
+  }
+  if (s.solver != "cvode" && s.solver != "rk4") {
+    throw std::invalid_argument("--solver '" + s.solver + "': expected cvode or rk4");
+  }
+  if (s.loop != "auto" && s.loop != "cascade" && s.loop != "single") {
+    throw std::invalid_argument("--loop '" + s.loop + "': expected auto, cascade or single");
+  }
+  if (s.anti_windup != "auto") {
+    try {
+      (void)control::parse_lti_anti_windup(s.anti_windup);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--anti-windup '" + s.anti_windup +
+                                  "': expected auto, none, hanus or clamping");
+    }
+  }
+  try {
+    (void)lti::parse_c2d_method(s.discretization);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--discretization '" + s.discretization + "': " + e.what());
+  }
+  if (s.prewarp > 0.0 && s.discretization != "tustin") {
+    throw std::invalid_argument("--prewarp " + as_typed(s.prewarp) +
+                                ": a prewarp frequency needs --discretization tustin, not " +
+                                s.discretization);
+  }
+  if (s.prewarp > 0.0 && s.prewarp >= std::numbers::pi / s.sample_period) {
+    throw std::invalid_argument("--prewarp " + as_typed(s.prewarp) +
+                                ": must lie below the Nyquist frequency pi/h = " +
+                                as_typed(std::numbers::pi / s.sample_period) + " rad/s");
+  }
+}
+
+std::string format_gain(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+}  // namespace
+
+const std::vector<std::string_view>& scenario_keys() {
+  static const std::vector<std::string_view> keys = {
+      "controller",  "loop",           "reference-model", "switching",   "boundary-layer",
+      "fuzzy-rules", "discretization", "prewarp",         "anti-windup", "params",
+      "grade",       "profile",        "start",           "engine-map",  "solver",
+      "realization", "rtol",           "sample-period",   "t-final",     "rk4-step"};
+  return keys;
+}
+
+std::vector<std::string> apply_scenario_toml(Scenario& s, std::string_view toml_text,
+                                             std::string_view source,
+                                             const std::set<std::string>& given) {
+  toml::table doc;
+  try {
+    doc = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << "--config " << source << ":" << e.source().begin.line << ":" << e.source().begin.column
+        << ": " << e.description();
+    throw std::invalid_argument(msg.str());
+  }
+  std::vector<std::string> others;
+  const std::string where = "--config " + std::string(source);
+  for (const auto& entry : doc) {
+    const std::string raw(entry.first.str());
+    std::string key = raw;
+    for (char& c : key) c = c == '_' ? '-' : c;
+    const toml::node& node = entry.second;
+    bool known = false;
+    for (std::string_view k : scenario_keys()) known = known || k == key;
+    if (!known) {
+      others.push_back(key);
+      continue;
+    }
+    if (given.contains(key)) continue;  // the command line wins
+    auto text = [&]() {
+      const std::optional<std::string> v = node.value<std::string>();
+      if (!v) throw std::invalid_argument(where + ": '" + raw + "' must be a string");
+      return *v;
+    };
+    auto number = [&]() {
+      const std::optional<double> v = node.value<double>();
+      if (!node.is_number() || !v) {
+        throw std::invalid_argument(where + ": '" + raw + "' must be a number");
+      }
+      return *v;
+    };
+    if (key == "controller")
+      s.controller = text();
+    else if (key == "loop")
+      s.loop = text();
+    else if (key == "reference-model")
+      s.reference_model = text();
+    else if (key == "switching")
+      s.switching = text();
+    else if (key == "boundary-layer")
+      s.boundary_layer = number();
+    else if (key == "fuzzy-rules")
+      s.fuzzy_rules = text();
+    else if (key == "discretization")
+      s.discretization = text();
+    else if (key == "prewarp")
+      s.prewarp = number();
+    else if (key == "anti-windup")
+      s.anti_windup = text();
+    else if (key == "params")
+      s.params = text();
+    else if (key == "grade")
+      s.grade = text();
+    else if (key == "profile")
+      s.profile = text();
+    else if (key == "start")
+      s.start = text();
+    else if (key == "engine-map")
+      s.engine_map = text();
+    else if (key == "solver")
+      s.solver = text();
+    else if (key == "realization")
+      s.realization = text();
+    else if (key == "rtol")
+      s.rtol = number();
+    else if (key == "sample-period")
+      s.sample_period = number();
+    else if (key == "t-final")
+      s.t_final = number();
+    else if (key == "rk4-step")
+      s.rk4_step = number();
+  }
+  return others;
+}
+
+sim::GradeProfile grade_from_spec(std::string_view spec, double duration) {
+  if (spec == "none") return sim::GradeProfile::none();
+  if (spec.starts_with("const:")) {
+    const double deg = parse_number(spec.substr(6), "--grade const:DEG");
+    if (!(std::abs(deg) < 90.0)) {
+      throw std::invalid_argument("--grade '" + std::string(spec) +
+                                  "': a grade must lie strictly between -90 and 90 degrees");
+    }
+    return sim::GradeProfile::constant_deg(deg);
+  }
+  if (spec.starts_with("random:")) {
+    const std::optional<std::uint64_t> seed = unsigned_number(spec.substr(7));
+    if (!seed) {
+      throw std::invalid_argument("--grade '" + std::string(spec) +
+                                  "': expected random:SEED with SEED a non-negative integer");
+    }
+    sim::RandomGradeOptions o;
+    o.duration_s = duration;
+    return sim::GradeProfile::random(*seed, o);
+  }
+  if (!std::filesystem::exists(std::string(spec))) {
+    throw std::invalid_argument("--grade '" + std::string(spec) +
+                                "': expected none, const:DEG, random:SEED or a CSV file");
+  }
+  return sim::read_grade_csv(std::string(spec));
+}
+
+sim::ReferenceProfile profile_from_spec(std::string_view spec) {
+  if (spec == "paper") return sim::paper_drive_profile();
+  if (spec == "throttle-sine") return sim::throttle_sine_reference();
+  if (!std::filesystem::exists(std::string(spec))) {
+    throw std::invalid_argument("--profile '" + std::string(spec) +
+                                "': expected paper, throttle-sine or a CSV file (t,v_ref)");
+  }
+  return sim::read_speed_profile_csv(std::string(spec));
+}
+
+PreparedScenario::PreparedScenario(Scenario scenario)
+    : PreparedScenario(scenario, parse_controller_spec(scenario.controller, "--controller")) {}
+
+PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
+    : scenario_(std::move(scenario)),
+      spec_(std::move(controller)),
+      profile_(sim::paper_drive_profile()),
+      grade_(sim::GradeProfile::none()) {
+  const Scenario& s = scenario_;
+  validate_numbers(s);
+  validate_names(s);
+  const bool lti_law = spec_.family == ControllerFamily::kLti;
+  const bool throttle_only = s.profile == "throttle-sine";
+  if (throttle_only) {
+    topology_ = sim::LoopTopology::kThrottleOnly;
+  } else if (s.loop == "auto") {
+    topology_ = lti_law ? sim::LoopTopology::kSingle : sim::LoopTopology::kCascade;
+  } else {
+    topology_ = s.loop == "single" ? sim::LoopTopology::kSingle : sim::LoopTopology::kCascade;
+  }
+  if (topology_ == sim::LoopTopology::kSingle &&
+      (spec_.family == ControllerFamily::kStfPid || spec_.family == ControllerFamily::kSmMras)) {
+    throw std::invalid_argument("--loop single: the " + s.controller +
+                                " law outputs a throttle-angle reference; it runs in the cascade");
+  }
+  if (s.realization == "continuous" &&
+      (spec_.family == ControllerFamily::kStfPid || spec_.family == ControllerFamily::kSmMras)) {
+    throw std::invalid_argument(
+        "--realization continuous: only the pid and LTI controllers have a continuous-time "
+        "realization; " +
+        s.controller + " runs sampled");
+  }
+  if (!lti_law && (s.anti_windup != "auto" || s.discretization != "tustin" || s.prewarp > 0.0)) {
+    throw std::invalid_argument(
+        "--anti-windup/--discretization/--prewarp apply to LTI controllers only; " + s.controller +
+        " has its own (see its assumptions)");
+  }
+  parameters_ = plant::parameters_from_spec(s.params);
+  model_options_.vehicle.engine_map = plant::engine_map_from_string(s.engine_map);
+  const sim::StartMode start = sim::start_mode_from_string(s.start);
+  profile_ = profile_from_spec(s.profile);
+  grade_ = grade_from_spec(s.grade, s.t_final);
+
+  // The controllers are designed on the nominal model and applied unchanged to the plant
+  // under test (lower/upper/sampled parameters): the robustness experiment of Table 4.
+  control::PiTuningSpec pi_spec;
+  pi_spec.sample_period = s.sample_period;
+  if (topology_ != sim::LoopTopology::kSingle) {
+    pi_ = control::tune_throttle_pi(plant::nominal_parameters(), pi_spec);
+    if (pi_->status != control::TuningStatus::kOk) {
+      throw NumericalSetupError("inner PI: " + pi_->message);
+    }
+    throttle_ = std::make_unique<control::PidController>(control::pi_parameters(*pi_));
+  }
+  // The speed law's output: θ_ref in [0, π/2] in the cascade, e_a in ±U_B in the single loop.
+  const double out_lo = topology_ == sim::LoopTopology::kSingle ? -pi_spec.supply_voltage : 0.0;
+  const double out_hi =
+      topology_ == sim::LoopTopology::kSingle ? pi_spec.supply_voltage : std::numbers::pi / 2.0;
+  const std::string out_text =
+      topology_ == sim::LoopTopology::kSingle
+          ? "e_a limited to +-" + format_gain(pi_spec.supply_voltage) + " V (the supply)"
+          : "theta_ref limited to [0, pi/2]";
+  if (topology_ != sim::LoopTopology::kThrottleOnly) {
+    switch (spec_.family) {
+      case ControllerFamily::kPid: {
+        control::PidParameters p = control::paper_pid_parameters(s.sample_period);
+        p.u_min = out_lo;
+        p.u_max = out_hi;
+        speed_ = std::make_unique<control::PidController>(p);
+        controller_assumptions_ = {{"law", "outer PID Kp 9, Ki 0.1, Kd 0.3 (paper), " + out_text +
+                                               ", derivative filter N = 10, clamping anti-windup"}};
+        break;
+      }
+      case ControllerFamily::kStfPid: {
+        control::FuzzyPidOptions fo;
+        fo.rules_file = s.fuzzy_rules;
+        fo.pid = control::fuzzy_pid_base_parameters(s.sample_period);
+        speed_ = std::make_unique<control::FuzzyPidController>(fo);
+        controller_assumptions_ = {
+            {"law",
+             "self-tuning fuzzy PID: Kp, Ki, Kd = 0.1 + 9.9 K' (eq 33), K' from Table 2's 25 "
+             "rules (the same table for each output), Mamdani min/max, centroid"},
+            {"rules_file", fo.rules_file.empty() ? control::default_fuzzy_rules_file().string()
+                                                 : fo.rules_file.string()},
+            {"error_scale_per_m_s", fo.error_scale},
+            {"error_rate_scale_s2_per_m", fo.error_rate_scale},
+            {"error_rate_filter_s", fo.error_rate_filter_time_constant},
+            {"surface", std::string(control::to_string(fo.evaluation)) +
+                            " (precomputed 101x101 grid, bilinear; see docs/fuzzy_pid.md)"}};
+        break;
+      }
+      case ControllerFamily::kSmMras: {
+        control::SmMrasOptions mo =
+            control::paper_sm_mras_options(s.reference_model, s.sample_period);
+        mo.switching = control::parse_switching_function(s.switching);
+        if (mo.switching == control::SwitchingFunction::kSaturation)
+          mo.boundary_layer = s.boundary_layer;
+        speed_ = std::make_unique<control::SmMrasController>(mo);
+        controller_assumptions_ = {
+            {"law",
+             "sliding-mode MRAS (eqs 34-51): u = u_eq + M sw(s), s = y_e + k int y_e, "
+             "f2 by its numerical value k1 of eq (28); output theta_ref in [0, pi/2]"},
+            {"reference_model", s.reference_model},
+            {"k", mo.k},
+            {"M", mo.hitting_gain},
+            {"switching", s.switching},
+            {"metrics",
+             "IAAE/ISAE of y_m - y: exact integrals of the per-sample linear interpolant"}};
+        if (mo.switching == control::SwitchingFunction::kSaturation)
+          controller_assumptions_.push_back({"boundary_layer", mo.boundary_layer});
+        break;
+      }
+      case ControllerFamily::kLti: {
+        control::LtiControllerParameters p;
+        p.law = *spec_.law;
+        p.sample_period = s.sample_period;
+        p.discretization.method = lti::parse_c2d_method(s.discretization);
+        p.discretization.prewarp_rad_s = s.prewarp;
+        p.u_min = out_lo;
+        p.u_max = out_hi;
+        p.name = s.controller;
+        const double d = p.law.d()(0, 0);
+        std::string aw = s.anti_windup;
+        if (aw == "auto") {
+          if (p.law.nstates() == 0) {
+            aw = "none";
+          } else {
+            // Hanus when it is defined (D != 0 and a minimum-phase controller), else clamping.
+            control::LtiControllerParameters trial = p;
+            trial.anti_windup = control::LtiAntiWindup::kHanus;
+            bool hanus_ok = d != 0.0;
+            if (hanus_ok) {
+              try {
+                control::validate(trial);
+              } catch (const std::invalid_argument&) {
+                hanus_ok = false;
+              }
+            }
+            aw = hanus_ok ? "hanus" : "clamping";
+          }
+        }
+        p.anti_windup = control::parse_lti_anti_windup(aw);
+        try {
+          speed_ = std::make_unique<control::LtiController>(p);
+        } catch (const std::invalid_argument& e) {
+          throw std::invalid_argument("--controller '" + s.controller + "': " + e.what());
+        }
+        const auto& discrete = static_cast<const control::LtiController&>(*speed_).discrete();
+        controller_assumptions_ = {
+            {"law", "LTI controller from the speed error: " + spec_.source + ", order " +
+                        std::to_string(p.law.nstates()) + ", " + out_text +
+                        "; bumpless start: x = 0 and a bias so that the first output is the "
+                        "start's value (it acts on deviations from the trim)"},
+            {"anti_windup", aw + (s.anti_windup == "auto" ? " (auto)" : "")},
+            {"dcgain", p.law.dcgain()(0, 0)},
+            {"realization",
+             s.realization == "sampled"
+                 ? "discretized in state space by " + s.discretization +
+                       (s.prewarp > 0.0 ? " prewarped at " + format_gain(s.prewarp) + " rad/s"
+                                        : std::string()) +
+                       " at h = " + format_gain(s.sample_period) +
+                       " s (balanced realization; discrete dcgain " +
+                       format_gain(discrete.dcgain()(0, 0)) + ")"
+                 : "continuous state space, integrated with the plant"}};
+        break;
+      }
+    }
+  }
+  switch (topology_) {
+    case sim::LoopTopology::kCascade:
+      loop_description_ =
+          "cascade (Fig. 3): the controller maps the speed error to theta_ref, the inner PI "
+          "maps theta_ref - theta to e_a";
+      break;
+    case sim::LoopTopology::kSingle:
+      loop_description_ =
+          "single (Table 7): the controller maps the speed error straight to the armature "
+          "voltage, acting on deviations from the starting trim: e_a = e_a* + u, saturated at "
+          "the supply voltage; no theta_ref (nan in the trajectory)";
+      break;
+    case sim::LoopTopology::kThrottleOnly:
+      loop_description_ = "throttle only (Fig. 7): the inner PI tracks the throttle profile";
+      break;
+  }
+
+  loop_.sample_period = s.sample_period;
+  loop_.t_final = s.t_final;
+  loop_.start = start;
+  loop_.integrator.method =
+      s.solver == "rk4" ? sim::IntegratorMethod::kRk4 : sim::IntegratorMethod::kCvodeBdf;
+  loop_.integrator.cvode.rtol = s.rtol;
+  // RK4 at the sample period is inaccurate for Table 1's lower column (its throttle stop
+  // contact mode is near 1270 rad/s): a quarter period keeps IAE within ~0.1 % of CVODE.
+  loop_.integrator.rk4.step = s.rk4_step > 0.0 ? s.rk4_step : s.sample_period / 4.0;
+  loop_.log_every = std::max(1, static_cast<int>(std::lround(0.01 / s.sample_period)));
+}
+
+ScenarioRun PreparedScenario::run() const { return run(parameters_); }
+
+ScenarioRun PreparedScenario::run(const plant::Parameters& parameters,
+                                  const sim::GradeProfile* grade) const {
+  const plant::HevModel model(parameters, model_options_);
+  const std::unique_ptr<control::Controller> speed = speed_ ? speed_->clone() : nullptr;
+  const std::unique_ptr<control::Controller> throttle = throttle_ ? throttle_->clone() : nullptr;
+  const sim::GradeProfile& g = grade != nullptr ? *grade : grade_;
+  ScenarioRun run;
+  if (scenario_.realization == "continuous") {
+    run.result =
+        sim::simulate_loop_continuous(model, speed.get(), throttle.get(), profile_, g, loop_);
+    return run;
+  }
+  sim::ClosedLoopOptions options = loop_;
+  control::AdaptationErrorIntegrals adaptation;
+  const bool mras = spec_.family == ControllerFamily::kSmMras;
+  if (mras) {
+    options.on_sample = [&adaptation](double t, std::span<const double>,
+                                      const control::Controller* c) {
+      if (c != nullptr) adaptation.add(t, c->diagnostics().adaptation_error);
+    };
+  }
+  run.result =
+      sim::simulate_loop(model, sim::LoopLaws{speed.get(), throttle.get()}, profile_, g, options);
+  if (mras) {
+    run.iaae = adaptation.iaae();
+    run.isae = adaptation.isae();
+  }
+  return run;
+}
+
+}  // namespace hevctl::study

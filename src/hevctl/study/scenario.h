@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "hevctl/control/controller.h"
+#include "hevctl/control/pid.h"
+#include "hevctl/control/tuning.h"
+#include "hevctl/plant/hev_model.h"
+#include "hevctl/plant/parameters.h"
+#include "hevctl/sim/closed_loop.h"
+#include "hevctl/sim/profiles.h"
+#include "hevctl/study/controller_spec.h"
+
+namespace hevctl::study {
+
+/// One description of a nonlinear closed-loop run, as `hevctl simulate` takes it: every field
+/// is the flag of the same name (--controller, --sample-period, …) and the TOML key of the same
+/// name in `--config` (with '-' or '_'). `simulate`, `montecarlo --mode nonlinear` (which
+/// varies only the parameters, and the grade seed where asked) and `reproduce` run it. The
+/// values stay as the user spells them; prepare() validates and resolves them.
+struct Scenario {
+  /// pid | stf-pid | sm-mras | gain:K | paper:NAME | a TF string | FILE.json (ControllerSpec).
+  std::string controller = "pid";
+  /// auto | cascade | single. auto: cascade for pid, stf-pid, sm-mras; single for LTI
+  /// controllers (the loop of Table 7 they were designed for).
+  std::string loop = "auto";
+  std::string reference_model = "rm1";  ///< sm-mras: rm1 | rm2 (Table 3)
+  std::string switching = "sign";       ///< sm-mras: sign | sat
+  double boundary_layer = 0.0;          ///< sm-mras with sat: the layer width φ
+  std::string fuzzy_rules;              ///< stf-pid: FLL/FIS file ("" = data/fuzzy/stf_pid.fll)
+  /// LTI controllers: how the sampled law is formed (zoh | foh | tustin | matched |
+  /// backward-euler) and the Tustin prewarp frequency (rad/s; 0 = none).
+  std::string discretization = "tustin";
+  double prewarp = 0.0;
+  /// LTI controllers: auto | none | hanus | clamping (auto: hanus when the controller has a
+  /// direct feedthrough and is minimum phase, clamping otherwise; none for a static gain).
+  std::string anti_windup = "auto";
+  std::string params = "nominal";  ///< nominal | lower | upper | sample:SEED | FILE.toml
+  std::string grade = "const:10";  ///< none | const:DEG | random:SEED | FILE.csv (x,beta_deg)
+  std::string profile = "paper";   ///< paper | throttle-sine | FILE.csv (t,v_ref)
+  std::string start = "steady";    ///< steady | standing
+  std::string engine_map = "idle-as-braking";  ///< as-written | idle-as-braking | regenerative
+  std::string solver = "cvode";                ///< cvode | rk4
+  std::string realization = "sampled";         ///< sampled | continuous
+  double rtol = 1e-6;                          ///< CVODE relative tolerance, (0, 1)
+  double sample_period = 1e-3;                 ///< h, s, (0, 0.1]
+  double t_final = 20.0;                       ///< s, (0, 1e5]
+  double rk4_step = 0.0;                       ///< s, [0, h] (0: h/4)
+};
+
+/// The names of Scenario's fields as flags/TOML keys, in declaration order.
+const std::vector<std::string_view>& scenario_keys();
+
+/// Applies a TOML document (keys of scenario_keys(), '-' or '_'; strings and numbers as in
+/// Scenario) to `scenario`, skipping the keys in `given` (set on the command line, which wins).
+/// Keys not in scenario_keys() are left to the caller: they are returned. Throws
+/// std::invalid_argument naming `source` and the key for a wrong type or unparsable TOML.
+std::vector<std::string> apply_scenario_toml(Scenario& scenario, std::string_view toml_text,
+                                             std::string_view source,
+                                             const std::set<std::string>& given);
+
+/// A note on how a run was set up, for the output's "assumptions".
+using AssumptionValue = std::variant<std::string, double>;
+using Assumptions = std::vector<std::pair<std::string, AssumptionValue>>;
+
+/// What one run gives.
+struct ScenarioRun {
+  sim::ClosedLoopResult result;
+  /// SM-MRAS only: ∫|y_m − y| dt and ∫(y_m − y)² dt (Table 6's IAAE/ISAE); NaN otherwise.
+  double iaae = std::numeric_limits<double>::quiet_NaN();
+  double isae = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// A validated scenario with its controllers designed (on the nominal parameters, once): run()
+/// applies them unchanged to any plant, which is the robustness experiment. run() is const and
+/// thread-safe (each run works on clones of the laws).
+class PreparedScenario {
+ public:
+  /// Validates every field and resolves the profile, the grade, the controller spec, the inner
+  /// PI and the laws. Throws std::invalid_argument naming the flag and quoting the value for
+  /// bad input; NumericalSetupError (below) when the inner PI cannot be tuned.
+  explicit PreparedScenario(Scenario scenario);
+  /// As above with the controller given as a resolved spec (e.g. a controller designed in
+  /// memory); scenario.controller is then only its label.
+  PreparedScenario(Scenario scenario, ControllerSpec controller);
+
+  /// The run on the scenario's own parameters (Scenario::params).
+  ScenarioRun run() const;
+  /// The run on `parameters`, optionally with another grade (e.g. a per-sample random grade).
+  ScenarioRun run(const plant::Parameters& parameters,
+                  const sim::GradeProfile* grade = nullptr) const;
+
+  const Scenario& scenario() const { return scenario_; }
+  const ControllerSpec& controller() const { return spec_; }
+  sim::LoopTopology topology() const { return topology_; }
+  const plant::Parameters& parameters() const { return parameters_; }
+  const sim::ReferenceProfile& profile() const { return profile_; }
+  const sim::GradeProfile& grade() const { return grade_; }
+  const sim::ClosedLoopOptions& loop_options() const { return loop_; }
+  /// The inner PI (cascade and throttle-only loops).
+  const std::optional<control::PiTuning>& inner_pi() const { return pi_; }
+  /// How the controller was set up (law, gains, limits, anti-windup, discretization).
+  const Assumptions& controller_assumptions() const { return controller_assumptions_; }
+  /// The loop in words ("single: the controller maps the speed error to e_a = e_a* + u ...").
+  const std::string& loop_description() const { return loop_description_; }
+
+ private:
+  Scenario scenario_;
+  ControllerSpec spec_;
+  sim::LoopTopology topology_ = sim::LoopTopology::kCascade;
+  plant::Parameters parameters_;
+  plant::HevOptions model_options_;
+  sim::ReferenceProfile profile_;
+  sim::GradeProfile grade_;
+  sim::ClosedLoopOptions loop_;
+  std::optional<control::PiTuning> pi_;
+  std::unique_ptr<control::Controller> speed_;
+  std::unique_ptr<control::Controller> throttle_;
+  Assumptions controller_assumptions_;
+  std::string loop_description_;
+};
+
+/// The inner PI could not be tuned (a numerical outcome of the setup, exit 1 in the CLI).
+class NumericalSetupError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// `--grade` as a profile: none | const:DEG | random:SEED | FILE.csv; `duration` sets the
+/// random grade's length. Throws std::invalid_argument naming --grade.
+sim::GradeProfile grade_from_spec(std::string_view spec, double duration);
+/// `--profile` as a reference: paper | throttle-sine | FILE.csv.
+sim::ReferenceProfile profile_from_spec(std::string_view spec);
+
+}  // namespace hevctl::study

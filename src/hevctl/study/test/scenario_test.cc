@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/study/scenario.h"
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "hevctl/plant/paper_models.h"
+
+namespace hevctl::study {
+namespace {
+
+Scenario short_run(const std::string& controller) {
+  Scenario s;
+  s.controller = controller;
+  s.t_final = 8.0;  // the first step (6–8 s) and its start
+  return s;
+}
+
+TEST(Scenario, LoopTopologyFollowsTheController) {
+  EXPECT_EQ(PreparedScenario(short_run("pid")).topology(), sim::LoopTopology::kCascade);
+  EXPECT_EQ(PreparedScenario(short_run("gain:1e-4")).topology(), sim::LoopTopology::kSingle);
+  EXPECT_EQ(PreparedScenario(short_run("paper:C_hinf")).topology(), sim::LoopTopology::kSingle);
+  Scenario cascade = short_run("gain:0.01");
+  cascade.loop = "cascade";
+  EXPECT_EQ(PreparedScenario(cascade).topology(), sim::LoopTopology::kCascade);
+  Scenario throttle = short_run("pid");
+  throttle.profile = "throttle-sine";
+  EXPECT_EQ(PreparedScenario(throttle).topology(), sim::LoopTopology::kThrottleOnly);
+}
+
+TEST(Scenario, TableSevenControllersRunSampledAndContinuous) {
+  // The P controller of Table 7 and eq (56), designed on G_N, on the nonlinear plant: finite
+  // metrics or an honest failure status, never a silent NaN.
+  for (const char* controller : {"gain:1e-4", "gain:6.82e-5", "paper:C_hinf", "paper:C_hinf_r2"}) {
+    for (const char* realization : {"sampled", "continuous"}) {
+      Scenario s = short_run(controller);
+      s.realization = realization;
+      const ScenarioRun run = PreparedScenario(s).run();
+      const sim::ClosedLoopResult& r = run.result;
+      if (r.status == sim::RunStatus::kOk) {
+        EXPECT_TRUE(std::isfinite(r.integral.iae)) << controller << " " << realization;
+        EXPECT_GT(r.integral.iae, 0.0) << controller << " " << realization;
+      } else {
+        EXPECT_FALSE(r.message.empty()) << controller << " " << realization;
+      }
+    }
+  }
+}
+
+TEST(Scenario, SampledAndContinuousAgreeForTheGain) {
+  // A static gain has no dynamics of its own: the two realizations differ only by the
+  // zero-order hold, small at 1 ms.
+  Scenario s = short_run("gain:1e-4");
+  const ScenarioRun sampled = PreparedScenario(s).run();
+  s.realization = "continuous";
+  const ScenarioRun continuous = PreparedScenario(s).run();
+  ASSERT_EQ(sampled.result.status, sim::RunStatus::kOk) << sampled.result.message;
+  ASSERT_EQ(continuous.result.status, sim::RunStatus::kOk) << continuous.result.message;
+  EXPECT_NEAR(sampled.result.integral.iae, continuous.result.integral.iae,
+              2e-2 * continuous.result.integral.iae);
+}
+
+TEST(Scenario, AntiWindupChoiceIsRecorded) {
+  const PreparedScenario hinf(short_run("paper:C_hinf"));
+  bool found = false;
+  for (const auto& [key, value] : hinf.controller_assumptions()) {
+    if (key == "anti_windup") {
+      found = true;
+      EXPECT_EQ(std::get<std::string>(value), "hanus (auto)");
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(Scenario, BadInputThrowsNamingTheFlag) {
+  auto throws_with = [](Scenario s, const std::string& needle) {
+    try {
+      const PreparedScenario p(std::move(s));
+      ADD_FAILURE() << "no exception for " << needle;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  Scenario s = short_run("stf-pid");
+  s.realization = "continuous";
+  throws_with(s, "--realization continuous");
+  s = short_run("sm-mras");
+  s.loop = "single";
+  throws_with(s, "--loop single");
+  s = short_run("paper:C_nosuch");
+  throws_with(s, "--controller");
+  s = short_run("pid");
+  s.anti_windup = "hanus";
+  throws_with(s, "LTI controllers only");
+  s = short_run("gain:1");
+  s.discretization = "bilinear";
+  throws_with(s, "--discretization 'bilinear'");
+  s = short_run("gain:1");
+  s.prewarp = 10.0;
+  s.discretization = "zoh";
+  throws_with(s, "--prewarp");
+  s = short_run("1/(s+1)");
+  s.anti_windup = "hanus";
+  throws_with(s, "hanus");
+  s = short_run("nosuch.json");
+  throws_with(s, "nosuch.json");
+}
+
+TEST(Scenario, TomlKeysMatchTheFlags) {
+  Scenario s;
+  const std::vector<std::string> others = apply_scenario_toml(
+      s, "controller = 'gain:1e-4'\nsample_period = 0.002\nloop = 'single'\nout = 'x'\n", "t.toml",
+      {"loop"});
+  EXPECT_EQ(s.controller, "gain:1e-4");
+  EXPECT_EQ(s.sample_period, 0.002);
+  EXPECT_EQ(s.loop, "auto");  // given on the command line: not overwritten
+  ASSERT_EQ(others.size(), 1u);
+  EXPECT_EQ(others[0], "out");
+  EXPECT_THROW((void)apply_scenario_toml(s, "rtol = 'small'\n", "t.toml", {}),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hevctl::study
