@@ -10,7 +10,9 @@ add_library(hevctl_lti
   step_info.cc
   frequency.cc
   loop_analysis.cc
-  reduction.cc)
+  reduction.cc
+  discretize.cc
+  disk_margin.cc)
 add_library(hevctl::lti ALIAS hevctl_lti)
 target_include_directories(hevctl_lti PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
@@ -30,3 +32,6 @@ hevctl_add_test(NAME lti_loop_analysis_test SOURCES test/loop_analysis_test.cc L
 hevctl_add_test(NAME lti_reduction_test SOURCES test/reduction_test.cc LIBS hevctl::lti)
 hevctl_add_test(NAME lti_octave_reference_test SOURCES test/octave_reference_test.cc
                 LIBS hevctl::lti nlohmann_json::nlohmann_json)
+hevctl_add_test(NAME lti_discretize_test SOURCES test/discretize_test.cc
+                LIBS hevctl::lti nlohmann_json::nlohmann_json)
+hevctl_add_test(NAME lti_disk_margin_test SOURCES test/disk_margin_test.cc LIBS hevctl::lti)

@@ -8,7 +8,8 @@
 
 namespace hevctl::lti {
 
-LoopAnalysis analyze_loop(const TransferFunction& plant, const TransferFunction& controller) {
+LoopAnalysis analyze_loop(const TransferFunction& plant, const TransferFunction& controller,
+                          double skew) {
   if (!plant.is_proper()) {
     throw std::invalid_argument("analyze: the plant " + plant.to_string() + " is improper");
   }
@@ -38,6 +39,7 @@ LoopAnalysis analyze_loop(const TransferFunction& plant, const TransferFunction&
   const StateSpace identity(Eigen::MatrixXd::Identity(1, 1));
   a.hinf_s = hinf_norm(feedback(identity, loop_ss));
   a.hinf_t = hinf_norm(feedback(loop_ss, identity));
+  a.disk_margin = disk_margin(loop_ss, skew);
   a.max_stable_gain = stable_gain_ranges(plant).max_stable_gain;
   a.max_gain_multiplier = stable_gain_ranges(a.loop).max_stable_gain;
   return a;

@@ -4,6 +4,7 @@
 #include <complex>
 #include <vector>
 
+#include "hevctl/lti/disk_margin.h"
 #include "hevctl/lti/frequency.h"
 #include "hevctl/lti/norms.h"
 #include "hevctl/lti/step_info.h"
@@ -26,6 +27,9 @@ struct LoopAnalysis {
   StepInfo step;  ///< of T
   HinfNorm hinf_s;
   HinfNorm hinf_t;
+  /// Disk margin of L for the requested skew (disk_margin.h), from the interconnection of the
+  /// controller's and the plant's realizations; alpha = 0 with a status for an unstable loop.
+  DiskMargin disk_margin;
   /// Largest K with K·P stable for every gain in (0, K): the paper's "root locus" gain.
   /// Depends on the plant only.
   double max_stable_gain = 0.0;
@@ -33,7 +37,9 @@ struct LoopAnalysis {
   double max_gain_multiplier = 0.0;
 };
 
-/// Throws std::invalid_argument when P or C is improper or L is improper.
-LoopAnalysis analyze_loop(const TransferFunction& plant, const TransferFunction& controller);
+/// `skew` is the σ of the disk margin (0: the balanced disk). Throws std::invalid_argument when
+/// P or C is improper, L is improper, or the skew is not finite.
+LoopAnalysis analyze_loop(const TransferFunction& plant, const TransferFunction& controller,
+                          double skew = 0.0);
 
 }  // namespace hevctl::lti

@@ -218,7 +218,8 @@ struct Ab09adResult {
   int iwarn = 0;
 };
 
-// AB09AD (continuous, square-root B&T, scaling, fixed order nr) on a stable (A, B, C).
+// AB09AD (continuous, square-root B&T, scaling, fixed order nr) on a stable (A, B, C). JOB =
+// 'B' (square-root, not balancing-free): the result is balanced, with nr = n too.
 Ab09adResult ab09ad(const Eigen::MatrixXd& a_in, const Eigen::MatrixXd& b_in,
                     const Eigen::MatrixXd& c_in, int nr_in) {
   Ab09adResult r;
@@ -271,25 +272,15 @@ Eigen::MatrixXd block_diagonal(const Eigen::MatrixXd& x, const Eigen::MatrixXd& 
   return r;
 }
 
-}  // namespace
+// A = diag(A_s, A_u) after TB01KD's additive spectral decomposition (unchanged when A is
+// stable): the leading stable_states × stable_states block has Re λ < -1e-10 max(1, |λ|max).
+struct StableUnstableSplit {
+  Eigen::MatrixXd a, b, c;
+  int stable_states = 0;
+};
 
-std::vector<double> hankel_singular_values(const StateSpace& sys) {
-  if (sys.nstates() == 0) return {};
-  if (!all_stable(sys.a())) {
-    throw std::invalid_argument(
-        "hankel_singular_values: the system is not stable (an eigenvalue of A has Re >= 0)");
-  }
-  return ab09ad(sys.a(), sys.b(), sys.c(), sys.nstates()).hsv;
-}
-
-BalancedTruncation balanced_truncation(const StateSpace& sys, int order) {
+StableUnstableSplit stable_unstable_split(const StateSpace& sys) {
   const int n = sys.nstates();
-  if (order < 0 || order >= n) {
-    throw std::invalid_argument("balanced_truncation: order " + std::to_string(order) +
-                                " must satisfy 0 <= order < " + std::to_string(n) +
-                                " (the number of states)");
-  }
-  // Additive decomposition G = G_s + G_u by TB01KD: the leading block has Re λ < alpha.
   Eigen::MatrixXd a = sys.a();
   Eigen::MatrixXd b = sys.b();
   Eigen::MatrixXd c = sys.c();
@@ -323,6 +314,35 @@ BalancedTruncation balanced_truncation(const StateSpace& sys, int order) {
     }
     ns = ndim;
   }
+  return {std::move(a), std::move(b), std::move(c), ns};
+}
+
+}  // namespace
+
+std::vector<double> hankel_singular_values(const StateSpace& sys) {
+  if (sys.nstates() == 0) return {};
+  if (!all_stable(sys.a())) {
+    throw std::invalid_argument(
+        "hankel_singular_values: the system is not stable (an eigenvalue of A has Re >= 0)");
+  }
+  return ab09ad(sys.a(), sys.b(), sys.c(), sys.nstates()).hsv;
+}
+
+BalancedTruncation balanced_truncation(const StateSpace& sys, int order) {
+  const int n = sys.nstates();
+  if (order < 0 || order >= n) {
+    throw std::invalid_argument("balanced_truncation: order " + std::to_string(order) +
+                                " must satisfy 0 <= order < " + std::to_string(n) +
+                                " (the number of states)");
+  }
+  // Additive decomposition G = G_s + G_u by TB01KD: the leading block has Re λ < alpha.
+  const int m = sys.ninputs();
+  const int p = sys.noutputs();
+  StableUnstableSplit split = stable_unstable_split(sys);
+  const Eigen::MatrixXd& a = split.a;
+  const Eigen::MatrixXd& b = split.b;
+  const Eigen::MatrixXd& c = split.c;
+  const int ns = split.stable_states;
   BalancedTruncation r;
   r.unstable_states = n - ns;
   if (order < r.unstable_states) {
@@ -366,6 +386,32 @@ BalancedTruncation balanced_truncation(const StateSpace& sys, int order) {
   r.reduced = StateSpace(block_diagonal(ar, au), std::move(b_all), std::move(c_all), sys.d());
   if (r.reduced.ninputs() == 1 && r.reduced.noutputs() == 1) r.reduced_tf = tf(r.reduced);
   return r;
+}
+
+StateSpace balanced_realization(const StateSpace& sys) {
+  const int n = sys.nstates();
+  if (n == 0) return sys;
+  const int m = sys.ninputs();
+  const int p = sys.noutputs();
+  const StableUnstableSplit split = stable_unstable_split(sys);
+  const int ns = split.stable_states;
+  const int nu = n - ns;
+  Eigen::MatrixXd ar(0, 0);
+  Eigen::MatrixXd br(0, m);
+  Eigen::MatrixXd cr(p, 0);
+  if (ns > 0) {
+    Ab09adResult bal =
+        ab09ad(split.a.topLeftCorner(ns, ns), split.b.topRows(ns), split.c.leftCols(ns), ns);
+    ar = std::move(bal.a);
+    br = std::move(bal.b);
+    cr = std::move(bal.c);
+  }
+  Eigen::MatrixXd b_all(br.rows() + nu, m);
+  b_all << br, split.b.bottomRows(nu);
+  Eigen::MatrixXd c_all(p, cr.cols() + nu);
+  c_all << cr, split.c.rightCols(nu);
+  return StateSpace(block_diagonal(ar, split.a.bottomRightCorner(nu, nu)), std::move(b_all),
+                    std::move(c_all), sys.d());
 }
 
 BalancedTruncation balanced_truncation(const TransferFunction& g, int order) {

@@ -127,6 +127,17 @@ inline BalancedTruncation balred(const StateSpace& sys, int order) {
   return balanced_truncation(sys, order);
 }
 
+/// A balanced realization of the same system (Moore 1981; square-root method of Laub, Heath,
+/// Paige & Ward, IEEE TAC 32(2), 1987, by SLICOT AB09AD with JOB = 'B' and the full order):
+/// for a stable G the controllability and observability gramians of the result are equal and
+/// diagonal, diag(σ_1 ≥ ... ≥ σ_n), the Hankel singular values. An unstable part is split off
+/// first by the additive decomposition of balanced_truncation (SLICOT TB01KD) and kept in its
+/// real Schur form: A = diag(A_s balanced, A_u). States whose Hankel singular value is below
+/// AB09AD's default tolerance n ε σ_1 (numerically uncontrollable or unobservable) are
+/// dropped, so the result can have fewer states than sys. D is kept. Throws
+/// slicot::SlicotError when a SLICOT routine fails.
+StateSpace balanced_realization(const StateSpace& sys);
+
 /// Hankel singular values of a stable system, decreasing (SLICOT AB09AD). Throws
 /// std::invalid_argument for an unstable system.
 std::vector<double> hankel_singular_values(const StateSpace& sys);
