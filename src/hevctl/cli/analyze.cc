@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -23,6 +24,7 @@ namespace {
 struct AnalyzeOptions {
   std::string plant;
   std::string controller = "gain:1";
+  std::string skew = "0";
   bool json = false;
   std::string out;
 };
@@ -110,13 +112,23 @@ nlohmann::json to_json(const lti::LoopAnalysis& a) {
                  {"T", number(a.hinf_t.value)},
                  {"S_peak_rad_s", number(a.hinf_s.peak_frequency)},
                  {"T_peak_rad_s", number(a.hinf_t.peak_frequency)}}},
+               {"disk_margin",
+                {{"alpha", number(a.disk_margin.alpha)},
+                 {"frequency_rad_s", number(a.disk_margin.frequency_rad_s)},
+                 {"gain_min", number(a.disk_margin.gain_min)},
+                 {"gain_max", number(a.disk_margin.gain_max)},
+                 {"phase_margin_deg", number(a.disk_margin.phase_margin_deg)},
+                 {"skew", number(a.disk_margin.skew)}}},
                {"max_stable_gain", number(a.max_stable_gain)},
                {"max_gain_multiplier", number(a.max_gain_multiplier)}};
   j["conventions"] =
       "null = infinite or undefined (e.g. no phase crossover: gain margin infinite; monotone "
       "step: peak time infinite); margins as MATLAB margin; step as MATLAB stepinfo with crossings "
       "refined on the exact response; max_stable_gain = largest K with K*P stable on (0, K); "
-      "max_gain_multiplier = largest k with k*C*P stable on (0, k)";
+      "max_gain_multiplier = largest k with k*C*P stable on (0, k); disk_margin as Seiler, "
+      "Packard & Gahinet (2020) / MATLAB diskmargin: alpha = 1/||S + (skew-1)/2||inf, loop gains "
+      "and phases in the disk of [gain_min, gain_max] and +-phase_margin_deg are tolerated "
+      "(alpha 0, gains 1 for an unstable loop)";
   return j;
 }
 
@@ -140,6 +152,15 @@ void print_summary(const lti::LoopAnalysis& a, std::ostream& os) {
        << fmt(s.peak_time, " s") << ", final " << fmt(s.final_value) << "\n";
   } else {
     os << s.message << "\n";
+  }
+  const auto& dm = a.disk_margin;
+  os << "disk margin       ";
+  if (dm.closed_loop_stable) {
+    os << "alpha " << fmt(dm.alpha) << " (skew " << fmt(dm.skew) << ") at "
+       << fmt(dm.frequency_rad_s, " rad/s") << ": gain [" << fmt(dm.gain_min) << ", "
+       << fmt(dm.gain_max) << "], phase +-" << fmt(dm.phase_margin_deg, " deg") << "\n";
+  } else {
+    os << "none (" << dm.message << ")\n";
   }
   os << "H-inf norms       ||S|| = " << fmt(a.hinf_s.value) << ", ||T|| = " << fmt(a.hinf_t.value)
      << "\n"
@@ -171,8 +192,10 @@ std::string bode_csv(const lti::LoopAnalysis& a) {
 int run_analyze(const AnalyzeOptions& o) {
   const lti::TransferFunction plant = resolve_system(o.plant, "--plant");
   const lti::TransferFunction controller = resolve_system(o.controller, "--controller");
+  const std::optional<double> skew = finite_number(o.skew);
+  if (!skew) throw std::invalid_argument("--skew '" + o.skew + "': not a finite number");
   if (!o.out.empty()) report::prepare_output_directory(o.out);
-  const lti::LoopAnalysis a = lti::analyze_loop(plant, controller);
+  const lti::LoopAnalysis a = lti::analyze_loop(plant, controller, *skew);
   if (!o.out.empty()) {
     report::FileBatch batch;
     const std::filesystem::path dir(o.out);
@@ -213,6 +236,11 @@ void register_analyze(CLI::App& app, std::function<int()>& run) {
       ->required();
   cmd->add_option("--controller", options->controller,
                   "controller: paper:C_hinf, gain:K, or a transfer function string")
+      ->capture_default_str();
+  cmd->add_option(
+         "--skew", options->skew,
+         "skew sigma of the disk margin (finite): 0 balanced; > 0 allows more gain increase "
+         "(1: alpha = 1/||S||inf), < 0 more gain decrease (-1: alpha = 1/||T||inf)")
       ->capture_default_str();
   cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
   cmd->add_option("--out", options->out, "write step.csv and bode.csv under this directory");

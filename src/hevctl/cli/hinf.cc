@@ -268,6 +268,9 @@ nlohmann::json to_json(const HinfCliOptions& o, const Problem& p, const Outcome&
     j["bound_holds"] =
         c.closed_loop_stable && c.closed_loop_norm <= r.gamma * (1.0 + kCertificateSlack);
   }
+  if (r.status == robust::HinfStatus::kOk) {
+    j["realization"] = realization_json(r.controller, "as-synthesized");
+  }
   j["elapsed_s"] = r.elapsed_s;
   j["certify_elapsed_s"] = r.certify_elapsed_s;
   j["paper"] = {{"source", "Section 5.1 and eq (56) (data/paper.toml [hinf], tf.C_hinf)"},
@@ -282,9 +285,11 @@ nlohmann::json to_json(const HinfCliOptions& o, const Problem& p, const Outcome&
                 {"eq56_stable", paper.eq56.closed_loop_stable}};
   j["conventions"] =
       "augw convention: z = [W1 e; W2 u; W3 G u], y = e = r - G u, u = K y; gamma = 1/vartheta "
-      "for hinfopt; null = infinite or undefined; num/den highest power first; elapsed_s = the "
+      "for hinfopt; null = infinite or undefined; num/den highest power first; realization = the "
+      "synthesized controller's state space (a, b, c, d as arrays of rows); elapsed_s = the "
       "synthesis alone (every SB10FD trial), certify_elapsed_s = the certificate (AB13DD norms "
-      "and closed-loop poles)";
+      "and closed-loop poles), both on stdout only, never in controller.json (wall times would "
+      "make the file differ between identical runs)";
   return j;
 }
 
@@ -381,7 +386,10 @@ int run_hinf(const HinfCliOptions& o) {
   if (!o.out.empty()) {
     report::FileBatch batch;
     const std::filesystem::path dir(o.out);
-    batch.add(dir / "controller.json", j.dump(2) + "\n");
+    nlohmann::json file = j;
+    file.erase("elapsed_s");
+    file.erase("certify_elapsed_s");
+    batch.add(dir / "controller.json", file.dump(2) + "\n");
     batch.add(dir / "iterations.csv", iterations_csv(p, r));
     batch.commit();
   }

@@ -35,6 +35,7 @@ static int run_main(int argc, char** argv) {
   register_montecarlo(app, run);
   register_reduce(app, run);
   register_hinf(app, run);
+  register_discretize(app, run);
   register_reproduce(app, run);
   std::string names;
   bool known = false;

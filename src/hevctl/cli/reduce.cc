@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -14,10 +15,12 @@
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/json_util.h"
 #include "hevctl/cli/system_spec.h"
+#include "hevctl/lti/discretize.h"
 #include "hevctl/lti/loop_analysis.h"
 #include "hevctl/lti/reduction.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
+#include "hevctl/report/atomic_file.h"
 #include "hevctl/study/kharitonov_cases.h"
 
 namespace hevctl::cli {
@@ -30,6 +33,7 @@ struct ReduceOptions {
   std::string method = "routh";
   std::string order;
   bool json = false;
+  std::string out;
 };
 
 enum class Method { kRouth, kHuttonFriedland, kBalanced };
@@ -85,6 +89,10 @@ nlohmann::json rows_json(const std::vector<std::vector<double>>& rows) {
 
 struct Reduced {
   lti::TransferFunction tf;
+  /// The reduced controller's state space: the method's own (balanced truncation) or
+  /// lti::balanced_realization of tf; `form` says which.
+  lti::StateSpace realization;
+  const char* form = "balanced";
   nlohmann::json details = nlohmann::json::object();
   std::ostringstream text;
 };
@@ -148,6 +156,8 @@ Reduced reduce(const lti::TransferFunction& c, Method method, int order) {
     case Method::kBalanced: {
       const lti::BalancedTruncation b = lti::balanced_truncation(c, order);
       r.tf = b.reduced_tf.normalized();
+      r.realization = b.reduced;
+      r.form = "as-synthesized";
       r.details["hankel_singular_values"] = number_list(b.hankel_singular_values);
       r.details["error_bound"] = number(b.error_bound);
       r.details["unstable_states"] = b.unstable_states;
@@ -161,6 +171,7 @@ Reduced reduce(const lti::TransferFunction& c, Method method, int order) {
       break;
     }
   }
+  if (method != Method::kBalanced) r.realization = lti::balanced_realization(r.tf);
   return r;
 }
 
@@ -199,32 +210,37 @@ int run_reduce(const ReduceOptions& o) {
   const lti::LoopAnalysis full = lti::analyze_loop(plant, controller);
   const lti::LoopAnalysis loop = lti::analyze_loop(plant, r.tf);
   const study::IntervalPlantVerdict kharitonov = study::verdict_on_paper_interval_plant(r.tf);
+  // Every input is validated (an ill-posed loop throws above): only now the directory.
+  if (!o.out.empty()) report::prepare_output_directory(o.out);
   const bool paper_case = o.controller == "paper:C_hinf" && method == Method::kRouth;
 
+  nlohmann::json j;
+  j["controller"] = {{"spec", o.controller},
+                     {"num", number_list(controller.num().coefficients())},
+                     {"den", number_list(controller.den().coefficients())},
+                     {"order", n},
+                     {"dcgain", number(controller.dcgain())}};
+  j["method"] = o.method;
+  j["order"] = order;
+  j["num"] = number_list(r.tf.num().coefficients());
+  j["den"] = number_list(r.tf.den().coefficients());
+  j["dcgain"] = number(r.tf.dcgain());
+  j.update(r.details);
+  j["plant"] = o.plant;
+  j["closed_loop"] = closed_loop_json(loop);
+  j["closed_loop_full_controller"] = closed_loop_json(full);
+  j["kharitonov"] = {{"robustly_stable", kharitonov.robustly_stable},
+                     {"vertices_stable", kharitonov.vertices_stable},
+                     {"method", kharitonov.method}};
+  if (paper_case) j["paper"] = paper_appendix(order);
+  j["conventions"] =
+      "null = infinite or undefined; num/den highest power first (routh: as read off the "
+      "arrays, unnormalised, like the Appendix; other methods: monic denominator); closed "
+      "loop = unity negative feedback of C_r P, margins as MATLAB margin, step as stepinfo; "
+      "realization (in --out DIR/controller.json) = the reduced controller's state space: "
+      "form as-synthesized for balanced truncation's own, balanced for "
+      "lti::balanced_realization of num/den";
   if (o.json) {
-    nlohmann::json j;
-    j["controller"] = {{"spec", o.controller},
-                       {"num", number_list(controller.num().coefficients())},
-                       {"den", number_list(controller.den().coefficients())},
-                       {"order", n},
-                       {"dcgain", number(controller.dcgain())}};
-    j["method"] = o.method;
-    j["order"] = order;
-    j["num"] = number_list(r.tf.num().coefficients());
-    j["den"] = number_list(r.tf.den().coefficients());
-    j["dcgain"] = number(r.tf.dcgain());
-    j.update(r.details);
-    j["plant"] = o.plant;
-    j["closed_loop"] = closed_loop_json(loop);
-    j["closed_loop_full_controller"] = closed_loop_json(full);
-    j["kharitonov"] = {{"robustly_stable", kharitonov.robustly_stable},
-                       {"vertices_stable", kharitonov.vertices_stable},
-                       {"method", kharitonov.method}};
-    if (paper_case) j["paper"] = paper_appendix(order);
-    j["conventions"] =
-        "null = infinite or undefined; num/den highest power first (routh: as read off the "
-        "arrays, unnormalised, like the Appendix; other methods: monic denominator); closed "
-        "loop = unity negative feedback of C_r P, margins as MATLAB margin, step as stepinfo";
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "controller  C(s) = " << controller.to_string() << " (order " << n << ")\n"
@@ -247,6 +263,13 @@ int run_reduce(const ReduceOptions& o) {
   if (!loop.stable) {
     throw NumericalFailure("the closed loop with the reduced controller is unstable");
   }
+  if (!o.out.empty()) {
+    nlohmann::json file = j;
+    file["realization"] = realization_json(r.realization, r.form);
+    report::FileBatch batch;
+    batch.add(std::filesystem::path(o.out) / "controller.json", file.dump(2) + "\n");
+    batch.commit();
+  }
   return kExitOk;
 }
 
@@ -268,6 +291,9 @@ void register_reduce(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--plant", options->plant, "plant for the closed-loop check")
       ->capture_default_str();
   cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
+  cmd->add_option("--out", options->out,
+                  "write controller.json (the --json document plus the reduced controller's "
+                  "state-space realization) here");
   cmd->callback([options, &run] { run = [options] { return run_reduce(*options); }; });
 }
 

@@ -5,9 +5,11 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <string>
 
@@ -77,6 +79,51 @@ TEST(AnalyzeCli, HinfControllerLoop) {
   EXPECT_NEAR(loop.at("hinf_norm").at("S").get<double>(), 1.0923300, 1e-4 * 1.092);
 }
 
+// Disk margins of the paper's H-inf loop (eqs 28, 56): the skew identities of Seiler, Packard
+// & Gahinet (2020), sigma = 1 <-> 1/||S||inf and sigma = -1 <-> 1/||T||inf, against the
+// hinf_norm fields of the same document, and the balanced disk's formulas (sigma = 0):
+// phase margin 2 atan(alpha/2), gains (2 -+ alpha)/(2 +- alpha).
+TEST(AnalyzeCli, DiskMarginOfTheHinfLoop) {
+  const std::string base = "analyze --plant paper:G_N --controller paper:C_hinf --json";
+  const CommandResult r0 = run(base);
+  ASSERT_EQ(r0.status, 0) << r0.err;
+  const json loop0 = json::parse(r0.out).at("loop");
+  const json& dm = loop0.at("disk_margin");
+  for (const char* k :
+       {"alpha", "frequency_rad_s", "gain_min", "gain_max", "phase_margin_deg", "skew"})
+    EXPECT_TRUE(dm.contains(k)) << k;
+  const double a = dm.at("alpha").get<double>();
+  EXPECT_EQ(dm.at("skew").get<double>(), 0.0);
+  EXPECT_GT(a, 0.0);
+  EXPECT_NEAR(dm.at("phase_margin_deg").get<double>(),
+              2.0 * std::atan(a / 2.0) * 180.0 / std::numbers::pi, 1e-9);
+  EXPECT_NEAR(dm.at("gain_min").get<double>(), (2.0 - a) / (2.0 + a), 1e-12);
+  EXPECT_NEAR(dm.at("gain_max").get<double>(), (2.0 + a) / (2.0 - a), 1e-9);
+  EXPECT_GT(dm.at("frequency_rad_s").get<double>(), 0.0);
+
+  const CommandResult r1 = run(base + " --skew 1");
+  ASSERT_EQ(r1.status, 0) << r1.err;
+  const json loop1 = json::parse(r1.out).at("loop");
+  const double s_peak = loop1.at("hinf_norm").at("S").get<double>();
+  EXPECT_NEAR(loop1.at("disk_margin").at("alpha").get<double>(), 1.0 / s_peak, 1e-9 / s_peak);
+  EXPECT_EQ(loop1.at("disk_margin").at("skew").get<double>(), 1.0);
+
+  const CommandResult rm1 = run(base + " --skew -1");
+  ASSERT_EQ(rm1.status, 0) << rm1.err;
+  const json loopm1 = json::parse(rm1.out).at("loop");
+  const double t_peak = loopm1.at("hinf_norm").at("T").get<double>();
+  EXPECT_NEAR(loopm1.at("disk_margin").at("alpha").get<double>(), 1.0 / t_peak, 1e-9 / t_peak);
+  // sigma = -1: the disk {1 + delta}, gains [1 - alpha, 1 + alpha].
+  EXPECT_NEAR(loopm1.at("disk_margin").at("gain_max").get<double>(), 1.0 + 1.0 / t_peak, 1e-9);
+}
+
+TEST(AnalyzeCli, DiskMarginLineInTheSummary) {
+  const CommandResult r = run("analyze --plant paper:G_N --controller paper:C_hinf");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("disk margin       alpha "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(skew 0) at "), std::string::npos) << r.out;
+}
+
 TEST(AnalyzeCli, HumanSummaryByDefault) {
   const CommandResult r = run("analyze --plant \"2/(s^2+s+0.01)\" --controller gain:0.1");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -95,6 +142,13 @@ TEST(AnalyzeCli, UnstableLoopExitsOneWithOneLine) {
   EXPECT_TRUE(j.at("loop").at("step").at("rise_time_s").is_null());
   EXPECT_EQ(r.out.find("NaN"), std::string::npos);
   EXPECT_EQ(r.out.find("nan"), std::string::npos);
+  // No disk margin for an unstable loop: alpha 0, the gain interval {1}, frequency null.
+  const json& dm = j.at("loop").at("disk_margin");
+  EXPECT_EQ(dm.at("alpha").get<double>(), 0.0);
+  EXPECT_EQ(dm.at("gain_min").get<double>(), 1.0);
+  EXPECT_EQ(dm.at("gain_max").get<double>(), 1.0);
+  EXPECT_EQ(dm.at("phase_margin_deg").get<double>(), 0.0);
+  EXPECT_TRUE(dm.at("frequency_rad_s").is_null());
 }
 
 struct BadInput {
@@ -126,6 +180,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"analyze --plant \"3x\"", "x"}, BadInput{"analyze", "--plant"},
                       BadInput{"frobnicate", "frobnicate"},
                       BadInput{"analyze --plant paper:G_N --bogus", "--bogus"},
+                      BadInput{"analyze --plant paper:G_N --skew nan", "--skew 'nan'"},
+                      BadInput{"analyze --plant paper:G_N --skew 1x", "'1x'"},
                       BadInput{"analyze --plant paper:G_N --out /proc/hevctl-cannot-write",
                                "/proc/hevctl-cannot-write"}));
 

@@ -94,6 +94,9 @@ const BadInput kBadInputs[] = {
     {"AnalyzeInfGain", "analyze --plant paper:G_N --controller gain:-inf --out {out}", "gain:-inf"},
     {"AnalyzeGainWithTrailingText", "analyze --plant paper:G_N --controller gain:1e-4x --out {out}",
      "gain:1e-4x"},
+    {"AnalyzeNanSkew", "analyze --plant paper:G_N --skew nan --out {out}", "--skew 'nan'"},
+    {"AnalyzeInfSkew", "analyze --plant paper:G_N --skew -inf --out {out}", "'-inf'"},
+    {"AnalyzeSkewNotANumber", "analyze --plant paper:G_N --skew wide --out {out}", "'wide'"},
     {"AnalyzeOutIsAFile", "analyze --plant paper:G_N --out {in}/a_file", "a_file"},
     {"AnalyzeOutUnderAFile", "analyze --plant paper:G_N --out {in}/a_file/sub", "a_file/sub"},
     // ---- simulate: names ----
@@ -234,6 +237,29 @@ const BadInput kBadInputs[] = {
     {"ReduceStaticGain", "reduce --controller gain:5 --order 0", "gain:5"},
     {"ReduceMissingOrder", "reduce --method routh", "--order"},
     {"ReduceBrokenPlant", "reduce --plant '1/(s+1' --order 2", "1/(s+1"},
+    {"ReduceOutUnderAFile", "reduce --order 2 --out {in}/a_file/sub", "a_file/sub"},
+    {"ReduceOutWithBadOrder", "reduce --order 9 --out {out}", "--order 9"},
+    {"ReduceOutWithUnknownMethod", "reduce --method pade --order 2 --out {out}", "pade"},
+    // ---- discretize ----
+    {"DiscretizeUnknownMethod",
+     "discretize --controller paper:C_hinf --sample-period 1e-3 --method bilinear", "bilinear"},
+    {"DiscretizeZeroPeriod", "discretize --controller paper:C_hinf --sample-period 0",
+     "--sample-period '0'"},
+    {"DiscretizeNanPeriod", "discretize --controller paper:C_hinf --sample-period nan", "'nan'"},
+    {"DiscretizeNegativePeriod", "discretize --controller paper:C_hinf --sample-period -0.01",
+     "'-0.01'"},
+    {"DiscretizeMissingPeriod", "discretize --controller paper:C_hinf", "--sample-period"},
+    {"DiscretizePrewarpWithZoh",
+     "discretize --controller paper:C_hinf --sample-period 1e-3 --method zoh --prewarp 10",
+     "--prewarp 10"},
+    {"DiscretizePrewarpAboveNyquist",
+     "discretize --controller paper:C_hinf --sample-period 1e-3 --prewarp 4000", "'4000'"},
+    {"DiscretizeNegativePrewarp",
+     "discretize --controller paper:C_hinf --sample-period 1e-3 --prewarp -5", "'-5'"},
+    {"DiscretizeUnknownController", "discretize --controller paper:C_x --sample-period 1e-3",
+     "C_x"},
+    {"DiscretizeImproperController", "discretize --controller 's^2+1' --sample-period 1e-3",
+     "s^2+1"},
     // ---- reproduce ----
     {"ReproduceUnknownPrefix", "reproduce --only nosuch --out {out}", "nosuch"},
     {"ReproduceOutIsAFile", "reproduce --only table7 --out {in}/a_file", "a_file"},
@@ -302,7 +328,7 @@ INSTANTIATE_TEST_SUITE_P(Table, BadInputTest, ::testing::ValuesIn(kBadInputs),
 TEST(BadInputTable, CoversEverySubcommand) {
   EXPECT_GE(std::size(kBadInputs), 40u);
   for (const char* sub : {"analyze", "simulate", "linearize", "kharitonov", "montecarlo", "hinf",
-                          "reduce", "reproduce"}) {
+                          "reduce", "discretize", "reproduce"}) {
     bool found = false;
     for (const BadInput& c : kBadInputs) found = found || std::string_view(c.args).starts_with(sub);
     EXPECT_TRUE(found) << sub;

@@ -4,12 +4,14 @@
 // the gamma bisection against Octave's mixsyn (tools/reference/hinf_reference.json), the
 // assumption failure of W1 = 1/s (exit 1), bad input (exit 2, one line) and --out.
 #include <cmath>
+#include <complex>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -26,6 +28,39 @@ json octave_reference() {
   const char* dir = std::getenv("HEVCTL_SOURCE_DIR");
   std::ifstream in(std::string(dir ? dir : ".") + "/tools/reference/hinf_reference.json");
   return json::parse(in);
+}
+
+// C(jω) of a realization {"a", "b", "c", "d"} (arrays of rows) by a complex LU solve.
+std::complex<double> realization_response(const json& r, double w) {
+  auto matrix = [](const json& rows) {
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
+                      rows.empty() ? 0 : static_cast<Eigen::Index>(rows[0].size()));
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      for (Eigen::Index j = 0; j < m.cols(); ++j) {
+        m(i, j) = rows[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)].get<double>();
+      }
+    }
+    return m;
+  };
+  const Eigen::MatrixXd a = matrix(r.at("a"));
+  const Eigen::MatrixXd b = matrix(r.at("b"));
+  const Eigen::MatrixXd c = matrix(r.at("c"));
+  const double d = r.at("d")[0][0].get<double>();
+  if (a.rows() == 0) return d;
+  Eigen::MatrixXcd m = -a.cast<std::complex<double>>();
+  m.diagonal().array() += std::complex<double>(0.0, w);
+  const Eigen::MatrixXcd x = m.partialPivLu().solve(b.cast<std::complex<double>>());
+  return (c.cast<std::complex<double>>() * x)(0, 0) + d;
+}
+
+// num(jω)/den(jω) of coefficient lists, highest power first.
+std::complex<double> polynomial_response(const json& num, const json& den, double w) {
+  auto eval = [w](const json& p) {
+    std::complex<double> v = 0.0;
+    for (const auto& c : p) v = v * std::complex<double>(0.0, w) + c.get<double>();
+    return v;
+  };
+  return eval(num) / eval(den);
 }
 
 std::string read(const std::filesystem::path& path) {
@@ -171,6 +206,20 @@ TEST(HinfCli, OutWritesControllerAndIterations) {
   const json printed = json::parse(r.out);
   EXPECT_EQ(file.at("controller"), printed.at("controller"));
   EXPECT_EQ(file.at("iterations"), printed.at("iterations"));
+  // Wall times on stdout only (DESIGN.md: the same command gives the same bytes in every file).
+  EXPECT_TRUE(printed.contains("elapsed_s"));
+  EXPECT_FALSE(file.contains("elapsed_s"));
+  EXPECT_FALSE(file.contains("certify_elapsed_s"));
+  // The synthesized controller's own state space, whose transfer function is the printed one.
+  const json& real = file.at("realization");
+  EXPECT_EQ(real.at("form").get<std::string>(), "as-synthesized");
+  EXPECT_EQ(real.at("order").get<int>(), printed.at("controller").at("order").get<int>());
+  EXPECT_EQ(real.at("a").size(), real.at("order").get<std::size_t>());
+  for (double w : {1e-3, 0.1, 1.0, 30.0, 1e3}) {
+    const std::complex<double> want = polynomial_response(printed.at("controller").at("num"),
+                                                          printed.at("controller").at("den"), w);
+    EXPECT_LT(std::abs(realization_response(real, w) - want), 1e-6 * std::abs(want)) << w;
+  }
   const std::string csv = read(dir / "iterations.csv");
   EXPECT_EQ(csv.rfind("iteration,vartheta,gamma,feasible,verdict\n", 0), 0U) << csv;
   EXPECT_EQ(lines(csv), 10);  // header + 9 iterations

@@ -4,11 +4,18 @@
 // tf.C_hinf_r2/r1/r0) to the digits printed there, and the command's JSON contract, closed-loop
 // re-verification and one-line errors. Where the Appendix differs from the exact arithmetic the
 // tests pin the difference and show where it comes from (docs/reduction.md).
+#include <unistd.h>
+
 #include <cmath>
+#include <complex>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -26,6 +33,46 @@ using hevctl::cli::testing::run;
 using nlohmann::json;
 namespace lti = hevctl::lti;
 namespace plant = hevctl::plant;
+
+// C(jω) of a realization {"a", "b", "c", "d"} (arrays of rows) by a complex LU solve.
+std::complex<double> realization_response(const json& r, double w) {
+  auto matrix = [](const json& rows) {
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
+                      rows.empty() ? 0 : static_cast<Eigen::Index>(rows[0].size()));
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      for (Eigen::Index j = 0; j < m.cols(); ++j) {
+        m(i, j) = rows[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)].get<double>();
+      }
+    }
+    return m;
+  };
+  const Eigen::MatrixXd a = matrix(r.at("a"));
+  const Eigen::MatrixXd b = matrix(r.at("b"));
+  const Eigen::MatrixXd c = matrix(r.at("c"));
+  const double d = r.at("d")[0][0].get<double>();
+  if (a.rows() == 0) return d;
+  Eigen::MatrixXcd m = -a.cast<std::complex<double>>();
+  m.diagonal().array() += std::complex<double>(0.0, w);
+  const Eigen::MatrixXcd x = m.partialPivLu().solve(b.cast<std::complex<double>>());
+  return (c.cast<std::complex<double>>() * x)(0, 0) + d;
+}
+
+// num(jω)/den(jω) of coefficient lists, highest power first.
+std::complex<double> polynomial_response(const json& num, const json& den, double w) {
+  auto eval = [w](const json& p) {
+    std::complex<double> v = 0.0;
+    for (const auto& c : p) v = v * std::complex<double>(0.0, w) + c.get<double>();
+    return v;
+  };
+  return eval(num) / eval(den);
+}
+
+std::string read(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 // Significant digits of a printed value (stored exactly as printed in data/paper.toml): the
 // digits of its shortest representation without leading and trailing zeros (2.04e4 -> 3,
@@ -266,6 +313,50 @@ TEST(ReduceCli, BadInputIsOneLineExitTwo) {
     EXPECT_EQ(lines(r.err), 1) << c.args << ": " << r.err;
     EXPECT_NE(r.err.find(c.named), std::string::npos) << c.args << ": " << r.err;
     EXPECT_TRUE(r.out.empty()) << c.args;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// --out DIR/controller.json: the --json document plus the reduced controller's realization,
+// whose transfer function is the printed num/den (checked at frequencies across the
+// controller's pole range, eq 56: 0.01 ... 700 rad/s); balanced for the Routh methods
+// (lti::balanced_realization), the truncation's own state space for balanced truncation.
+// (Orders whose reduced loop with G_N is stable: an unstable one exits 1 and writes nothing.)
+TEST(ReduceCli, OutWritesControllerWithRealization) {
+  struct Case {
+    const char* method;
+    int order;
+    const char* form;
+  };
+  for (const Case& c : {Case{"routh", 2, "balanced"}, Case{"hutton-friedland", 4, "balanced"},
+                        Case{"balanced", 3, "as-synthesized"}, Case{"routh", 0, "balanced"}}) {
+    SCOPED_TRACE(c.method + std::string(" order ") + std::to_string(c.order));
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                      ("hevctl_reduce_out_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    const CommandResult r = run(std::string("reduce --json --method ") + c.method + " --order " +
+                                std::to_string(c.order) + " --out " + dir.string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json printed = json::parse(r.out);
+    const json file = json::parse(read(dir / "controller.json"));
+    json without = file;
+    without.erase("realization");
+    EXPECT_EQ(without, printed);
+    const json& real = file.at("realization");
+    EXPECT_EQ(real.at("form").get<std::string>(), c.form);
+    EXPECT_EQ(real.at("order").get<int>(), c.order);
+    for (double w : {1e-3, 0.05, 1.0, 30.0, 700.0}) {
+      const std::complex<double> want =
+          polynomial_response(printed.at("num"), printed.at("den"), w);
+      EXPECT_LT(std::abs(realization_response(real, w) - want), 1e-9 * std::abs(want)) << w;
+    }
+    std::size_t files = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
+    EXPECT_EQ(files, 1U);  // no temporaries left behind
+    std::filesystem::remove_all(dir);
   }
 }
 

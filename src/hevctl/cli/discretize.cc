@@ -1,0 +1,164 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `hevctl discretize`: c2d of a controller in state space (docs/discretize.md): the controller
+// is realized by lti::balanced_realization and discretized by lti::c2d.
+#include "hevctl/lti/discretize.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "hevctl/cli/commands.h"
+#include "hevctl/cli/json_util.h"
+#include "hevctl/cli/system_spec.h"
+#include "hevctl/lti/state_space.h"
+
+namespace hevctl::cli {
+
+namespace {
+
+struct DiscretizeOptions {
+  std::string controller;
+  std::string sample_period;
+  std::string method = "tustin";
+  std::string prewarp;  // empty: none
+  bool json = false;
+};
+
+std::string fmt(double x, const char* format = "%.6g") {
+  if (std::isnan(x)) return "undefined";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, x);
+  return buf;
+}
+
+// The request after validation, in the order the flags are checked.
+struct Request {
+  lti::TransferFunction controller;
+  double sample_period = 0.0;
+  lti::C2dOptions options;
+};
+
+Request parse_request(const DiscretizeOptions& o) {
+  Request r;
+  r.options.method = lti::parse_c2d_method(o.method);
+  const std::optional<double> t = finite_number(o.sample_period);
+  if (!t || !(*t > 0.0)) {
+    throw std::invalid_argument("--sample-period '" + o.sample_period +
+                                "': must be a finite number of seconds > 0");
+  }
+  r.sample_period = *t;
+  if (!o.prewarp.empty()) {
+    if (r.options.method != lti::C2dMethod::kTustin) {
+      throw std::invalid_argument("--prewarp " + o.prewarp +
+                                  ": prewarping needs --method tustin, not " + o.method);
+    }
+    const std::optional<double> w = finite_number(o.prewarp);
+    const double nyquist = std::numbers::pi / r.sample_period;
+    if (!w || !(*w > 0.0) || !(*w < nyquist)) {
+      throw std::invalid_argument("--prewarp '" + o.prewarp + "': must be in (0, pi/T) = (0, " +
+                                  fmt(nyquist, "%.9g") + ") rad/s for --sample-period " +
+                                  o.sample_period);
+    }
+    r.options.prewarp_rad_s = *w;
+  }
+  r.controller = resolve_system(o.controller, "--controller");
+  if (!r.controller.is_proper()) {
+    throw std::invalid_argument("--controller '" + o.controller + "': " + r.controller.to_string() +
+                                " is improper");
+  }
+  return r;
+}
+
+int run_discretize(const DiscretizeOptions& o) {
+  const Request req = parse_request(o);
+  const lti::StateSpace continuous = lti::balanced_realization(req.controller);
+  const lti::DiscreteStateSpace d = lti::c2d(continuous, req.sample_period, req.options);
+  const double dcgain = d.dcgain()(0, 0);
+  const double continuous_dcgain = continuous.dcgain()(0, 0);
+  const auto poles = d.poles();
+  const bool stable = d.is_stable();
+  const std::string method(lti::to_string(req.options.method));
+  if (o.json) {
+    nlohmann::json j;
+    j["controller"] = {{"spec", o.controller},
+                       {"num", number_list(req.controller.num().coefficients())},
+                       {"den", number_list(req.controller.den().coefficients())},
+                       {"realization", "balanced"}};
+    j["ss"] = {{"a", matrix_json(d.a())},
+               {"b", matrix_json(d.b())},
+               {"c", matrix_json(d.c())},
+               {"d", matrix_json(d.d())}};
+    j["nstates"] = d.nstates();
+    j["sample_period"] = d.sample_period();
+    j["method"] = method;
+    j["prewarp_rad_s"] =
+        req.options.prewarp_rad_s > 0.0 ? nlohmann::json(req.options.prewarp_rad_s) : nullptr;
+    j["dcgain"] = number(dcgain);
+    j["continuous_dcgain"] = number(continuous_dcgain);
+    j["poles"] = complex_list(poles);
+    j["stable"] = stable;
+    j["conventions"] =
+        "x[k+1] = a x[k] + b u[k], y[k] = c x[k] + d u[k] at sample_period (s); matrices as "
+        "arrays of rows; poles as [re, im] (eigenvalues of a); stable = every |pole| < 1; "
+        "dcgain = d + c (I - a)^-1 b; null = infinite or undefined";
+    std::cout << j.dump(2) << "\n";
+  } else {
+    double radius = 0.0;
+    for (const auto& z : poles) radius = std::max(radius, std::abs(z));
+    std::cout << "controller  C(s) = " << req.controller.to_string() << " (" << o.controller
+              << "), balanced realization, " << continuous.nstates() << " states\n"
+              << "method      " << method << ", T = " << fmt(d.sample_period()) << " s"
+              << (req.options.prewarp_rad_s > 0.0
+                      ? ", prewarp " + fmt(req.options.prewarp_rad_s) + " rad/s"
+                      : std::string())
+              << "\n"
+              << "discrete    " << d.nstates() << " states, " << (stable ? "stable" : "NOT stable")
+              << " (largest |z| " << fmt(radius, "%.9g") << ")\n"
+              << "dcgain      " << fmt(dcgain) << " (continuous " << fmt(continuous_dcgain)
+              << ")\n";
+    auto print = [](const char* name, const Eigen::MatrixXd& m) {
+      std::cout << name << " =";
+      for (Eigen::Index i = 0; i < m.rows(); ++i) {
+        std::cout << (i == 0 ? " [" : "      ");
+        for (Eigen::Index j = 0; j < m.cols(); ++j) std::cout << " " << fmt(m(i, j), "%12.6g");
+        std::cout << (i + 1 == m.rows() ? " ]" : "") << "\n";
+      }
+      if (m.rows() == 0) std::cout << " []\n";
+    };
+    print("  A", d.a());
+    print("  B", d.b());
+    print("  C", d.c());
+    print("  D", d.d());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_discretize(CLI::App& app, std::function<int()>& run) {
+  auto options = std::make_shared<DiscretizeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "discretize",
+      "c2d of a controller in state space (balanced realization; zoh, foh, tustin with optional "
+      "prewarp, matched, backward-euler)");
+  cmd->add_option("--controller", options->controller,
+                  "controller: paper:C_hinf, gain:K, or a transfer function string")
+      ->required();
+  cmd->add_option("--sample-period", options->sample_period, "sample period T in seconds (> 0)")
+      ->required();
+  cmd->add_option("--method", options->method, "zoh | foh | tustin | matched | backward-euler")
+      ->capture_default_str();
+  cmd->add_option("--prewarp", options->prewarp,
+                  "tustin only: match the continuous response exactly at this frequency "
+                  "(rad/s, 0 < W < pi/T)");
+  cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
+  cmd->callback([options, &run] { run = [options] { return run_discretize(*options); }; });
+}
+
+}  // namespace hevctl::cli
