@@ -19,6 +19,7 @@
 #include "hevctl/robust/interval_polynomial.h"
 #include "hevctl/robust/lambda_margin.h"
 #include "hevctl/study/kharitonov_cases.h"
+#include "hevctl/study/controller_spec.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
@@ -132,7 +133,8 @@ Problem build_problem(const KharitonovOptions& o) {
   if (o.plant == "paper:G_interval") p.plant_equation = "61";
   p.plant = resolve_interval_plant(o.plant);
   const std::string cspec = o.controller.empty() ? "gain:1" : o.controller;
-  p.controller = study::resolve_system(cspec, "--controller");
+  p.controller = study::controller_transfer_function(
+      study::parse_controller_spec(cspec, "--controller"), "--controller");
   if (p.controller->num().degree() <= 0 && p.controller->den().degree() == 0) {
     p.gain = p.controller->num().is_zero()
                  ? 0.0

@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Every controller in the nonlinear loop, end to end: simulate with Table 7's P and H∞
+// controllers, a Routh reduction and the controller files of hinf --out and reduce --out,
+// sampled and continuous; the nonlinear Monte Carlo of the H∞ controller (byte-identical for 1
+// and 2 threads, different from the PID's); the one grammar in analyze and discretize.
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using hevctl::cli::testing::CommandResult;
+using hevctl::cli::testing::run;
+using nlohmann::json;
+
+json simulate(const std::string& controller, const std::string& realization) {
+  const CommandResult r =
+      run("simulate --controller " + controller + " --realization " + realization + " --json");
+  EXPECT_EQ(r.status, 0) << controller << " " << realization << ": " << r.err;
+  return json::parse(r.out);
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+TEST(ControllersCli, TableSevenControllersRunSampledAndContinuous) {
+  for (const char* c : {"paper:C_hinf", "gain:1e-4", "paper:C_hinf_r2"}) {
+    const json s = simulate(c, "sampled");
+    const json k = simulate(c, "continuous");
+    ASSERT_EQ(s.at("status"), "ok") << c;
+    ASSERT_EQ(k.at("status"), "ok") << c;
+    EXPECT_EQ(s.at("assumptions").at("loop"), "single") << c;
+    const double iae = s.at("metrics").at("iae").get<double>();
+    EXPECT_TRUE(std::isfinite(iae)) << c;
+    // The sampled law converges to the continuous one as h -> 0; at 1 ms these slow loops
+    // differ by ~1e-5 relative (sim_loop_convergence_test has the order).
+    EXPECT_NEAR(iae, k.at("metrics").at("iae").get<double>(), 1e-3 * iae) << c;
+    EXPECT_FALSE(s.at("metrics").contains("elapsed_s"));
+  }
+  // The H∞ controller's anti-windup (Hanus, D = 0.23 != 0) and discretization are recorded.
+  const json h = simulate("paper:C_hinf", "sampled");
+  EXPECT_EQ(h.at("assumptions").at("controller").at("anti_windup"), "hanus (auto)");
+}
+
+TEST(ControllersCli, ControllerFilesOfHinfAndReduceRun) {
+  const fs::path dir = temp_dir("hevctl_ctl_files");
+  const CommandResult hinf = run("hinf --out " + (dir / "hinf").string());
+  ASSERT_EQ(hinf.status, 0) << hinf.err;
+  const CommandResult reduce = run("reduce --controller paper:C_hinf --method routh --order 2 --out " +
+                                   (dir / "reduce").string());
+  ASSERT_EQ(reduce.status, 0) << reduce.err;
+  for (const fs::path file : {dir / "hinf" / "controller.json", dir / "reduce" / "controller.json"}) {
+    for (const char* realization : {"sampled", "continuous"}) {
+      const json j = simulate(file.string(), realization);
+      EXPECT_EQ(j.at("status"), "ok") << file << " " << realization;
+      EXPECT_EQ(j.at("assumptions").at("loop"), "single");
+      EXPECT_TRUE(std::isfinite(j.at("metrics").at("iae").get<double>()));
+    }
+    // The same file in the LTI commands: the one grammar.
+    const CommandResult a =
+        run("analyze --plant paper:G_N --controller " + file.string() + " --json");
+    EXPECT_TRUE(a.status == 0 || a.status == 1) << a.err;
+    EXPECT_TRUE(json::parse(a.out).at("loop").contains("disk_margin"));
+    const CommandResult d =
+        run("discretize --controller " + file.string() + " --sample-period 1e-3 --json");
+    ASSERT_EQ(d.status, 0) << d.err;
+    const json dj = json::parse(d.out);
+    EXPECT_NEAR(dj.at("dcgain").get<double>(), dj.at("continuous_dcgain").get<double>(),
+                1e-7 * std::abs(dj.at("continuous_dcgain").get<double>()));
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ControllersCli, NonlinearMonteCarloOfTheHinfController) {
+  const std::string base = "montecarlo --mode nonlinear --controller paper:C_hinf -n 24 --seed 3 ";
+  const CommandResult one = run(base + "--threads 1 --json");
+  const CommandResult two = run(base + "--threads 2 --json");
+  ASSERT_EQ(one.status, 0) << one.err;
+  ASSERT_EQ(two.status, 0) << two.err;
+  EXPECT_EQ(one.out, two.out);
+  const json h = json::parse(one.out);
+  EXPECT_EQ(h.at("loop"), "single");
+  const CommandResult pid =
+      run("montecarlo --mode nonlinear --controller pid -n 24 --seed 3 --json");
+  ASSERT_EQ(pid.status, 0) << pid.err;
+  const json p = json::parse(pid.out);
+  EXPECT_EQ(p.at("loop"), "cascade");
+  EXPECT_NE(h.at("stats").at("iae").at("median"), p.at("stats").at("iae").at("median"));
+  // The H∞ controller, designed on G_N, hardly moves the vehicle: several times the PID's IAE.
+  EXPECT_GT(h.at("nominal").at("iae").get<double>(), 3.0 * p.at("nominal").at("iae").get<double>());
+}
+
+}  // namespace
