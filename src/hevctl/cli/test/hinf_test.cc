@@ -221,8 +221,8 @@ TEST(HinfCli, OutWritesControllerAndIterations) {
   // sensitivity docs/discretize.md describes). The realization is the synthesized controller
   // (the certificate uses it), so the check is where the polynomial form is sound.
   for (double w : {1.0, 3.0, 30.0, 1e3}) {
-    const std::complex<double> want = polynomial_response(
-        printed.at("controller").at("num"), printed.at("controller").at("den"), w);
+    const std::complex<double> want = polynomial_response(printed.at("controller").at("num"),
+                                                          printed.at("controller").at("den"), w);
     EXPECT_LT(std::abs(realization_response(real, w) - want), 1e-6 * std::abs(want)) << w;
   }
   const std::string csv = read(dir / "iterations.csv");
