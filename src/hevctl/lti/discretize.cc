@@ -206,44 +206,36 @@ DiscreteStateSpace matched(const StateSpace& sys, double t) {
   };
   while (near_s0(s0)) s0 += 0.1 / t;
 
-  // Sections: conjugate pairs of poles first, then real poles in pairs where a conjugate pair
-  // of zeros needs a second-order denominator.
   double scale = 1.0;
   for (const Complex& z : poles_d) scale = std::max(scale, std::abs(z));
   const RootGroups p = group_roots(poles_d, scale);
   const RootGroups q = group_roots(zeros_d, scale);
-  std::vector<std::vector<Complex>> den_sections;
-  for (const Complex& z : p.pairs) den_sections.push_back({z, std::conj(z)});
-  std::vector<std::vector<Complex>> real_den;
-  for (double x : p.real) real_den.push_back({Complex(x, 0.0)});
-  std::vector<std::vector<Complex>> num_pairs;
-  for (const Complex& z : q.pairs) num_pairs.push_back({z, std::conj(z)});
-  std::vector<double> num_real = q.real;
-  // Second-order denominators available for the zero pairs: the complex pole pairs, then
-  // real poles merged two at a time.
+  // Each section: its poles (one real, a conjugate pair, or two real) and its zeros (at most as
+  // many). The complex zero pairs go to the complex pole pairs, then to two real poles each
+  // (enough exist, as deg N <= deg D).
   std::vector<std::vector<Complex>> sections_p;
   std::vector<std::vector<Complex>> sections_z;
-  std::size_t next_real_den = 0;
-  for (auto& den : den_sections) {
-    sections_p.push_back(den);
+  for (const Complex& z : p.pairs) {
+    sections_p.push_back({z, std::conj(z)});
     sections_z.emplace_back();
   }
-  std::size_t pair_index = 0;
-  for (; pair_index < num_pairs.size() && pair_index < sections_p.size(); ++pair_index) {
-    sections_z[pair_index] = num_pairs[pair_index];
+  std::size_t next_real = 0;
+  for (std::size_t k = 0; k < q.pairs.size(); ++k) {
+    const std::vector<Complex> zeros = {q.pairs[k], std::conj(q.pairs[k])};
+    if (k < p.pairs.size()) {
+      sections_z[k] = zeros;
+    } else {
+      sections_p.push_back({p.real[next_real], p.real[next_real + 1]});
+      sections_z.push_back(zeros);
+      next_real += 2;
+    }
   }
-  for (; pair_index < num_pairs.size(); ++pair_index) {
-    // Two real poles for a second-order section with complex zeros (exists: deg N <= deg D).
-    sections_p.push_back({real_den[next_real_den][0], real_den[next_real_den + 1][0]});
-    sections_z.push_back(num_pairs[pair_index]);
-    next_real_den += 2;
-  }
-  for (; next_real_den < real_den.size(); ++next_real_den) {
-    sections_p.push_back(real_den[next_real_den]);
+  for (; next_real < p.real.size(); ++next_real) {
+    sections_p.push_back({Complex(p.real[next_real], 0.0)});
     sections_z.emplace_back();
   }
   // Real zeros: to first-order sections with no zero, then to second-order ones with room.
-  for (double x : num_real) {
+  for (double x : q.real) {
     bool placed = false;
     for (std::size_t pass = 0; pass < 2 && !placed; ++pass) {
       for (std::size_t i = 0; i < sections_p.size() && !placed; ++i) {

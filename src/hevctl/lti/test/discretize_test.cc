@@ -171,6 +171,24 @@ TEST(C2d, MatchedBiproper) {
   }
 }
 
+// Matched with complex zeros over real poles (the section of two real poles): (s^2 + 2s + 5)/
+// ((s + 1)(s + 3)) → k (z - q)(z - q̄)/((z - e^{-T})(z - e^{-3T})), q = e^{(-1 + 2j)T}, DC gain
+// 5/3 kept.
+TEST(C2d, MatchedComplexZerosOverRealPoles) {
+  const double t = 0.05;
+  const TransferFunction g(Polynomial{1.0, 2.0, 5.0}, Polynomial{1.0, 4.0, 3.0});
+  const DiscreteStateSpace d = c2d(ss(g), t, {C2dMethod::kMatched});
+  ASSERT_EQ(d.nstates(), 2);
+  const Complex q = std::exp(Complex(-1.0, 2.0) * t);
+  const double p1 = std::exp(-t);
+  const double p2 = std::exp(-3.0 * t);
+  auto h = [&](Complex z) { return (z - q) * (z - std::conj(q)) / ((z - p1) * (z - p2)); };
+  const Complex k = (5.0 / 3.0) / h(1.0);
+  for (Complex z : {Complex(0.3, 0.4), Complex(-0.5, 1.0), Complex(1.0, 0.0)}) {
+    EXPECT_LT(relative_error(d(z)(0, 0), k * h(z)), 1e-12) << z;
+  }
+}
+
 // Tustin: H(e^{jωT}) = G(j (2/T) tan(ωT/2)) exactly, and with prewarping at ω_p,
 // H(e^{jωT}) = G(j ω_p tan(ωT/2) / tan(ω_p T/2)), so H(e^{jω_p T}) = G(jω_p) (MATLAB c2d
 // documentation, "Tustin approximation with frequency prewarping").
