@@ -59,10 +59,6 @@ void validate_numbers(const Scenario& s) {
     throw std::invalid_argument("--prewarp " + as_typed(s.prewarp) +
                                 ": expected a finite frequency >= 0 rad/s (0: none)");
   }
-  if (!(s.boundary_layer >= 0.0) || !std::isfinite(s.boundary_layer)) {
-    throw std::invalid_argument("--boundary-layer " + as_typed(s.boundary_layer) +
-                                ": expected a finite width >= 0");
-  }
 }
 
 void validate_names(const Scenario& s) {

@@ -89,7 +89,10 @@ const BadInput kBadInputs[] = {
     {"AnalyzeEmptyPlant", "analyze --plant '' --out {out}", "--plant"},
     {"AnalyzeMissingPlant", "analyze --controller gain:1 --out {out}", "--plant"},
     {"AnalyzeUnknownPaperPlant", "analyze --plant paper:G_X --out {out}", "G_X"},
-    {"AnalyzeUnknownController", "analyze --plant paper:G_N --controller pid --out {out}", "pid"},
+    // pid has a transfer function (the paper PID's C(s)); the adaptive laws have none.
+    {"AnalyzeUnknownController", "analyze --plant paper:G_N --controller lqr --out {out}", "lqr"},
+    {"AnalyzeAdaptiveController", "analyze --plant paper:G_N --controller sm-mras --out {out}",
+     "sm-mras"},
     {"AnalyzeNanGain", "analyze --plant paper:G_N --controller gain:nan --out {out}", "gain:nan"},
     {"AnalyzeInfGain", "analyze --plant paper:G_N --controller gain:-inf --out {out}", "gain:-inf"},
     {"AnalyzeGainWithTrailingText", "analyze --plant paper:G_N --controller gain:1e-4x --out {out}",
