@@ -5,8 +5,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include "hevctl/control/lti_controller.h"
 #include "hevctl/control/pid.h"
 #include "hevctl/control/tuning.h"
+#include "hevctl/lti/discretize.h"
+#include "hevctl/plant/paper_models.h"
 
 namespace {
 
@@ -65,6 +68,41 @@ void BM_PaperScenarioCvodeContinuousAcrossSwitches(benchmark::State& state) {
   run_scenario(state, sim::IntegratorMethod::kCvodeBdf, 1e-3, true, false);
 }
 
+// The H-infinity controller of eq (56) (7 states, balanced, Tustin, Hanus anti-windup) in the
+// single loop: what montecarlo --mode nonlinear --controller paper:C_hinf runs per sample.
+void run_hinf(benchmark::State& state, sim::IntegratorMethod method, bool continuous) {
+  const plant::HevModel model(plant::nominal_parameters());
+  const sim::ReferenceProfile profile = sim::paper_drive_profile();
+  const sim::GradeProfile grade = sim::GradeProfile::constant_deg(10.0);
+  control::LtiControllerParameters lp;
+  lp.law = lti::balanced_realization(plant::paper_transfer_function("C_hinf"));
+  lp.u_min = -12.0;
+  lp.u_max = 12.0;
+  lp.anti_windup = control::LtiAntiWindup::kHanus;
+  sim::ClosedLoopOptions o;
+  o.integrator.method = method;
+  o.integrator.rk4.step = 1e-3;
+  sim::OdeCounters counters;
+  for (auto _ : state) {
+    control::LtiController law(lp);
+    const sim::ClosedLoopResult r =
+        continuous ? sim::simulate_loop_continuous(model, &law, nullptr, profile, grade, o)
+                   : sim::simulate_loop(model, sim::LoopLaws{&law, nullptr}, profile, grade, o);
+    counters = r.counters;
+    benchmark::DoNotOptimize(r.integral.iae);
+  }
+  state.counters["rhs_evals"] = static_cast<double>(counters.rhs_evals);
+  state.counters["steps"] = static_cast<double>(counters.steps);
+}
+void BM_HinfSingleLoopRk4OneMs(benchmark::State& state) {
+  run_hinf(state, sim::IntegratorMethod::kRk4, false);
+}
+void BM_HinfSingleLoopCvodeContinuous(benchmark::State& state) {
+  run_hinf(state, sim::IntegratorMethod::kCvodeBdf, true);
+}
+
+BENCHMARK(BM_HinfSingleLoopRk4OneMs)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HinfSingleLoopCvodeContinuous)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperScenarioCvodeContinuous)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperScenarioCvodeContinuousAcrossSwitches)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperScenarioCvode)->Unit(benchmark::kMillisecond);

@@ -111,16 +111,16 @@ inline void derive_mode(const LawChain& chain, LoopMode& m) {
     lm.holding =
         m.active[err] && static_cast<double>(lm.saturation * side[err]) * law.clamping_sign() > 0.0;
   }
-  constexpr auto closed_angle = static_cast<std::size_t>(kFirstStopSurface);
-  constexpr auto closed_push = closed_angle + 1;
-  constexpr auto open_angle = closed_angle + 2;
-  constexpr auto open_push = closed_angle + 3;
-  m.active[closed_angle] = m.active[open_angle] = true;
-  m.active[closed_push] = side[closed_angle] < 0;
-  m.active[open_push] = side[open_angle] > 0;
-  m.angle_positive = side[closed_angle] > 0;
-  m.contact = side[closed_angle] < 0 && side[closed_push] > 0 ? plant::StopContact::kClosed
-              : side[open_angle] > 0 && side[open_push] > 0   ? plant::StopContact::kOpen
+  constexpr auto kClosedAngle = static_cast<std::size_t>(kFirstStopSurface);
+  constexpr auto kClosedPush = kClosedAngle + 1;
+  constexpr auto kOpenAngle = kClosedAngle + 2;
+  constexpr auto kOpenPush = kClosedAngle + 3;
+  m.active[kClosedAngle] = m.active[kOpenAngle] = true;
+  m.active[kClosedPush] = side[kClosedAngle] < 0;
+  m.active[kOpenPush] = side[kOpenAngle] > 0;
+  m.angle_positive = side[kClosedAngle] > 0;
+  m.contact = side[kClosedAngle] < 0 && side[kClosedPush] > 0 ? plant::StopContact::kClosed
+              : side[kOpenAngle] > 0 && side[kOpenPush] > 0   ? plant::StopContact::kOpen
                                                               : plant::StopContact::kNone;
 }
 

@@ -97,6 +97,16 @@ void validate_names(const Scenario& s) {
   }
 }
 
+[[noreturn]] void throw_type_error(const std::string& where, const std::string& key,
+                                   const char* expected) {
+  std::string message = where;
+  message += ": '";
+  message += key;
+  message += "' must be ";
+  message += expected;
+  throw std::invalid_argument(message);
+}
+
 std::string format_gain(double x) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.6g", x);
@@ -106,12 +116,12 @@ std::string format_gain(double x) {
 }  // namespace
 
 const std::vector<std::string_view>& scenario_keys() {
-  static const std::vector<std::string_view> keys = {
+  static const std::vector<std::string_view> kKeys = {
       "controller",  "loop",           "reference-model", "switching",   "boundary-layer",
       "fuzzy-rules", "discretization", "prewarp",         "anti-windup", "params",
       "grade",       "profile",        "start",           "engine-map",  "solver",
       "realization", "rtol",           "sample-period",   "t-final",     "rk4-step"};
-  return keys;
+  return kKeys;
 }
 
 std::vector<std::string> apply_scenario_toml(Scenario& s, std::string_view toml_text,
@@ -142,13 +152,13 @@ std::vector<std::string> apply_scenario_toml(Scenario& s, std::string_view toml_
     if (given.contains(key)) continue;  // the command line wins
     auto text = [&]() {
       const std::optional<std::string> v = node.value<std::string>();
-      if (!v) throw std::invalid_argument(where + ": '" + raw + "' must be a string");
+      if (!v) throw_type_error(where, raw, "a string");
       return *v;
     };
     auto number = [&]() {
       const std::optional<double> v = node.value<double>();
       if (!node.is_number() || !v) {
-        throw std::invalid_argument(where + ": '" + raw + "' must be a number");
+        throw_type_error(where, raw, "a number");
       }
       return *v;
     };
@@ -233,7 +243,7 @@ sim::ReferenceProfile profile_from_spec(std::string_view spec) {
   return sim::read_speed_profile_csv(std::string(spec));
 }
 
-PreparedScenario::PreparedScenario(Scenario scenario)
+PreparedScenario::PreparedScenario(const Scenario& scenario)
     : PreparedScenario(scenario, parse_controller_spec(scenario.controller, "--controller")) {}
 
 PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)

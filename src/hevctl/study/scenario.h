@@ -89,7 +89,7 @@ class PreparedScenario {
   /// Validates every field and resolves the profile, the grade, the controller spec, the inner
   /// PI and the laws. Throws std::invalid_argument naming the flag and quoting the value for
   /// bad input; NumericalSetupError (below) when the inner PI cannot be tuned.
-  explicit PreparedScenario(Scenario scenario);
+  explicit PreparedScenario(const Scenario& scenario);
   /// As above with the controller given as a resolved spec (e.g. a controller designed in
   /// memory); scenario.controller is then only its label.
   PreparedScenario(Scenario scenario, ControllerSpec controller);
