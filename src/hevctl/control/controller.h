@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "hevctl/lti/state_space.h"
 
@@ -43,6 +44,12 @@ struct ControllerInit {
   /// reference is far from the measurement and no control was being applied.
   bool bumpless = true;
 };
+
+/// The checks every reset() makes, named after `who` ("PidController::reset"): throws
+/// std::invalid_argument quoting the values for a non-finite t, reference, measurement or
+/// output, or a bumpless output outside [u_min, u_max].
+void check_controller_init(const ControllerInit& init, double u_min, double u_max,
+                           std::string_view who);
 
 /// A fixed-size snapshot of a controller's internals after its last update(), for logging
 /// (gains over time for the self-tuning fuzzy PID, the sliding variable and the reference-model

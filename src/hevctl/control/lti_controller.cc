@@ -31,23 +31,6 @@ std::string format_value(double x) {
 
 double saturate(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
-// The checks of reset(): finite values, and a bumpless output inside the limits.
-void check_start(const ControllerInit& init, double lo, double hi, const char* who) {
-  if (!std::isfinite(init.t) || !std::isfinite(init.reference) ||
-      !std::isfinite(init.measurement) || !std::isfinite(init.output)) {
-    throw std::invalid_argument(std::string(who) +
-                                ": non-finite initial value (t = " + format_value(init.t) +
-                                ", reference = " + format_value(init.reference) +
-                                ", measurement = " + format_value(init.measurement) +
-                                ", output = " + format_value(init.output) + ")");
-  }
-  if (init.bumpless && (init.output < lo || init.output > hi)) {
-    throw std::invalid_argument(std::string(who) + ": initial output " + format_value(init.output) +
-                                " outside the limits [" + format_value(lo) + ", " +
-                                format_value(hi) + "]");
-  }
-}
-
 }  // namespace
 
 std::string_view to_string(LtiAntiWindup method) { return name_of(kLtiAntiWindupNames, method); }
@@ -127,7 +110,7 @@ LtiController::LtiController(LtiControllerParameters parameters)
 }
 
 void LtiController::reset(const ControllerInit& init) {
-  check_start(init, parameters_.u_min, parameters_.u_max, "LtiController::reset");
+  check_controller_init(init, parameters_.u_min, parameters_.u_max, "LtiController::reset");
   x_.setZero();
   bias_ = init.bumpless ? init.output - dd_ * (init.reference - init.measurement) : 0.0;
   diagnostics_ = Diagnostics{};
@@ -165,8 +148,8 @@ std::unique_ptr<Controller> LtiController::clone() const {
 
 void LtiController::continuous_initial_state(const ControllerInit& init,
                                              std::span<double> xc) const {
-  check_start(init, parameters_.u_min, parameters_.u_max,
-              "LtiController::continuous_initial_state");
+  check_controller_init(init, parameters_.u_min, parameters_.u_max,
+                        "LtiController::continuous_initial_state");
   const int n = parameters_.law.nstates();
   for (int i = 0; i < n; ++i) xc[static_cast<std::size_t>(i)] = 0.0;
   // The continuous law's own D: v(0) = D e0 + b = u0.

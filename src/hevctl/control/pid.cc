@@ -186,19 +186,7 @@ void PidController::derive_time_constants() {
 }
 
 void PidController::reset(const ControllerInit& init) {
-  if (!std::isfinite(init.t) || !std::isfinite(init.reference) ||
-      !std::isfinite(init.measurement) || !std::isfinite(init.output)) {
-    throw std::invalid_argument(
-        "PidController::reset: non-finite initial value (t = " + format_value(init.t) +
-        ", reference = " + format_value(init.reference) + ", measurement = " +
-        format_value(init.measurement) + ", output = " + format_value(init.output) + ")");
-  }
-  if (init.bumpless && (init.output < parameters_.u_min || init.output > parameters_.u_max)) {
-    throw std::invalid_argument("PidController::reset: initial output " +
-                                format_value(init.output) + " outside the limits [" +
-                                format_value(parameters_.u_min) + ", " +
-                                format_value(parameters_.u_max) + "]");
-  }
+  check_controller_init(init, parameters_.u_min, parameters_.u_max, "PidController::reset");
   const PidGains& g = parameters_.gains;
   const double r = init.reference;
   const double y = init.measurement;

@@ -111,18 +111,7 @@ SmMrasController::SmMrasController(const SmMrasOptions& options)
 }
 
 void SmMrasController::reset(const ControllerInit& init) {
-  if (!std::isfinite(init.t) || !std::isfinite(init.reference) ||
-      !std::isfinite(init.measurement) || !std::isfinite(init.output)) {
-    throw std::invalid_argument("SM-MRAS reset: non-finite value (t = " + format_value(init.t) +
-                                ", r = " + format_value(init.reference) +
-                                ", y = " + format_value(init.measurement) +
-                                ", u = " + format_value(init.output) + ")");
-  }
-  if (init.bumpless && (init.output < options_.u_min || init.output > options_.u_max)) {
-    throw std::invalid_argument("SM-MRAS reset: output " + format_value(init.output) +
-                                " outside [" + format_value(options_.u_min) + ", " +
-                                format_value(options_.u_max) + "]");
-  }
+  check_controller_init(init, options_.u_min, options_.u_max, "SmMrasController::reset");
   model_.reset(init.measurement);
   y0_ = init.measurement;
   u0_ = init.bumpless ? init.output : 0.0;
