@@ -101,12 +101,6 @@ std::string run_note(const sim::ClosedLoopResult& r) {
                                          : std::string(sim::to_string(r.status)) + ": " + r.message;
 }
 
-plant::Parameters parameters_of(const std::string& column) {
-  if (column == "lower") return plant::lower_parameters();
-  if (column == "upper") return plant::upper_parameters();
-  return plant::nominal_parameters();
-}
-
 double ok_or_nan(const sim::ClosedLoopResult& r, double value) {
   return r.status == sim::RunStatus::kOk ? value : kNaN;
 }
