@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every build, test and report dependency of hevctl from Debian packages (chromium:
-# the test that loads report.html headless).
+# the test that loads report.html headless; ninja-build: the presets' generator; clang and its
+# sanitizer runtimes, libclang-rt-14-dev: the asan preset and the libFuzzer targets).
 # Idempotent; run as root (or through sudo). Nothing is downloaded from anywhere else.
 #   tools/setup-deps.sh            build + test + report dependencies
 #   tools/setup-deps.sh --reference  also GNU Octave + octave-control and Python 3 with scipy and
@@ -8,7 +9,8 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config gfortran
+  build-essential cmake ninja-build pkg-config gfortran
+  clang libclang-rt-14-dev
   libeigen3-dev
   libslicot-dev liblapack-dev libblas-dev
   libsundials-dev
