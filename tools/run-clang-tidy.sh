@@ -44,6 +44,17 @@ fi
 
 logs="$(mktemp -d)"
 trap 'rm -rf "$logs"' EXIT
+# The tests are compiled with a precompiled header (CMakeLists.txt: hevctl_test_pch). g++'s
+# .gch is not a PCH that clang can read, and clang-tidy needs none: check against a copy of the
+# database without the PCH flags (the tests include what they use; the PCH only adds headers).
+if grep -q 'cmake_pch\.hxx' "$db"; then
+  mkdir "$logs/db"
+  sed -E -e 's# -Winvalid-pch##g' \
+         -e 's# -Xclang -include-pch -Xclang [^ "]*cmake_pch\.hxx\.pch##g' \
+         -e 's# -Xclang -include -Xclang [^ "]*cmake_pch\.hxx##g' \
+         -e 's# -include [^ "]*cmake_pch\.hxx##g' "$db" >"$logs/db/compile_commands.json"
+  build_dir="$logs/db"
+fi
 export clang_tidy build_dir logs
 echo "run-clang-tidy: $("$clang_tidy" --version | grep -o 'version [0-9.]*'), ${#files[@]} files, -j$jobs"
 start=$SECONDS
