@@ -6,6 +6,8 @@ project(hevctl VERSION 0.1.0 LANGUAGES C CXX Fortran
 option(HEVCTL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HEVCTL_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
 option(HEVCTL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+set(HEVCTL_TEST_OPTIMIZATION "" CACHE STRING
+    "Extra compile options of the test executables only, after CMAKE_CXX_FLAGS (e.g. -O0)")
 option(HEVCTL_TEST_INSTALL
        "Add a test that installs hevctl into a temporary prefix and builds tests/consumer against it" ON)
 
@@ -50,6 +52,7 @@ if(HEVCTL_BUILD_TESTS)
   add_library(hevctl_test_pch OBJECT "${PROJECT_SOURCE_DIR}/cmake/test_pch.cc")
   target_link_libraries(hevctl_test_pch PRIVATE GTest::gtest Eigen3::Eigen
                         nlohmann_json::nlohmann_json hevctl_warnings)
+  target_compile_options(hevctl_test_pch PRIVATE ${HEVCTL_TEST_OPTIMIZATION})
   target_precompile_headers(hevctl_test_pch PRIVATE
     <gtest/gtest.h> <Eigen/Dense> <nlohmann/json.hpp>
     <algorithm> <cmath> <complex> <limits> <sstream> <stdexcept> <string> <vector>)
@@ -63,6 +66,8 @@ function(hevctl_add_test)
   endif()
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest_main hevctl_warnings)
+  # The same options as hevctl_test_pch: a PCH is only valid for the flags it was built with.
+  target_compile_options(${T_NAME} PRIVATE ${HEVCTL_TEST_OPTIMIZATION})
   target_precompile_headers(${T_NAME} REUSE_FROM hevctl_test_pch)
   gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES ENVIRONMENT "HEVCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
