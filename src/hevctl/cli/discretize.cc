@@ -14,9 +14,9 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/json_util.h"
+#include "hevctl/lti/state_space.h"
 #include "hevctl/study/controller_spec.h"
 #include "hevctl/study/system_spec.h"
-#include "hevctl/lti/state_space.h"
 
 namespace hevctl::cli {
 
@@ -87,10 +87,11 @@ int run_discretize(const DiscretizeOptions& o) {
   const std::string method(lti::to_string(req.options.method));
   if (o.json) {
     nlohmann::json j;
-    j["controller"] = {{"spec", o.controller},
-                       {"num", number_list(req.controller.num().coefficients())},
-                       {"den", number_list(req.controller.den().coefficients())},
-                       {"realization", o.controller.ends_with(".json") ? "from the file" : "balanced"}};
+    j["controller"] = {
+        {"spec", o.controller},
+        {"num", number_list(req.controller.num().coefficients())},
+        {"den", number_list(req.controller.den().coefficients())},
+        {"realization", o.controller.ends_with(".json") ? "from the file" : "balanced"}};
     j["ss"] = {{"a", matrix_json(d.a())},
                {"b", matrix_json(d.b())},
                {"c", matrix_json(d.c())},

@@ -18,8 +18,8 @@
 #include "hevctl/robust/interval_plant.h"
 #include "hevctl/robust/interval_polynomial.h"
 #include "hevctl/robust/lambda_margin.h"
-#include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/controller_spec.h"
+#include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {

@@ -20,8 +20,8 @@
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
 #include "hevctl/report/atomic_file.h"
-#include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/controller_spec.h"
+#include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {

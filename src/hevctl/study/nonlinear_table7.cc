@@ -78,13 +78,13 @@ NonlinearTable7Result nonlinear_table7(const NonlinearTable7Options& options) {
   const Case cases[] = {{"P", "P 1e-4 (Table 7)", "gain:1e-4"},
                         {"P682", "P 6.82e-5 (Routh r0)", "gain:6.82e-5"},
                         {"Hinf", "H-inf eq (56)", "paper:C_hinf"}};
-  std::vector<std::pair<NonlinearControllerStudy, ControllerSpec>> todo;
+  std::vector<std::pair<NonlinearControllerStudy, ControllerSpec>> runs_to_do;
   for (const Case& c : cases) {
     NonlinearControllerStudy s;
     s.id = c.id;
     s.label = c.label;
     s.spec = c.spec;
-    todo.emplace_back(std::move(s), parse_controller_spec(c.spec));
+    runs_to_do.emplace_back(std::move(s), parse_controller_spec(c.spec));
   }
   if (out.trim.ok) {
     NonlinearControllerStudy s;
@@ -96,14 +96,14 @@ NonlinearTable7Result nonlinear_table7(const NonlinearTable7Options& options) {
     spec.family = ControllerFamily::kLti;
     spec.law = out.trim.controller;
     spec.source = "the paper's weights on the trim linearization (hinfopt emulation)";
-    todo.emplace_back(std::move(s), std::move(spec));
+    runs_to_do.emplace_back(std::move(s), std::move(spec));
   }
 
   const char* columns[] = {"lower", "nominal", "upper"};
   // Every (controller, column) run is independent: in parallel, results by index.
   std::vector<PreparedScenario> sampled;
   std::vector<PreparedScenario> continuous;
-  for (const auto& [study, spec] : todo) {
+  for (const auto& [study, spec] : runs_to_do) {
     Scenario s = out.scenario;
     s.controller = spec.text;
     sampled.emplace_back(s, spec);
@@ -111,7 +111,7 @@ NonlinearTable7Result nonlinear_table7(const NonlinearTable7Options& options) {
     s.solver = "cvode";
     continuous.emplace_back(s, spec);
   }
-  const std::size_t n_runs = todo.size() * 3;
+  const std::size_t n_runs = runs_to_do.size() * 3;
   std::vector<sim::ClosedLoopResult> runs(n_runs);
   robust::parallel_for(n_runs, options.threads, [&](std::size_t i) {
     runs[i] = sampled[i / 3].run(plant::parameters_from_spec(columns[i % 3])).result;
@@ -120,8 +120,8 @@ NonlinearTable7Result nonlinear_table7(const NonlinearTable7Options& options) {
   mc.samples = options.monte_carlo_samples;
   mc.seed = options.seed;
   mc.threads = options.threads;
-  for (std::size_t k = 0; k < todo.size(); ++k) {
-    NonlinearControllerStudy s = std::move(todo[k].first);
+  for (std::size_t k = 0; k < runs_to_do.size(); ++k) {
+    NonlinearControllerStudy s = std::move(runs_to_do[k].first);
     for (std::size_t c = 0; c < 3; ++c)
       s.columns.push_back({columns[c], std::move(runs[3 * k + c])});
     s.monte_carlo = nonlinear_monte_carlo(continuous[k], mc);
