@@ -59,8 +59,10 @@ if(HEVCTL_BUILD_TESTS)
 endif()
 
 # hevctl_add_test(NAME name SOURCES a.cc ... LIBS target ...)
+# ONE_PROCESS: one ctest entry for the whole executable instead of one per test (for suites
+# whose tests share an expensive fixture computed once per process, e.g. a full reproduce run).
 function(hevctl_add_test)
-  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "ONE_PROCESS" "NAME" "SOURCES;LIBS" ${ARGN})
   if(NOT HEVCTL_BUILD_TESTS)
     return()
   endif()
@@ -69,8 +71,13 @@ function(hevctl_add_test)
   # The same options as hevctl_test_pch: a PCH is only valid for the flags it was built with.
   target_compile_options(${T_NAME} PRIVATE ${HEVCTL_TEST_OPTIMIZATION})
   target_precompile_headers(${T_NAME} REUSE_FROM hevctl_test_pch)
-  gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       PROPERTIES ENVIRONMENT "HEVCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(T_ONE_PROCESS)
+    add_test(NAME ${T_NAME} COMMAND ${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "HEVCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  else()
+    gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         PROPERTIES ENVIRONMENT "HEVCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endif()
 endfunction()
 
 add_subdirectory(src/hevctl/lti)

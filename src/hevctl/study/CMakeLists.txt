@@ -14,5 +14,11 @@ target_link_libraries(hevctl_study
 file(GLOB HEVCTL_STUDY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cc)
 foreach(test_source ${HEVCTL_STUDY_TESTS})
   get_filename_component(unit ${test_source} NAME_WE)
-  hevctl_add_test(NAME study_${unit} SOURCES ${test_source} LIBS hevctl::study)
+  # reproduce_test's tests share one full reproduce run (a static in the test file): run them
+  # in one process, or each would compute it again (four runs; 45 s each under ASan).
+  set(one_process "")
+  if(unit STREQUAL "reproduce_test")
+    set(one_process ONE_PROCESS)
+  endif()
+  hevctl_add_test(NAME study_${unit} SOURCES ${test_source} LIBS hevctl::study ${one_process})
 endforeach()
