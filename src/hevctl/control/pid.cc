@@ -185,6 +185,13 @@ void PidController::derive_time_constants() {
       parameters_.derivative_on == DerivativeOn::kMeasurement ? 0.0 : parameters_.setpoint_weight_c;
 }
 
+double PidController::start_integrator(const ControllerInit& init) const {
+  return init.bumpless
+             ? init.output - parameters_.gains.kp *
+                                 (parameters_.setpoint_weight_b * init.reference - init.measurement)
+             : 0.0;
+}
+
 void PidController::reset(const ControllerInit& init) {
   check_controller_init(init, parameters_.u_min, parameters_.u_max, "PidController::reset");
   const PidGains& g = parameters_.gains;
@@ -193,7 +200,7 @@ void PidController::reset(const ControllerInit& init) {
   previous_e_ = r - y;
   previous_ed_ = c_effective_ * r - y;
   filter_ = 0.0;
-  integrator_ = init.bumpless ? init.output - g.kp * (parameters_.setpoint_weight_b * r - y) : 0.0;
+  integrator_ = start_integrator(init);
   diagnostics_ = Diagnostics{};
   diagnostics_.kp = g.kp;
   diagnostics_.ki = g.ki;
@@ -295,10 +302,9 @@ const ContinuousLaw* PidController::continuous_law() const {
 
 void PidController::continuous_initial_state(const ControllerInit& init,
                                              std::span<double> xc) const {
-  // The same start as reset() (which validates the same way): a copy keeps this const.
-  PidController start = *this;
-  start.reset(init);
-  xc[0] = start.integrator_;
+  check_controller_init(init, parameters_.u_min, parameters_.u_max,
+                        "PidController::continuous_initial_state");
+  xc[0] = start_integrator(init);
   if (has_filter_state()) xc[1] = c_effective_ * init.reference - init.measurement;
 }
 

@@ -218,6 +218,9 @@ class PidController final : public Controller, public ContinuousLaw {
  private:
   void derive_time_constants();
   bool has_filter_state() const { return parameters_.gains.kd > 0.0 && tf_ > 0.0; }
+  // I at the start: output − Kp (b r0 − y0) for a bumpless start, else 0 (reset() and the
+  // continuous realization's initial state).
+  double start_integrator(const ControllerInit& init) const;
 
   PidParameters parameters_;
   bool constructed_with_derivative_ = false;
