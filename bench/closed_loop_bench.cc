@@ -16,7 +16,7 @@ namespace {
 using namespace hevctl;
 
 void run_scenario(benchmark::State& state, sim::IntegratorMethod method, double rk4_step,
-                  bool continuous = false, bool locate_events = true) {
+                  bool continuous = false, bool locate_events = true, double rtol = 1e-6) {
   const plant::Parameters p = plant::nominal_parameters();
   const plant::HevModel model(p);
   const control::PiTuning pi = control::tune_throttle_pi(p);
@@ -24,7 +24,8 @@ void run_scenario(benchmark::State& state, sim::IntegratorMethod method, double 
   const sim::GradeProfile grade = sim::GradeProfile::constant_deg(10.0);
   sim::ClosedLoopOptions o;
   o.integrator.method = method;
-  o.integrator.cvode.rtol = 1e-6;
+  o.integrator.cvode.rtol = rtol;
+  o.integrator.erk.rtol = rtol;
   o.integrator.rk4.step = rk4_step;
   o.locate_events = locate_events;
   double iae = 0.0;
@@ -44,6 +45,7 @@ void run_scenario(benchmark::State& state, sim::IntegratorMethod method, double 
   state.counters["rhs_evals"] = static_cast<double>(counters.rhs_evals);
   state.counters["steps"] = static_cast<double>(counters.steps);
   state.counters["events"] = static_cast<double>(events);
+  state.counters["iae"] = iae;
 }
 
 void BM_PaperScenarioCvode(benchmark::State& state) {
@@ -67,6 +69,28 @@ void BM_PaperScenarioCvodeContinuous(benchmark::State& state) {
 void BM_PaperScenarioCvodeContinuousAcrossSwitches(benchmark::State& state) {
   run_scenario(state, sim::IntegratorMethod::kCvodeBdf, 1e-3, true, false);
 }
+
+// Dormand–Prince 5(4) (Boost.Odeint's stepper, error-controlled): the sampled loop integrates
+// each 1-ms interval; the continuous realization locates the switches as events.
+void BM_PaperScenarioDopri5(benchmark::State& state) {
+  run_scenario(state, sim::IntegratorMethod::kDopri5, 1e-3, false, true,
+               static_cast<double>(state.range(0)) * 1e-9);
+}
+void BM_PaperScenarioDopri5Continuous(benchmark::State& state) {
+  run_scenario(state, sim::IntegratorMethod::kDopri5, 1e-3, true, true,
+               static_cast<double>(state.range(0)) * 1e-9);
+}
+void BM_PaperScenarioBs32(benchmark::State& state) {
+  run_scenario(state, sim::IntegratorMethod::kBs32, 1e-3, false, true,
+               static_cast<double>(state.range(0)) * 1e-9);
+}
+BENCHMARK(BM_PaperScenarioDopri5)->Arg(1000)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperScenarioBs32)
+    ->Arg(1'000'000)
+    ->Arg(100'000)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperScenarioDopri5Continuous)->Arg(1000)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The H-infinity controller of eq (56) (7 states, balanced, Tustin, Hanus anti-windup) in the
 // single loop: what montecarlo --mode nonlinear --controller paper:C_hinf runs per sample.

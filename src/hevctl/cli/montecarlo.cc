@@ -32,15 +32,9 @@ namespace hevctl::cli {
 
 namespace {
 
-// The nonlinear mode's scenario defaults differ from simulate's in the solver only: RK4 at
-// 1 ms, ~5x faster than CVODE on this loop (bench/closed_loop_bench.cc) and the same IAE to
-// ~1e-4 relative at the 1 ms sample period.
-study::Scenario montecarlo_scenario_defaults() {
-  study::Scenario s;
-  s.solver = "rk4";
-  s.rk4_step = 1e-3;
-  return s;
-}
+// The nonlinear mode's scenario defaults are simulate's: Dormand-Prince at rtol 1e-6
+// (docs/simulator.md has the work-precision study).
+study::Scenario montecarlo_scenario_defaults() { return study::Scenario{}; }
 
 struct MonteCarloCliOptions {
   std::string controller;
@@ -262,8 +256,10 @@ study::Scenario nonlinear_scenario(const MonteCarloCliOptions& o, bool& per_samp
     s.grade = o.grade;
   }
   if (!o.integrator.empty()) {
-    if (o.integrator != "rk4" && o.integrator != "cvode") {
-      throw std::invalid_argument("--integrator '" + o.integrator + "': expected rk4 or cvode");
+    if (o.integrator != "rk4" && o.integrator != "cvode" && o.integrator != "dopri5" &&
+        o.integrator != "bs32") {
+      throw std::invalid_argument("--integrator '" + o.integrator +
+                                  "': expected dopri5, bs32, rk4 or cvode");
     }
     s.solver = o.integrator;
   }
@@ -469,7 +465,7 @@ void register_montecarlo(CLI::App& app, std::function<int()>& run) {
                   "random grade per sample, seeded from the sample) | FILE.csv")
       ->capture_default_str();
   cmd->add_option("--integrator", options->integrator,
-                  "nonlinear mode: rk4 or cvode (the older spelling of --solver)");
+                  "nonlinear mode: dopri5, bs32, rk4 or cvode (the older spelling of --solver)");
   // The nonlinear mode takes every simulate option (the scenario); it varies the parameters.
   add_scenario_options(*cmd, options->scenario, {"--controller", "--grade", "--params"});
   cmd->add_flag("--worst-case", options->worst_case,

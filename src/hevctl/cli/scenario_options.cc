@@ -37,11 +37,15 @@ void add_scenario_options(CLI::App& cmd, study::Scenario& s, const std::vector<s
   text("--profile", s.profile, "paper|throttle-sine|FILE.csv");
   text("--start", s.start, "steady|standing");
   text("--engine-map", s.engine_map, "as-written|idle-as-braking|regenerative");
-  text("--solver", s.solver, "cvode|rk4");
+  text("--solver", s.solver,
+       "auto (bs32 sampled, dopri5 continuous) | dopri5 (Dormand-Prince 5(4)) | bs32 "
+       "(Bogacki-Shampine 3(2)) | cvode (BDF, for stiff cases) | rk4 (fixed step)");
   text("--realization", s.realization,
        "sampled (controllers at the sample period, ZOH) | continuous (PID/LTI laws as ODE "
        "states)");
-  number("--rtol", s.rtol, "CVODE relative tolerance");
+  number("--rtol", s.rtol,
+         "relative tolerance of dopri5, bs32 and cvode (default: 1e-3 for bs32 sampled, 1e-7 "
+         "for dopri5 continuous, 1e-6 for a solver named)");
   number("--sample-period", s.sample_period, "controller period, s");
   number("--t-final", s.t_final, "run length, s");
   if (wanted("--rk4-step")) {

@@ -131,14 +131,18 @@ int run_simulate(const SimulateOptions& o) {
     j["metrics"]["isae"] = number(run.isae);
   }
   const sim::ClosedLoopOptions& loop = p.loop_options();
-  j["solver"] = {{"name", sc.solver},
-                 {"rtol", sc.solver == "cvode" ? number(sc.rtol) : nlohmann::json(nullptr)},
-                 {"rk4_step_s",
-                  sc.solver == "rk4" ? number(loop.integrator.rk4.step) : nlohmann::json(nullptr)},
-                 {"rhs_evals", r.counters.rhs_evals},
-                 {"steps", r.counters.steps},
-                 {"restarts", r.counters.restarts},
-                 {"events", r.events}};
+  const sim::IntegratorMethod method = loop.integrator.method;
+  const bool rk4 = method == sim::IntegratorMethod::kRk4;
+  j["solver"] = {
+      {"name", std::string(sim::to_string(method))},
+      {"rtol", rk4 ? nlohmann::json(nullptr)
+                   : number(method == sim::IntegratorMethod::kCvodeBdf ? loop.integrator.cvode.rtol
+                                                                       : loop.integrator.erk.rtol)},
+      {"rk4_step_s", rk4 ? number(loop.integrator.rk4.step) : nlohmann::json(nullptr)},
+      {"rhs_evals", r.counters.rhs_evals},
+      {"steps", r.counters.steps},
+      {"restarts", r.counters.restarts},
+      {"events", r.events}};
   nlohmann::json assumptions = {
       {"controller", assumptions_json(p.controller_assumptions())},
       {"controller_name", sc.controller},

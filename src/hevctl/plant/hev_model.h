@@ -62,6 +62,8 @@ class HevModel {
   }
   /// The same on raw arrays of kStateSize doubles in the order of the indices above.
   void derivatives(const double* x, const HevInput& u, double* dxdt) const;
+  /// The same with the grade's sine and cosine held by the caller (GradeTrig).
+  void derivatives(const double* x, double e_a, const GradeTrig& grade, double* dxdt) const;
 
   /// The exact Jacobian at (x, u): A = ∂f/∂x (5×5), B = ∂f/∂(e_a, β) (5×2), from the
   /// derivatives of each term (eqs 5–10, 18–26). At θ = 0 the engine map's slope γ/(2√θ) is
@@ -86,5 +88,11 @@ class HevModel {
   VehicleModel vehicle_;
   HevOptions options_;
 };
+
+inline void HevModel::derivatives(const double* x, double e_a, const GradeTrig& grade,
+                                  double* dxdt) const {
+  throttle_.derivatives(x, e_a, dxdt);
+  vehicle_.derivatives(x + kSpeed, x[kAngle], grade, dxdt + kSpeed);
+}
 
 }  // namespace hevctl::plant

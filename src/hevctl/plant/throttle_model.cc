@@ -97,27 +97,11 @@ double ThrottleModel::pressure_drop_slope(double theta) const {
   return -options_.atmospheric_pressure * (1.0 - options_.idle_pressure_ratio) * std::cos(theta);
 }
 
-double ThrottleModel::airflow_torque(double theta) const {
-  const double c = std::cos(theta);
-  return airflow_gain_ * (1.0 - std::sin(theta)) * c * c;
-}
-
 double ThrottleModel::airflow_torque_slope(double theta) const {
   // d/dθ [(1 − sin θ) cos²θ] = −cos³θ − 2 sin θ cos θ (1 − sin θ)
   const double s = std::sin(theta);
   const double c = std::cos(theta);
   return airflow_gain_ * (-c * c * c - 2.0 * s * c * (1.0 - s));
-}
-
-double ThrottleModel::stop_torque(double theta, double omega) const {
-  if (theta < kClosedAngle) {
-    // Penetration p = −θ, rate dp/dt = −ω; the torque pushes the plate open (positive).
-    return std::max(0.0, stop_k_ * (kClosedAngle - theta) - stop_c_ * omega);
-  }
-  if (theta > kOpenAngle) {
-    return -std::max(0.0, stop_k_ * (theta - kOpenAngle) + stop_c_ * omega);
-  }
-  return 0.0;
 }
 
 void ThrottleModel::stop_torque_slopes(double theta, double omega, double& d_theta,
@@ -162,23 +146,6 @@ double ThrottleModel::stop_torque(double theta, double omega, StopContact contac
 std::array<double, 4> ThrottleModel::stop_surfaces(double theta, double omega) const {
   return {theta - kClosedAngle, stop_k_ * (kClosedAngle - theta) - stop_c_ * omega,
           theta - kOpenAngle, stop_k_ * (theta - kOpenAngle) + stop_c_ * omega};
-}
-
-void ThrottleModel::derivatives_with_stop(const double* x, double e_a, double stop,
-                                          double* dxdt) const {
-  const double i_a = x[kCurrent];
-  const double theta = x[kAngle];
-  const double omega = x[kRate];
-  const double n = p_.N;
-  dxdt[kCurrent] = (-p_.R_a * i_a - p_.K_b * n * omega + e_a) * inv_l_a_;
-  dxdt[kAngle] = omega;
-  const double torque =
-      -b_ * omega + n * p_.K_t * i_a - spring_torque(theta) - airflow_torque(theta) + stop;
-  dxdt[kRate] = torque * inv_j_;
-}
-
-void ThrottleModel::derivatives(const double* x, double e_a, double* dxdt) const {
-  derivatives_with_stop(x, e_a, stop_torque(x[kAngle], x[kRate]), dxdt);
 }
 
 void ThrottleModel::derivatives(const double* x, double e_a, StopContact contact,

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -185,5 +187,41 @@ class ThrottleModel {
   double airflow_gain_;  // R_af π R_p² (1 − r0) P_atm, N m (0 for ManifoldPressureModel::kNone)
   double stop_k_, stop_c_;
 };
+
+// The right-hand side's pieces, inline: a simulator evaluates them millions of times.
+
+inline double ThrottleModel::airflow_torque(double theta) const {
+  // (1 − sin θ) cos²θ = (1 − sin θ)(1 − sin²θ): one sine, no cosine.
+  const double s = std::sin(theta);
+  return airflow_gain_ * (1.0 - s) * (1.0 - s * s);
+}
+
+inline double ThrottleModel::stop_torque(double theta, double omega) const {
+  if (theta < kClosedAngle) {
+    // Penetration p = −θ, rate dp/dt = −ω; the torque pushes the plate open (positive).
+    return std::max(0.0, stop_k_ * (kClosedAngle - theta) - stop_c_ * omega);
+  }
+  if (theta > kOpenAngle) {
+    return -std::max(0.0, stop_k_ * (theta - kOpenAngle) + stop_c_ * omega);
+  }
+  return 0.0;
+}
+
+inline void ThrottleModel::derivatives_with_stop(const double* x, double e_a, double stop,
+                                                 double* dxdt) const {
+  const double i_a = x[kCurrent];
+  const double theta = x[kAngle];
+  const double omega = x[kRate];
+  const double n = p_.N;
+  dxdt[kCurrent] = (-p_.R_a * i_a - p_.K_b * n * omega + e_a) * inv_l_a_;
+  dxdt[kAngle] = omega;
+  const double torque =
+      -b_ * omega + n * p_.K_t * i_a - spring_torque(theta) - airflow_torque(theta) + stop;
+  dxdt[kRate] = torque * inv_j_;
+}
+
+inline void ThrottleModel::derivatives(const double* x, double e_a, double* dxdt) const {
+  derivatives_with_stop(x, e_a, stop_torque(x[kAngle], x[kRate]), dxdt);
+}
 
 }  // namespace hevctl::plant

@@ -86,11 +86,6 @@ VehicleModel::VehicleModel(const Parameters& p, const VehicleOptions& options)
   damp_ = p_.b_w / p_.r_tire;
 }
 
-double VehicleModel::fade(double v) const {
-  const double t = std::tanh(v / options_.v_eps);
-  return t * t * t;
-}
-
 double VehicleModel::fade_slope(double v) const {
   const double t = std::tanh(v / options_.v_eps);
   return 3.0 * t * t * (1.0 - t * t) / options_.v_eps;
@@ -168,24 +163,9 @@ double VehicleModel::resistance_grade_slope(double v, double beta) const {
 }
 
 void VehicleModel::derivatives(const double* x, double theta, double beta, double* dxdt) const {
-  const double v = x[kSpeed];
-  const double f_e = x[kForce];
-  // resistance() and engine_map() inlined so that the fade's tanh is evaluated once.
-  const bool needs_fade = options_.rolling == RollingResistance::kSmooth ||
-                          options_.engine_map != EngineMap::kAsWritten;
-  const double s = needs_fade ? fade(v) : 1.0;
-  const double rolling_factor = options_.rolling == RollingResistance::kSmooth ? s : 1.0;
-  const double resist = p_.mu * mg_ * std::cos(beta) * rolling_factor + p_.alpha * v * std::abs(v) +
-                        damp_ * v + mg_ * std::sin(beta);
-  double offset = p_.F_i;
-  if (options_.engine_map == EngineMap::kIdleAsBraking) {
-    offset = -p_.F_i * s;
-  } else if (options_.engine_map == EngineMap::kRegenerative) {
-    offset = p_.F_i - options_.regen_force * s;
-  }
-  const double f_e1 = offset + p_.gamma * std::sqrt(theta > 0.0 ? theta : 0.0);
-  dxdt[kSpeed] = (f_e - resist) * inv_m_;
-  dxdt[kForce] = (f_e1 - f_e) * inv_tau_e_;
+  GradeTrig grade;
+  grade.set(beta);
+  derivatives(x, theta, grade, dxdt);
 }
 
 void VehicleModel::derivatives(const State& x, double theta, double beta, State& dxdt) const {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -87,6 +88,27 @@ struct VehicleOptions {
 /// regen_force >= 0, both finite.
 void validate(const VehicleOptions& options);
 
+/// A road grade β with its sine and cosine, recomputed only when β changes: hold one per
+/// simulation run (not shared between threads) and set() it with the grade at each evaluation.
+class GradeTrig {
+ public:
+  void set(double beta) {
+    if (beta != beta_) {
+      beta_ = beta;
+      sin_ = std::sin(beta);
+      cos_ = std::cos(beta);
+    }
+  }
+  double beta() const { return beta_; }
+  double sin() const { return sin_; }
+  double cos() const { return cos_; }
+
+ private:
+  double beta_ = 0.0;
+  double sin_ = 0.0;
+  double cos_ = 1.0;
+};
+
 /// The longitudinal vehicle as the nonlinear model of eqs (18)–(26):
 ///
 ///   m dV/dt     = F_e − F_roll(V, β) − F_drag − F_damp − m g sin β            (18), (21)–(25)
@@ -118,6 +140,9 @@ class VehicleModel {
   void derivatives(const State& x, double theta, double beta, State& dxdt) const;
   /// The same on raw arrays of kStateSize doubles in the order (V, F_e).
   void derivatives(const double* x, double theta, double beta, double* dxdt) const;
+  /// The same with sin β and cos β given (GradeTrig): a simulator's right-hand side that sees
+  /// the same grade at every evaluation then pays no trigonometry for it.
+  void derivatives(const double* x, double theta, const GradeTrig& grade, double* dxdt) const;
 
   /// s(V) = tanh(V/v_eps)³.
   double fade(double v) const;
@@ -154,5 +179,34 @@ class VehicleModel {
   VehicleOptions options_;
   double inv_m_, inv_tau_e_, mg_, damp_;  // damp_ = b_w / r_tire
 };
+
+// The right-hand side, inline: a simulator evaluates it millions of times.
+
+inline double VehicleModel::fade(double v) const {
+  const double t = std::tanh(v / options_.v_eps);
+  return t * t * t;
+}
+
+inline void VehicleModel::derivatives(const double* x, double theta, const GradeTrig& grade,
+                                      double* dxdt) const {
+  const double v = x[kSpeed];
+  const double f_e = x[kForce];
+  // resistance() and engine_map() inlined so that the fade's tanh is evaluated once.
+  const bool needs_fade = options_.rolling == RollingResistance::kSmooth ||
+                          options_.engine_map != EngineMap::kAsWritten;
+  const double s = needs_fade ? fade(v) : 1.0;
+  const double rolling_factor = options_.rolling == RollingResistance::kSmooth ? s : 1.0;
+  const double resist = p_.mu * mg_ * grade.cos() * rolling_factor + p_.alpha * v * std::abs(v) +
+                        damp_ * v + mg_ * grade.sin();
+  double offset = p_.F_i;
+  if (options_.engine_map == EngineMap::kIdleAsBraking) {
+    offset = -p_.F_i * s;
+  } else if (options_.engine_map == EngineMap::kRegenerative) {
+    offset = p_.F_i - options_.regen_force * s;
+  }
+  const double f_e1 = offset + p_.gamma * std::sqrt(theta > 0.0 ? theta : 0.0);
+  dxdt[kSpeed] = (f_e - resist) * inv_m_;
+  dxdt[kForce] = (f_e1 - f_e) * inv_tau_e_;
+}
 
 }  // namespace hevctl::plant

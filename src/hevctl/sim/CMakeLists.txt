@@ -4,6 +4,8 @@
 # never include a SUNDIALS header (ode.cc is the one adapter).
 add_library(hevctl_sim
   ode.cc
+  ode_support.cc
+  erk.cc
   profiles.cc
   trajectory.cc
   metrics.cc
@@ -20,6 +22,7 @@ target_link_libraries(hevctl_sim
           SUNDIALS::sunmatrixdense hevctl_warnings)
 
 hevctl_add_test(NAME sim_ode_test SOURCES test/ode_test.cc LIBS hevctl::sim hevctl::lti)
+hevctl_add_test(NAME sim_erk_test SOURCES test/erk_test.cc LIBS hevctl::sim hevctl::lti)
 hevctl_add_test(NAME sim_ode_alloc_test SOURCES test/ode_alloc_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_profiles_test SOURCES test/profiles_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_trajectory_test SOURCES test/trajectory_test.cc LIBS hevctl::sim)

@@ -39,12 +39,12 @@ struct ClosedLoopOptions {
   RestartPolicy restart = RestartPolicy::kOnInputChange;
   /// Trajectory rows are logged every `log_every` samples (1 = every sample).
   int log_every = 10;
-  /// simulate_cascade_continuous with CVODE only: locate the switches of the laws and the
-  /// plant (saturations, clamping, the stops' contact and release, θ = 0) as events and
-  /// integrate each smooth piece between them with the switches frozen, restarting CVODE at
-  /// each (docs/simulator.md). false: integrate across the switches, read off the state in
-  /// the right-hand side (the same model, several times slower). Ignored by RK4 and by the
-  /// sampled loop.
+  /// simulate_loop_continuous with Dormand–Prince or CVODE: locate the switches of the laws
+  /// and the plant (saturations, clamping, the stops' contact and release, θ = 0) as events
+  /// and integrate each smooth piece between them with the switches frozen, restarting the
+  /// integrator at each (docs/simulator.md). false: integrate across the switches, read off
+  /// the state in the right-hand side (the same model, several times slower). Ignored by RK4
+  /// and by the sampled loop.
   bool locate_events = true;
   /// |V| above this (m/s) or a non-finite state stops the run as diverged.
   double divergence_speed = 1000.0;

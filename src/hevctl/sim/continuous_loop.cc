@@ -117,18 +117,19 @@ ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
     return std::numeric_limits<double>::quiet_NaN();
   };
 
+  plant::GradeTrig trig;  // sin β, cos β: recomputed only when the grade changes
   // The right-hand side in a frozen mode (event-located integration) or in the mode read off
   // the state (mode == nullptr); with a mode, the stops' contact and √θ are frozen too (θ
   // enters the vehicle model only through √max(θ, 0), which is 0 for θ <= 0).
   auto derivatives = [&](double t, const double* x, double* dx, const LoopMode* mode) {
     const LawValues l = detail::evaluate_laws(chain, reference.value(t), x, mode, dx);
-    const double beta = grade.beta(t, x[kTravel]);
+    trig.set(grade.beta(t, x[kTravel]));
     if (mode) {
       throttle_model.derivatives(x, l.e_a, mode->contact, dx);
       vehicle.derivatives(x + HevModel::kSpeed, mode->angle_positive ? x[HevModel::kAngle] : 0.0,
-                          beta, dx + HevModel::kSpeed);
+                          trig, dx + HevModel::kSpeed);
     } else {
-      model.derivatives(x, plant::HevInput{l.e_a, beta}, dx);
+      model.derivatives(x, l.e_a, trig, dx);
       const double e = reference.value(t) - x[output_index];
       MetricQuadrature::derivatives(t, e, l.e_a, x[HevModel::kRate], dx + quadrature_index);
     }
@@ -171,7 +172,7 @@ ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
   };
 
   const bool locate_events =
-      options.locate_events && options.integrator.method == IntegratorMethod::kCvodeBdf;
+      options.locate_events && options.integrator.method != IntegratorMethod::kRk4;
   const auto clock_start = std::chrono::steady_clock::now();
   if (!locate_events) {
     // Integrate from breakpoint to breakpoint of the reference (restarting at each: the
@@ -209,135 +210,149 @@ ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
   // a root of a surface function; between two roots the right-hand side is evaluated in the
   // mode frozen at the start of the piece, so CVODE integrates a smooth system, and it
   // restarts at each mode change and at the reference's breakpoints.
-  CvodeOptions cvode_options = options.integrator.cvode;
-  cvode_options.root_count = kSurfaces;
-  CvodeIntegrator integrator(
-      loop_states, 0.0, std::span<const double>(x0.data(), static_cast<std::size_t>(loop_states)),
-      cvode_options);
-  auto surfaces = [&](double t, const double* x, const LoopMode& mode, double* g) {
-    const LawValues l = signals(t, x, &mode);
-    detail::surface_values(chain, throttle_model, l, x, mode, g);
-  };
-  // Sides of the surfaces that are not tracked by the root finding (at the start, and those
-  // that become tracked at an event) from their values at (t, x); a surface exactly at zero
-  // takes the side it is on a moment later, after a Heun step of 1e-8 s of the unfrozen
-  // system (e.g. a standing start with θ = ω = 0, which the spring pushes into the stop).
-  std::array<double, kMaxStates> probe_rate{};
-  std::array<double, kMaxStates> probe_state{};
-  std::array<double, kMaxStates> probe_rate2{};
-  auto set_sides = [&](double t, const double* x, LoopMode& m,
-                       const std::array<bool, kSurfaces>& which) {
-    std::array<double, kSurfaces> g{};
-    LoopMode all = m;
-    all.active.fill(true);
-    surfaces(t, x, all, g.data());
-    bool tie = false;
-    for (int i = 0; i < kSurfaces; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      if (!which[k]) continue;
-      m.side[k] = g[k] >= 0.0 ? 1 : -1;
-      tie = tie || g[k] == 0.0;
-    }
-    if (!tie) return;
-    constexpr double kProbe = 1e-8;
-    derivatives(t, x, probe_rate.data(), nullptr);
-    for (int i = 0; i < loop_states; ++i) probe_state[i] = x[i] + kProbe * probe_rate[i];
-    derivatives(t + kProbe, probe_state.data(), probe_rate2.data(), nullptr);
-    for (int i = 0; i < loop_states; ++i) {
-      probe_state[i] = x[i] + 0.5 * kProbe * (probe_rate[i] + probe_rate2[i]);
-    }
-    std::array<double, kSurfaces> later{};
-    surfaces(t + kProbe, probe_state.data(), all, later.data());
-    for (int i = 0; i < kSurfaces; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      if (which[k] && g[k] == 0.0) m.side[k] = later[k] >= 0.0 ? 1 : -1;
-    }
-  };
-  // Newly tracked surfaces get their sides from the state; repeated because a side can
-  // activate another surface (a saturation activates its clamping error surface).
-  auto settle = [&](double t, const double* x, LoopMode& m, std::array<bool, kSurfaces> tracked) {
-    for (int pass = 0; pass < 3; ++pass) {
-      detail::derive_mode(chain, m);
-      std::array<bool, kSurfaces> fresh{};
-      bool any = false;
+  // The same event loop runs on CVODE or on Dormand–Prince (both locate roots of the
+  // surface functions on their dense output).
+  auto run_events = [&](auto& integrator) {
+    auto surfaces = [&](double t, const double* x, const LoopMode& mode, double* g) {
+      const LawValues l = signals(t, x, &mode);
+      detail::surface_values(chain, throttle_model, l, x, mode, g);
+    };
+    // Sides of the surfaces that are not tracked by the root finding (at the start, and those
+    // that become tracked at an event) from their values at (t, x); a surface exactly at zero
+    // takes the side it is on a moment later, after a Heun step of 1e-8 s of the unfrozen
+    // system (e.g. a standing start with θ = ω = 0, which the spring pushes into the stop).
+    std::array<double, kMaxStates> probe_rate{};
+    std::array<double, kMaxStates> probe_state{};
+    std::array<double, kMaxStates> probe_rate2{};
+    auto set_sides = [&](double t, const double* x, LoopMode& m,
+                         const std::array<bool, kSurfaces>& which) {
+      std::array<double, kSurfaces> g{};
+      LoopMode all = m;
+      all.active.fill(true);
+      surfaces(t, x, all, g.data());
+      bool tie = false;
       for (int i = 0; i < kSurfaces; ++i) {
         const auto k = static_cast<std::size_t>(i);
-        fresh[k] = m.active[k] && !tracked[k];
-        any = any || fresh[k];
+        if (!which[k]) continue;
+        m.side[k] = g[k] >= 0.0 ? 1 : -1;
+        tie = tie || g[k] == 0.0;
       }
-      if (!any) return;
-      set_sides(t, x, m, fresh);
+      if (!tie) return;
+      constexpr double kProbe = 1e-8;
+      derivatives(t, x, probe_rate.data(), nullptr);
+      for (int i = 0; i < loop_states; ++i) probe_state[i] = x[i] + kProbe * probe_rate[i];
+      derivatives(t + kProbe, probe_state.data(), probe_rate2.data(), nullptr);
+      for (int i = 0; i < loop_states; ++i) {
+        probe_state[i] = x[i] + 0.5 * kProbe * (probe_rate[i] + probe_rate2[i]);
+      }
+      std::array<double, kSurfaces> later{};
+      surfaces(t + kProbe, probe_state.data(), all, later.data());
       for (int i = 0; i < kSurfaces; ++i) {
         const auto k = static_cast<std::size_t>(i);
-        tracked[k] = tracked[k] || fresh[k];
+        if (which[k] && g[k] == 0.0) m.side[k] = later[k] >= 0.0 ? 1 : -1;
       }
-    }
-    detail::derive_mode(chain, m);
-  };
-
-  LoopMode mode;
-  settle(0.0, x0.data(), mode, {});
-  auto rhs = [&](double t, const double* x, double* dx) { derivatives(t, x, dx, &mode); };
-  auto roots = [&](double t, const double* x, double* g) { surfaces(t, x, mode, g); };
-  // The metric integrands (e, e_a, dθ/dt) at t from the dense output, in the frozen mode.
-  std::array<double, kMaxStates> metric_state{};
-  auto integrands_at = [&](double t, const double* x) {
-    const LawValues l = signals(t, x, &mode);
-    return std::array<double, 3>{reference.value(t) - x[output_index], l.e_a, x[HevModel::kRate]};
-  };
-  auto integrands = [&](double t) {
-    integrator.dense(t,
-                     std::span<double>(metric_state.data(), static_cast<std::size_t>(loop_states)));
-    return integrands_at(t, metric_state.data());
-  };
-  detail::StepQuadrature quadrature;
-  auto log_step = make_observer(integrator);
-  auto observe = [&](double t_begin, double t_end) {
-    log_step(t_begin, t_end);
-    quadrature.add_step(t_begin, t_end, integrands_at(t_end, integrator.state().data()),
-                        integrands);
-  };
-  quadrature.start(0.0, integrands_at(0.0, x0.data()));
-  log_row(0.0, integrator.state().data());
-  try {
-    while (integrator.time() < options.t_final) {
-      const double t_stop = std::min(reference.next_breakpoint(integrator.time()), options.t_final);
-      const OdeResult step = integrator.advance_to_event(rhs, {}, roots, t_stop, observe);
-      if (!step.ok()) {
-        detail::solver_failed(step, result);
-        break;
-      }
-      if (step.root_found) {
-        // The surfaces that crossed take the side they crossed to; the mode that follows
-        // holds from here, and a new piece starts where it changed.
-        LoopMode next = mode;
-        const std::span<const int> crossed = integrator.root_directions();
+    };
+    // Newly tracked surfaces get their sides from the state; repeated because a side can
+    // activate another surface (a saturation activates its clamping error surface).
+    auto settle = [&](double t, const double* x, LoopMode& m, std::array<bool, kSurfaces> tracked) {
+      for (int pass = 0; pass < 3; ++pass) {
+        detail::derive_mode(chain, m);
+        std::array<bool, kSurfaces> fresh{};
+        bool any = false;
         for (int i = 0; i < kSurfaces; ++i) {
           const auto k = static_cast<std::size_t>(i);
-          if (mode.active[k] && crossed[k] != 0) next.side[k] = crossed[k] > 0 ? 1 : -1;
+          fresh[k] = m.active[k] && !tracked[k];
+          any = any || fresh[k];
         }
-        settle(integrator.time(), integrator.state().data(), next, mode.active);
-        if (!(next == mode)) {
-          mode = next;
-          ++result.events;
-          integrator.restart();
-          // e_a can change with the mode (a saturation's output is frozen at its limit).
-          quadrature.start(integrator.time(),
-                           integrands_at(integrator.time(), integrator.state().data()));
-        } else {
-          mode.side = next.side;
+        if (!any) return;
+        set_sides(t, x, m, fresh);
+        for (int i = 0; i < kSurfaces; ++i) {
+          const auto k = static_cast<std::size_t>(i);
+          tracked[k] = tracked[k] || fresh[k];
         }
-        continue;
       }
-      if (t_stop < options.t_final) integrator.restart();  // the reference has a kink here
+      detail::derive_mode(chain, m);
+    };
+
+    LoopMode mode;
+    settle(0.0, x0.data(), mode, {});
+    auto rhs = [&](double t, const double* x, double* dx) { derivatives(t, x, dx, &mode); };
+    auto roots = [&](double t, const double* x, double* g) { surfaces(t, x, mode, g); };
+    // The metric integrands (e, e_a, dθ/dt) at t from the dense output, in the frozen mode.
+    std::array<double, kMaxStates> metric_state{};
+    auto integrands_at = [&](double t, const double* x) {
+      const LawValues l = signals(t, x, &mode);
+      return std::array<double, 3>{reference.value(t) - x[output_index], l.e_a, x[HevModel::kRate]};
+    };
+    auto integrands = [&](double t) {
+      integrator.dense(
+          t, std::span<double>(metric_state.data(), static_cast<std::size_t>(loop_states)));
+      return integrands_at(t, metric_state.data());
+    };
+    detail::StepQuadrature quadrature;
+    auto log_step = make_observer(integrator);
+    auto observe = [&](double t_begin, double t_end) {
+      log_step(t_begin, t_end);
+      quadrature.add_step(t_begin, t_end, integrands_at(t_end, integrator.state().data()),
+                          integrands);
+    };
+    quadrature.start(0.0, integrands_at(0.0, x0.data()));
+    log_row(0.0, integrator.state().data());
+    try {
+      while (integrator.time() < options.t_final) {
+        const double t_stop =
+            std::min(reference.next_breakpoint(integrator.time()), options.t_final);
+        const OdeResult step = integrator.advance_to_event(rhs, {}, roots, t_stop, observe);
+        if (!step.ok()) {
+          detail::solver_failed(step, result);
+          break;
+        }
+        if (step.root_found) {
+          // The surfaces that crossed take the side they crossed to; the mode that follows
+          // holds from here, and a new piece starts where it changed.
+          LoopMode next = mode;
+          const std::span<const int> crossed = integrator.root_directions();
+          for (int i = 0; i < kSurfaces; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            if (mode.active[k] && crossed[k] != 0) next.side[k] = crossed[k] > 0 ? 1 : -1;
+          }
+          settle(integrator.time(), integrator.state().data(), next, mode.active);
+          if (!(next == mode)) {
+            mode = next;
+            ++result.events;
+            integrator.restart();
+            // e_a can change with the mode (a saturation's output is frozen at its limit).
+            quadrature.start(integrator.time(),
+                             integrands_at(integrator.time(), integrator.state().data()));
+          } else {
+            mode.side = next.side;
+          }
+          continue;
+        }
+        if (t_stop < options.t_final) integrator.restart();  // the reference has a kink here
+      }
+    } catch (const DivergedRun&) {
+      // diverged() has set the status and message.
     }
-  } catch (const DivergedRun&) {
-    // diverged() has set the status and message.
+    result.elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+    detail::finish(result, integrator.state(), quadrature.metrics(), integrator.counters(),
+                   reference, output_index, speed_loop, x0[HevModel::kSpeed]);
+  };
+  const std::span<const double> start_state(x0.data(), static_cast<std::size_t>(loop_states));
+  const IntegratorMethod method = options.integrator.method;
+  if (method == IntegratorMethod::kDopri5 || method == IntegratorMethod::kBs32) {
+    ErkOptions erk_options = options.integrator.erk;
+    erk_options.pair = method == IntegratorMethod::kBs32 ? ErkPair::kBs32 : ErkPair::kDopri5;
+    erk_options.root_count = kSurfaces;
+    ErkIntegrator integrator(loop_states, 0.0, start_state, erk_options);
+    run_events(integrator);
+  } else {
+    CvodeOptions cvode_options = options.integrator.cvode;
+    cvode_options.root_count = kSurfaces;
+    CvodeIntegrator integrator(loop_states, 0.0, start_state, cvode_options);
+    run_events(integrator);
   }
-  result.elapsed_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-  detail::finish(result, integrator.state(), quadrature.metrics(), integrator.counters(), reference,
-                 output_index, speed_loop, x0[HevModel::kSpeed]);
   return result;
 }
 

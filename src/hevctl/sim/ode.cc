@@ -16,6 +16,8 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "hevctl/sim/ode_support.h"
+
 // This file is hevctl's one adapter to SUNDIALS: CVODE's integer return flags become
 // OdeStatus values here, its error messages are captured (not printed), and C++ exceptions
 // thrown by the right-hand side are carried across CVODE's C frames and rethrown.
@@ -23,53 +25,12 @@
 namespace hevctl::sim {
 namespace {
 
-std::string format_state(std::span<const double> x) {
-  std::ostringstream out;
-  out.precision(17);
-  out << '[';
-  for (std::size_t i = 0; i < x.size(); ++i) out << (i ? ", " : "") << x[i];
-  out << ']';
-  return out.str();
-}
-
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
-
-void check_state(std::string_view who, int n, std::span<const double> x) {
-  if (n < 1) {
-    throw std::invalid_argument(std::string(who) + ": the number of states must be >= 1, got " +
-                                std::to_string(n));
-  }
-  if (x.size() != static_cast<std::size_t>(n)) {
-    throw std::invalid_argument(std::string(who) + ": the state has " + std::to_string(x.size()) +
-                                " entries, expected n = " + std::to_string(n));
-  }
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!std::isfinite(x[i])) {
-      throw std::invalid_argument(std::string(who) + ": state entry x[" + std::to_string(i) +
-                                  "] = " + number(x[i]) + " is not finite");
-    }
-  }
-}
-
-void check_time(std::string_view who, double t) {
-  if (!std::isfinite(t)) {
-    throw std::invalid_argument(std::string(who) + ": time " + number(t) + " is not finite");
-  }
-}
-
-void check_forward(std::string_view who, double t_now, double t_out) {
-  check_time(who, t_out);
-  if (t_out < t_now) {
-    throw std::invalid_argument(std::string(who) + ": t_out = " + number(t_out) +
-                                " is before the current time " + number(t_now) +
-                                " (integration runs forward only)");
-  }
-}
+using detail::check_forward;
+using detail::check_state;
+using detail::check_time;
+using detail::first_bad_entry;
+using detail::format_state;
+using detail::number;
 
 // The name of a CVODE return flag (CVodeGetReturnFlagName allocates; this does not).
 std::string_view cvode_flag_name(int flag) {
@@ -170,14 +131,6 @@ OdeStatus cvode_status(int flag) {
   }
 }
 
-// First index whose entry is non-finite or beyond the limit; -1 if none.
-int first_bad_entry(std::span<const double> x, double limit) {
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!(std::abs(x[i]) <= limit)) return static_cast<int>(i);  // NaN fails the comparison
-  }
-  return -1;
-}
-
 }  // namespace
 
 std::string_view to_string(OdeStatus status) {
@@ -212,8 +165,21 @@ std::string_view to_string(IntegratorMethod method) {
       return "cvode";
     case IntegratorMethod::kRk4:
       return "rk4";
+    case IntegratorMethod::kDopri5:
+      return "dopri5";
+    case IntegratorMethod::kBs32:
+      return "bs32";
   }
   return "unknown";
+}
+
+IntegratorMethod integrator_method_from_string(std::string_view name) {
+  for (const IntegratorMethod m : {IntegratorMethod::kDopri5, IntegratorMethod::kBs32,
+                                   IntegratorMethod::kCvodeBdf, IntegratorMethod::kRk4}) {
+    if (name == to_string(m)) return m;
+  }
+  throw std::invalid_argument("unknown integrator '" + std::string(name) +
+                              "' (expected dopri5, bs32, cvode or rk4)");
 }
 
 std::string_view to_string(RestartPolicy policy) {
@@ -874,16 +840,39 @@ void Rk4Integrator::dense(double t, std::span<double> out, int k) const {
 
 // ---- Integrator ---------------------------------------------------------------------------
 
+IntegratorOptions sampled_loop_integrator() {
+  IntegratorOptions o;
+  o.method = IntegratorMethod::kBs32;
+  o.erk.rtol = 1e-3;
+  o.erk.atol = 1e-9;
+  return o;
+}
+
+IntegratorOptions continuous_loop_integrator() {
+  IntegratorOptions o;
+  o.method = IntegratorMethod::kDopri5;
+  o.erk.rtol = 1e-7;
+  o.erk.atol = 1e-9;
+  return o;
+}
+
 namespace {
-std::variant<CvodeIntegrator, Rk4Integrator> make_integrator(int n, double t0,
-                                                             std::span<const double> x0,
-                                                             const IntegratorOptions& o) {
-  if (o.method == IntegratorMethod::kRk4) {
-    return std::variant<CvodeIntegrator, Rk4Integrator>(std::in_place_type<Rk4Integrator>, n, t0,
-                                                        x0, o.rk4);
+using AnyIntegrator = std::variant<CvodeIntegrator, Rk4Integrator, ErkIntegrator>;
+AnyIntegrator make_integrator(int n, double t0, std::span<const double> x0,
+                              const IntegratorOptions& o) {
+  switch (o.method) {
+    case IntegratorMethod::kRk4:
+      return AnyIntegrator(std::in_place_type<Rk4Integrator>, n, t0, x0, o.rk4);
+    case IntegratorMethod::kDopri5:
+    case IntegratorMethod::kBs32: {
+      ErkOptions erk = o.erk;
+      erk.pair = o.method == IntegratorMethod::kBs32 ? ErkPair::kBs32 : ErkPair::kDopri5;
+      return AnyIntegrator(std::in_place_type<ErkIntegrator>, n, t0, x0, erk);
+    }
+    case IntegratorMethod::kCvodeBdf:
+      break;
   }
-  return std::variant<CvodeIntegrator, Rk4Integrator>(std::in_place_type<CvodeIntegrator>, n, t0,
-                                                      x0, o.cvode);
+  return AnyIntegrator(std::in_place_type<CvodeIntegrator>, n, t0, x0, o.cvode);
 }
 }  // namespace
 
@@ -923,7 +912,15 @@ OdeCounters Integrator::counters() const {
   return std::visit([](const auto& i) { return i.counters(); }, impl_);
 }
 IntegratorMethod Integrator::method() const {
-  return impl_.index() == 0 ? IntegratorMethod::kCvodeBdf : IntegratorMethod::kRk4;
+  switch (impl_.index()) {
+    case 1:
+      return IntegratorMethod::kRk4;
+    case 2:
+      return std::get<ErkIntegrator>(impl_).pair() == ErkPair::kBs32 ? IntegratorMethod::kBs32
+                                                                     : IntegratorMethod::kDopri5;
+    default:
+      return IntegratorMethod::kCvodeBdf;
+  }
 }
 
 // ---- InputHold ----------------------------------------------------------------------------

@@ -21,145 +21,18 @@
 // construction on the success path: not advance_to(), restart(), reinit(), dense() or
 // counters() (test/ode_alloc_test.cc counts every malloc to check it).
 
-#include <cstddef>
-#include <functional>
 #include <limits>
 #include <memory>
 #include <span>
 #include <string>
 #include <string_view>
-#include <type_traits>
-#include <utility>
 #include <variant>
 #include <vector>
 
+#include "hevctl/sim/erk.h"
+#include "hevctl/sim/ode_core.h"
+
 namespace hevctl::sim {
-
-template <class Signature>
-class FunctionRef;
-
-/// A non-owning, non-allocating reference to a callable with signature R(Args...): two
-/// words, one indirect call (the idea of P0792's std::function_ref). It binds to lambdas,
-/// function objects and functions; the referenced callable must outlive every call through
-/// the reference (a lambda written in the argument list of advance_to() does).
-template <class R, class... Args>
-class FunctionRef<R(Args...)> {
- public:
-  FunctionRef() noexcept = default;
-
-  template <class F, std::enable_if_t<!std::is_same_v<std::remove_cvref_t<F>, FunctionRef> &&
-                                          std::is_invocable_r_v<R, F&, Args...>,
-                                      int> = 0>
-  FunctionRef(F&& f) noexcept {  // NOLINT(google-explicit-constructor): binds like a reference
-    using Target = std::remove_reference_t<F>;
-    if constexpr (std::is_function_v<Target>) {
-      target_.function = reinterpret_cast<void (*)()>(&f);
-      call_ = [](Storage t, Args... args) -> R {
-        return reinterpret_cast<Target*>(t.function)(std::forward<Args>(args)...);
-      };
-    } else {
-      target_.object = const_cast<void*>(static_cast<const void*>(std::addressof(f)));
-      call_ = [](Storage t, Args... args) -> R {
-        return std::invoke(*static_cast<Target*>(t.object), std::forward<Args>(args)...);
-      };
-    }
-  }
-
-  R operator()(Args... args) const { return call_(target_, std::forward<Args>(args)...); }
-  explicit operator bool() const noexcept { return call_ != nullptr; }
-
- private:
-  union Storage {
-    void* object;
-    void (*function)();
-  };
-  Storage target_{nullptr};
-  R (*call_)(Storage, Args...) = nullptr;
-};
-
-/// f(t, x) → dxdt: t in s, x and dxdt arrays of n doubles (dxdt is written, not read). Must
-/// not allocate if the stepping is to stay allocation-free. May throw: CvodeIntegrator
-/// carries the exception out of CVODE's C frames and rethrows it from advance_to(), leaving
-/// the integrator at its last successful step. Non-finite derivatives are reported to CVODE
-/// as a recoverable error (it retries with a smaller step) and end an RK4 step as
-/// OdeStatus::kNonFiniteState.
-using RhsFunction = FunctionRef<void(double t, const double* x, double* dxdt)>;
-
-/// The Jacobian ∂f/∂x at (t, x), written column-major into n×n doubles:
-/// jac[i + j n] = ∂f_i/∂x_j. It is zeroed before the call, so only non-zeros need writing.
-using JacobianFunction = FunctionRef<void(double t, const double* x, double* jac)>;
-
-/// g(t, x) → the values of the root functions g_0 … g_{m−1} (m = CvodeOptions::root_count),
-/// written into g: CvodeIntegrator::advance_to_event() stops where one changes sign. Each must
-/// be continuous in t along the solution (the event surfaces of a hybrid system, e.g. a
-/// saturation's unsaturated output minus its limit). Same rules as RhsFunction: allocates
-/// nothing, may throw.
-using RootFunction = FunctionRef<void(double t, const double* x, double* g)>;
-
-/// Called after every internal step that ends inside the advance_to() interval, with the
-/// step's interval [t_begin, t_end]; during the call, dense(t, ...) is valid for t in it.
-/// This is the hook for event-free evaluation between steps (quadrature of a non-smooth
-/// integrand by Gauss rules on the dense output, logging at arbitrary times).
-using StepObserver = FunctionRef<void(double t_begin, double t_end)>;
-
-/// Numerical outcome of advance_to(). Bad arguments throw instead.
-enum class OdeStatus {
-  kOk,
-  kTooMuchWork,          ///< max_steps internal steps in one advance_to() (CV_TOO_MUCH_WORK)
-  kTooMuchAccuracy,      ///< tolerances below machine precision for this problem (CV_TOO_MUCH_ACC)
-  kErrorTestFailure,     ///< repeated local-error test failures, or |h| = hmin (CV_ERR_FAILURE)
-  kConvergenceFailure,   ///< repeated Newton convergence failures (CV_CONV_FAILURE)
-  kLinearSolverFailure,  ///< singular Newton matrix or linear solver error (CV_LSETUP/LSOLVE_FAIL)
-  kRhsFailure,           ///< the right-hand side kept returning non-finite values (CV_*RHSFUNC*)
-  kNonFiniteState,       ///< a step produced a non-finite state (RK4, or a CVODE step)
-  kStateLimit,           ///< |x_i| exceeded the state_limit option: the run diverges
-  kSolverError,          ///< any other SUNDIALS failure (memory, illegal input); see flag_name
-};
-
-std::string_view to_string(OdeStatus status);
-
-/// What advance_to() reports. On success: status kOk, t = the requested t_out, state and
-/// message empty (so a successful call allocates nothing). On failure: t and state are the
-/// time and state of the last successful step (where the integrator now stands),
-/// flag_name is the SUNDIALS return flag name ("CV_TOO_MUCH_WORK", ...; "RK4_NON_FINITE" and
-/// "STATE_LIMIT" for failures detected by hevctl), flag its value (0 for hevctl's own), and
-/// message a sentence with the numbers (CVODE's own error text where there is one).
-struct OdeResult {
-  OdeStatus status = OdeStatus::kOk;
-  std::string_view flag_name = "CV_SUCCESS";
-  int flag = 0;
-  double t = 0.0;
-  std::vector<double> state{};
-  std::string message{};
-  /// advance_to_event() only: the run stopped at a root of the root functions, at time t
-  /// (before t_out); CvodeIntegrator::root_directions() says which.
-  bool root_found = false;
-
-  bool ok() const { return status == OdeStatus::kOk; }
-};
-
-/// Work counters, accumulated since construction (across restarts and reinits, which reset
-/// CVODE's own counters).
-struct OdeCounters {
-  /// Every evaluation of f, including the n per finite-difference Jacobian.
-  long rhs_evals = 0;
-  /// Accepted internal steps.
-  long steps = 0;
-  /// Jacobian evaluations (user or finite-difference); 0 for RK4.
-  long jacobian_evals = 0;
-  /// Steps rejected by the local error test; 0 for RK4.
-  long error_test_failures = 0;
-  /// Nonlinear (Newton) convergence failures; 0 for RK4.
-  long convergence_failures = 0;
-  /// restart() and reinit() calls.
-  long restarts = 0;
-};
-
-/// The interval [begin, end] on which dense() may be evaluated: the last internal step.
-struct DenseInterval {
-  double begin = 0.0;
-  double end = 0.0;
-};
 
 /// Options of CvodeIntegrator. The local error test is, per component,
 /// |e_i| <= rtol |x_i| + atol_i (weighted RMS norm ≤ 1; CVODE user guide §2.1).
@@ -322,17 +195,33 @@ class Rk4Integrator {
   OdeCounters counters_;
 };
 
-enum class IntegratorMethod { kCvodeBdf, kRk4 };
+enum class IntegratorMethod { kCvodeBdf, kRk4, kDopri5, kBs32 };
 std::string_view to_string(IntegratorMethod method);
 
-/// Run-time choice of integrator (`--solver cvode|rk4`).
+/// The method's name: "cvode", "rk4", "dopri5", "bs32".
+IntegratorMethod integrator_method_from_string(std::string_view name);
+
+/// Run-time choice of integrator (`--solver dopri5|bs32|cvode|rk4`).
 struct IntegratorOptions {
-  IntegratorMethod method = IntegratorMethod::kCvodeBdf;
+  IntegratorMethod method = IntegratorMethod::kCvodeBdf;  // library default: see the helpers
   CvodeOptions cvode{};
   Rk4Options rk4{};
+  /// Dormand–Prince and Bogacki–Shampine (the pair is set from `method`).
+  ErkOptions erk{};
 };
 
-/// Either integrator behind one value type (a std::variant; no virtual calls in the step).
+/// The default integrator of a sampled-data loop: Bogacki–Shampine 3(2) at rtol 1e-3 (MATLAB
+/// ode23's default tolerance), atol 1e-9. The sample period bounds the step (one step a
+/// sample), so the tolerance only catches the intervals that need more (a stop contact, a
+/// kink of a metric's integrand); on the paper's scenario the IAE is within 2e-7 of a
+/// tight (rtol 1e-12) run at about 4.3 evaluations a sample (docs/simulator.md).
+IntegratorOptions sampled_loop_integrator();
+/// The default integrator of the continuous realization: Dormand–Prince 5(4) at rtol 1e-7,
+/// atol 1e-9 (the IAE within 3e-8 of scipy's Radau at rtol 1e-10 on the paper's scenario).
+IntegratorOptions continuous_loop_integrator();
+
+/// Any of the integrators behind one value type (a std::variant; no virtual calls in the
+/// step).
 class Integrator {
  public:
   Integrator(int n, double t0, std::span<const double> x0, const IntegratorOptions& options);
@@ -351,7 +240,7 @@ class Integrator {
   IntegratorMethod method() const;
 
  private:
-  std::variant<CvodeIntegrator, Rk4Integrator> impl_;
+  std::variant<CvodeIntegrator, Rk4Integrator, ErkIntegrator> impl_;
 };
 
 /// When a sampled-data loop restarts the integrator at a sample instant t_k.

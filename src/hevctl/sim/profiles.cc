@@ -220,21 +220,6 @@ PiecewiseLinear::PiecewiseLinear(std::vector<double> x, std::vector<double> y)
   }
 }
 
-std::size_t PiecewiseLinear::segment(double x) const {
-  // upper_bound: first knot > x; the segment starts one before it.
-  const auto it = std::upper_bound(x_.begin(), x_.end(), x);
-  const std::size_t i = it == x_.begin() ? 0 : static_cast<std::size_t>(it - x_.begin()) - 1;
-  return std::min(i, x_.size() - 2);
-}
-
-double PiecewiseLinear::operator()(double x) const {
-  if (x_.size() == 1 || x <= x_.front()) return y_.front();
-  if (x >= x_.back()) return y_.back();
-  const std::size_t i = segment(x);
-  const double w = (x - x_[i]) / (x_[i + 1] - x_[i]);
-  return y_[i] + w * (y_[i + 1] - y_[i]);
-}
-
 double PiecewiseLinear::derivative(double x) const {
   if (x_.size() == 1 || x < x_.front() || x >= x_.back()) return 0.0;
   const std::size_t i = segment(x);
@@ -271,13 +256,6 @@ ReferenceProfile::ReferenceProfile(const SineReference& shape, std::string name)
                                 ", frequency " + number(shape.frequency_hz) + " Hz, phase " +
                                 number(shape.phase_rad) + " rad)");
   }
-}
-
-double ReferenceProfile::value(double t) const {
-  if (const auto* p = std::get_if<PiecewiseLinear>(&shape_)) return (*p)(t);
-  const auto& s = std::get<SineReference>(shape_);
-  return s.offset +
-         s.amplitude * std::sin(2.0 * std::numbers::pi * s.frequency_hz * t + s.phase_rad);
 }
 
 double ReferenceProfile::derivative(double t) const {
@@ -437,10 +415,6 @@ GradeProfile GradeProfile::piecewise_linear(GradeDomain domain, PiecewiseLinear 
   g.breakpoints_ = g.shape_.kinks();
   g.warnings_ = std::move(warnings);
   return g;
-}
-
-double GradeProfile::beta(double t, double x) const {
-  return shape_(domain_ == GradeDomain::kTime ? t : x);
 }
 
 GradeProfile parse_grade_csv(std::string_view text, std::string_view source) {

@@ -5,6 +5,8 @@
 // β(t) or β(x). Each profile exposes its breakpoints — the times (or distances) where it is not
 // smooth — so that an integrator can stop and restart there.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <numbers>
@@ -214,5 +216,40 @@ class GradeProfile {
 /// plus |β| > kMaxGradeDeg = 89°; values beyond ±30° are accepted and listed in warnings().
 GradeProfile parse_grade_csv(std::string_view text, std::string_view source);
 GradeProfile read_grade_csv(const std::filesystem::path& path);
+
+// The evaluations a simulator's right-hand side makes, inline.
+
+inline std::size_t PiecewiseLinear::segment(double x) const {
+  const std::size_t n = x_.size();
+  if (n <= 16) {
+    // A short table (the paper's profile has 6 knots): a linear scan beats the search.
+    std::size_t i = 0;
+    while (i + 2 < n && x_[i + 1] <= x) ++i;
+    return i;
+  }
+  // upper_bound: first knot > x; the segment starts one before it.
+  const auto it = std::upper_bound(x_.begin(), x_.end(), x);
+  const std::size_t i = it == x_.begin() ? 0 : static_cast<std::size_t>(it - x_.begin()) - 1;
+  return std::min(i, x_.size() - 2);
+}
+
+inline double PiecewiseLinear::operator()(double x) const {
+  if (x_.size() == 1 || x <= x_.front()) return y_.front();
+  if (x >= x_.back()) return y_.back();
+  const std::size_t i = segment(x);
+  const double w = (x - x_[i]) / (x_[i + 1] - x_[i]);
+  return y_[i] + w * (y_[i + 1] - y_[i]);
+}
+
+inline double ReferenceProfile::value(double t) const {
+  if (const auto* p = std::get_if<PiecewiseLinear>(&shape_)) return (*p)(t);
+  const auto& s = std::get<SineReference>(shape_);
+  return s.offset +
+         s.amplitude * std::sin(2.0 * std::numbers::pi * s.frequency_hz * t + s.phase_rad);
+}
+
+inline double GradeProfile::beta(double t, double x) const {
+  return shape_(domain_ == GradeDomain::kTime ? t : x);
+}
 
 }  // namespace hevctl::sim

@@ -60,9 +60,10 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
   double held_voltage = 0.0;
   const int output_index = speed_loop ? HevModel::kSpeed : HevModel::kAngle;
 
+  plant::GradeTrig trig;  // sin β, cos β: recomputed only when the grade changes
   auto rhs = [&](double t, const double* x, double* dx) {
-    const double beta = grade.beta(t, x[kPosition]);
-    model.derivatives(x, plant::HevInput{held_voltage, beta}, dx);
+    trig.set(grade.beta(t, x[kPosition]));
+    model.derivatives(x, held_voltage, trig, dx);
     const double e = reference.value(t) - x[output_index];
     MetricQuadrature::derivatives(t, e, held_voltage, x[HevModel::kRate], dx + kQuadrature);
     dx[kPosition] = x[HevModel::kSpeed];

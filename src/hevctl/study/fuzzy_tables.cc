@@ -25,8 +25,8 @@ sim::ClosedLoopOptions loop_options(const FuzzyScenario& s) {
   o.sample_period = s.sample_period;
   o.t_final = s.t_final;
   o.start = s.start;
-  o.integrator.method = sim::IntegratorMethod::kCvodeBdf;
-  o.integrator.cvode.rtol = s.rtol;
+  o.integrator = sim::sampled_loop_integrator();
+  if (s.rtol > 0.0) o.integrator.erk.rtol = s.rtol;
   o.log_every = kLogEvery;
   return o;
 }

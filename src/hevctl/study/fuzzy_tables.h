@@ -20,12 +20,13 @@ namespace hevctl::study {
 /// The closed-loop scenario of every run here: the paper's drive profile
 /// (sim::paper_drive_profile()), a constant grade, the inner PI tuned on the nominal throttle
 /// (control::tune_throttle_pi, designed once on the nominal model and applied unchanged to the
-/// plant under test, as for Table 4's PID), the outer law sampled at h, CVODE at rtol.
+/// plant under test, as for Table 4's PID), the outer law sampled at h, integrated by
+/// sim::sampled_loop_integrator() (Bogacki–Shampine at rtol 1e-3) or at `rtol` when it is > 0.
 struct FuzzyScenario {
   sim::StartMode start = sim::StartMode::kSteady;
   double grade_deg = 10.0;
   double sample_period = 1e-3;  ///< s
-  double rtol = 1e-6;
+  double rtol = 0.0;
   double t_final = 20.0;  ///< s
   /// Options of the STF-PID (its pid.sample_period is overwritten with sample_period).
   control::FuzzyPidOptions fuzzy;

@@ -96,8 +96,7 @@ sim::ClosedLoopOptions MrasScenario::default_loop() {
   o.sample_period = 1e-3;
   o.t_final = 20.0;
   o.start = sim::StartMode::kSteady;
-  o.integrator.method = sim::IntegratorMethod::kCvodeBdf;
-  o.integrator.cvode.rtol = 1e-6;
+  o.integrator = sim::sampled_loop_integrator();
   o.log_every = 10;
   return o;
 }

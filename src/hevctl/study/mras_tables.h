@@ -41,8 +41,8 @@ std::vector<Table3Row> table3_reference_models();
 /// The closed-loop scenario of the SM-MRAS runs. Defaults: the paper's drive profile over
 /// 20 s, steady start at the trim of 20 m/s, a constant 10° grade (the grade of Fig. 2 and of
 /// `hevctl simulate`'s default), inner PI tuned on the nominal throttle (tune_throttle_pi,
-/// as `hevctl simulate` does), h = 1 ms, CVODE with rtol = 1e-6. The controller is designed on
-/// eq (28) and applied unchanged to the plant under test.
+/// as `hevctl simulate` does), h = 1 ms, sim::sampled_loop_integrator(). The controller is designed
+/// on eq (28) and applied unchanged to the plant under test.
 struct MrasScenario {
   sim::ReferenceProfile profile = sim::paper_drive_profile();
   sim::GradeProfile grade = sim::GradeProfile::constant_deg(10.0);

@@ -23,12 +23,8 @@ namespace hevctl::study {
 namespace {
 
 // The paper's drive profile at a constant 10° grade from the trim of 20 m/s, sampled at 1 ms
-// with RK4 at h/4 (simulate's RK4 default; the same IAE as CVODE to ~1e-4).
-Scenario table7_scenario() {
-  Scenario s;
-  s.solver = "rk4";
-  return s;
-}
+// (simulate's defaults: Dormand-Prince at rtol 1e-6).
+Scenario table7_scenario() { return Scenario{}; }
 
 constexpr double kTrimSpeed = 20.0;  // m/s, the profile's start
 constexpr double kTrimGradeDeg = 10.0;

@@ -86,8 +86,7 @@ sim::ClosedLoopResult fig7_throttle_tracking_run() {
   o.sample_period = 1e-3;
   o.t_final = 6.0;
   o.start = sim::StartMode::kStanding;
-  o.integrator.method = sim::IntegratorMethod::kCvodeBdf;
-  o.integrator.cvode.rtol = 1e-6;
+  o.integrator = sim::sampled_loop_integrator();
   o.log_every = 5;
   return sim::simulate_cascade(model, nullptr, inner, sim::throttle_sine_reference(),
                                sim::GradeProfile::none(), o);
@@ -153,7 +152,8 @@ FigurePanel speed_panel(const std::string& title, const std::vector<FuzzyRun>& r
 
 constexpr const char* kFuzzyScenario =
     "Nonlinear cascade: the paper's drive profile, constant 10 deg grade, steady start at the "
-    "trim of 20 m/s, inner PI tuned on the nominal throttle, 1-ms sampling, CVODE rtol 1e-6, "
+    "trim of 20 m/s, inner PI tuned on the nominal throttle, 1-ms sampling, Bogacki-Shampine rtol "
+    "1e-3, "
     "at Table 1's lower, nominal and upper columns.";
 
 }  // namespace

@@ -853,7 +853,7 @@ ReproduceResult reproduce(const ReproduceOptions& options, const ReproduceProgre
       {"inner_pi", "inner throttle PI tuned on the nominal eq (16) (PM 70 deg), applied unchanged"},
       {"scenario",
        "paper drive profile over 20 s, constant 10 deg grade, steady start at the "
-       "trim of 20 m/s, 1-ms sampling, CVODE rtol 1e-6"},
+       "trim of 20 m/s, 1-ms sampling, Bogacki-Shampine rtol 1e-3"},
       {"step_metrics", "MATLAB stepinfo definitions: RT 10-90 %, ST 2 % band"},
       {"table7_P_controller", "Table 7's P controller is C = 1e-4 (Sec. 5.3 Case 2)"},
       {"monte_carlo", std::to_string(options.monte_carlo_samples) +

@@ -39,8 +39,9 @@ double parse_number(std::string_view text, std::string_view what) {
 }
 
 void validate_numbers(const Scenario& s) {
-  if (!(s.rtol > 0.0 && s.rtol < 1.0)) {
-    throw std::invalid_argument("--rtol " + as_typed(s.rtol) + ": expected 0 < rtol < 1");
+  if (!(s.rtol >= 0.0 && s.rtol < 1.0)) {
+    throw std::invalid_argument("--rtol " + as_typed(s.rtol) +
+                                ": expected 0 < rtol < 1 (or 0: the solver's default)");
   }
   if (!(s.sample_period > 0.0 && s.sample_period <= 0.1)) {
     throw std::invalid_argument("--sample-period " + as_typed(s.sample_period) +
@@ -66,8 +67,10 @@ void validate_names(const Scenario& s) {
     throw std::invalid_argument("--realization '" + s.realization +
                                 "': expected sampled or continuous");
   }
-  if (s.solver != "cvode" && s.solver != "rk4") {
-    throw std::invalid_argument("--solver '" + s.solver + "': expected cvode or rk4");
+  if (s.solver != "auto" && s.solver != "dopri5" && s.solver != "bs32" && s.solver != "cvode" &&
+      s.solver != "rk4") {
+    throw std::invalid_argument("--solver '" + s.solver +
+                                "': expected auto, dopri5, bs32, cvode or rk4");
   }
   if (s.loop != "auto" && s.loop != "cascade" && s.loop != "single") {
     throw std::invalid_argument("--loop '" + s.loop + "': expected auto, cascade or single");
@@ -114,6 +117,22 @@ std::string format_gain(double x) {
 }
 
 }  // namespace
+
+sim::IntegratorOptions scenario_integrator(const Scenario& s) {
+  const bool continuous = s.realization == "continuous";
+  sim::IntegratorOptions o =
+      continuous ? sim::continuous_loop_integrator() : sim::sampled_loop_integrator();
+  if (s.solver != "auto") {
+    const sim::IntegratorMethod method = sim::integrator_method_from_string(s.solver);
+    if (method != o.method) {
+      o.method = method;
+      o.erk.rtol = 1e-6;  // the default of a solver chosen by name
+    }
+  }
+  o.cvode.rtol = o.erk.rtol;
+  if (s.rtol > 0.0) o.cvode.rtol = o.erk.rtol = s.rtol;
+  return o;
+}
 
 const std::vector<std::string_view>& scenario_keys() {
   static const std::vector<std::string_view> kKeys = {
@@ -431,9 +450,7 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
   loop_.sample_period = s.sample_period;
   loop_.t_final = s.t_final;
   loop_.start = start;
-  loop_.integrator.method =
-      s.solver == "rk4" ? sim::IntegratorMethod::kRk4 : sim::IntegratorMethod::kCvodeBdf;
-  loop_.integrator.cvode.rtol = s.rtol;
+  loop_.integrator = scenario_integrator(s);
   // RK4 at the sample period is inaccurate for Table 1's lower column (its throttle stop
   // contact mode is near 1270 rad/s): a quarter period keeps IAE within ~0.1 % of CVODE.
   loop_.integrator.rk4.step = s.rk4_step > 0.0 ? s.rk4_step : s.sample_period / 4.0;

@@ -18,6 +18,7 @@
 #include "hevctl/plant/hev_model.h"
 #include "hevctl/plant/parameters.h"
 #include "hevctl/sim/closed_loop.h"
+#include "hevctl/sim/ode.h"
 #include "hevctl/sim/profiles.h"
 #include "hevctl/study/controller_spec.h"
 
@@ -50,13 +51,20 @@ struct Scenario {
   std::string profile = "paper";   ///< paper | throttle-sine | FILE.csv (t,v_ref)
   std::string start = "steady";    ///< steady | standing
   std::string engine_map = "idle-as-braking";  ///< as-written | idle-as-braking | regenerative
-  std::string solver = "cvode";                ///< cvode | rk4
-  std::string realization = "sampled";         ///< sampled | continuous
-  double rtol = 1e-6;                          ///< CVODE relative tolerance, (0, 1)
-  double sample_period = 1e-3;                 ///< h, s, (0, 0.1]
-  double t_final = 20.0;                       ///< s, (0, 1e5]
-  double rk4_step = 0.0;                       ///< s, [0, h] (0: h/4)
+  /// auto | dopri5 | bs32 | cvode | rk4 (auto: bs32 sampled, dopri5 continuous;
+  /// sim::sampled_loop_integrator() and sim::continuous_loop_integrator())
+  std::string solver = "auto";
+  std::string realization = "sampled";  ///< sampled | continuous
+  /// Relative tolerance of dopri5, bs32 and cvode, (0, 1); 0: the default of the solver
+  /// chosen (1e-3 for bs32 sampled, 1e-7 for dopri5 continuous, 1e-6 otherwise).
+  double rtol = 0.0;
+  double sample_period = 1e-3;  ///< h, s, (0, 0.1]
+  double t_final = 20.0;        ///< s, (0, 1e5]
+  double rk4_step = 0.0;        ///< s, [0, h] (0: h/4)
 };
+
+/// The integrator a scenario runs with: its solver and rtol with "auto" and 0 resolved.
+sim::IntegratorOptions scenario_integrator(const Scenario& s);
 
 /// The names of Scenario's fields as flags/TOML keys, in declaration order.
 const std::vector<std::string_view>& scenario_keys();

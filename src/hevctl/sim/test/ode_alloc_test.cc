@@ -176,6 +176,63 @@ TEST(NoAllocation, CvodeSteppingRestartsAndDenseOutput) {
   }
 }
 
+TEST(NoAllocation, ErkSteppingAndDenseOutput) {
+  // Both pairs, on the compile-time sized state (n = 5) and the run-time sized one (n = 20).
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
+  for (const ErkPair pair : {ErkPair::kDopri5, ErkPair::kBs32}) {
+    const std::array<double, 5> x0{};
+    ErkIntegrator erk(5, 0.0, x0, {.pair = pair, .rtol = 1e-6, .atol = 1e-9});
+    InputHold hold(1);
+    CountAllocations count;
+    sampled_loop(erk, hold, RestartPolicy::kOnInputChange, 1000, 0, false);
+    erk.reinit(2.0, x0);
+    sampled_loop(erk, hold, RestartPolicy::kOnInputChange, 100, 2000, true);
+    EXPECT_EQ(count.mallocs() + count.news(), 0) << static_cast<int>(pair);
+  }
+  const std::array<double, 20> big{};
+  ErkIntegrator erk(20, 0.0, big, {.rtol = 1e-6});
+  const auto f = [](double, const double* x, double* dx) {
+    for (int i = 0; i < 20; ++i) dx[i] = -x[i] + 1.0;
+  };
+  std::array<double, 20> dense{};
+  CountAllocations count;
+  for (int k = 0; k < 100; ++k) {
+    ASSERT_TRUE(erk.advance_to(f, (k + 1) * 1e-2).ok());
+    erk.dense(erk.dense_interval().end, dense);
+  }
+  EXPECT_EQ(count.mallocs() + count.news(), 0);
+}
+
+TEST(NoAllocation, ErkRootFindingAndRestartsAtEvents) {
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
+  const std::array<double, 2> x0 = {1.0, 0.0};
+  ErkIntegrator erk(2, 0.0, x0, {.rtol = 1e-8, .atol = 1e-10, .root_count = 2});
+  double relay = -1.0;
+  const auto f = [&](double, const double* x, double* dx) {
+    dx[0] = x[1];
+    dx[1] = relay - 0.1 * x[1];
+  };
+  const auto g = [](double t, const double* x, double* out) {
+    out[0] = x[0];
+    out[1] = std::sin(10.0 * t);
+  };
+  std::array<double, 2> dense{};
+  const auto observe = [&](double t0, double t1) { erk.dense(0.5 * (t0 + t1), dense); };
+  long switches = 0;
+  CountAllocations count;
+  while (erk.time() < 20.0) {
+    const OdeResult r = erk.advance_to_event(f, {}, g, 20.0, observe);
+    ASSERT_TRUE(r.ok());
+    if (r.root_found && erk.root_directions()[0] != 0) {
+      relay = -relay;
+      erk.restart();
+      ++switches;
+    }
+  }
+  EXPECT_EQ(count.mallocs() + count.news(), 0);
+  EXPECT_GT(switches, 5);
+}
+
 TEST(NoAllocation, CvodeReinitFromNewState) {
   if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
   const std::array<double, 5> x0{};
@@ -234,24 +291,29 @@ TEST(NoAllocation, ContinuousClosedLoopAllocatesOnlyInItsSetUp) {
   const control::PiTuning pi = control::tune_throttle_pi(p);
   const ReferenceProfile profile = paper_drive_profile();
   const GradeProfile grade = GradeProfile::constant_deg(10.0);
-  auto allocations = [&](double t_final, long& events) {
-    control::PidController outer(control::paper_pid_parameters());
-    control::PidController inner(control::pi_parameters(pi));
-    ClosedLoopOptions o;
-    o.t_final = t_final;
-    CountAllocations count;
-    const ClosedLoopResult r = simulate_cascade_continuous(model, &outer, inner, profile, grade, o);
-    const long n = count.mallocs() + count.news();
-    EXPECT_EQ(r.status, RunStatus::kOk) << r.message;
-    events = r.events;
-    return n;
-  };
-  long short_events = 0;
-  long long_events = 0;
-  const long short_run = allocations(13.0, short_events);
-  const long long_run = allocations(20.0, long_events);
-  EXPECT_EQ(long_run, short_run);
-  EXPECT_GT(long_events, short_events + 40);
+  for (const IntegratorOptions& integrator :
+       {IntegratorOptions{}, continuous_loop_integrator(), sampled_loop_integrator()}) {
+    auto allocations = [&](double t_final, long& events) {
+      control::PidController outer(control::paper_pid_parameters());
+      control::PidController inner(control::pi_parameters(pi));
+      ClosedLoopOptions o;
+      o.t_final = t_final;
+      o.integrator = integrator;
+      CountAllocations count;
+      const ClosedLoopResult r =
+          simulate_cascade_continuous(model, &outer, inner, profile, grade, o);
+      const long n = count.mallocs() + count.news();
+      EXPECT_EQ(r.status, RunStatus::kOk) << r.message;
+      events = r.events;
+      return n;
+    };
+    long short_events = 0;
+    long long_events = 0;
+    const long short_run = allocations(13.0, short_events);
+    const long long_run = allocations(20.0, long_events);
+    EXPECT_EQ(long_run, short_run) << to_string(integrator.method);
+    EXPECT_GT(long_events, short_events + 40) << to_string(integrator.method);
+  }
 }
 
 TEST(NoAllocation, LtiControllerLoopsAllocateOnlyInTheirSetUp) {
