@@ -9,8 +9,8 @@ error of the IAE against a tight reference and the in-process time of the integr
   continuous realization (the PID laws integrated with the plant, no hold):
     scipy solve_ivp LSODA, RK45, DOP853, Radau on tools/reference/scipy_closed_loop.py's
     equations (median of 3 runs, time.perf_counter around the integration loop), and
-    hevctl simulate --realization continuous with dopri5, bs32 and cvode (median of 5 runs of
-    the solver.elapsed_s it prints: the integration loop alone). Reference: scipy's Radau at
+    hevctl simulate --realization continuous with dopri5, bs32 and cvode (--repeat 7: the
+    median of 7 runs in one process of the integration loop alone, solver.elapsed_s). Reference: scipy's Radau at
     rtol 1e-10 (an independent implementation of the equations).
   sampled realization (the default: controllers every 1 ms, zero-order hold):
     hevctl simulate with bs32, dopri5 and cvode over the tolerances and rk4 over the steps.
@@ -47,21 +47,16 @@ SAMPLED_RTOLS = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
 RK4_STEPS = [1e-3, 5e-4, 2.5e-4, 1.25e-4]
 
 
-def hevctl(*args, repeats=5):
-    """Runs hevctl simulate `repeats` times; the IAE, counters and median solver.elapsed_s."""
-    times = []
-    out = None
-    for _ in range(repeats):
-        p = subprocess.run([HEVCTL, "simulate", "--controller", "pid", "--json", *args],
-                           check=True, capture_output=True, text=True)
-        j = json.loads(p.stdout)
-        if j["status"] != "ok":
-            raise RuntimeError(f"hevctl simulate {' '.join(args)}: {j['status']}")
-        times.append(j["solver"]["elapsed_s"])
-        out = {"iae": float(j["metrics"]["iae"]), "rhs_evals": j["solver"]["rhs_evals"],
-               "steps": j["solver"]["steps"]}
-    out["time_s"] = statistics.median(times)
-    return out
+def hevctl(*args, repeats=7):
+    """hevctl simulate --repeat: the IAE, counters and the median in-process integration time
+    of `repeats` identical runs in one process (as scipy's runs are timed)."""
+    p = subprocess.run([HEVCTL, "simulate", "--controller", "pid", "--json", "--repeat",
+                        str(repeats), *args], check=True, capture_output=True, text=True)
+    j = json.loads(p.stdout)
+    if j["status"] != "ok":
+        raise RuntimeError(f"hevctl simulate {' '.join(args)}: {j['status']}")
+    return {"iae": float(j["metrics"]["iae"]), "rhs_evals": j["solver"]["rhs_evals"],
+            "steps": j["solver"]["steps"], "time_s": j["solver"]["elapsed_s"]}
 
 
 def atomic_write(path, data, mode="w"):

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `hevctl simulate`: one nonlinear closed-loop run (study::Scenario): the paper's cascade
 // (Fig. 3) or the single loop of Table 7, with any controller.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -32,6 +33,7 @@ struct SimulateOptions {
   bool json = false;
   std::string out;
   std::string config;
+  int repeat = 1;
 };
 
 // Applies a TOML config (the scenario's keys, plus out and json; '-' or '_'): values given on
@@ -119,7 +121,14 @@ int run_simulate(const SimulateOptions& o) {
   const study::PreparedScenario& p = *prepared;
   // Every option is valid by now: only then does --out come into existence.
   if (!o.out.empty()) report::prepare_output_directory(o.out);
-  const study::ScenarioRun run = p.run();
+  // --repeat: the same run again (identical results); the median of the integration times.
+  std::vector<double> times;
+  study::ScenarioRun run = p.run();
+  times.push_back(run.result.elapsed_s);
+  for (int i = 1; i < o.repeat; ++i) times.push_back(p.run().result.elapsed_s);
+  std::nth_element(times.begin(), times.begin() + static_cast<std::ptrdiff_t>(times.size() / 2),
+                   times.end());
+  run.result.elapsed_s = times[times.size() / 2];
   const sim::ClosedLoopResult& r = run.result;
 
   nlohmann::json j;
@@ -221,6 +230,10 @@ void register_simulate(CLI::App& app, std::function<int()>& run) {
                   "TOML file with the same keys as the flags (e.g. solver = \"rk4\"); flags win");
   add_scenario_options(*cmd, o->scenario);
   cmd->add_flag("--json", o->json, "machine-readable JSON on stdout");
+  cmd->add_option("--repeat", o->repeat,
+                  "timing studies: run N times and report the median integration time as "
+                  "solver.elapsed_s (the results are identical)")
+      ->check(CLI::Range(1, 1000));
   cmd->add_option("--out", o->out, "write trajectory.csv and metrics.json under this directory");
   cmd->callback([o, cmd, &run] {
     run = [o, cmd] {

@@ -30,3 +30,7 @@ hevctl_add_test(NAME sim_metrics_test SOURCES test/metrics_test.cc LIBS hevctl::
 hevctl_add_test(NAME sim_closed_loop_test SOURCES test/closed_loop_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_loop_convergence_test SOURCES test/loop_convergence_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_scipy_reference_test SOURCES test/scipy_reference_test.cc LIBS hevctl::sim nlohmann_json::nlohmann_json)
+
+# The integrators' stage algebra (Odeint's loops over the state) vectorizes only with -O3's
+# cost model: measured on bench/closed_loop_bench.cc, see docs/simulator.md.
+set_source_files_properties(erk.cc PROPERTIES COMPILE_OPTIONS "-O3")

@@ -121,13 +121,41 @@ ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
   // The right-hand side in a frozen mode (event-located integration) or in the mode read off
   // the state (mode == nullptr); with a mode, the stops' contact and √θ are frozen too (θ
   // enters the vehicle model only through √max(θ, 0), which is 0 for θ <= 0).
+  // The explicit pairs integrate the metric quadratures as states in the event-located loop
+  // too (their integrands' kinks, at zero crossings of e, cost a few rejected steps); CVODE's
+  // multistep history would suffer from them, so it integrates the metrics on its dense
+  // output instead (detail::StepQuadrature).
+  const IntegratorMethod method = options.integrator.method;
+  const bool metrics_in_ode =
+      method == IntegratorMethod::kDopri5 || method == IntegratorMethod::kBs32;
+  // The reference on the piece being integrated: the event loop integrates from breakpoint to
+  // breakpoint, where a piecewise-linear r is linear, r(t) = r_a + r'_a (t − t_a); the
+  // right-hand side then does not look it up.
+  struct {
+    bool linear = false;
+    double t_a = 0.0, r_a = 0.0, slope = 0.0;
+  } piece;
+  auto set_piece = [&](double t_a) {
+    piece.linear = reference.piecewise_linear();
+    piece.t_a = t_a;
+    piece.r_a = reference.value(t_a);
+    piece.slope = reference.derivative(t_a);
+  };
+  auto ref_at = [&](double t) {
+    return piece.linear ? piece.r_a + piece.slope * (t - piece.t_a) : reference.value(t);
+  };
   auto derivatives = [&](double t, const double* x, double* dx, const LoopMode* mode) {
-    const LawValues l = detail::evaluate_laws(chain, reference.value(t), x, mode, dx);
+    const double r = ref_at(t);
+    const LawValues l = detail::evaluate_laws(chain, r, x, mode, dx);
     trig.set(grade.beta(t, x[kTravel]));
     if (mode) {
       throttle_model.derivatives(x, l.e_a, mode->contact, dx);
       vehicle.derivatives(x + HevModel::kSpeed, mode->angle_positive ? x[HevModel::kAngle] : 0.0,
                           trig, dx + HevModel::kSpeed);
+      if (metrics_in_ode) {
+        MetricQuadrature::derivatives(t, r - x[output_index], l.e_a, x[HevModel::kRate],
+                                      dx + quadrature_index);
+      }
     } else {
       model.derivatives(x, l.e_a, trig, dx);
       const double e = reference.value(t) - x[output_index];
@@ -138,7 +166,7 @@ ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
   // The laws' signals without their derivatives (logging, surfaces, metric integrands).
   std::array<double, kMaxStates> scratch{};
   auto signals = [&](double t, const double* x, const LoopMode* mode) {
-    return detail::evaluate_laws(chain, reference.value(t), x, mode, scratch.data());
+    return detail::evaluate_laws(chain, ref_at(t), x, mode, scratch.data());
   };
 
   const long samples = std::lround(options.t_final / h);
@@ -293,8 +321,10 @@ ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
     auto log_step = make_observer(integrator);
     auto observe = [&](double t_begin, double t_end) {
       log_step(t_begin, t_end);
-      quadrature.add_step(t_begin, t_end, integrands_at(t_end, integrator.state().data()),
-                          integrands);
+      if (!metrics_in_ode) {
+        quadrature.add_step(t_begin, t_end, integrands_at(t_end, integrator.state().data()),
+                            integrands);
+      }
     };
     quadrature.start(0.0, integrands_at(0.0, x0.data()));
     log_row(0.0, integrator.state().data());
@@ -302,6 +332,7 @@ ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
       while (integrator.time() < options.t_final) {
         const double t_stop =
             std::min(reference.next_breakpoint(integrator.time()), options.t_final);
+        set_piece(integrator.time());
         const OdeResult step = integrator.advance_to_event(rhs, {}, roots, t_stop, observe);
         if (!step.ok()) {
           detail::solver_failed(step, result);
@@ -322,8 +353,10 @@ ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
             ++result.events;
             integrator.restart();
             // e_a can change with the mode (a saturation's output is frozen at its limit).
-            quadrature.start(integrator.time(),
-                             integrands_at(integrator.time(), integrator.state().data()));
+            if (!metrics_in_ode) {
+              quadrature.start(integrator.time(),
+                               integrands_at(integrator.time(), integrator.state().data()));
+            }
           } else {
             mode.side = next.side;
           }
@@ -336,16 +369,20 @@ ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
     }
     result.elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-    detail::finish(result, integrator.state(), quadrature.metrics(), integrator.counters(),
-                   reference, output_index, speed_loop, x0[HevModel::kSpeed]);
+    detail::finish(
+        result, integrator.state(),
+        metrics_in_ode ? MetricQuadrature::metrics(integrator.state().data() + quadrature_index)
+                       : quadrature.metrics(),
+        integrator.counters(), reference, output_index, speed_loop, x0[HevModel::kSpeed]);
   };
   const std::span<const double> start_state(x0.data(), static_cast<std::size_t>(loop_states));
-  const IntegratorMethod method = options.integrator.method;
-  if (method == IntegratorMethod::kDopri5 || method == IntegratorMethod::kBs32) {
+  if (metrics_in_ode) {
     ErkOptions erk_options = options.integrator.erk;
     erk_options.pair = method == IntegratorMethod::kBs32 ? ErkPair::kBs32 : ErkPair::kDopri5;
     erk_options.root_count = kSurfaces;
-    ErkIntegrator integrator(loop_states, 0.0, start_state, erk_options);
+    ErkIntegrator integrator(
+        all_states, 0.0, std::span<const double>(x0.data(), static_cast<std::size_t>(all_states)),
+        erk_options);
     run_events(integrator);
   } else {
     CvodeOptions cvode_options = options.integrator.cvode;

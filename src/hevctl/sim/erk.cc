@@ -273,7 +273,10 @@ struct Core final : detail::ErkCore {
   double max_growth_error;  // err at or below which the factor is kMaxGrowth
   double step_factor(double err) const {
     if (err <= max_growth_error) return kMaxGrowth;
-    const double f = kSafety * (is_bs32 ? 1.0 / std::cbrt(err) : std::pow(err, -exponent));
+    // A heuristic factor: single precision is plenty (powf is about twice as fast as pow).
+    const double f =
+        kSafety * (is_bs32 ? 1.0 / std::cbrt(err)
+                           : static_cast<double>(std::pow(static_cast<float>(err), -0.2F)));
     return std::clamp(f, kMaxShrink, kMaxGrowth);
   }
   double capped(double h) const {
@@ -506,9 +509,17 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
     // the current point).
     ++m.counters_.steps;
     m.last_h = h;
-    const double proposal = m.capped(h * m.step_factor(err));
-    // A step cut short to land on t_out says nothing against the longer one.
-    m.dt = last && h < m.dt ? std::max(m.dt, proposal) : proposal;
+    if (last && h < m.dt) {
+      // A step cut short to land on t_out says nothing against the longer one: keep dt unless
+      // the error allows more than dt, i.e. 0.9 err^(−1/(q+1)) h > dt, i.e. err < (0.9 h/dt)^(q+1)
+      // (tested without the root: most steps of a sampled loop end here).
+      const double ratio = Core::kSafety * h / m.dt;
+      const double r2 = ratio * ratio;
+      const double bound = m.is_bs32 ? r2 * ratio : r2 * r2 * ratio;
+      if (err < bound) m.dt = std::max(m.dt, m.capped(h * m.step_factor(err)));
+    } else {
+      m.dt = m.capped(h * m.step_factor(err));
+    }
     std::swap(m.x_begin, m.x);
     std::swap(m.dxdt_begin, m.dxdt);
     std::swap(m.x, m.x_new);

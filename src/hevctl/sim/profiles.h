@@ -76,6 +76,8 @@ class ReferenceProfile {
   double value(double t) const;
   /// dr/dt (the right derivative at a breakpoint).
   double derivative(double t) const;
+  /// Whether r is piecewise linear (linear between breakpoints()); false for the sine.
+  bool piecewise_linear() const { return std::holds_alternative<PiecewiseLinear>(shape_); }
   /// Sorted times where value() is not smooth (jumps of dr/dt); empty for the sine.
   const std::vector<double>& breakpoints() const { return breakpoints_; }
   /// The first breakpoint strictly after t, or +inf.

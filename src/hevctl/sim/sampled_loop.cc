@@ -61,10 +61,20 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
   const int output_index = speed_loop ? HevModel::kSpeed : HevModel::kAngle;
 
   plant::GradeTrig trig;  // sin β, cos β: recomputed only when the grade changes
+  // A constant grade is set once; a piecewise-linear reference is linear inside a sample
+  // interval without a breakpoint, r(t) = r_k + r'_k (t − t_k): the right-hand side then
+  // looks neither up.
+  const bool constant_grade = grade.knots().size() == 1;
+  if (constant_grade) trig.set(grade.knot_values_rad().front());
+  double r_k = 0.0;
+  double slope_k = 0.0;
+  double t_k = 0.0;
+  bool linear_k = false;
   auto rhs = [&](double t, const double* x, double* dx) {
-    trig.set(grade.beta(t, x[kPosition]));
+    if (!constant_grade) trig.set(grade.beta(t, x[kPosition]));
     model.derivatives(x, held_voltage, trig, dx);
-    const double e = reference.value(t) - x[output_index];
+    const double r = linear_k ? r_k + slope_k * (t - t_k) : reference.value(t);
+    const double e = r - x[output_index];
     MetricQuadrature::derivatives(t, e, held_voltage, x[HevModel::kRate], dx + kQuadrature);
     dx[kPosition] = x[HevModel::kSpeed];
   };
@@ -102,6 +112,12 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
     const bool changed = hold.update(std::span<const double>(&e_a, 1));
     held_voltage = e_a;
     const double t_next = static_cast<double>(k + 1) * h;
+    linear_k = reference.piecewise_linear() && reference.next_breakpoint(tk) >= t_next;
+    if (linear_k) {
+      t_k = tk;
+      r_k = r;
+      slope_k = reference.derivative(tk);
+    }
     // A kink of the reference at t_k (within half a sample): restart so no step spans it.
     const bool at_breakpoint = reference.next_breakpoint(tk - 0.5 * h) <= tk + 0.5 * h;
     if (k > 0 && (InputHold::needs_restart(options.restart, changed) || at_breakpoint)) {
