@@ -93,13 +93,19 @@ ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
   std::array<double, kMaxStates> x0{};
   for (int i = 0; i < HevModel::kStateSize; ++i) x0[i] = start.plant[static_cast<std::size_t>(i)];
   const detail::LawInits inits = detail::law_inits(topology, reference, start, options.start);
-  for (int i = 0; i < chain.count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const bool is_speed = speed_loop && i == 0;
-    chain.law[k]->continuous_initial_state(
-        is_speed ? inits.speed : inits.throttle,
-        std::span<double>(x0.data() + chain.offset[k],
-                          static_cast<std::size_t>(chain.law[k]->continuous_state_size())));
+  try {
+    for (int i = 0; i < chain.count; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const bool is_speed = speed_loop && i == 0;
+      chain.law[k]->continuous_initial_state(
+          is_speed ? inits.speed : inits.throttle,
+          std::span<double>(x0.data() + chain.offset[k],
+                            static_cast<std::size_t>(chain.law[k]->continuous_state_size())));
+    }
+  } catch (const std::invalid_argument& e) {
+    if (options.start != StartMode::kSteady) throw;  // as in the sampled loop
+    detail::infeasible_law_start(e, result);
+    return result;
   }
   const int output_index = speed_loop ? HevModel::kSpeed : HevModel::kAngle;
   const plant::ThrottleModel& throttle_model = model.throttle();

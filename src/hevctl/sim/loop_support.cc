@@ -97,6 +97,11 @@ void solver_failed(const OdeResult& step, ClosedLoopResult& result) {
   result.t_end = step.t;
 }
 
+void infeasible_law_start(const std::exception& why, ClosedLoopResult& result) {
+  result.status = RunStatus::kInfeasibleStart;
+  result.message = std::string("the steady start is out of the controllers' reach: ") + why.what();
+}
+
 bool diverged(std::span<const double> x, double t, double speed_limit, ClosedLoopResult& result) {
   // The sum is finite exactly when every entry is (short of an overflow of the sum, itself a
   // divergence): one pass without branches.

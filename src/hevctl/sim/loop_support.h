@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <exception>
 #include <span>
 
 #include "hevctl/sim/closed_loop.h"
@@ -48,5 +49,9 @@ bool diverged(std::span<const double> x, double t, double speed_limit, ClosedLoo
 void finish(ClosedLoopResult& result, std::span<const double> xf, const IntegralMetrics& integral,
             const OdeCounters& counters, const ReferenceProfile& reference, int output_index,
             bool speed_loop, double v0);
+
+/// A steady start whose trim asks a law for an output beyond its limits (the law's reset
+/// threw `why`): the run is an infeasible start, with the law's message.
+void infeasible_law_start(const std::exception& why, ClosedLoopResult& result);
 
 }  // namespace hevctl::sim::detail

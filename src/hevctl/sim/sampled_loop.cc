@@ -50,8 +50,16 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
   std::array<double, kStates> x0{};
   for (int i = 0; i < HevModel::kStateSize; ++i) x0[i] = start.plant[static_cast<std::size_t>(i)];
   const detail::LawInits inits = detail::law_inits(topology, reference, start, options.start);
-  if (laws.speed != nullptr) laws.speed->reset(inits.speed);
-  if (laws.throttle != nullptr) laws.throttle->reset(inits.throttle);
+  try {
+    if (laws.speed != nullptr) laws.speed->reset(inits.speed);
+    if (laws.throttle != nullptr) laws.throttle->reset(inits.throttle);
+  } catch (const std::invalid_argument& e) {
+    // A bumpless start at a trim whose control lies beyond a law's limits (a Table 1 corner
+    // that needs more than the supply voltage to hold the speed): the run cannot start there.
+    if (options.start != StartMode::kSteady) throw;
+    detail::infeasible_law_start(e, result);
+    return result;
+  }
 
   const long samples = std::lround(options.t_final / h);
   result.trajectory.reserve(static_cast<std::size_t>(samples / options.log_every + 2));

@@ -202,6 +202,23 @@ constexpr std::uint64_t kGradeStream = 0x67726164;  // "grad"
 
 }  // namespace
 
+namespace {
+// "bs32 rtol 0.001": the integrator with the scenario's "auto" resolved.
+std::string integrator_text(const PreparedScenario& scenario) {
+  const sim::IntegratorOptions& o = scenario.loop_options().integrator;
+  switch (o.method) {
+    case sim::IntegratorMethod::kRk4:
+      return "rk4 step " + g_text(o.rk4.step) + " s";
+    case sim::IntegratorMethod::kCvodeBdf:
+      return "cvode rtol " + g_text(o.cvode.rtol);
+    case sim::IntegratorMethod::kDopri5:
+    case sim::IntegratorMethod::kBs32:
+      break;
+  }
+  return std::string(sim::to_string(o.method)) + " rtol " + g_text(o.erk.rtol);
+}
+}  // namespace
+
 NonlinearMonteCarloResult nonlinear_monte_carlo(const PreparedScenario& scenario,
                                                 const MonteCarloOptions& options,
                                                 const NonlinearOptions& nonlinear) {
@@ -257,7 +274,7 @@ NonlinearMonteCarloResult nonlinear_monte_carlo(const PreparedScenario& scenario
           " loop (" + scenario.loop_description() + ")",
       "profile " + scenario.profile().name() + ", " + g_text(sc.t_final) + " s" + ", start " +
           sc.start + ", " + sc.realization + " realization, sample period " +
-          g_text(sc.sample_period) + " s" + ", solver " + sc.solver,
+          g_text(sc.sample_period) + " s" + ", solver " + integrator_text(scenario),
       nonlinear.random_grade_per_sample
           ? "grade: a random grade per sample (the paper's spectrum), seeded from (seed, index)"
           : "grade: " + scenario.grade().description() + " for every sample",

@@ -42,6 +42,14 @@ TEST(SimulateCli, PaperScenarioJsonAndFiles) {
     EXPECT_TRUE(j.at("solver").contains(k)) << k;
   EXPECT_TRUE(j.contains("assumptions"));
   EXPECT_GT(j.at("metrics").at("iae").get<double>(), 0.0);
+  // The default integrator, named as it ran: Bogacki-Shampine at rtol 1e-3 for the sampled
+  // loop (issue 14), Dormand-Prince at 1e-7 for the continuous realization.
+  EXPECT_EQ(j.at("solver").at("name"), "bs32");
+  EXPECT_EQ(j.at("solver").at("rtol").get<double>(), 1e-3);
+  const CommandResult c = run("simulate --controller pid --realization continuous --json");
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_EQ(json::parse(c.out).at("solver").at("name"), "dopri5");
+  EXPECT_EQ(json::parse(c.out).at("solver").at("rtol").get<double>(), 1e-7);
   std::ifstream csv(dir / "trajectory.csv");
   std::string header;
   std::getline(csv, header);

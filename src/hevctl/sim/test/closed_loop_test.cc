@@ -79,6 +79,57 @@ TEST(ClosedLoop, PaperScenarioIsTrackedAndSolversAgree) {
   EXPECT_EQ(fine.trajectory.size(), 2001u);
 }
 
+TEST(ClosedLoop, DefaultSampledIntegratorMatchesATightRunOfTheSameLoop) {
+  // Issue 14's accuracy target for the default: the sampled 1-ms loop integrated by
+  // sim::sampled_loop_integrator() (Bogacki–Shampine at rtol 1e-3) gives IAE and ISE within
+  // 1e-6 relative of the same sampled loop integrated by Dormand–Prince at rtol 1e-11
+  // (measured 2e-7), at about one step and 4.3 right-hand sides a sample.
+  const plant::Parameters p = plant::nominal_parameters();
+  auto run = [&](const IntegratorOptions& integrator) {
+    Loop l = paper_loop(p);
+    ClosedLoopOptions o;
+    o.integrator = integrator;
+    return simulate_cascade(l.model, &l.outer, l.inner, paper_drive_profile(),
+                            GradeProfile::constant_deg(10.0), o);
+  };
+  IntegratorOptions tight;
+  tight.method = IntegratorMethod::kDopri5;
+  tight.erk.rtol = 1e-11;
+  tight.erk.atol = 1e-13;
+  const ClosedLoopResult reference = run(tight);
+  const ClosedLoopResult fast = run(sampled_loop_integrator());
+  ASSERT_EQ(reference.status, RunStatus::kOk) << reference.message;
+  ASSERT_EQ(fast.status, RunStatus::kOk) << fast.message;
+  EXPECT_NEAR(fast.integral.iae, reference.integral.iae, 1e-6 * reference.integral.iae);
+  EXPECT_NEAR(fast.integral.ise, reference.integral.ise, 1e-6 * reference.integral.ise);
+  EXPECT_NEAR(fast.step.overshoot_pct, reference.step.overshoot_pct, 1e-3);
+  EXPECT_LT(fast.counters.steps, 22'000);  // 20 000 samples
+  EXPECT_LT(fast.counters.rhs_evals, 4.5 * 20'000);
+  // The tight run is of the same loop: its IAE differs from the continuous realization's
+  // (20.40) by the zero-order hold's effect, not by the integrator's error.
+  EXPECT_NEAR(reference.integral.iae, 20.4288342, 1e-6 * 20.43);
+}
+
+TEST(ClosedLoop, SteadyStartBeyondTheControllersReachIsAnInfeasibleStart) {
+  // A spring four times as stiff needs about 14 V to hold the trim angle, beyond the inner
+  // PI's ±12 V: the bumpless start cannot exist, which is a status (a Monte Carlo sample that
+  // draws such a corner is counted, not fatal), in both realizations.
+  plant::Parameters p = plant::nominal_parameters();
+  p.K_sp *= 4.0;
+  Loop l = paper_loop(p);
+  for (const bool continuous : {false, true}) {
+    ClosedLoopOptions o;
+    o.integrator = continuous ? continuous_loop_integrator() : sampled_loop_integrator();
+    const ClosedLoopResult r =
+        continuous ? simulate_cascade_continuous(l.model, &l.outer, l.inner, paper_drive_profile(),
+                                                 GradeProfile::constant_deg(10.0), o)
+                   : simulate_cascade(l.model, &l.outer, l.inner, paper_drive_profile(),
+                                      GradeProfile::constant_deg(10.0), o);
+    EXPECT_EQ(r.status, RunStatus::kInfeasibleStart) << continuous;
+    EXPECT_NE(r.message.find("outside the limits"), std::string::npos) << r.message;
+  }
+}
+
 TEST(ClosedLoop, ContinuousRealizationApproachesTheSampledLoop) {
   // The 1-ms sampled PID/PI differ from their continuous realization by O(h): the continuous
   // run (CVODE, tight) and the sampled run agree on IAE to a few per cent, and the continuous

@@ -42,7 +42,7 @@ const json& reference() {
 }
 
 // The scenario of the script, wired as bench/closed_loop_bench.cc wires it (continuous = true).
-ClosedLoopResult run_scenario() {
+ClosedLoopResult run_scenario(const IntegratorOptions* integrator = nullptr) {
   const plant::Parameters p = plant::nominal_parameters();
   const plant::HevModel model(p);
   const control::PiTuning pi = control::tune_throttle_pi(p);
@@ -51,6 +51,7 @@ ClosedLoopResult run_scenario() {
   ClosedLoopOptions o;
   o.integrator.method = IntegratorMethod::kCvodeBdf;
   o.integrator.cvode.rtol = 1e-6;
+  if (integrator != nullptr) o.integrator = *integrator;
   control::PidController outer(control::paper_pid_parameters());
   control::PidController inner(control::pi_parameters(pi));
   return simulate_cascade_continuous(model, &outer, inner, profile, grade, o);
@@ -90,6 +91,29 @@ TEST(ScipyReference, ContinuousRealizationMatchesTightScipyReference) {
       << "scipy " << tight.at("method") << " rtol " << tight.at("rtol");
   EXPECT_NEAR(r.integral.ise, ise, 1e-3 * ise)
       << "scipy " << tight.at("method") << " rtol " << tight.at("rtol");
+}
+
+TEST(ScipyReference, DefaultContinuousIntegratorIsWithinOnePpmOfScipysRadau) {
+  // Issue 14's accuracy target for the continuous realization: the default (Dormand–Prince,
+  // rtol 1e-7, event-located) within 1e-6 relative of the tight reference, here scipy's Radau
+  // at rtol 1e-10 on an independent transcription of the equations; and Dormand–Prince at
+  // rtol 1e-10 agrees with it to 1e-8 (measured 4e-9), which shows both converge to one value.
+  const json& tight = reference().at("tight");
+  const double iae = tight.at("iae").get<double>();
+  const double ise = tight.at("ise").get<double>();
+  const IntegratorOptions fast = continuous_loop_integrator();
+  const ClosedLoopResult r = run_scenario(&fast);
+  ASSERT_EQ(r.status, RunStatus::kOk) << r.message;
+  EXPECT_NEAR(r.integral.iae, iae, 1e-6 * iae);
+  EXPECT_NEAR(r.integral.ise, ise, 1e-6 * ise);
+  IntegratorOptions exact = continuous_loop_integrator();
+  exact.erk.rtol = 1e-10;
+  exact.erk.atol = 1e-12;
+  const ClosedLoopResult e = run_scenario(&exact);
+  ASSERT_EQ(e.status, RunStatus::kOk) << e.message;
+  EXPECT_NEAR(e.integral.iae, iae, 1e-8 * iae);
+  EXPECT_NEAR(e.integral.ise, ise, 1e-8 * ise);
+  EXPECT_EQ(e.events, r.events);  // the mode sequence is the model's, not the tolerance's
 }
 
 }  // namespace
