@@ -5,11 +5,15 @@
 add_executable(hevctl_lti_bench lti_bench.cc)
 target_link_libraries(hevctl_lti_bench PRIVATE hevctl::lti benchmark::benchmark_main hevctl_warnings)
 
-# The sim core's integrators (CVODE BDF, RK4) on a 5-state stiff test system, 20 s at 1 ms.
+# The sim core's integrators (CVODE BDF, RK4, Dormand-Prince and Bogacki-Shampine) on a
+# 5-state stiff test system, 20 s at 1 ms, and the same pairs from SUNDIALS ARKODE (measured to
+# choose between Boost.Odeint and ARKODE; docs/simulator.md).
 if(TARGET hevctl_sim)
+  find_package(SUNDIALS 6 QUIET COMPONENTS arkode nvecserial)
   add_executable(hevctl_sim_bench sim_bench.cc)
   target_link_libraries(hevctl_sim_bench
-    PRIVATE hevctl::sim hevctl::lti benchmark::benchmark_main hevctl_warnings)
+    PRIVATE hevctl::sim hevctl::lti SUNDIALS::arkode SUNDIALS::nvecserial
+            benchmark::benchmark_main hevctl_warnings)
 endif()
 
 # The nonlinear closed loop of the paper's scenario (issue 3's performance figure).

@@ -16,7 +16,10 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <arkode/arkode_erkstep.h>
 #include <benchmark/benchmark.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
 
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/time_response.h"
@@ -27,6 +30,8 @@ namespace {
 
 using hevctl::sim::CvodeIntegrator;
 using hevctl::sim::CvodeOptions;
+using hevctl::sim::ErkIntegrator;
+using hevctl::sim::ErkPair;
 using hevctl::sim::InputHold;
 using hevctl::sim::RestartPolicy;
 using hevctl::sim::Rk4Integrator;
@@ -131,6 +136,86 @@ void bm_rk4(benchmark::State& state, double step, Input kind) {
   report(state, *first, worst);
 }
 
+// The embedded explicit pairs of sim/erk.h (Boost.Odeint's stages) on the same sampled loop.
+void bm_erk(benchmark::State& state, ErkPair pair, double rtol) {
+  const std::array<double, 5> x0{};
+  reference(Input::kMoving);
+  double worst = 0.0;
+  std::optional<ErkIntegrator> first;
+  for (auto _ : state) {
+    ErkIntegrator erk(5, 0.0, x0, {.pair = pair, .rtol = rtol, .atol = 1e-9});
+    worst = run(erk, RestartPolicy::kEverySample, Input::kMoving, false);
+    if (!first) first.emplace(std::move(erk));
+  }
+  report(state, *first, worst);
+}
+
+// The same pairs from SUNDIALS ARKODE's ERKStep (the alternative issue 14 names), driven the
+// way the sampled loop drives an integrator: a reset at every sample (ERKStepReset: the new
+// held input), the stop time at the next sample. Bench-only: measured to choose, not used.
+struct ArkodeErk {
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  void* mem = nullptr;
+  double u = 0.0;
+  StiffTestSystem sys;
+  ArkodeErk(ARKODE_ERKTableID table, double rtol) {
+    SUNContext_Create(nullptr, &ctx);
+    y = N_VNew_Serial(5, ctx);
+    N_VConst(0.0, y);
+    mem = ERKStepCreate(&ArkodeErk::rhs, 0.0, y, ctx);
+    ERKStepSetUserData(mem, this);
+    ERKStepSetTableNum(mem, table);
+    ERKStepSStolerances(mem, rtol, 1e-9);
+    ERKStepSetMaxNumSteps(mem, 100000);
+  }
+  ~ArkodeErk() {
+    ERKStepFree(&mem);
+    N_VDestroy(y);
+    SUNContext_Free(&ctx);
+  }
+  ArkodeErk(const ArkodeErk&) = delete;
+  ArkodeErk& operator=(const ArkodeErk&) = delete;
+  static int rhs(double /*t*/, N_Vector x, N_Vector dx, void* self) {
+    auto* me = static_cast<ArkodeErk*>(self);
+    me->sys.rhs(me->u, N_VGetArrayPointer(x), N_VGetArrayPointer(dx));
+    return 0;
+  }
+};
+
+void bm_arkode_erk(benchmark::State& state, ARKODE_ERKTableID table, double rtol) {
+  const Reference& ref = reference(Input::kMoving);
+  double worst = 0.0;
+  long steps = 0;
+  long evals = 0;
+  for (auto _ : state) {
+    ArkodeErk ark(table, rtol);
+    worst = 0.0;
+    double t = 0.0;
+    for (int k = 0; k < kSamples; ++k) {
+      ark.u = input_at(Input::kMoving, k * kPeriod);
+      if (k > 0) ERKStepReset(ark.mem, t, ark.y);
+      const double t_next = (k + 1) * kPeriod;
+      ERKStepSetStopTime(ark.mem, t_next);
+      if (ERKStepEvolve(ark.mem, t_next, ark.y, &t, ARK_NORMAL) < 0) {
+        worst = std::numeric_limits<double>::infinity();
+        break;
+      }
+      const double* x = N_VGetArrayPointer(ark.y);
+      for (int i = 0; i < 5; ++i) {
+        worst = std::max(worst, std::abs(x[i] - ref.x(k + 1, i)) / ref.scale(i));
+      }
+    }
+    ERKStepGetNumSteps(ark.mem, &steps);
+    long fe = 0;
+    ERKStepGetNumRhsEvals(ark.mem, &fe);
+    evals = fe;
+  }
+  state.counters["rhs_evals"] = static_cast<double>(evals);
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["max_rel_err"] = worst;
+}
+
 // A continuous input (no jumps: the case of a continuous-time controller, or of sampled
 // data at a period far below the plant's time scales): one advance_to() over the 20 s, the
 // state logged every 1 ms from the dense output inside the step observer, so that the log
@@ -203,3 +288,10 @@ BENCHMARK_CAPTURE(bm_rk4, h_500us, 5e-4, Input::kMoving)->Unit(benchmark::kMilli
 BENCHMARK_CAPTURE(bm_rk4, h_100us, 1e-4, Input::kMoving)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bm_cvode_continuous, rtol_1e_6, 1e-6)->Unit(benchmark::kMillisecond);
 BENCHMARK(bm_cvode_restart_call);
+BENCHMARK_CAPTURE(bm_erk, dopri5_rtol_1e_6, ErkPair::kDopri5, 1e-6)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_erk, bs32_rtol_1e_3, ErkPair::kBs32, 1e-3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_erk, bs32_rtol_1e_6, ErkPair::kBs32, 1e-6)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_arkode_erk, dormand_prince_rtol_1e_6, ARKODE_DORMAND_PRINCE_7_4_5, 1e-6)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_arkode_erk, bogacki_shampine_rtol_1e_3, ARKODE_BOGACKI_SHAMPINE_4_2_3, 1e-3)
+    ->Unit(benchmark::kMillisecond);

@@ -29,9 +29,10 @@ namespace {
 // A state of fixed capacity and run-time size n: Odeint's range algebra works on [begin, end),
 // so the stages cost n, not kMaxSize, and nothing is ever allocated. Copies copy n entries.
 struct SmallState {
-  using value_type = double;
-  using iterator = double*;
-  using const_iterator = const double*;
+  // The container vocabulary Boost.Range and Odeint look for.
+  using value_type = double;             // NOLINT(readability-identifier-naming)
+  using iterator = double*;              // NOLINT(readability-identifier-naming)
+  using const_iterator = const double*;  // NOLINT(readability-identifier-naming)
 
   SmallState() = default;
   SmallState(const SmallState& o) : n(o.n) { copy(o); }
@@ -63,9 +64,10 @@ struct SmallState {
 // right-hand side writes only the first n entries; the padding stays 0 in every buffer.
 template <int N>
 struct FixedState {
-  using value_type = double;
-  using iterator = double*;
-  using const_iterator = const double*;
+  // The container vocabulary Boost.Range and Odeint look for.
+  using value_type = double;             // NOLINT(readability-identifier-naming)
+  using iterator = double*;              // NOLINT(readability-identifier-naming)
+  using const_iterator = const double*;  // NOLINT(readability-identifier-naming)
 
   double* begin() { return v.data(); }
   double* end() { return v.data() + N; }
@@ -86,8 +88,8 @@ struct FixedState {
 namespace boost::numeric::odeint {
 template <>
 struct is_resizeable<hevctl::sim::SmallState> {
-  using type = boost::true_type;
-  static const bool value = type::value;
+  using type = boost::true_type;          // NOLINT(readability-identifier-naming): Odeint's trait
+  static const bool value = type::value;  // NOLINT(readability-identifier-naming)
 };
 template <>
 struct same_size_impl<hevctl::sim::SmallState, hevctl::sim::SmallState> {
@@ -218,11 +220,11 @@ struct Core final : detail::ErkCore {
   const State* dxdt_end = dxdt;
   double dt = 0.0;  // the next step's proposal
   double last_h = 0.0;
-  OdeCounters counters_;
+  OdeCounters work;
 
   std::array<double, ErkIntegrator::kMaxRoots> g_begin{}, g_end{}, g_root{};
   std::array<int, ErkIntegrator::kMaxRoots> directions{};
-  long root_returns_ = 0;
+  long root_return_count = 0;
 
   Core(const ErkOptions& o, double t0, std::span<const double> x0)
       : options(o),
@@ -252,13 +254,13 @@ struct Core final : detail::ErkCore {
   double time() const override { return t; }
   std::span<const double> state() const override { return x->view(); }
   ErkPair pair() const override { return options.pair; }
-  OdeCounters counters() const override { return counters_; }
+  OdeCounters counters() const override { return work; }
   double last_step() const override { return last_h; }
   std::span<const int> root_directions() const override {
     return {directions.data(), static_cast<std::size_t>(options.root_count)};
   }
-  long root_returns() const override { return root_returns_; }
-  void restart() override { ++counters_.restarts; }
+  long root_returns() const override { return root_return_count; }
+  void restart() override { ++work.restarts; }
 
   // The step-size controller of HNW I, Section II.4 (eq 4.13), as in Hairer's DOPRI5 and
   // MATLAB's ode23: h_new = h · min(5, max(0.2, 0.9 err^(−1/(q+1)))) with q + 1 the order of
@@ -326,7 +328,7 @@ struct Core final : detail::ErkCore {
       scratch.v[k] = x->v[k] + h0 * dxdt->v[k];
     }
     rhs(t + h0, scratch.data(), dxdt_new->data());
-    ++counters_.rhs_evals;
+    ++work.rhs_evals;
     double d2 = 0.0;
     for (int i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
@@ -444,7 +446,7 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
   // the dense output of the last step needs: from here it is the current point only.
   m.have_step = false;
   rhs(m.t, m.x->data(), m.dxdt->data());
-  ++m.counters_.rhs_evals;
+  ++m.work.rhs_evals;
   if (!all_finite(*m.dxdt)) {
     return fail(OdeStatus::kRhsFailure, "DOPRI5_RHS_NON_FINITE",
                 "the right-hand side is not finite at t = " + number(m.t) +
@@ -469,10 +471,10 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
     const double t_next = last ? t_out : m.t + h;
     if (m.is_bs32) {
       m.bs32.do_step(system, *m.x, *m.dxdt, m.t, *m.x_new, h, m.x_err);
-      m.counters_.rhs_evals += 3;
+      m.work.rhs_evals += 3;
     } else {
       m.dopri5.do_step(system, *m.x, *m.dxdt, m.t, *m.x_new, *m.dxdt_new, h, m.x_err);
-      m.counters_.rhs_evals += 6;
+      m.work.rhs_evals += 6;
     }
     // A non-finite stage makes the error estimate NaN or infinite: rejected like a large one.
     // (Odeint's maximum norm drops a NaN — max(0, NaN) is 0 — so the estimate itself, which
@@ -480,7 +482,7 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
     double err = m.checker.error(m.dopri5.algebra(), *m.x, *m.dxdt, m.x_err, h);
     if (!all_finite(m.x_err)) err = std::numeric_limits<double>::infinity();
     if (!(err <= 1.0)) {
-      ++m.counters_.error_test_failures;
+      ++m.work.error_test_failures;
       m.dt = h * (std::isfinite(err) ? std::min(1.0, m.step_factor(err)) : 0.25);
       if (m.dt < 16.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(m.t))) {
         return fail(OdeStatus::kErrorTestFailure, "DOPRI5_ERR_FAILURE",
@@ -507,7 +509,7 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
     }
     // Accepted: rotate the buffers (the start pair becomes x_begin/dxdt_begin, the new pair
     // the current point).
-    ++m.counters_.steps;
+    ++m.work.steps;
     m.last_h = h;
     if (last && h < m.dt) {
       // A step cut short to land on t_out says nothing against the longer one: keep dt unless
@@ -536,7 +538,7 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
       // when a next step, the observer, the event functions or the dense output need it.
       if (m.t < t_out || observer || nr > 0) {
         rhs(m.t, m.x->data(), m.dxdt->data());
-        ++m.counters_.rhs_evals;
+        ++m.work.rhs_evals;
       } else {
         m.have_step = false;  // no dense output past this call
       }
@@ -583,7 +585,7 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
           const int s1 = sign_of(m.g_root[k]);
           m.directions[k] = s0 != 0 && s1 != s0 ? -s0 : 0;
         }
-        ++m.root_returns_;
+        ++m.root_return_count;
         if (observer) observer(m.t_begin, t_root);
         OdeResult r{.t = m.t};
         r.root_found = true;
@@ -601,7 +603,7 @@ void Core<State>::reinit(double t_new, std::span<const double> x_new_state) {
   std::copy(x_new_state.begin(), x_new_state.end(), x->v.begin());
   t = t_begin = t_end = dense_end = t_new;
   have_step = false;
-  ++counters_.restarts;
+  ++work.restarts;
 }
 
 template <class State>
