@@ -33,4 +33,4 @@ hevctl_add_test(NAME sim_scipy_reference_test SOURCES test/scipy_reference_test.
 
 # The integrators' stage algebra (Odeint's loops over the state) vectorizes only with -O3's
 # cost model: measured on bench/closed_loop_bench.cc, see docs/simulator.md.
-set_source_files_properties(erk.cc PROPERTIES COMPILE_OPTIONS "-O3")
+set_source_files_properties(erk.cc sampled_loop.cc continuous_loop.cc PROPERTIES COMPILE_OPTIONS "-O3")

@@ -103,11 +103,9 @@ void infeasible_law_start(const std::exception& why, ClosedLoopResult& result) {
 }
 
 bool diverged(std::span<const double> x, double t, double speed_limit, ClosedLoopResult& result) {
-  // The sum is finite exactly when every entry is (short of an overflow of the sum, itself a
-  // divergence): one pass without branches.
-  double sum = 0.0;
-  for (const double value : x) sum += value;
-  if (std::isfinite(sum) && std::abs(x[HevModel::kSpeed]) <= speed_limit) return false;
+  bool finite = true;
+  for (const double value : x) finite &= std::isfinite(value);  // no branch per entry
+  if (finite && std::abs(x[HevModel::kSpeed]) <= speed_limit) return false;
   result.status = RunStatus::kDiverged;
   std::ostringstream msg;
   msg << "the state diverged at t = " << t << " s: " << state_text(x);
