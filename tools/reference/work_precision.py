@@ -8,9 +8,9 @@ error of the IAE against a tight reference and the in-process time of the integr
 
   continuous realization (the PID laws integrated with the plant, no hold):
     scipy solve_ivp LSODA, RK45, DOP853, Radau on tools/reference/scipy_closed_loop.py's
-    equations (median of 3 runs, time.perf_counter around the integration loop), and
-    hevctl simulate --realization continuous with dopri5, bs32 and cvode (--repeat 7: the
-    median of 7 runs in one process of the integration loop alone, solver.elapsed_s). Reference: scipy's Radau at
+    equations (median of 5 runs, time.perf_counter around the integration loop), and
+    hevctl simulate --realization continuous with dopri5, bs32 and cvode (--repeat 21: the
+    median of 21 runs in one process of the integration loop alone, solver.elapsed_s). Reference: scipy's Radau at
     rtol 1e-10 (an independent implementation of the equations).
   sampled realization (the default: controllers every 1 ms, zero-order hold):
     hevctl simulate with bs32, dopri5 and cvode over the tolerances and rk4 over the steps.
@@ -47,7 +47,7 @@ SAMPLED_RTOLS = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
 RK4_STEPS = [1e-3, 5e-4, 2.5e-4, 1.25e-4]
 
 
-def hevctl(*args, repeats=7):
+def hevctl(*args, repeats=21):
     """hevctl simulate --repeat: the IAE, counters and the median in-process integration time
     of `repeats` identical runs in one process (as scipy's runs are timed)."""
     p = subprocess.run([HEVCTL, "simulate", "--controller", "pid", "--json", "--repeat",
@@ -88,7 +88,7 @@ def main():
         for rtol in CONTINUOUS_RTOLS:
             if method == "Radau" and rtol < 1e-7:
                 continue  # seconds a run; the trend is clear by then
-            r = ref.timed(method, rtol, rtol * 1e-3, 3)
+            r = ref.timed(method, rtol, rtol * 1e-3, 5)
             add("continuous", "scipy", method, rtol,
                 {"iae": r["iae"], "time_s": r["elapsed_s_median"], "rhs_evals": r["nfev"],
                  "steps": r["steps"]}, tight_continuous)
@@ -159,7 +159,8 @@ set logscale xy
 set format x '10^{{%L}}'
 set format y '10^{{%L}}'
 set xlabel 'in-process time of one 20-s run [s]'
-set ylabel '|IAE / IAE_ref - 1|'
+set ylabel '|IAE / IAE_{ref} - 1|'
+set xrange [5e-4:3]
 set key outside right top
 set grid
 set multiplot layout 2,1

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# The simulation core: integrators (CVODE BDF, fixed-step RK4), reference and road-grade
-# profiles, trajectories and metrics. Only this module links SUNDIALS, privately: its headers
-# never include a SUNDIALS header (ode.cc is the one adapter).
+# The simulation core: integrators (Dormand-Prince and Bogacki-Shampine from Boost.Odeint,
+# CVODE BDF, fixed-step RK4), reference and road-grade profiles, trajectories and metrics. Only
+# this module links SUNDIALS and Boost, privately: its headers include neither (ode.cc and
+# erk.cc are the adapters).
 add_library(hevctl_sim
   ode.cc
   ode_support.cc
@@ -19,7 +20,7 @@ target_include_directories(hevctl_sim PUBLIC
 target_link_libraries(hevctl_sim
   PUBLIC hevctl::plant hevctl::control
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense
-          SUNDIALS::sunmatrixdense hevctl_warnings)
+          SUNDIALS::sunmatrixdense Boost::headers hevctl_warnings)
 
 hevctl_add_test(NAME sim_ode_test SOURCES test/ode_test.cc LIBS hevctl::sim hevctl::lti)
 hevctl_add_test(NAME sim_erk_test SOURCES test/erk_test.cc LIBS hevctl::sim hevctl::lti)
