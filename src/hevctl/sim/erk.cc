@@ -13,6 +13,7 @@
 #include <boost/array.hpp>
 #include <boost/fusion/include/make_vector.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
+#include <boost/numeric/odeint/algebra/array_algebra.hpp>
 #include <boost/numeric/odeint/algebra/default_operations.hpp>
 #include <boost/numeric/odeint/algebra/range_algebra.hpp>
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
@@ -62,23 +63,37 @@ struct SmallState {
 // runs over all N with a trip count the compiler knows (unrolled, vectorized), which beats
 // SmallState's run-time n for the loops' small sizes (the sampled loop has 12 states). The
 // right-hand side writes only the first n entries; the padding stays 0 in every buffer.
-template <int N>
+template <typename T, std::size_t N>
 struct FixedState {
   // The container vocabulary Boost.Range and Odeint look for.
-  using value_type = double;             // NOLINT(readability-identifier-naming)
-  using iterator = double*;              // NOLINT(readability-identifier-naming)
-  using const_iterator = const double*;  // NOLINT(readability-identifier-naming)
+  using value_type = T;             // NOLINT(readability-identifier-naming)
+  using iterator = T*;              // NOLINT(readability-identifier-naming)
+  using const_iterator = const T*;  // NOLINT(readability-identifier-naming)
 
-  double* begin() { return v.data(); }
-  double* end() { return v.data() + N; }
-  const double* begin() const { return v.data(); }
-  const double* end() const { return v.data() + N; }
-  double* data() { return v.data(); }
-  const double* data() const { return v.data(); }
-  std::span<const double> view() const { return {v.data(), static_cast<std::size_t>(n)}; }
+  T* begin() { return v.data(); }
+  T* end() { return v.data() + N; }
+  const T* begin() const { return v.data(); }
+  const T* end() const { return v.data() + N; }
+  T* data() { return v.data(); }
+  const T* data() const { return v.data(); }
+  // Odeint's array_algebra indexes the state: its loops run over the compile-time N.
+  T& operator[](std::size_t i) { return v[i]; }
+  const T& operator[](std::size_t i) const { return v[i]; }
+  std::span<const T> view() const { return {v.data(), static_cast<std::size_t>(n)}; }
 
-  std::array<double, N> v{};
-  int n = N;
+  std::array<T, N> v{};
+  int n = static_cast<int>(N);
+};
+
+// The algebra of a state type: Odeint's array_algebra (loops over a compile-time size) for the
+// fixed-capacity states, its range_algebra ([begin, end)) for SmallState.
+template <class State>
+struct AlgebraOf {
+  using type = boost::numeric::odeint::range_algebra;
+};
+template <typename T, std::size_t N>
+struct AlgebraOf<FixedState<T, N>> {
+  using type = boost::numeric::odeint::array_algebra;
 };
 
 }  // namespace
@@ -117,14 +132,14 @@ namespace {
 
 template <class State>
 using Dopri5Stepper =
-    odeint::runge_kutta_dopri5<State, double, State, double, odeint::range_algebra,
+    odeint::runge_kutta_dopri5<State, double, State, double, typename AlgebraOf<State>::type,
                                odeint::default_operations, odeint::initially_resizer>;
 // Bogacki–Shampine 3(2): 4 stages, order 3, error estimate of order 2.
 template <class State>
-using Bs32Base =
-    odeint::explicit_error_generic_rk<4, 3, 3, 2, State, double, State, double,
-                                      odeint::range_algebra, odeint::default_operations,
-                                      odeint::initially_resizer>;
+using Bs32Base = odeint::explicit_error_generic_rk<4, 3, 3, 2, State, double, State, double,
+                                                   typename AlgebraOf<State>::type,
+                                                   odeint::default_operations,
+                                                   odeint::initially_resizer>;
 template <class State>
 class Bs32Stepper : public Bs32Base<State> {
   using Base = Bs32Base<State>;
@@ -150,8 +165,9 @@ class Bs32Stepper : public Bs32Base<State> {
   }
   static typename Base::coef_c_type nodes() { return {{0.0, 1.0 / 2.0, 3.0 / 4.0, 1.0}}; }
 };
-using ErrorChecker =
-    odeint::default_error_checker<double, odeint::range_algebra, odeint::default_operations>;
+template <class State>
+using ErrorChecker = odeint::default_error_checker<double, typename AlgebraOf<State>::type,
+                                                   odeint::default_operations>;
 
 template <class State>
 bool all_finite(const State& x) {
@@ -192,7 +208,7 @@ struct Core final : detail::ErkCore {
   Dopri5Stepper<State> dopri5;
   Bs32Stepper<State> bs32;
   bool is_bs32 = false;
-  ErrorChecker checker;
+  ErrorChecker<State> checker;
 
   // Six state buffers, reached through pointers that an accepted step rotates (no copies):
   // the current point x and f there (dxdt), the trial step's result (x_new, dxdt_new), and the
@@ -383,9 +399,9 @@ ErkIntegrator::ErkIntegrator(int n, double t0, std::span<const double> x0,
   }
   // The exact size of the sampled loop (12) and a padded 16 get compile-time loops.
   if (n <= 12) {
-    impl_ = std::make_unique<Core<FixedState<12>>>(options, t0, x0);
+    impl_ = std::make_unique<Core<FixedState<double, 12>>>(options, t0, x0);
   } else if (n <= 16) {
-    impl_ = std::make_unique<Core<FixedState<16>>>(options, t0, x0);
+    impl_ = std::make_unique<Core<FixedState<double, 16>>>(options, t0, x0);
   } else {
     impl_ = std::make_unique<Core<SmallState>>(options, t0, x0);
   }
