@@ -189,13 +189,21 @@ bool hinf_norm_below(const StateSpace& sys, double gamma) {
     throw std::invalid_argument("hinf_norm_below: gamma must be finite and > 0, got " +
                                 std::to_string(gamma));
   }
+  if (sys.nstates() > 0 && !sys.is_stable()) return false;
+  return hinf_norm_below_stable(sys, gamma);
+}
+
+bool hinf_norm_below_stable(const StateSpace& sys, double gamma) {
+  if (!(gamma > 0.0) || !std::isfinite(gamma)) {
+    throw std::invalid_argument("hinf_norm_below_stable: gamma must be finite and > 0, got " +
+                                std::to_string(gamma));
+  }
   const int n = sys.nstates();
   const Eigen::MatrixXd& d = sys.d();
   const double d_norm =
       d.size() == 0 ? 0.0 : Eigen::JacobiSVD<Eigen::MatrixXd>(d).singularValues()(0);
   if (!(d_norm < gamma)) return false;
   if (n == 0) return true;
-  if (!sys.is_stable()) return false;
   const Eigen::MatrixXd& a = sys.a();
   const Eigen::MatrixXd& b = sys.b();
   const Eigen::MatrixXd& c = sys.c();

@@ -38,5 +38,7 @@ HinfNorm hinf_norm(const TransferFunction& sys, double tol = 1e-10);
 /// 2n×2n eigenvalue problem: the cheap test inside a γ-iteration. False for an unstable sys
 /// or σ_max(D) ≥ γ. Throws std::invalid_argument for γ ≤ 0.
 bool hinf_norm_below(const StateSpace& sys, double gamma);
+/// hinf_norm_below() for a system the caller knows to be stable (its A is not checked again).
+bool hinf_norm_below_stable(const StateSpace& sys, double gamma);
 
 }  // namespace hevctl::lti

@@ -353,7 +353,7 @@ std::string check_stabilizable_detectable(const StateSpace& p, int ncon, int nme
   return {};
 }
 
-GammaTrial hinf_at_gamma(const StateSpace& p, int ncon, int nmeas, double gamma) {
+GammaTrial hinf_at_gamma(const StateSpace& p, int ncon, int nmeas, double gamma, bool check_norm) {
   check_sizes(p, ncon, nmeas);
   if (!(gamma > 0.0) || !std::isfinite(gamma)) {
     throw std::invalid_argument("hinf_at_gamma: gamma must be finite and > 0, got " +
@@ -402,7 +402,8 @@ GammaTrial hinf_at_gamma(const StateSpace& p, int ncon, int nmeas, double gamma)
   }
   // SB10FD can return a stabilizing controller that misses the bound (near γ_opt the formulas
   // are ill-conditioned): a γ counts as feasible only when the achieved norm is within it.
-  if (!lti::hinf_norm_below(closed, gamma * (1.0 + kNormSlack))) {
+  // (The closed loop is known stable here: the test's own stability check is skipped.)
+  if (check_norm && !lti::hinf_norm_below_stable(closed, gamma * (1.0 + kNormSlack))) {
     trial.info = HinfInfo::kNormAboveGamma;
     trial.controller = StateSpace();
     return trial;
@@ -444,25 +445,52 @@ HinfResult hinfsyn(const StateSpace& p, int ncon, int nmeas, const HinfOptions& 
     return result;
   }
   StateSpace best;
+  bool check_every_norm = false;  // the fallback: the bounded-real test on every trial
   auto attempt = [&](double gamma) {
-    GammaTrial trial = hinf_at_gamma(p, ncon, nmeas, gamma);
+    GammaTrial trial = hinf_at_gamma(p, ncon, nmeas, gamma, check_every_norm);
     if (trial.feasible) best = trial.controller;
     trial.controller = StateSpace();
     result.iterations.push_back(trial);
     return result.iterations.back();
   };
   double hi = options.gamma_max;
-  bool found = false;
-  if (std::isfinite(hi)) {
-    found = attempt(hi).feasible;
-  } else {
-    hi = std::max(1.0, 2.0 * options.gamma_min);
-    for (int k = 0; k < kMaxDoublings && !found; ++k, hi *= 2.0) {
-      const GammaTrial& t = attempt(hi);
-      found = t.feasible;
-      if (is_assumption_failure(t.info)) break;
-      if (found) break;
+  double lo = options.gamma_min;
+  // The doubling for a feasible upper end, then the bisection; false when no γ is feasible.
+  auto search = [&] {
+    hi = options.gamma_max;
+    lo = options.gamma_min;
+    best = StateSpace();
+    bool found = false;
+    if (std::isfinite(hi)) {
+      found = attempt(hi).feasible;
+    } else {
+      hi = std::max(1.0, 2.0 * options.gamma_min);
+      for (int k = 0; k < kMaxDoublings && !found; ++k, hi *= 2.0) {
+        const GammaTrial& t = attempt(hi);
+        found = t.feasible;
+        if (is_assumption_failure(t.info)) break;
+        if (found) break;
+        lo = hi;  // infeasible: γ_opt lies above
+      }
     }
+    if (!found) return false;
+    while (hi - lo > options.tol * hi &&
+           static_cast<int>(result.iterations.size()) < options.max_iterations) {
+      const double mid = 0.5 * (lo + hi);
+      if (attempt(mid).feasible) {
+        hi = mid;
+      } else {
+        lo = mid;
+      }
+    }
+    return true;
+  };
+  bool found = search();
+  if (found && !lti::hinf_norm_below(lti::lft(p, best, ncon, nmeas), hi * (1.0 + kNormSlack))) {
+    // SB10FD's controller misses its bound near γ_opt: search again with the bounded-real
+    // test on every trial (the trace keeps both passes).
+    check_every_norm = true;
+    found = search();
   }
   if (!found) {
     const GammaTrial& last = result.iterations.back();
@@ -475,16 +503,6 @@ HinfResult hinfsyn(const StateSpace& p, int ncon, int nmeas, const HinfOptions& 
                                " (last SB10FD verdict: " + std::string(to_string(last.info)) + ")";
     result.elapsed_s = elapsed_since(start);
     return result;
-  }
-  double lo = options.gamma_min;
-  while (hi - lo > options.tol * hi &&
-         static_cast<int>(result.iterations.size()) < options.max_iterations) {
-    const double mid = 0.5 * (lo + hi);
-    if (attempt(mid).feasible) {
-      hi = mid;
-    } else {
-      lo = mid;
-    }
   }
   result.gamma = hi;
   result.controller = best;

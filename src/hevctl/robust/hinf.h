@@ -75,7 +75,10 @@ struct GammaTrial {
 /// inputs) and `nmeas` measurements (its last outputs). Feasible when SB10FD succeeds, the
 /// closed loop is internally stable and its norm is below γ (1 + 1e-6) by the bounded-real
 /// test (lti::hinf_norm_below). Throws std::invalid_argument for bad sizes or γ <= 0.
-GammaTrial hinf_at_gamma(const lti::StateSpace& p, int ncon, int nmeas, double gamma);
+/// `check_norm` false skips the bounded-real test (hinfsyn's bisection defers it to its final
+/// candidate); the trial is then feasible on SB10FD's verdict and closed-loop stability.
+GammaTrial hinf_at_gamma(const lti::StateSpace& p, int ncon, int nmeas, double gamma,
+                         bool check_norm = true);
 
 /// Checks stabilizability of (A, B2) and detectability of (C2, A) by the PBH test on every
 /// eigenvalue with Re ≥ 0; returns an empty string when both hold, else a sentence naming the
@@ -119,7 +122,11 @@ struct HinfResult {
   double certify_elapsed_s = 0.0;  ///< the certificate's norms and poles, wall time
 };
 
-/// γ-iteration: bisection on γ with SB10FD. The returned controller is the one of the
+/// γ-iteration: bisection on γ with SB10FD, from the doubling's last infeasible γ (or
+/// gamma_min) to its first feasible one. A trial counts as feasible on SB10FD's verdict and the
+/// closed loop's stability; the bounded-real test (‖F_l(P, K)‖∞ < γ) is made on the final
+/// candidate, and should it fail (SB10FD's formulas are ill-conditioned near γ_opt) the
+/// bisection is run again with the test on every trial. The returned controller is the one of the
 /// smallest feasible γ; its certificate must satisfy closed_loop_norm ≤ γ (checked by tests).
 HinfResult hinfsyn(const lti::StateSpace& p, int ncon, int nmeas, const HinfOptions& options = {});
 

@@ -128,6 +128,16 @@ TEST(Mixsyn, GammaIsCertifiedAndNearOptimal) {
       EXPECT_GE(t.gamma, r.gamma * (1.0 - 1e-12));
     }
   }
+  // The bisection starts from the doubling's bracket [1, 2] (γ = 1 infeasible, 2 feasible),
+  // not from [0, 2]: 2 + 13 trials to 1e-4, one pass (the final candidate passed the
+  // bounded-real test, so no second pass with the test on every trial).
+  ASSERT_GE(r.iterations.size(), 3U);
+  EXPECT_EQ(r.iterations[0].gamma, 1.0);
+  EXPECT_FALSE(r.iterations[0].feasible);
+  EXPECT_EQ(r.iterations[1].gamma, 2.0);
+  EXPECT_TRUE(r.iterations[1].feasible);
+  EXPECT_EQ(r.iterations[2].gamma, 1.5);
+  EXPECT_EQ(r.iterations.size(), 15U);
 }
 
 TEST(Mixsyn, GammaGrowsWithTheWeights) {
