@@ -21,6 +21,7 @@ integrators or the loop change, and commit what it writes:
 
     tools/setup-deps.sh --reference      # python3-scipy, python3-numpy
     /usr/bin/python3 tools/reference/work_precision.py [build/bin/hevctl]
+    /usr/bin/python3 tools/reference/work_precision.py --render-only   # the figure from the CSV
 
 It writes docs/work-precision.csv (columns realization, tool, method, tolerance, time_s, iae,
 relative_error, rhs_evals, steps) and renders docs/work-precision.svg and .png with gnuplot,
@@ -41,7 +42,8 @@ ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, HERE)
 import scipy_closed_loop as ref  # noqa: E402  (the equations, transcribed independently)
 
-HEVCTL = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "build", "bin", "hevctl")
+ARGS = [a for a in sys.argv[1:] if a != "--render-only"]
+HEVCTL = ARGS[0] if ARGS else os.path.join(ROOT, "build", "bin", "hevctl")
 CONTINUOUS_RTOLS = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
 SAMPLED_RTOLS = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
 RK4_STEPS = [1e-3, 5e-4, 2.5e-4, 1.25e-4]
@@ -63,6 +65,7 @@ def atomic_write(path, data, mode="w"):
     fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), prefix=".tmp-")
     with os.fdopen(fd, mode) as f:
         f.write(data)
+    os.chmod(tmp, 0o644)  # mkstemp's 0600 is not a committed file's mode
     os.replace(tmp, path)
 
 
@@ -159,7 +162,7 @@ set logscale xy
 set format x '10^{{%L}}'
 set format y '10^{{%L}}'
 set xlabel 'in-process time of one 20-s run [s]'
-set ylabel '|IAE / IAE_{ref} - 1|'
+set ylabel '|IAE / IAE_{{ref}} - 1|'
 set xrange [5e-4:3]
 set key outside right top
 set grid
@@ -176,9 +179,20 @@ unset multiplot
         os.close(fd)
         subprocess.run(["gnuplot"], input=f"set terminal {term}\nset output '{tmp}'\n{script}",
                        check=True, text=True)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, os.path.join(docs, f"work-precision.{ext}"))
     os.unlink(data_path)
 
 
+def render_only():
+    """--render-only: the figure again from the committed CSV, without measuring."""
+    docs = os.path.join(ROOT, "docs")
+    with open(os.path.join(docs, "work-precision.csv"), newline="") as f:
+        rows = [{k: (float(v) if k in ("tolerance", "time_s", "iae", "relative_error") else
+                     int(v) if k in ("rhs_evals", "steps") else v) for k, v in r.items()}
+                for r in csv.DictReader(f)]
+    render(rows, docs)
+
+
 if __name__ == "__main__":
-    main()
+    render_only() if "--render-only" in sys.argv[1:] else main()
