@@ -63,9 +63,9 @@ struct ErkOptions {
 /// f at its start (the caller may pass a different right-hand side on every call: a new held
 /// input) and reuses f at a step's end as the next step's first stage within the call (first
 /// same as last; Bogacki–Shampine evaluates it only when a next step, an observer, an event
-/// function or dense() needs it). The
-/// step size carries over between calls and across restart(). Nothing allocates after
-/// construction on the success path (test/ode_alloc_test.cc). Movable, not copyable.
+/// function or dense() needs it). The step size carries over between calls and across
+/// restart(). Nothing allocates after construction on the success path
+/// (test/ode_alloc_test.cc). Movable, not copyable.
 /// Throws std::invalid_argument for n outside 1..kMaxSize, x0 of the wrong size or not finite,
 /// rtol or atol negative or both zero, max_steps < 1, negative max_step or initial_step,
 /// state_limit <= 0, negative root_count.

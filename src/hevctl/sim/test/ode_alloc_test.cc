@@ -203,36 +203,6 @@ TEST(NoAllocation, ErkSteppingAndDenseOutput) {
   EXPECT_EQ(count.mallocs() + count.news(), 0);
 }
 
-TEST(NoAllocation, ErkRootFindingAndRestartsAtEvents) {
-  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
-  const std::array<double, 2> x0 = {1.0, 0.0};
-  ErkIntegrator erk(2, 0.0, x0, {.rtol = 1e-8, .atol = 1e-10, .root_count = 2});
-  double relay = -1.0;
-  const auto f = [&](double, const double* x, double* dx) {
-    dx[0] = x[1];
-    dx[1] = relay - 0.1 * x[1];
-  };
-  const auto g = [](double t, const double* x, double* out) {
-    out[0] = x[0];
-    out[1] = std::sin(10.0 * t);
-  };
-  std::array<double, 2> dense{};
-  const auto observe = [&](double t0, double t1) { erk.dense(0.5 * (t0 + t1), dense); };
-  long switches = 0;
-  CountAllocations count;
-  while (erk.time() < 20.0) {
-    const OdeResult r = erk.advance_to_event(f, {}, g, 20.0, observe);
-    ASSERT_TRUE(r.ok());
-    if (r.root_found && erk.root_directions()[0] != 0) {
-      relay = -relay;
-      erk.restart();
-      ++switches;
-    }
-  }
-  EXPECT_EQ(count.mallocs() + count.news(), 0);
-  EXPECT_GT(switches, 5);
-}
-
 TEST(NoAllocation, CvodeReinitFromNewState) {
   if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
   const std::array<double, 5> x0{};
@@ -248,12 +218,11 @@ TEST(NoAllocation, CvodeReinitFromNewState) {
   EXPECT_EQ(count.mallocs() + count.news(), 0);
 }
 
-TEST(NoAllocation, CvodeRootFindingAndRestartsAtEvents) {
-  // A relay oscillator with its sign frozen between switches (as the continuous closed loop
-  // integrates its saturations and stops): advance_to_event, root_directions, restart.
-  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
-  const std::array<double, 2> x0 = {1.0, 0.0};
-  CvodeIntegrator cv(2, 0.0, x0, {.rtol = 1e-8, .atol = 1e-10, .root_count = 2});
+// A relay oscillator with its sign frozen between switches (as the continuous closed loop
+// integrates its saturations and stops): advance_to_event, root_directions, restart, and the
+// dense output in the observer, 20 s of it; returns the switches.
+template <class Integ>
+long relay_with_events(Integ& integ) {
   double relay = -1.0;
   const auto f = [&](double, const double* x, double* dx) {
     dx[0] = x[1];
@@ -264,18 +233,36 @@ TEST(NoAllocation, CvodeRootFindingAndRestartsAtEvents) {
     out[1] = std::sin(10.0 * t);  // roots that change nothing: integrated past
   };
   std::array<double, 2> dense{};
-  const auto observe = [&](double t0, double t1) { cv.dense(0.5 * (t0 + t1), dense); };
+  const auto observe = [&](double t0, double t1) { integ.dense(0.5 * (t0 + t1), dense); };
   long switches = 0;
-  CountAllocations count;
-  while (cv.time() < 20.0) {
-    const OdeResult r = cv.advance_to_event(f, {}, g, 20.0, observe);
-    ASSERT_TRUE(r.ok());
-    if (r.root_found && cv.root_directions()[0] != 0) {
+  while (integ.time() < 20.0) {
+    const OdeResult r = integ.advance_to_event(f, {}, g, 20.0, observe);
+    if (!r.ok()) return -1;
+    if (r.root_found && integ.root_directions()[0] != 0) {
       relay = -relay;
-      cv.restart();
+      integ.restart();
       ++switches;
     }
   }
+  return switches;
+}
+
+TEST(NoAllocation, CvodeRootFindingAndRestartsAtEvents) {
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
+  const std::array<double, 2> x0 = {1.0, 0.0};
+  CvodeIntegrator cv(2, 0.0, x0, {.rtol = 1e-8, .atol = 1e-10, .root_count = 2});
+  CountAllocations count;
+  const long switches = relay_with_events(cv);
+  EXPECT_EQ(count.mallocs() + count.news(), 0);
+  EXPECT_GT(switches, 5);
+}
+
+TEST(NoAllocation, ErkRootFindingAndRestartsAtEvents) {
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
+  const std::array<double, 2> x0 = {1.0, 0.0};
+  ErkIntegrator erk(2, 0.0, x0, {.rtol = 1e-8, .atol = 1e-10, .root_count = 2});
+  CountAllocations count;
+  const long switches = relay_with_events(erk);
   EXPECT_EQ(count.mallocs() + count.news(), 0);
   EXPECT_GT(switches, 5);
 }
