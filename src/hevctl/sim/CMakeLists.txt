@@ -32,6 +32,7 @@ hevctl_add_test(NAME sim_closed_loop_test SOURCES test/closed_loop_test.cc LIBS 
 hevctl_add_test(NAME sim_loop_convergence_test SOURCES test/loop_convergence_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_scipy_reference_test SOURCES test/scipy_reference_test.cc LIBS hevctl::sim nlohmann_json::nlohmann_json)
 
-# The integrators' stage algebra (Odeint's loops over the state) vectorizes only with -O3's
-# cost model: measured on bench/closed_loop_bench.cc, see docs/simulator.md.
+# The loops and the integrator at -O3: 3-8 % faster runs than at the preset's -O2 (measured
+# with `hevctl simulate --repeat 21`, docs/simulator.md); Odeint's stage algebra itself stays
+# scalar (the instruction counts do not change).
 set_source_files_properties(erk.cc sampled_loop.cc continuous_loop.cc PROPERTIES COMPILE_OPTIONS "-O3")
