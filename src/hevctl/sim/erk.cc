@@ -60,8 +60,9 @@ struct SmallState {
 };
 
 // A state of compile-time capacity N holding n <= N entries, padded with zeros: the algebra
-// runs over all N with a trip count the compiler knows (unrolled, vectorized), which beats
-// SmallState's run-time n for the loops' small sizes (the sampled loop has 12 states). The
+// (Odeint's array_algebra) runs over all N with a trip count the compiler knows. Measured with
+// GCC 12 at the x86-64 baseline: the same instruction count as SmallState's run-time n (the
+// stage loops stay scalar either way); kept for targets whose vector units can use it. The
 // right-hand side writes only the first n entries; the padding stays 0 in every buffer.
 template <typename T, std::size_t N>
 struct FixedState {
