@@ -114,6 +114,11 @@ TEST(ScipyReference, DefaultContinuousIntegratorIsWithinOnePpmOfScipysRadau) {
   EXPECT_NEAR(e.integral.iae, iae, 1e-8 * iae);
   EXPECT_NEAR(e.integral.ise, ise, 1e-8 * ise);
   EXPECT_EQ(e.events, r.events);  // the mode sequence is the model's, not the tolerance's
+  // ... nor the integrator's: the explicit pair's TOMS 748 event location finds the switches
+  // CVODE's root finding finds (128 on this scenario: saturations, clamping, the stops).
+  const ClosedLoopResult cvode = run_scenario();
+  EXPECT_EQ(r.events, cvode.events);
+  EXPECT_EQ(r.events, 128);
 }
 
 }  // namespace
