@@ -137,10 +137,10 @@ using Dopri5Stepper =
                                odeint::default_operations, odeint::initially_resizer>;
 // Bogacki–Shampine 3(2): 4 stages, order 3, error estimate of order 2.
 template <class State>
-using Bs32Base = odeint::explicit_error_generic_rk<4, 3, 3, 2, State, double, State, double,
-                                                   typename AlgebraOf<State>::type,
-                                                   odeint::default_operations,
-                                                   odeint::initially_resizer>;
+using Bs32Base =
+    odeint::explicit_error_generic_rk<4, 3, 3, 2, State, double, State, double,
+                                      typename AlgebraOf<State>::type, odeint::default_operations,
+                                      odeint::initially_resizer>;
 template <class State>
 class Bs32Stepper : public Bs32Base<State> {
   using Base = Bs32Base<State>;
