@@ -90,11 +90,11 @@ struct FixedState {
 // fixed-capacity states, its range_algebra ([begin, end)) for SmallState.
 template <class State>
 struct AlgebraOf {
-  using type = boost::numeric::odeint::range_algebra;
+  using type = boost::numeric::odeint::range_algebra;  // NOLINT(readability-identifier-naming)
 };
 template <typename T, std::size_t N>
 struct AlgebraOf<FixedState<T, N>> {
-  using type = boost::numeric::odeint::array_algebra;
+  using type = boost::numeric::odeint::array_algebra;  // NOLINT(readability-identifier-naming)
 };
 
 }  // namespace
