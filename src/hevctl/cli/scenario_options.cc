@@ -45,7 +45,7 @@ void add_scenario_options(CLI::App& cmd, study::Scenario& s, const std::vector<s
        "states)");
   number("--rtol", s.rtol,
          "relative tolerance of dopri5, bs32 and cvode (default: 1e-3 for bs32 sampled, 1e-7 "
-         "for dopri5 continuous, 1e-6 for a solver named)");
+         "for dopri5 continuous, 1e-6 for any other solver and realization)");
   number("--sample-period", s.sample_period, "controller period, s");
   number("--t-final", s.t_final, "run length, s");
   if (wanted("--rk4-step")) {

@@ -126,7 +126,7 @@ sim::IntegratorOptions scenario_integrator(const Scenario& s) {
     const sim::IntegratorMethod method = sim::integrator_method_from_string(s.solver);
     if (method != o.method) {
       o.method = method;
-      o.erk.rtol = 1e-6;  // the default of a solver chosen by name
+      o.erk.rtol = 1e-6;  // any other solver than the realization's own default
     }
   }
   o.cvode.rtol = o.erk.rtol;
