@@ -644,8 +644,8 @@ void nonlinear_table7_stage(StageOutput& stage, const ReproduceOptions& options)
       const std::string what =
           c.label + " (" + c.spec + ") in the single loop (speed error -> e_a = e_a* + u, " +
           "+-12 V) of the nonlinear model at Table 1 " + run.column +
-          ", paper profile, 10 deg grade, steady start, sampled at 1 ms (RK4 h/4); status " +
-          std::string(sim::to_string(res.status)) +
+          ", paper profile, 10 deg grade, steady start, sampled at 1 ms (Bogacki-Shampine rtol " +
+          "1e-3); status " + std::string(sim::to_string(res.status)) +
           (res.message.empty() ? "" : ": " + res.message) + ".";
       const bool ok = res.status == sim::RunStatus::kOk;
       const double nan = std::numeric_limits<double>::quiet_NaN();
