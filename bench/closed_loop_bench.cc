@@ -90,7 +90,18 @@ BENCHMARK(BM_PaperScenarioBs32)
     ->Arg(100'000)
     ->Arg(1000)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PaperScenarioDopri5Continuous)->Arg(1000)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperScenarioDopri5Continuous)->Arg(100)->Arg(1)->Unit(benchmark::kMillisecond);
+// Bogacki–Shampine and RK4 (h = 0.25 ms; integrated across the switches, RK4 has no event
+// location) in the continuous realization, for the comparison of docs/simulator.md.
+void BM_PaperScenarioBs32Continuous(benchmark::State& state) {
+  run_scenario(state, sim::IntegratorMethod::kBs32, 1e-3, true, true,
+               static_cast<double>(state.range(0)) * 1e-9);
+}
+BENCHMARK(BM_PaperScenarioBs32Continuous)->Arg(1000)->Unit(benchmark::kMillisecond);
+void BM_PaperScenarioRk4Continuous(benchmark::State& state) {
+  run_scenario(state, sim::IntegratorMethod::kRk4, 2.5e-4, true);
+}
+BENCHMARK(BM_PaperScenarioRk4Continuous)->Unit(benchmark::kMillisecond);
 
 // The H-infinity controller of eq (56) (7 states, balanced, Tustin, Hanus anti-windup) in the
 // single loop: what montecarlo --mode nonlinear --controller paper:C_hinf runs per sample.
