@@ -231,10 +231,9 @@ struct Core final : detail::ErkCore {
   double t_end = 0.0;
   double dense_end = 0.0;
   bool have_step = false;
-  // The last accepted step's end: *x and f there *dxdt (x_end moves when a root cuts the
-  // step short), until the next advance overwrites them.
+  // The last accepted step's end: *x_end (x itself, unless a root cut the step short and x
+  // moved to the root) and f there, *dxdt, until the next advance overwrites them.
   const State* x_end = x;
-  const State* dxdt_end = dxdt;
   double dt = 0.0;  // the next step's proposal
   double last_h = 0.0;
   OdeCounters work;
@@ -304,7 +303,7 @@ struct Core final : detail::ErkCore {
 
   void interpolate(double at, State& out) const {
     if (!is_bs32) {
-      dopri5.calc_state(at, out, *x_begin, *dxdt_begin, t_begin, *x_end, *dxdt_end, t_end);
+      dopri5.calc_state(at, out, *x_begin, *dxdt_begin, t_begin, *x_end, *dxdt, t_end);
       return;
     }
     // The cubic Hermite interpolant of (x_0, f_0) and (x_1, f_1) on [t_0, t_0 + h].
@@ -319,7 +318,7 @@ struct Core final : detail::ErkCore {
     for (int i = 0; i < out.n; ++i) {
       const auto k = static_cast<std::size_t>(i);
       out.v[k] =
-          h00 * x_begin->v[k] + h10 * dxdt_begin->v[k] + h01 * x_end->v[k] + h11 * dxdt_end->v[k];
+          h00 * x_begin->v[k] + h10 * dxdt_begin->v[k] + h01 * x_end->v[k] + h11 * dxdt->v[k];
     }
   }
 
@@ -544,7 +543,6 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
     std::swap(m.x, m.x_new);
     std::swap(m.dxdt, m.dxdt_new);
     m.x_end = m.x;
-    m.dxdt_end = m.dxdt;
     m.t_begin = m.t;
     m.t_end = t_next;
     m.dense_end = t_next;
