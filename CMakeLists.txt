@@ -83,6 +83,7 @@ function(hevctl_add_test)
   endif()
 endfunction()
 
+add_subdirectory(src/hevctl/core)
 add_subdirectory(src/hevctl/lti)
 add_subdirectory(src/hevctl/robust)
 add_subdirectory(src/hevctl/plant)
@@ -98,13 +99,13 @@ if(HEVCTL_BUILD_BENCHMARKS)
 endif()
 
 # ---- Install and export -------------------------------------------------------------------
-# find_package(hevctl) gives one imported library per module (hevctl::lti, hevctl::plant, ...,
-# every module below that this tree defines) and the executable hevctl::hevctl. The libraries
-# are static archives unless BUILD_SHARED_LIBS is ON; a static archive's private dependencies
-# (SLICOT, LAPACK, toml++, SUNDIALS, fuzzylite) become link dependencies of the consumer, which
-# cmake/hevctlConfig.cmake.in finds again.
+# find_package(hevctl) gives one imported library per module (hevctl::core, hevctl::lti,
+# hevctl::plant, ..., every module below that this tree defines; core is header-only) and the
+# executable hevctl::hevctl. The libraries are static archives unless BUILD_SHARED_LIBS is ON;
+# a static archive's private dependencies (SLICOT, LAPACK, toml++, SUNDIALS, fuzzylite) become
+# link dependencies of the consumer, which cmake/hevctlConfig.cmake.in finds again.
 set(HEVCTL_EXPORTED_MODULES "")
-foreach(module lti robust plant control sim study report)
+foreach(module core lti robust plant control sim study report)
   if(TARGET hevctl_${module})
     set_target_properties(hevctl_${module} PROPERTIES EXPORT_NAME ${module})
     list(APPEND HEVCTL_EXPORTED_MODULES ${module})

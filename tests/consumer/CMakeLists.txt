@@ -4,7 +4,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(hevctl_consumer LANGUAGES CXX)
 
-find_package(hevctl 0.1 REQUIRED COMPONENTS lti plant cli)
+find_package(hevctl 0.1 REQUIRED COMPONENTS core lti plant cli)
 
 add_executable(consumer main.cc)
 target_compile_features(consumer PRIVATE cxx_std_20)

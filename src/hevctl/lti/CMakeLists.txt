@@ -17,7 +17,7 @@ add_library(hevctl::lti ALIAS hevctl_lti)
 target_include_directories(hevctl_lti PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hevctl_lti
-  PUBLIC Eigen3::Eigen
+  PUBLIC hevctl::core Eigen3::Eigen
   PRIVATE ${HEVCTL_SLICOT_LIBRARY} LAPACK::LAPACK hevctl_warnings)
 
 hevctl_add_test(NAME lti_polynomial_test SOURCES test/polynomial_test.cc LIBS hevctl::lti)
