@@ -10,6 +10,8 @@
 
 #include <fl/Headers.h>
 
+#include "hevctl/core/format.h"
+
 namespace hevctl::control {
 
 struct FuzzyInferenceSystem::Impl {
@@ -32,13 +34,6 @@ struct FuzzyInferenceSystem::Impl {
 };
 
 namespace {
-
-std::string number_text(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
 
 // Appends the conjuncts of a pure-"and" expression tree; false when an "or" or a hedge occurs.
 bool collect_conjuncts(const fl::Expression* expression, std::vector<FuzzyProposition>& out) {
@@ -271,7 +266,8 @@ void FuzzyInferenceSystem::evaluate(std::span<const double> inputs, std::span<do
   auto quote_inputs = [&]() {
     std::string s;
     for (std::size_t i = 0; i < inputs.size(); ++i) {
-      s += (i == 0 ? "" : ", ") + impl_->inputs[i]->getName() + " = " + number_text(inputs[i]);
+      s += (i == 0 ? "" : ", ") + impl_->inputs[i]->getName() + " = " +
+           core::format_value(inputs[i]);
     }
     return s;
   };

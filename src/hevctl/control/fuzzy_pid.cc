@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "hevctl/control/tuning.h"
+#include "hevctl/core/format.h"
 
 #ifndef HEVCTL_FUZZY_DATA_DIR
 #error \
@@ -17,13 +18,6 @@
 namespace hevctl::control {
 
 namespace {
-
-std::string format_value(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("FuzzyPidOptions: " + what);
@@ -36,20 +30,11 @@ std::filesystem::path default_fuzzy_rules_file() {
 }
 
 std::string_view to_string(FuzzySurfaceEvaluation method) {
-  switch (method) {
-    case FuzzySurfaceEvaluation::kEngine:
-      return "engine";
-    case FuzzySurfaceEvaluation::kTable:
-      return "table";
-  }
-  return "(invalid)";
+  return core::name_of(kFuzzySurfaceEvaluationNames, method);
 }
 
 FuzzySurfaceEvaluation parse_fuzzy_surface_evaluation(std::string_view text) {
-  if (text == "engine") return FuzzySurfaceEvaluation::kEngine;
-  if (text == "table") return FuzzySurfaceEvaluation::kTable;
-  throw std::invalid_argument("unknown fuzzy surface evaluation '" + std::string(text) +
-                              "'; expected engine or table");
+  return core::parse_name(kFuzzySurfaceEvaluationNames, text, "fuzzy surface evaluation");
 }
 
 PidParameters fuzzy_pid_base_parameters(double sample_period) {
@@ -61,17 +46,17 @@ PidParameters fuzzy_pid_base_parameters(double sample_period) {
 
 void validate(const FuzzyPidOptions& o) {
   require(std::isfinite(o.error_scale) && o.error_scale > 0.0,
-          "error_scale (k_e) = " + format_value(o.error_scale) + ": expected finite and > 0");
+          "error_scale (k_e) = " + core::format_value(o.error_scale) + ": expected finite and > 0");
   require(std::isfinite(o.error_rate_scale) && o.error_rate_scale > 0.0,
-          "error_rate_scale (k_de) = " + format_value(o.error_rate_scale) +
+          "error_rate_scale (k_de) = " + core::format_value(o.error_rate_scale) +
               ": expected finite and > 0");
   require(
       std::isfinite(o.error_rate_filter_time_constant) && o.error_rate_filter_time_constant >= 0.0,
-      "error_rate_filter_time_constant = " + format_value(o.error_rate_filter_time_constant) +
+      "error_rate_filter_time_constant = " + core::format_value(o.error_rate_filter_time_constant) +
           ": expected finite and >= 0");
   require(std::isfinite(o.gain_min) && std::isfinite(o.gain_max) && o.gain_min >= 0.0 &&
               o.gain_min < o.gain_max,
-          "gain range [" + format_value(o.gain_min) + ", " + format_value(o.gain_max) +
+          "gain range [" + core::format_value(o.gain_min) + ", " + core::format_value(o.gain_max) +
               "]: expected 0 <= gain_min < gain_max < inf");
   require(o.centroid_resolution >= 0,
           "centroid_resolution = " + std::to_string(o.centroid_resolution) +
@@ -128,8 +113,8 @@ FuzzyPidController::FuzzyPidController(FuzzyInferenceSystem rules, const FuzzyPi
     const FuzzyVariable& v = inputs[input_index_[k]];
     if (!(std::isfinite(v.minimum) && std::isfinite(v.maximum) && v.minimum < v.maximum)) {
       throw FuzzyRuleBaseError("fuzzy rule base " + rules_source_ + ": input '" + v.name +
-                               "' has range [" + format_value(v.minimum) + ", " +
-                               format_value(v.maximum) + "]; expected finite, min < max");
+                               "' has range [" + core::format_value(v.minimum) + ", " +
+                               core::format_value(v.maximum) + "]; expected finite, min < max");
     }
     input_lo_[k] = v.minimum;
     input_hi_[k] = v.maximum;
@@ -138,8 +123,8 @@ FuzzyPidController::FuzzyPidController(FuzzyInferenceSystem rules, const FuzzyPi
     const FuzzyVariable& v = outputs[index];
     if (!(v.minimum >= 0.0 && v.maximum <= 1.0 && v.minimum < v.maximum)) {
       throw FuzzyRuleBaseError("fuzzy rule base " + rules_source_ + ": output '" + v.name +
-                               "' has range [" + format_value(v.minimum) + ", " +
-                               format_value(v.maximum) +
+                               "' has range [" + core::format_value(v.minimum) + ", " +
+                               core::format_value(v.maximum) +
                                "]; the normalized gains K' of eq (32) need a range inside [0, 1]");
     }
   }
@@ -253,8 +238,8 @@ PidGains FuzzyPidController::gains_from_normalized(const NormalizedGains& k) con
 
 void FuzzyPidController::reset(const ControllerInit& init) {
   if (!std::isfinite(init.reference) || !std::isfinite(init.measurement)) {
-    throw std::invalid_argument("stf-pid reset: reference " + format_value(init.reference) +
-                                " and measurement " + format_value(init.measurement) +
+    throw std::invalid_argument("stf-pid reset: reference " + core::format_value(init.reference) +
+                                " and measurement " + core::format_value(init.measurement) +
                                 " must be finite");
   }
   previous_e_ = init.reference - init.measurement;
@@ -268,9 +253,10 @@ void FuzzyPidController::reset(const ControllerInit& init) {
 
 double FuzzyPidController::update(const ControllerInput& input) {
   if (!std::isfinite(input.reference) || !std::isfinite(input.measurement)) {
-    throw std::invalid_argument("stf-pid update at t = " + format_value(input.t) + ": reference " +
-                                format_value(input.reference) + " and measurement " +
-                                format_value(input.measurement) + " must be finite");
+    throw std::invalid_argument("stf-pid update at t = " + core::format_value(input.t) +
+                                ": reference " + core::format_value(input.reference) +
+                                " and measurement " + core::format_value(input.measurement) +
+                                " must be finite");
   }
   const double h = options_.pid.sample_period;
   const double tf = options_.error_rate_filter_time_constant;

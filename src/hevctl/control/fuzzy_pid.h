@@ -17,6 +17,7 @@
 #include "hevctl/control/controller.h"
 #include "hevctl/control/fuzzy_engine.h"
 #include "hevctl/control/pid.h"
+#include "hevctl/core/name_table.h"
 
 namespace hevctl::control {
 
@@ -39,8 +40,12 @@ enum class FuzzySurfaceEvaluation {
   /// kinks between nodes). The default: a 20-s run then costs about what the PID costs.
   kTable,
 };
+inline constexpr core::NameTable<FuzzySurfaceEvaluation, 2> kFuzzySurfaceEvaluationNames = {{
+    {FuzzySurfaceEvaluation::kEngine, "engine"},
+    {FuzzySurfaceEvaluation::kTable, "table"},
+}};
 std::string_view to_string(FuzzySurfaceEvaluation method);
-/// Inverse of to_string(); throws std::invalid_argument quoting the text.
+/// Inverse of to_string(); throws std::invalid_argument quoting the text and the names.
 FuzzySurfaceEvaluation parse_fuzzy_surface_evaluation(std::string_view text);
 
 /// The paper's PID structure for the STF-PID's inner law: paper_pid_parameters(h) (limits

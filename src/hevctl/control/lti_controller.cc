@@ -8,16 +8,10 @@
 #include <string>
 #include <utility>
 
-#include "hevctl/control/name_table.h"
+#include "hevctl/core/name_table.h"
 
 namespace hevctl::control {
 namespace {
-
-constexpr NameTable<LtiAntiWindup, 3> kLtiAntiWindupNames = {{
-    {LtiAntiWindup::kNone, "none"},
-    {LtiAntiWindup::kHanus, "hanus"},
-    {LtiAntiWindup::kClamping, "clamping"},
-}};
 
 std::string format_value(double x) {
   char buffer[32];
@@ -33,10 +27,12 @@ double saturate(double v, double lo, double hi) { return v < lo ? lo : (v > hi ?
 
 }  // namespace
 
-std::string_view to_string(LtiAntiWindup method) { return name_of(kLtiAntiWindupNames, method); }
+std::string_view to_string(LtiAntiWindup method) {
+  return core::name_of(kLtiAntiWindupNames, method);
+}
 
 LtiAntiWindup parse_lti_anti_windup(std::string_view text) {
-  return parse_name(kLtiAntiWindupNames, text, "LTI anti-windup");
+  return core::parse_name(kLtiAntiWindupNames, text, "LTI anti-windup");
 }
 
 void validate(const LtiControllerParameters& p) {
@@ -56,7 +52,7 @@ void validate(const LtiControllerParameters& p) {
     fail("limits [" + format_value(p.u_min) + ", " + format_value(p.u_max) +
          "]; need u_min <= u_max");
   }
-  if (!is_valid(kLtiAntiWindupNames, p.anti_windup)) fail("unknown anti-windup scheme");
+  if (!core::is_valid(kLtiAntiWindupNames, p.anti_windup)) fail("unknown anti-windup scheme");
   if (p.anti_windup == LtiAntiWindup::kHanus) {
     const double d = law.d()(0, 0);
     if (d == 0.0) {

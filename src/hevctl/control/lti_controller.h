@@ -12,6 +12,7 @@
 
 #include "hevctl/control/continuous_law.h"
 #include "hevctl/control/controller.h"
+#include "hevctl/core/name_table.h"
 #include "hevctl/lti/discretize.h"
 #include "hevctl/lti/state_space.h"
 
@@ -33,6 +34,11 @@ enum class LtiAntiWindup {
   /// is saturated and σ·e drives it further out (σ the sign of the controller's DC gain).
   kClamping,
 };
+inline constexpr core::NameTable<LtiAntiWindup, 3> kLtiAntiWindupNames = {{
+    {LtiAntiWindup::kNone, "none"},
+    {LtiAntiWindup::kHanus, "hanus"},
+    {LtiAntiWindup::kClamping, "clamping"},
+}};
 std::string_view to_string(LtiAntiWindup method);
 /// Inverse of to_string(); throws std::invalid_argument quoting the text and the names.
 LtiAntiWindup parse_lti_anti_windup(std::string_view text);

@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-#include "hevctl/control/name_table.h"
+#include "hevctl/core/name_table.h"
 
 namespace hevctl::control {
 namespace {
@@ -19,22 +19,6 @@ std::string format_value(double x) {
   std::snprintf(buffer, sizeof buffer, "%.10g", x);
   return buffer;
 }
-
-constexpr NameTable<AntiWindup, 3> kAntiWindupNames = {{
-    {AntiWindup::kNone, "none"},
-    {AntiWindup::kClamping, "clamping"},
-    {AntiWindup::kBackCalculation, "back-calculation"},
-}};
-constexpr NameTable<Discretization, 4> kDiscretizationNames = {{
-    {Discretization::kForwardEuler, "forward-euler"},
-    {Discretization::kBackwardEuler, "backward-euler"},
-    {Discretization::kTustin, "tustin"},
-    {Discretization::kZeroOrderHold, "zoh"},
-}};
-constexpr NameTable<DerivativeOn, 2> kDerivativeOnNames = {{
-    {DerivativeOn::kError, "error"},
-    {DerivativeOn::kMeasurement, "measurement"},
-}};
 
 [[noreturn]] void fail(const std::string& message) {
   throw std::invalid_argument("PidParameters: " + message);
@@ -74,18 +58,22 @@ bool pushes_outwards(double v, double increment, double lo, double hi) {
 
 }  // namespace
 
-std::string_view to_string(AntiWindup method) { return name_of(kAntiWindupNames, method); }
-std::string_view to_string(Discretization method) { return name_of(kDiscretizationNames, method); }
-std::string_view to_string(DerivativeOn source) { return name_of(kDerivativeOnNames, source); }
+std::string_view to_string(AntiWindup method) { return core::name_of(kAntiWindupNames, method); }
+std::string_view to_string(Discretization method) {
+  return core::name_of(kDiscretizationNames, method);
+}
+std::string_view to_string(DerivativeOn source) {
+  return core::name_of(kDerivativeOnNames, source);
+}
 
 AntiWindup parse_anti_windup(std::string_view text) {
-  return parse_name(kAntiWindupNames, text, "anti-windup method");
+  return core::parse_name(kAntiWindupNames, text, "anti-windup method");
 }
 Discretization parse_discretization(std::string_view text) {
-  return parse_name(kDiscretizationNames, text, "discretization");
+  return core::parse_name(kDiscretizationNames, text, "discretization");
 }
 DerivativeOn parse_derivative_on(std::string_view text) {
-  return parse_name(kDerivativeOnNames, text, "derivative source");
+  return core::parse_name(kDerivativeOnNames, text, "derivative source");
 }
 
 void validate(const PidParameters& p) {
@@ -113,7 +101,7 @@ void validate(const PidParameters& p) {
   if (!std::isfinite(p.setpoint_weight_c)) {
     fail("setpoint_weight_c = " + format_value(p.setpoint_weight_c) + "; it must be finite");
   }
-  if (!is_valid(kDerivativeOnNames, p.derivative_on)) {
+  if (!core::is_valid(kDerivativeOnNames, p.derivative_on)) {
     fail("derivative_on = " + std::to_string(static_cast<int>(p.derivative_on)) +
          " is not a DerivativeOn value");
   }
@@ -121,15 +109,15 @@ void validate(const PidParameters& p) {
     fail("setpoint_weight_c = " + format_value(p.setpoint_weight_c) +
          " has no effect with derivative_on = measurement (which is c = 0); leave c = 1");
   }
-  if (!is_valid(kAntiWindupNames, p.anti_windup)) {
+  if (!core::is_valid(kAntiWindupNames, p.anti_windup)) {
     fail("anti_windup = " + std::to_string(static_cast<int>(p.anti_windup)) +
          " is not an AntiWindup value");
   }
-  if (!is_valid(kDiscretizationNames, p.integral_method)) {
+  if (!core::is_valid(kDiscretizationNames, p.integral_method)) {
     fail("integral_method = " + std::to_string(static_cast<int>(p.integral_method)) +
          " is not a Discretization value");
   }
-  if (!is_valid(kDiscretizationNames, p.derivative_method)) {
+  if (!core::is_valid(kDiscretizationNames, p.derivative_method)) {
     fail("derivative_method = " + std::to_string(static_cast<int>(p.derivative_method)) +
          " is not a Discretization value");
   }

@@ -9,6 +9,7 @@
 
 #include "hevctl/control/continuous_law.h"
 #include "hevctl/control/controller.h"
+#include "hevctl/core/name_table.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/transfer_function.h"
 
@@ -27,6 +28,11 @@ enum class AntiWindup {
   /// in saturation the unsaturated output v settles at u_lim + Ki Tt e instead of drifting.
   kBackCalculation,
 };
+inline constexpr core::NameTable<AntiWindup, 3> kAntiWindupNames = {{
+    {AntiWindup::kNone, "none"},
+    {AntiWindup::kClamping, "clamping"},
+    {AntiWindup::kBackCalculation, "back-calculation"},
+}};
 
 /// How a continuous-time operator is replaced by a difference equation at sample period h
 /// (Franklin, Powell & Workman, "Digital Control of Dynamic Systems", 3rd ed., 1998, Ch. 6,
@@ -41,6 +47,12 @@ enum class Discretization {
   /// ["zoh"] the step-invariant (zero-order-hold) equivalent, exact for piecewise-constant input.
   kZeroOrderHold,
 };
+inline constexpr core::NameTable<Discretization, 4> kDiscretizationNames = {{
+    {Discretization::kForwardEuler, "forward-euler"},
+    {Discretization::kBackwardEuler, "backward-euler"},
+    {Discretization::kTustin, "tustin"},
+    {Discretization::kZeroOrderHold, "zoh"},
+}};
 
 /// Which signal the derivative term differentiates (strings in brackets as to_string() /
 /// parse_derivative_on()).
@@ -53,6 +65,10 @@ enum class DerivativeOn {
   /// feedback from y is the same as for kError.
   kMeasurement,
 };
+inline constexpr core::NameTable<DerivativeOn, 2> kDerivativeOnNames = {{
+    {DerivativeOn::kError, "error"},
+    {DerivativeOn::kMeasurement, "measurement"},
+}};
 
 std::string_view to_string(AntiWindup method);
 std::string_view to_string(Discretization method);

@@ -60,15 +60,10 @@ lti::TransferFunction reference_model_transfer_function(const ReferenceModelSpec
   return {lti::Polynomial{w2}, lti::Polynomial{1.0, 2.0 * spec.zeta * spec.omega_n, w2}};
 }
 
-std::string_view to_string(ReferenceHold hold) {
-  return hold == ReferenceHold::kZeroOrder ? "zoh" : "foh";
-}
+std::string_view to_string(ReferenceHold hold) { return core::name_of(kReferenceHoldNames, hold); }
 
 ReferenceHold parse_reference_hold(std::string_view text) {
-  if (text == "zoh") return ReferenceHold::kZeroOrder;
-  if (text == "foh") return ReferenceHold::kFirstOrder;
-  throw std::invalid_argument("unknown reference hold '" + std::string(text) +
-                              "'; expected zoh or foh");
+  return core::parse_name(kReferenceHoldNames, text, "reference hold");
 }
 
 ReferenceModel::ReferenceModel(const ReferenceModelSpec& spec, double sample_period,

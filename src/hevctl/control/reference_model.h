@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/lti/transfer_function.h"
 
 namespace hevctl::control {
@@ -40,8 +41,12 @@ enum class ReferenceHold {
   /// where ṙ is not known (NaN).
   kFirstOrder,
 };
+inline constexpr core::NameTable<ReferenceHold, 2> kReferenceHoldNames = {{
+    {ReferenceHold::kZeroOrder, "zoh"},
+    {ReferenceHold::kFirstOrder, "foh"},
+}};
 std::string_view to_string(ReferenceHold hold);
-/// Inverse of to_string(); throws std::invalid_argument quoting the text.
+/// Inverse of to_string(); throws std::invalid_argument quoting the text and the names.
 ReferenceHold parse_reference_hold(std::string_view text);
 
 /// The reference model (eq 34) as an exactly discretized sampled system on the state

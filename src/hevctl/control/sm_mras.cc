@@ -29,25 +29,17 @@ bool positive_finite(double x) { return x > 0.0 && std::isfinite(x); }
 }  // namespace
 
 std::string_view to_string(SwitchingFunction f) {
-  return f == SwitchingFunction::kSign ? "sign" : "sat";
+  return core::name_of(kSwitchingFunctionNames, f);
 }
 
 SwitchingFunction parse_switching_function(std::string_view text) {
-  if (text == "sign") return SwitchingFunction::kSign;
-  if (text == "sat") return SwitchingFunction::kSaturation;
-  throw std::invalid_argument("unknown switching function '" + std::string(text) +
-                              "'; expected sign or sat");
+  return core::parse_name(kSwitchingFunctionNames, text, "switching function");
 }
 
-std::string_view to_string(F1Terms terms) {
-  return terms == F1Terms::kPaper ? "paper" : "reference";
-}
+std::string_view to_string(F1Terms terms) { return core::name_of(kF1TermsNames, terms); }
 
 F1Terms parse_f1_terms(std::string_view text) {
-  if (text == "paper") return F1Terms::kPaper;
-  if (text == "reference") return F1Terms::kReferenceOnly;
-  throw std::invalid_argument("unknown f1 terms '" + std::string(text) +
-                              "'; expected paper or reference");
+  return core::parse_name(kF1TermsNames, text, "f1 terms");
 }
 
 void validate(const SmMrasOptions& o) {

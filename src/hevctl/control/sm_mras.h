@@ -11,6 +11,7 @@
 
 #include "hevctl/control/controller.h"
 #include "hevctl/control/reference_model.h"
+#include "hevctl/core/name_table.h"
 
 namespace hevctl::control {
 
@@ -23,7 +24,12 @@ enum class SwitchingFunction {
   /// 1991, §7.2). Needs φ > 0.
   kSaturation,
 };
+inline constexpr core::NameTable<SwitchingFunction, 2> kSwitchingFunctionNames = {{
+    {SwitchingFunction::kSign, "sign"},
+    {SwitchingFunction::kSaturation, "sat"},
+}};
 std::string_view to_string(SwitchingFunction f);
+/// Inverse of to_string(); throws std::invalid_argument quoting the text and the names.
 SwitchingFunction parse_switching_function(std::string_view text);
 
 /// Which terms of f1 (eq 43) the equivalent control uses (strings in brackets as to_string() /
@@ -39,7 +45,12 @@ enum class F1Terms {
   /// together with the ∫^{n−1} u that replacing f2 = k1/p^{n−1} by k1 drops).
   kReferenceOnly,
 };
+inline constexpr core::NameTable<F1Terms, 2> kF1TermsNames = {{
+    {F1Terms::kPaper, "paper"},
+    {F1Terms::kReferenceOnly, "reference"},
+}};
 std::string_view to_string(F1Terms terms);
+/// Inverse of to_string(); throws std::invalid_argument quoting the text and the names.
 F1Terms parse_f1_terms(std::string_view text);
 
 /// Everything that defines an SmMrasController (paper Section 4, eqs 34–51).

@@ -43,7 +43,7 @@ PiTuning failure(PiTuning t, TuningStatus status, std::string message) {
 }
 
 void validate_spec(const PiTuningSpec& s) {
-  if (to_string(s.rule) == "(invalid)") {
+  if (!core::is_valid(kPiTuningRuleNames, s.rule)) {
     throw std::invalid_argument("PiTuningSpec: rule = " + std::to_string(static_cast<int>(s.rule)) +
                                 " is not a PiTuningRule value");
   }
@@ -117,21 +117,10 @@ PidParameters paper_pid_parameters(double sample_period) {
   return p;
 }
 
-std::string_view to_string(PiTuningRule rule) {
-  switch (rule) {
-    case PiTuningRule::kLambda:
-      return "lambda";
-    case PiTuningRule::kCrossover:
-      return "crossover";
-  }
-  return "(invalid)";
-}
+std::string_view to_string(PiTuningRule rule) { return core::name_of(kPiTuningRuleNames, rule); }
 
 PiTuningRule parse_pi_tuning_rule(std::string_view text) {
-  if (text == "lambda") return PiTuningRule::kLambda;
-  if (text == "crossover") return PiTuningRule::kCrossover;
-  throw std::invalid_argument("unknown PI tuning rule '" + std::string(text) +
-                              "'; valid names: lambda, crossover");
+  return core::parse_name(kPiTuningRuleNames, text, "PI tuning rule");
 }
 
 PiTuning tune_pi(const lti::TransferFunction& plant, const PiTuningSpec& spec) {

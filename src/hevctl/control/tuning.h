@@ -9,6 +9,7 @@
 
 #include "hevctl/control/controller.h"
 #include "hevctl/control/pid.h"
+#include "hevctl/core/name_table.h"
 #include "hevctl/lti/frequency.h"
 #include "hevctl/lti/step_info.h"
 #include "hevctl/lti/transfer_function.h"
@@ -50,6 +51,10 @@ enum class PiTuningRule {
   /// only when that phase lies in (−90°, 0°) (a PI only lags).
   kCrossover,
 };
+inline constexpr core::NameTable<PiTuningRule, 2> kPiTuningRuleNames = {{
+    {PiTuningRule::kLambda, "lambda"},
+    {PiTuningRule::kCrossover, "crossover"},
+}};
 std::string_view to_string(PiTuningRule rule);
 /// Throws std::invalid_argument quoting the text and listing the accepted names.
 PiTuningRule parse_pi_tuning_rule(std::string_view text);

@@ -15,6 +15,7 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "hevctl/core/format.h"
 #include "hevctl/lti/reduction.h"
 #include "hevctl/lti/slicot.h"
 
@@ -23,27 +24,9 @@ namespace {
 
 using Complex = std::complex<double>;
 
-struct MethodName {
-  C2dMethod method;
-  std::string_view name;
-};
-
-// The one name table of C2dMethod.
-constexpr std::array<MethodName, 5> kMethodNames{{{C2dMethod::kZoh, "zoh"},
-                                                  {C2dMethod::kFoh, "foh"},
-                                                  {C2dMethod::kTustin, "tustin"},
-                                                  {C2dMethod::kMatched, "matched"},
-                                                  {C2dMethod::kBackwardEuler, "backward-euler"}}};
-
-std::string number_text(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
 void check_sample_period(double t, const char* who) {
   if (!std::isfinite(t) || !(t > 0.0)) {
-    throw std::invalid_argument(std::string(who) + ": the sample period " + number_text(t) +
+    throw std::invalid_argument(std::string(who) + ": the sample period " + core::format_value(t) +
                                 " s must be finite and positive");
   }
 }
@@ -59,10 +42,11 @@ DiscreteStateSpace resolvent_map(const StateSpace& sys, double t, double h, doub
   // rcond estimate of M: a pole of sys at s = 1/h makes M singular.
   const double rcond = n > 0 ? lu.rcond() : 1.0;
   if (!(rcond > 1e3 * std::numeric_limits<double>::epsilon())) {
-    throw std::invalid_argument(method + ": I - " + number_text(h) +
+    throw std::invalid_argument(method + ": I - " + core::format_value(h) +
                                 " A is singular to working precision (reciprocal condition " +
-                                number_text(rcond) + "): the system has a pole at s = " +
-                                number_text(1.0 / h) + " rad/s, which the map sends to z = inf");
+                                core::format_value(rcond) +
+                                "): the system has a pole at s = " + core::format_value(1.0 / h) +
+                                " rad/s, which the map sends to z = inf");
   }
   const Eigen::MatrixXd minv_b = lu.solve(sys.b());
   // C M^-1 = (M^-T C^T)^T, by the LU factors of M^T.
@@ -153,8 +137,8 @@ RootGroups group_roots(const std::vector<Complex>& roots, double scale) {
 }
 
 std::string complex_text(Complex z) {
-  return "(" + number_text(z.real()) + (z.imag() < 0 ? " - " : " + ") +
-         number_text(std::abs(z.imag())) + "j)";
+  return "(" + core::format_value(z.real()) + (z.imag() < 0 ? " - " : " + ") +
+         core::format_value(std::abs(z.imag())) + "j)";
 }
 
 DiscreteStateSpace matched(const StateSpace& sys, double t) {
@@ -179,9 +163,9 @@ DiscreteStateSpace matched(const StateSpace& sys, double t) {
     for (const Complex& x : s) {
       const Complex e = std::exp(x * t);
       if (!std::isfinite(e.real()) || !std::isfinite(e.imag())) {
-        throw std::invalid_argument(std::string("c2d: matched: the ") + what + " " +
-                                    complex_text(x) +
-                                    " maps to a non-finite e^{sT} at T = " + number_text(t) + " s");
+        throw std::invalid_argument(
+            std::string("c2d: matched: the ") + what + " " + complex_text(x) +
+            " maps to a non-finite e^{sT} at T = " + core::format_value(t) + " s");
       }
       z.push_back(e);
     }
@@ -292,21 +276,10 @@ DiscreteStateSpace matched(const StateSpace& sys, double t) {
 
 }  // namespace
 
-std::string_view to_string(C2dMethod method) {
-  for (const auto& entry : kMethodNames) {
-    if (entry.method == method) return entry.name;
-  }
-  return "unknown";
-}
+std::string_view to_string(C2dMethod method) { return core::name_of(kC2dMethodNames, method); }
 
 C2dMethod parse_c2d_method(std::string_view name) {
-  std::string accepted;
-  for (const auto& entry : kMethodNames) {
-    if (entry.name == name) return entry.method;
-    accepted += (accepted.empty() ? "" : ", ") + std::string(entry.name);
-  }
-  throw std::invalid_argument("unknown discretization method '" + std::string(name) +
-                              "'; expected one of: " + accepted);
+  return core::parse_name(kC2dMethodNames, name, "discretization method");
 }
 
 DiscreteStateSpace::DiscreteStateSpace(Eigen::MatrixXd a, Eigen::MatrixXd b, Eigen::MatrixXd c,
@@ -342,15 +315,16 @@ DiscreteStateSpace c2d(const StateSpace& sys, double sample_period, const C2dOpt
   const double w = options.prewarp_rad_s;
   if (w != 0.0) {
     if (options.method != C2dMethod::kTustin) {
-      throw std::invalid_argument("c2d: a prewarp frequency (" + number_text(w) +
+      throw std::invalid_argument("c2d: a prewarp frequency (" + core::format_value(w) +
                                   " rad/s) needs the tustin method, not " +
                                   std::string(to_string(options.method)));
     }
     const double nyquist = std::numbers::pi / t;
     if (!std::isfinite(w) || !(w > 0.0) || !(w < nyquist)) {
-      throw std::invalid_argument("c2d: the prewarp frequency " + number_text(w) +
-                                  " rad/s must be in (0, pi/T) = (0, " + number_text(nyquist) +
-                                  ") rad/s for T = " + number_text(t) + " s");
+      throw std::invalid_argument("c2d: the prewarp frequency " + core::format_value(w) +
+                                  " rad/s must be in (0, pi/T) = (0, " +
+                                  core::format_value(nyquist) +
+                                  ") rad/s for T = " + core::format_value(t) + " s");
     }
   }
   if (sys.nstates() == 0) return {sys.a(), sys.b(), sys.c(), sys.d(), t};

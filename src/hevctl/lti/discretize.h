@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/transfer_function.h"
 
@@ -18,10 +19,19 @@ namespace hevctl::lti {
 /// Discretization methods, with MATLAB's c2d names (see to_string).
 enum class C2dMethod { kZoh, kFoh, kTustin, kMatched, kBackwardEuler };
 
-/// "zoh", "foh", "tustin", "matched", "backward-euler".
+/// The one name table of C2dMethod.
+inline constexpr core::NameTable<C2dMethod, 5> kC2dMethodNames = {{
+    {C2dMethod::kZoh, "zoh"},
+    {C2dMethod::kFoh, "foh"},
+    {C2dMethod::kTustin, "tustin"},
+    {C2dMethod::kMatched, "matched"},
+    {C2dMethod::kBackwardEuler, "backward-euler"},
+}};
+
+/// "zoh", "foh", "tustin", "matched", "backward-euler" (kC2dMethodNames).
 std::string_view to_string(C2dMethod method);
-/// The inverse of to_string (exact, lower case). Throws std::invalid_argument quoting `name`
-/// and listing the accepted names.
+/// The inverse of to_string (exact, lower case). Throws std::invalid_argument "unknown
+/// discretization method 'NAME'; valid names: zoh, ...".
 C2dMethod parse_c2d_method(std::string_view name);
 
 struct C2dOptions {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hevctl/core/format.h"
 #include "hevctl/lti/norms.h"
 
 namespace hevctl::lti {
@@ -18,17 +19,11 @@ namespace {
 constexpr double kNormTolerance = 1e-10;
 constexpr double kNormAccuracy = 1e-9;
 
-std::string number_text(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
 }  // namespace
 
 DiskMargin disk_margin(const StateSpace& loop, double sigma) {
   if (!std::isfinite(sigma)) {
-    throw std::invalid_argument("disk_margin: the skew " + number_text(sigma) +
+    throw std::invalid_argument("disk_margin: the skew " + core::format_value(sigma) +
                                 " must be a finite number");
   }
   if (loop.ninputs() != 1 || loop.noutputs() != 1) {
@@ -38,7 +33,7 @@ DiskMargin disk_margin(const StateSpace& loop, double sigma) {
   }
   if (1.0 + loop.d()(0, 0) == 0.0) {
     throw std::invalid_argument("disk_margin: the loop is ill-posed (1 + L(inf) = 0, L(inf) = " +
-                                number_text(loop.d()(0, 0)) + ")");
+                                core::format_value(loop.d()(0, 0)) + ")");
   }
   DiskMargin r;
   r.skew = sigma;

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/lti/state_space.h"
 
 namespace hevctl::lti {
@@ -13,6 +15,19 @@ enum class StepStatus {
   kNotSettled,      ///< the response did not enter the settling band within the horizon
   kZeroFinalValue,  ///< dcgain is 0: percentages are undefined
 };
+
+/// The one name table of StepStatus (snake_case, as every status hevctl writes).
+inline constexpr core::NameTable<StepStatus, 4> kStepStatusNames = {{
+    {StepStatus::kOk, "ok"},
+    {StepStatus::kUnstable, "unstable"},
+    {StepStatus::kNotSettled, "not_settled"},
+    {StepStatus::kZeroFinalValue, "zero_final_value"},
+}};
+
+/// "ok", "unstable", "not_settled", "zero_final_value".
+constexpr std::string_view to_string(StepStatus status) {
+  return core::name_of(kStepStatusNames, status);
+}
 
 /// Step-response characteristics of a SISO system from rest, with MATLAB's stepinfo
 /// definitions (yinit = 0, yfinal = dcgain):

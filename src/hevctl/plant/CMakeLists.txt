@@ -42,3 +42,4 @@ hevctl_add_test(NAME plant_vehicle_model_test SOURCES test/vehicle_model_test.cc
 hevctl_add_test(NAME plant_trim_test SOURCES test/trim_test.cc LIBS hevctl::plant)
 hevctl_add_test(NAME plant_linearize_test SOURCES test/linearize_test.cc LIBS hevctl::plant)
 hevctl_add_test(NAME plant_parameter_sets_test SOURCES test/parameter_sets_test.cc LIBS hevctl::plant)
+hevctl_add_test(NAME plant_name_tables_test SOURCES test/name_tables_test.cc LIBS hevctl::plant)

@@ -143,48 +143,25 @@ void exact_jacobian(const HevModel& model, Subsystem subsystem, const OperatingP
 }  // namespace
 
 std::string to_string(Subsystem subsystem) {
-  switch (subsystem) {
-    case Subsystem::kThrottle:
-      return "throttle";
-    case Subsystem::kVehicle:
-      return "vehicle";
-    case Subsystem::kPlant:
-      return "plant";
-  }
-  return "unknown";
+  return std::string(core::name_of(kSubsystemNames, subsystem));
 }
 
-std::vector<std::string> subsystem_names() { return {"throttle", "vehicle", "plant"}; }
+std::vector<std::string> subsystem_names() { return core::names_of(kSubsystemNames); }
 
 Subsystem subsystem_from_string(std::string_view name) {
-  for (Subsystem s : {Subsystem::kThrottle, Subsystem::kVehicle, Subsystem::kPlant}) {
-    if (name == to_string(s)) return s;
-  }
-  throw std::invalid_argument("unknown subsystem '" + std::string(name) +
-                              "'; valid names: throttle, vehicle, plant");
+  return core::parse_name(kSubsystemNames, name, "subsystem");
 }
 
 std::string to_string(LinearizationMethod method) {
-  switch (method) {
-    case LinearizationMethod::kLinmod:
-      return "linmod";
-    case LinearizationMethod::kCentral:
-      return "central";
-    case LinearizationMethod::kExact:
-      return "exact";
-  }
-  return "unknown";
+  return std::string(core::name_of(kLinearizationMethodNames, method));
 }
 
-std::vector<std::string> linearization_method_names() { return {"linmod", "central", "exact"}; }
+std::vector<std::string> linearization_method_names() {
+  return core::names_of(kLinearizationMethodNames);
+}
 
 LinearizationMethod linearization_method_from_string(std::string_view name) {
-  for (LinearizationMethod m :
-       {LinearizationMethod::kLinmod, LinearizationMethod::kCentral, LinearizationMethod::kExact}) {
-    if (name == to_string(m)) return m;
-  }
-  throw std::invalid_argument("unknown linearization method '" + std::string(name) +
-                              "'; valid names: linmod, central, exact");
+  return core::parse_name(kLinearizationMethodNames, name, "linearization method");
 }
 
 OperatingPoint origin_point() { return {}; }

@@ -5,6 +5,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/transfer_function.h"
 #include "hevctl/plant/hev_model.h"
@@ -23,8 +24,13 @@ enum class Subsystem {
   /// "plant": all five states, input e_a [V] (β held), output V [m/s] — cf. eq (28).
   kPlant,
 };
+inline constexpr core::NameTable<Subsystem, 3> kSubsystemNames = {{
+    {Subsystem::kThrottle, "throttle"},
+    {Subsystem::kVehicle, "vehicle"},
+    {Subsystem::kPlant, "plant"},
+}};
 
-/// "throttle", "vehicle", "plant".
+/// "throttle", "vehicle", "plant" (kSubsystemNames).
 std::string to_string(Subsystem subsystem);
 /// The inverse of to_string(); throws std::invalid_argument listing the valid names.
 Subsystem subsystem_from_string(std::string_view name);
@@ -45,8 +51,13 @@ enum class LinearizationMethod {
   /// vehicle and plant, where dF_e1/dθ = γ/(2√θ) is infinite.
   kExact,
 };
+inline constexpr core::NameTable<LinearizationMethod, 3> kLinearizationMethodNames = {{
+    {LinearizationMethod::kLinmod, "linmod"},
+    {LinearizationMethod::kCentral, "central"},
+    {LinearizationMethod::kExact, "exact"},
+}};
 
-/// "linmod", "central", "exact".
+/// "linmod", "central", "exact" (kLinearizationMethodNames).
 std::string to_string(LinearizationMethod method);
 /// The inverse of to_string(); throws std::invalid_argument listing the valid names.
 LinearizationMethod linearization_method_from_string(std::string_view name);

@@ -25,22 +25,15 @@ std::string format_value(double x) {
 }  // namespace
 
 std::string to_string(ManifoldPressureModel model) {
-  switch (model) {
-    case ManifoldPressureModel::kSineRatio:
-      return "sine-ratio";
-    case ManifoldPressureModel::kNone:
-      return "none";
-  }
-  return "unknown";
+  return std::string(core::name_of(kManifoldPressureModelNames, model));
 }
 
-std::vector<std::string> manifold_pressure_model_names() { return {"sine-ratio", "none"}; }
+std::vector<std::string> manifold_pressure_model_names() {
+  return core::names_of(kManifoldPressureModelNames);
+}
 
 ManifoldPressureModel manifold_pressure_model_from_string(std::string_view name) {
-  if (name == "sine-ratio") return ManifoldPressureModel::kSineRatio;
-  if (name == "none") return ManifoldPressureModel::kNone;
-  throw std::invalid_argument("unknown manifold-pressure model '" + std::string(name) +
-                              "'; valid names: sine-ratio, none");
+  return core::parse_name(kManifoldPressureModelNames, name, "manifold-pressure model");
 }
 
 void validate(const ThrottleOptions& options) {

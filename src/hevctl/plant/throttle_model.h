@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/plant/parameters.h"
 
 namespace hevctl::plant {
@@ -30,8 +31,12 @@ enum class ManifoldPressureModel {
   /// "none": ΔP = 0, so T_a = 0 at every angle (eq 14's assumption extended to all θ).
   kNone,
 };
+inline constexpr core::NameTable<ManifoldPressureModel, 2> kManifoldPressureModelNames = {{
+    {ManifoldPressureModel::kSineRatio, "sine-ratio"},
+    {ManifoldPressureModel::kNone, "none"},
+}};
 
-/// "sine-ratio" or "none".
+/// "sine-ratio" or "none" (kManifoldPressureModelNames).
 std::string to_string(ManifoldPressureModel model);
 /// The inverse of to_string(); throws std::invalid_argument listing the valid names.
 ManifoldPressureModel manifold_pressure_model_from_string(std::string_view name);

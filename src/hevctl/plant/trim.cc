@@ -39,15 +39,7 @@ std::string grades_text(const GradeRange& range) {
 }  // namespace
 
 std::string to_string(TrimStatus status) {
-  switch (status) {
-    case TrimStatus::kFeasible:
-      return "feasible";
-    case TrimStatus::kClosedThrottleTooStrong:
-      return "closed-throttle-too-strong";
-    case TrimStatus::kWideOpenTooWeak:
-      return "wide-open-too-weak";
-  }
-  return "unknown";
+  return std::string(core::name_of(kTrimStatusNames, status));
 }
 
 GradeRange feasible_grades(const HevModel& model, double speed) {

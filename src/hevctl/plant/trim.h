@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/plant/hev_model.h"
 
 namespace hevctl::plant {
@@ -19,8 +20,14 @@ enum class TrimStatus {
   /// full throttle.
   kWideOpenTooWeak,
 };
+inline constexpr core::NameTable<TrimStatus, 3> kTrimStatusNames = {{
+    {TrimStatus::kFeasible, "feasible"},
+    {TrimStatus::kClosedThrottleTooStrong, "closed_throttle_too_strong"},
+    {TrimStatus::kWideOpenTooWeak, "wide_open_too_weak"},
+}};
 
-/// "feasible", "closed-throttle-too-strong", "wide-open-too-weak".
+/// "feasible", "closed_throttle_too_strong", "wide_open_too_weak" (kTrimStatusNames; snake_case
+/// as every status name).
 std::string to_string(TrimStatus status);
 
 /// The grades β_lo <= β <= β_hi (rad) at which a speed can be held, from

@@ -21,48 +21,24 @@ constexpr double kOpenAngle = std::numbers::pi / 2.0;
 
 }  // namespace
 
-std::string to_string(EngineMap map) {
-  switch (map) {
-    case EngineMap::kAsWritten:
-      return "as-written";
-    case EngineMap::kIdleAsBraking:
-      return "idle-as-braking";
-    case EngineMap::kRegenerative:
-      return "regenerative";
-  }
-  return "unknown";
-}
+std::string to_string(EngineMap map) { return std::string(core::name_of(kEngineMapNames, map)); }
 
-std::vector<std::string> engine_map_names() {
-  return {"as-written", "idle-as-braking", "regenerative"};
-}
+std::vector<std::string> engine_map_names() { return core::names_of(kEngineMapNames); }
 
 EngineMap engine_map_from_string(std::string_view name) {
-  for (EngineMap map :
-       {EngineMap::kAsWritten, EngineMap::kIdleAsBraking, EngineMap::kRegenerative}) {
-    if (name == to_string(map)) return map;
-  }
-  throw std::invalid_argument("unknown engine map '" + std::string(name) +
-                              "'; valid names: as-written, idle-as-braking, regenerative");
+  return core::parse_name(kEngineMapNames, name, "engine map");
 }
 
 std::string to_string(RollingResistance model) {
-  switch (model) {
-    case RollingResistance::kAsWritten:
-      return "as-written";
-    case RollingResistance::kSmooth:
-      return "smooth";
-  }
-  return "unknown";
+  return std::string(core::name_of(kRollingResistanceNames, model));
 }
 
-std::vector<std::string> rolling_resistance_names() { return {"as-written", "smooth"}; }
+std::vector<std::string> rolling_resistance_names() {
+  return core::names_of(kRollingResistanceNames);
+}
 
 RollingResistance rolling_resistance_from_string(std::string_view name) {
-  if (name == "as-written") return RollingResistance::kAsWritten;
-  if (name == "smooth") return RollingResistance::kSmooth;
-  throw std::invalid_argument("unknown rolling-resistance model '" + std::string(name) +
-                              "'; valid names: as-written, smooth");
+  return core::parse_name(kRollingResistanceNames, name, "rolling-resistance model");
 }
 
 void validate(const VehicleOptions& options) {

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/plant/parameters.h"
 
 namespace hevctl::plant {
@@ -45,8 +46,13 @@ enum class EngineMap {
   /// 30° (its windows start at −28.6° and −29.1°).
   kRegenerative,
 };
+inline constexpr core::NameTable<EngineMap, 3> kEngineMapNames = {{
+    {EngineMap::kAsWritten, "as-written"},
+    {EngineMap::kIdleAsBraking, "idle-as-braking"},
+    {EngineMap::kRegenerative, "regenerative"},
+}};
 
-/// "as-written", "idle-as-braking" or "regenerative".
+/// "as-written", "idle-as-braking" or "regenerative" (kEngineMapNames).
 std::string to_string(EngineMap map);
 /// The inverse of to_string(); throws std::invalid_argument listing the valid names.
 EngineMap engine_map_from_string(std::string_view name);
@@ -64,8 +70,12 @@ enum class RollingResistance {
   /// sees eq (23)'s constant force (the difference is μ m g δ²/v_eps³, ~1e-6 N s/m).
   kSmooth,
 };
+inline constexpr core::NameTable<RollingResistance, 2> kRollingResistanceNames = {{
+    {RollingResistance::kAsWritten, "as-written"},
+    {RollingResistance::kSmooth, "smooth"},
+}};
 
-/// "as-written" or "smooth".
+/// "as-written" or "smooth" (kRollingResistanceNames).
 std::string to_string(RollingResistance model);
 /// The inverse of to_string(); throws std::invalid_argument listing the valid names.
 RollingResistance rolling_resistance_from_string(std::string_view name);

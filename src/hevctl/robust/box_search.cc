@@ -11,17 +11,7 @@
 
 namespace hevctl::robust {
 
-std::string_view to_string(SearchStage stage) {
-  switch (stage) {
-    case SearchStage::kVertex:
-      return "vertex";
-    case SearchStage::kSample:
-      return "sample";
-    case SearchStage::kLocal:
-      return "local";
-  }
-  return "unknown";
-}
+std::string_view to_string(SearchStage stage) { return core::name_of(kSearchStageNames, stage); }
 
 namespace {
 

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string_view>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/robust/parameter_box.h"
 #include "hevctl/robust/sampling.h"
 
@@ -38,6 +39,11 @@ struct BoxSearchOptions {
 };
 
 enum class SearchStage { kVertex, kSample, kLocal };
+inline constexpr core::NameTable<SearchStage, 3> kSearchStageNames = {{
+    {SearchStage::kVertex, "vertex"},
+    {SearchStage::kSample, "sample"},
+    {SearchStage::kLocal, "local"},
+}};
 std::string_view to_string(SearchStage stage);
 
 /// The worst point found and how it was found.

@@ -168,35 +168,7 @@ StateSpace scale_outputs(const StateSpace& p, int nz, double s) {
 
 }  // namespace
 
-std::string_view to_string(HinfInfo info) {
-  switch (info) {
-    case HinfInfo::kOk:
-      return "ok";
-    case HinfInfo::kP12JwAxisZero:
-      return "P12 has a zero on the imaginary axis";
-    case HinfInfo::kP21JwAxisZero:
-      return "P21 has a zero on the imaginary axis";
-    case HinfInfo::kD12RankDeficient:
-      return "D12 is not of full column rank";
-    case HinfInfo::kD21RankDeficient:
-      return "D21 is not of full row rank";
-    case HinfInfo::kSvdFailed:
-      return "SVD did not converge";
-    case HinfInfo::kNotAdmissible:
-      return "gamma too small (controller not admissible)";
-    case HinfInfo::kXRiccatiFailed:
-      return "X-Riccati equation not solved (gamma too small or ill-conditioned)";
-    case HinfInfo::kYRiccatiFailed:
-      return "Y-Riccati equation not solved (gamma too small or ill-conditioned)";
-    case HinfInfo::kSingularD:
-      return "I + Tu D11hat Ty D22 is singular";
-    case HinfInfo::kClosedLoopUnstable:
-      return "closed loop not internally stable";
-    case HinfInfo::kNormAboveGamma:
-      return "closed-loop norm above gamma";
-  }
-  return "unknown";
-}
+std::string_view to_string(HinfInfo info) { return core::name_of(kHinfInfoNames, info); }
 
 bool is_assumption_failure(HinfInfo info) {
   return info == HinfInfo::kP12JwAxisZero || info == HinfInfo::kP21JwAxisZero ||
@@ -242,17 +214,7 @@ std::string explain(HinfInfo info) {
   return "unknown";
 }
 
-std::string_view to_string(HinfStatus status) {
-  switch (status) {
-    case HinfStatus::kOk:
-      return "ok";
-    case HinfStatus::kAssumptionFailed:
-      return "assumption-failed";
-    case HinfStatus::kNoSolution:
-      return "no-solution";
-  }
-  return "unknown";
-}
+std::string_view to_string(HinfStatus status) { return core::name_of(kHinfStatusNames, status); }
 
 AugmentedPlant augw(const lti::TransferFunction& g, const MixsynWeights& weights) {
   if (!weights.w1 && !weights.w2 && !weights.w3) {

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/transfer_function.h"
 
@@ -57,6 +58,23 @@ enum class HinfInfo {
   kClosedLoopUnstable,  ///< SB10FD returned a controller but F_l(P, K) has a pole with Re ≥ 0
   kNormAboveGamma,      ///< stabilizing, but ‖F_l(P, K)‖∞ > γ (ill-conditioned near γ_opt)
 };
+/// The verdicts are sentences (the "verdict" of a γ-iteration row), not identifiers.
+inline constexpr core::NameTable<HinfInfo, 12> kHinfInfoNames = {{
+    {HinfInfo::kOk, "ok"},
+    {HinfInfo::kP12JwAxisZero, "P12 has a zero on the imaginary axis"},
+    {HinfInfo::kP21JwAxisZero, "P21 has a zero on the imaginary axis"},
+    {HinfInfo::kD12RankDeficient, "D12 is not of full column rank"},
+    {HinfInfo::kD21RankDeficient, "D21 is not of full row rank"},
+    {HinfInfo::kSvdFailed, "SVD did not converge"},
+    {HinfInfo::kNotAdmissible, "gamma too small (controller not admissible)"},
+    {HinfInfo::kXRiccatiFailed,
+     "X-Riccati equation not solved (gamma too small or ill-conditioned)"},
+    {HinfInfo::kYRiccatiFailed,
+     "Y-Riccati equation not solved (gamma too small or ill-conditioned)"},
+    {HinfInfo::kSingularD, "I + Tu D11hat Ty D22 is singular"},
+    {HinfInfo::kClosedLoopUnstable, "closed loop not internally stable"},
+    {HinfInfo::kNormAboveGamma, "closed-loop norm above gamma"},
+}};
 std::string_view to_string(HinfInfo info);
 /// True for the codes that no γ can cure (assumption failures 1–5).
 bool is_assumption_failure(HinfInfo info);
@@ -101,6 +119,11 @@ enum class HinfStatus {
   kAssumptionFailed,  ///< an assumption fails: no γ helps (message says which, and the remedy)
   kNoSolution,        ///< no feasible γ up to gamma_max / ϑ down to the minimum
 };
+inline constexpr core::NameTable<HinfStatus, 3> kHinfStatusNames = {{
+    {HinfStatus::kOk, "ok"},
+    {HinfStatus::kAssumptionFailed, "assumption-failed"},
+    {HinfStatus::kNoSolution, "no-solution"},
+}};
 std::string_view to_string(HinfStatus status);
 
 struct HinfOptions {

@@ -171,6 +171,10 @@ IntervalPolynomial closed_loop_interval(const IntervalPlant& g, double gain) {
   return IntervalPolynomial(std::move(lo), std::move(hi));
 }
 
+std::string_view to_string(MaxRobustGain::Status status) {
+  return core::name_of(kMaxRobustGainStatusNames, status);
+}
+
 MaxRobustGain max_robust_gain(const IntervalPlant& g, double relative_tolerance) {
   if (!(relative_tolerance > 0.0 && relative_tolerance < 1.0)) {
     throw std::invalid_argument("max robust gain: relative tolerance " + num(relative_tolerance) +

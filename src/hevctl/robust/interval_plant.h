@@ -3,8 +3,10 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/lti/polynomial.h"
 #include "hevctl/robust/interval_polynomial.h"
 
@@ -51,6 +53,13 @@ struct MaxRobustGain {
   /// bracket_lo ≤ gain ≤ bracket_hi (to 1e-9 relative): the two methods agree.
   bool methods_agree = false;
 };
+inline constexpr core::NameTable<MaxRobustGain::Status, 3> kMaxRobustGainStatusNames = {{
+    {MaxRobustGain::Status::kOk, "ok"},
+    {MaxRobustGain::Status::kUnstableAtZero, "unstable_at_zero"},
+    {MaxRobustGain::Status::kUnbounded, "unbounded"},
+}};
+/// "ok", "unstable_at_zero", "unbounded" (kMaxRobustGainStatusNames).
+std::string_view to_string(MaxRobustGain::Status status);
 
 /// K* for the interval plant g (see MaxRobustGain). Throws std::invalid_argument unless
 /// 0 < relative_tolerance < 1.

@@ -44,27 +44,11 @@ double nan_max(double x, double y) {
 }  // namespace
 
 std::string_view to_string(LambdaFormula formula) {
-  switch (formula) {
-    case LambdaFormula::kPrinted:
-      return "printed";
-    case LambdaFormula::kCorrected:
-      return "corrected";
-  }
-  return "unknown";
+  return core::name_of(kLambdaFormulaNames, formula);
 }
 
 std::string_view to_string(LambdaStatus status) {
-  switch (status) {
-    case LambdaStatus::kConditionHolds:
-      return "condition-holds";
-    case LambdaStatus::kConditionFails:
-      return "condition-fails";
-    case LambdaStatus::kComplexRoots:
-      return "complex-roots";
-    case LambdaStatus::kNonPositiveCoefficient:
-      return "non-positive-coefficient";
-  }
-  return "unknown";
+  return core::name_of(kLambdaStatusNames, status);
 }
 
 LambdaMargin fifth_order_lambda_margin(const IntervalPolynomial& p_in, LambdaFormula formula) {

@@ -3,6 +3,7 @@
 
 #include <string_view>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/robust/interval_polynomial.h"
 
 namespace hevctl::robust {
@@ -16,6 +17,10 @@ enum class LambdaFormula {
   /// Hermite–Biehler interlacing argument requires: λr3,4 = [α2 ± √(α2² − 4β0β4)] / (2β4).
   kCorrected,
 };
+inline constexpr core::NameTable<LambdaFormula, 2> kLambdaFormulaNames = {{
+    {LambdaFormula::kPrinted, "printed"},
+    {LambdaFormula::kCorrected, "corrected"},
+}};
 std::string_view to_string(LambdaFormula formula);
 
 /// Outcome of the fifth-order test.
@@ -28,6 +33,13 @@ enum class LambdaStatus {
   kNonPositiveCoefficient,  ///< some α_i ≤ 0 (after normalizing the leading sign): no member
                             ///< is Hurwitz-certified by (59); the λ are still computed
 };
+inline constexpr core::NameTable<LambdaStatus, 4> kLambdaStatusNames = {{
+    {LambdaStatus::kConditionHolds, "condition_holds"},
+    {LambdaStatus::kConditionFails, "condition_fails"},
+    {LambdaStatus::kComplexRoots, "complex_roots"},
+    {LambdaStatus::kNonPositiveCoefficient, "non_positive_coefficient"},
+}};
+/// "condition_holds", "condition_fails", "complex_roots", "non_positive_coefficient".
 std::string_view to_string(LambdaStatus status);
 
 /// The paper's fifth-order robust-stability condition (59) and stability margin (60), for an

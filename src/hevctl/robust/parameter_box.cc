@@ -6,18 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hevctl/core/format.h"
+
 namespace hevctl::robust {
-
-namespace {
-
-std::string quoted(double x) {
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
-}
-
-}  // namespace
 
 ParameterBox::ParameterBox(std::vector<std::string> names, std::vector<double> lo,
                            std::vector<double> hi)
@@ -39,7 +30,7 @@ ParameterBox::ParameterBox(std::vector<std::string> names, std::vector<double> l
     }
     if (!std::isfinite(lo_[i]) || !std::isfinite(hi_[i]) || lo_[i] > hi_[i]) {
       throw std::invalid_argument("ParameterBox: '" + names_[i] + "' has the interval [" +
-                                  quoted(lo_[i]) + ", " + quoted(hi_[i]) +
+                                  core::format_value(lo_[i]) + ", " + core::format_value(hi_[i]) +
                                   "]; expected finite lo <= hi");
     }
   }

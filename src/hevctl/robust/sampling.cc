@@ -30,24 +30,11 @@ SplitMix64 sample_generator(std::uint64_t seed, std::uint64_t index) {
 }
 
 std::string_view to_string(SamplingScheme scheme) {
-  switch (scheme) {
-    case SamplingScheme::kUniform:
-      return "uniform";
-    case SamplingScheme::kLatinHypercube:
-      return "lhs";
-    case SamplingScheme::kSobol:
-      return "sobol";
-  }
-  return "unknown";
+  return core::name_of(kSamplingSchemeNames, scheme);
 }
 
 SamplingScheme sampling_scheme_from_string(std::string_view text) {
-  for (SamplingScheme s :
-       {SamplingScheme::kUniform, SamplingScheme::kLatinHypercube, SamplingScheme::kSobol}) {
-    if (text == to_string(s)) return s;
-  }
-  throw std::invalid_argument("unknown sampling scheme '" + std::string(text) +
-                              "'; expected uniform, lhs or sobol");
+  return core::parse_name(kSamplingSchemeNames, text, "sampling scheme");
 }
 
 namespace {

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/robust/parallel.h"
 #include "hevctl/robust/parameter_box.h"
 
@@ -50,6 +51,11 @@ enum class SamplingScheme {
   /// ["sobol"] the unscrambled Sobol' sequence (sobol_point); the seed is not used.
   kSobol,
 };
+inline constexpr core::NameTable<SamplingScheme, 3> kSamplingSchemeNames = {{
+    {SamplingScheme::kUniform, "uniform"},
+    {SamplingScheme::kLatinHypercube, "lhs"},
+    {SamplingScheme::kSobol, "sobol"},
+}};
 std::string_view to_string(SamplingScheme scheme);
 /// "uniform", "lhs", "sobol"; throws std::invalid_argument quoting the text and listing them.
 SamplingScheme sampling_scheme_from_string(std::string_view text);

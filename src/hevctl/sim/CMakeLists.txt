@@ -31,6 +31,7 @@ hevctl_add_test(NAME sim_metrics_test SOURCES test/metrics_test.cc LIBS hevctl::
 hevctl_add_test(NAME sim_closed_loop_test SOURCES test/closed_loop_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_loop_convergence_test SOURCES test/loop_convergence_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_scipy_reference_test SOURCES test/scipy_reference_test.cc LIBS hevctl::sim nlohmann_json::nlohmann_json)
+hevctl_add_test(NAME sim_name_tables_test SOURCES test/name_tables_test.cc LIBS hevctl::sim)
 
 # The loops and the integrator at -O3: 3-8 % faster runs than at the preset's -O2 (measured
 # with `hevctl simulate --repeat 21`, docs/simulator.md); Odeint's stage algebra itself stays

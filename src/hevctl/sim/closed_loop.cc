@@ -9,41 +9,16 @@
 
 namespace hevctl::sim {
 
-std::string_view to_string(StartMode mode) {
-  return mode == StartMode::kSteady ? "steady" : "standing";
-}
+std::string_view to_string(StartMode mode) { return core::name_of(kStartModeNames, mode); }
 
 StartMode start_mode_from_string(std::string_view name) {
-  if (name == "steady") return StartMode::kSteady;
-  if (name == "standing") return StartMode::kStanding;
-  throw std::invalid_argument("unknown start mode '" + std::string(name) +
-                              "'; expected steady or standing");
+  return core::parse_name(kStartModeNames, name, "start mode");
 }
 
-std::string_view to_string(RunStatus status) {
-  switch (status) {
-    case RunStatus::kOk:
-      return "ok";
-    case RunStatus::kInfeasibleStart:
-      return "infeasible-start";
-    case RunStatus::kSolverFailure:
-      return "solver-failure";
-    case RunStatus::kDiverged:
-      return "diverged";
-  }
-  return "unknown";
-}
+std::string_view to_string(RunStatus status) { return core::name_of(kRunStatusNames, status); }
 
 std::string_view to_string(LoopTopology topology) {
-  switch (topology) {
-    case LoopTopology::kCascade:
-      return "cascade";
-    case LoopTopology::kSingle:
-      return "single";
-    case LoopTopology::kThrottleOnly:
-      return "throttle-only";
-  }
-  return "unknown";
+  return core::name_of(kLoopTopologyNames, topology);
 }
 
 LoopTopology topology_of(const control::Controller* speed, const control::Controller* throttle) {

@@ -7,6 +7,7 @@
 
 #include "hevctl/control/controller.h"
 #include "hevctl/control/pid.h"
+#include "hevctl/core/name_table.h"
 #include "hevctl/plant/hev_model.h"
 #include "hevctl/plant/trim.h"
 #include "hevctl/sim/metrics.h"
@@ -20,7 +21,12 @@ namespace hevctl::sim {
 /// grade (fails with kInfeasibleStart when no trim exists), or from rest with the throttle at
 /// its closed stop and every state zero.
 enum class StartMode { kSteady, kStanding };
+inline constexpr core::NameTable<StartMode, 2> kStartModeNames = {{
+    {StartMode::kSteady, "steady"},
+    {StartMode::kStanding, "standing"},
+}};
 std::string_view to_string(StartMode mode);
+/// Inverse of to_string(); throws std::invalid_argument quoting the text and the names.
 StartMode start_mode_from_string(std::string_view name);
 
 /// The sampled-data cascade of the paper's Fig. 3. Every `sample_period` h, at t_k = k h:
@@ -58,6 +64,12 @@ struct ClosedLoopOptions {
 };
 
 enum class RunStatus { kOk, kInfeasibleStart, kSolverFailure, kDiverged };
+inline constexpr core::NameTable<RunStatus, 4> kRunStatusNames = {{
+    {RunStatus::kOk, "ok"},
+    {RunStatus::kInfeasibleStart, "infeasible-start"},
+    {RunStatus::kSolverFailure, "solver-failure"},
+    {RunStatus::kDiverged, "diverged"},
+}};
 std::string_view to_string(RunStatus status);
 
 struct ClosedLoopResult {
@@ -92,6 +104,11 @@ struct LoopLaws {
 };
 
 enum class LoopTopology { kCascade, kSingle, kThrottleOnly };
+inline constexpr core::NameTable<LoopTopology, 3> kLoopTopologyNames = {{
+    {LoopTopology::kCascade, "cascade"},
+    {LoopTopology::kSingle, "single"},
+    {LoopTopology::kThrottleOnly, "throttle-only"},
+}};
 std::string_view to_string(LoopTopology topology);
 /// The topology the laws present (see LoopLaws); throws std::invalid_argument when both are
 /// null.

@@ -7,26 +7,21 @@
 #include <stdexcept>
 #include <vector>
 
+#include "hevctl/core/format.h"
+
 namespace hevctl::sim {
 namespace {
-
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
 
 void check_increasing(std::span<const double> t, const char* who) {
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (!std::isfinite(t[i])) {
       throw std::invalid_argument(std::string(who) + ": t[" + std::to_string(i) +
-                                  "] = " + number(t[i]) + " is not finite");
+                                  "] = " + core::format_value(t[i]) + " is not finite");
     }
     if (i > 0 && !(t[i] > t[i - 1])) {
       throw std::invalid_argument(std::string(who) + ": t is not strictly increasing: t[" +
-                                  std::to_string(i) + "] = " + number(t[i]) + " after " +
-                                  number(t[i - 1]));
+                                  std::to_string(i) + "] = " + core::format_value(t[i]) +
+                                  " after " + core::format_value(t[i - 1]));
     }
   }
 }
@@ -106,46 +101,36 @@ StepWindow first_step_window(const ReferenceProfile& reference, double t0, doubl
                                 "' is a sine: it has no step");
   }
   if (!std::isfinite(t0) || !std::isfinite(y0)) {
-    throw std::invalid_argument("first_step_window: t0 = " + number(t0) + ", y0 = " + number(y0) +
-                                " must be finite");
+    throw std::invalid_argument("first_step_window: t0 = " + core::format_value(t0) +
+                                ", y0 = " + core::format_value(y0) + " must be finite");
   }
   const double r0 = reference.value(t0);
   if (std::abs(y0 - r0) > 1e-9 * std::max(1.0, std::abs(r0))) {
     if (reference.derivative(t0) != 0.0) {
       throw std::invalid_argument(
-          "first_step_window: the start is off the reference (y0 = " + number(y0) +
-          ", r(t0) = " + number(r0) + ") but the reference is moving at t0 = " + number(t0));
+          "first_step_window: the start is off the reference (y0 = " + core::format_value(y0) +
+          ", r(t0) = " + core::format_value(r0) +
+          ") but the reference is moving at t0 = " + core::format_value(t0));
     }
     return {t0, reference.next_breakpoint(t0), y0, r0};
   }
   const double t_start = reference.next_breakpoint(t0);
   if (!std::isfinite(t_start)) {
     throw std::invalid_argument("first_step_window: the reference '" + reference.name() +
-                                "' never changes after t0 = " + number(t0));
+                                "' never changes after t0 = " + core::format_value(t0));
   }
   const double t_reach = reference.next_breakpoint(t_start);
   if (!std::isfinite(t_reach)) {
-    throw std::invalid_argument("first_step_window: the reference '" + reference.name() +
-                                "' does not settle after its change at t = " + number(t_start));
+    throw std::invalid_argument(
+        "first_step_window: the reference '" + reference.name() +
+        "' does not settle after its change at t = " + core::format_value(t_start));
   }
   return {t_start, reference.next_breakpoint(t_reach), reference.value(t_start),
           reference.value(t_reach)};
 }
 
 std::string_view to_string(StepMetricsStatus status) {
-  switch (status) {
-    case StepMetricsStatus::kOk:
-      return "ok";
-    case StepMetricsStatus::kNoData:
-      return "no_data";
-    case StepMetricsStatus::kZeroStep:
-      return "zero_step";
-    case StepMetricsStatus::kNotRisen:
-      return "not_risen";
-    case StepMetricsStatus::kNotSettled:
-      return "not_settled";
-  }
-  return "unknown";
+  return core::name_of(kStepMetricsStatusNames, status);
 }
 
 StepMetrics step_metrics(std::span<const double> t, std::span<const double> y, const StepWindow& w,
@@ -158,30 +143,32 @@ StepMetrics step_metrics(std::span<const double> t, std::span<const double> y, c
   if (!std::isfinite(w.t_start) || !(w.t_end > w.t_start) || !std::isfinite(w.y_initial) ||
       !std::isfinite(w.y_final)) {
     throw std::invalid_argument(
-        "step_metrics: bad window t_start = " + number(w.t_start) + ", t_end = " + number(w.t_end) +
-        ", y_initial = " + number(w.y_initial) + ", y_final = " + number(w.y_final));
+        "step_metrics: bad window t_start = " + core::format_value(w.t_start) + ", t_end = " +
+        core::format_value(w.t_end) + ", y_initial = " + core::format_value(w.y_initial) +
+        ", y_final = " + core::format_value(w.y_final));
   }
   if (!(o.rise_low > 0.0 && o.rise_low < o.rise_high && o.rise_high < 1.0) ||
       !(o.settling_threshold > 0.0 && o.settling_threshold < 1.0)) {
-    throw std::invalid_argument("step_metrics: options rise_low = " + number(o.rise_low) +
-                                ", rise_high = " + number(o.rise_high) +
-                                ", settling_threshold = " + number(o.settling_threshold) +
-                                " must satisfy 0 < rise_low < rise_high < 1, 0 < threshold < 1");
+    throw std::invalid_argument(
+        "step_metrics: options rise_low = " + core::format_value(o.rise_low) +
+        ", rise_high = " + core::format_value(o.rise_high) +
+        ", settling_threshold = " + core::format_value(o.settling_threshold) +
+        " must satisfy 0 < rise_low < rise_high < 1, 0 < threshold < 1");
   }
   StepMetrics m;
   m.window = w;
   const double t_end = std::min(w.t_end, t.empty() ? w.t_end : t.back());
   if (t.size() < 2 || w.t_start < t.front() || !(t_end > w.t_start)) {
     m.status = StepMetricsStatus::kNoData;
-    m.message =
-        "the log does not cover the window [" + number(w.t_start) + ", " + number(w.t_end) + "]";
+    m.message = "the log does not cover the window [" + core::format_value(w.t_start) + ", " +
+                core::format_value(w.t_end) + "]";
     return m;
   }
   const double delta = w.y_final - w.y_initial;
   m.steady_state_error = w.y_final - interpolate(t, y, t_end);
   if (delta == 0.0) {
     m.status = StepMetricsStatus::kZeroStep;
-    m.message = "y_final = y_initial = " + number(w.y_final) + ": no step to measure";
+    m.message = "y_final = y_initial = " + core::format_value(w.y_final) + ": no step to measure";
     return m;
   }
   // The window's samples, with interpolated end points.
@@ -237,12 +224,15 @@ StepMetrics step_metrics(std::span<const double> t, std::span<const double> y, c
   }
   if (std::isnan(m.rise_time)) {
     m.status = StepMetricsStatus::kNotRisen;
-    m.message = "the output never reached " + number(w.y_initial + o.rise_high * delta) + " (" +
-                number(100.0 * o.rise_high) + " % of the step) by t = " + number(t_end);
+    m.message = "the output never reached " +
+                core::format_value(w.y_initial + o.rise_high * delta) + " (" +
+                core::format_value(100.0 * o.rise_high) +
+                " % of the step) by t = " + core::format_value(t_end);
   } else if (std::isnan(m.settling_time)) {
     m.status = StepMetricsStatus::kNotSettled;
-    m.message = "the output is outside the " + number(100.0 * o.settling_threshold) +
-                " % band around " + number(w.y_final) + " at the window's end t = " + number(t_end);
+    m.message = "the output is outside the " + core::format_value(100.0 * o.settling_threshold) +
+                " % band around " + core::format_value(w.y_final) +
+                " at the window's end t = " + core::format_value(t_end);
   }
   return m;
 }

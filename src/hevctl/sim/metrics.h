@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/sim/profiles.h"
 #include "hevctl/sim/trajectory.h"
 
@@ -87,6 +88,13 @@ enum class StepMetricsStatus {
   kNotRisen,    ///< the output never reached rise_high of the step: rise time NaN
   kNotSettled,  ///< still outside the settling band at the window's end: settling time NaN
 };
+inline constexpr core::NameTable<StepMetricsStatus, 5> kStepMetricsStatusNames = {{
+    {StepMetricsStatus::kOk, "ok"},
+    {StepMetricsStatus::kNoData, "no_data"},
+    {StepMetricsStatus::kZeroStep, "zero_step"},
+    {StepMetricsStatus::kNotRisen, "not_risen"},
+    {StepMetricsStatus::kNotSettled, "not_settled"},
+}};
 std::string_view to_string(StepMetricsStatus status);
 
 /// Step characteristics with MATLAB's stepinfo(y, t, yfinal, yinit) definitions, measured

@@ -133,65 +133,18 @@ OdeStatus cvode_status(int flag) {
 
 }  // namespace
 
-std::string_view to_string(OdeStatus status) {
-  switch (status) {
-    case OdeStatus::kOk:
-      return "ok";
-    case OdeStatus::kTooMuchWork:
-      return "too_much_work";
-    case OdeStatus::kTooMuchAccuracy:
-      return "too_much_accuracy";
-    case OdeStatus::kErrorTestFailure:
-      return "error_test_failure";
-    case OdeStatus::kConvergenceFailure:
-      return "convergence_failure";
-    case OdeStatus::kLinearSolverFailure:
-      return "linear_solver_failure";
-    case OdeStatus::kRhsFailure:
-      return "rhs_failure";
-    case OdeStatus::kNonFiniteState:
-      return "non_finite_state";
-    case OdeStatus::kStateLimit:
-      return "state_limit";
-    case OdeStatus::kSolverError:
-      return "solver_error";
-  }
-  return "unknown";
-}
+std::string_view to_string(OdeStatus status) { return core::name_of(kOdeStatusNames, status); }
 
 std::string_view to_string(IntegratorMethod method) {
-  switch (method) {
-    case IntegratorMethod::kCvodeBdf:
-      return "cvode";
-    case IntegratorMethod::kRk4:
-      return "rk4";
-    case IntegratorMethod::kDopri5:
-      return "dopri5";
-    case IntegratorMethod::kBs32:
-      return "bs32";
-  }
-  return "unknown";
+  return core::name_of(kIntegratorMethodNames, method);
 }
 
 IntegratorMethod integrator_method_from_string(std::string_view name) {
-  for (const IntegratorMethod m : {IntegratorMethod::kDopri5, IntegratorMethod::kBs32,
-                                   IntegratorMethod::kCvodeBdf, IntegratorMethod::kRk4}) {
-    if (name == to_string(m)) return m;
-  }
-  throw std::invalid_argument("unknown integrator '" + std::string(name) +
-                              "' (expected dopri5, bs32, cvode or rk4)");
+  return core::parse_name(kIntegratorMethodNames, name, "integrator");
 }
 
 std::string_view to_string(RestartPolicy policy) {
-  switch (policy) {
-    case RestartPolicy::kEverySample:
-      return "every_sample";
-    case RestartPolicy::kOnInputChange:
-      return "on_input_change";
-    case RestartPolicy::kNever:
-      return "never";
-  }
-  return "unknown";
+  return core::name_of(kRestartPolicyNames, policy);
 }
 
 // ---- CVODE --------------------------------------------------------------------------------

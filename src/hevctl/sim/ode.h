@@ -196,9 +196,17 @@ class Rk4Integrator {
 };
 
 enum class IntegratorMethod { kCvodeBdf, kRk4, kDopri5, kBs32 };
+/// In the order the CLI lists them (`--solver dopri5|bs32|cvode|rk4`).
+inline constexpr core::NameTable<IntegratorMethod, 4> kIntegratorMethodNames = {{
+    {IntegratorMethod::kDopri5, "dopri5"},
+    {IntegratorMethod::kBs32, "bs32"},
+    {IntegratorMethod::kCvodeBdf, "cvode"},
+    {IntegratorMethod::kRk4, "rk4"},
+}};
 std::string_view to_string(IntegratorMethod method);
 
-/// The method's name: "cvode", "rk4", "dopri5", "bs32".
+/// The method's name: "cvode", "rk4", "dopri5", "bs32"; throws std::invalid_argument "unknown
+/// integrator 'NAME'; valid names: dopri5, bs32, cvode, rk4".
 IntegratorMethod integrator_method_from_string(std::string_view name);
 
 /// Run-time choice of integrator (`--solver dopri5|bs32|cvode|rk4`).
@@ -263,6 +271,11 @@ class Integrator {
 /// controller, integrated across samples with restarts only at breakpoints and logging
 /// through the StepObserver and dense().
 enum class RestartPolicy { kEverySample, kOnInputChange, kNever };
+inline constexpr core::NameTable<RestartPolicy, 3> kRestartPolicyNames = {{
+    {RestartPolicy::kEverySample, "every_sample"},
+    {RestartPolicy::kOnInputChange, "on_input_change"},
+    {RestartPolicy::kNever, "never"},
+}};
 std::string_view to_string(RestartPolicy policy);
 
 /// The zero-order-held input u (m values) of a sampled-data loop, with change detection.

@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include "hevctl/core/name_table.h"
+
 namespace hevctl::sim {
 
 template <class Signature>
@@ -97,6 +99,18 @@ enum class OdeStatus {
   kStateLimit,           ///< |x_i| exceeded the state_limit option: the run diverges
   kSolverError,          ///< any other SUNDIALS failure (memory, illegal input); see flag_name
 };
+inline constexpr core::NameTable<OdeStatus, 10> kOdeStatusNames = {{
+    {OdeStatus::kOk, "ok"},
+    {OdeStatus::kTooMuchWork, "too_much_work"},
+    {OdeStatus::kTooMuchAccuracy, "too_much_accuracy"},
+    {OdeStatus::kErrorTestFailure, "error_test_failure"},
+    {OdeStatus::kConvergenceFailure, "convergence_failure"},
+    {OdeStatus::kLinearSolverFailure, "linear_solver_failure"},
+    {OdeStatus::kRhsFailure, "rhs_failure"},
+    {OdeStatus::kNonFiniteState, "non_finite_state"},
+    {OdeStatus::kStateLimit, "state_limit"},
+    {OdeStatus::kSolverError, "solver_error"},
+}};
 
 std::string_view to_string(OdeStatus status);
 

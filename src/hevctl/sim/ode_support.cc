@@ -5,23 +5,17 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hevctl/core/format.h"
+
 namespace hevctl::sim::detail {
 
 std::string format_state(std::span<const double> x) {
-  std::ostringstream out;
-  out.precision(17);
-  out << '[';
-  for (std::size_t i = 0; i < x.size(); ++i) out << (i ? ", " : "") << x[i];
-  out << ']';
-  return out.str();
+  std::string out = "[";
+  for (std::size_t i = 0; i < x.size(); ++i) out += (i ? ", " : "") + core::format_value(x[i]);
+  return out + "]";
 }
 
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
+std::string number(double v) { return core::format_value(v); }
 
 void check_state(std::string_view who, int n, std::span<const double> x) {
   if (n < 1) {

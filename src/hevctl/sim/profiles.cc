@@ -10,17 +10,12 @@
 #include <sstream>
 #include <system_error>
 
+#include "hevctl/core/format.h"
+
 namespace hevctl::sim {
 namespace {
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
-
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
 
 std::string_view trim(std::string_view s) {
   const auto space = [](char c) {
@@ -127,8 +122,9 @@ CsvColumns parse_two_columns(std::string_view text, std::string_view source,
     const double b = parse_cell(cells[1], source, line_number, out.second_name);
     if (!out.first.empty() && !(a > out.first.back())) {
       throw CsvError(std::string(source), line_number, std::string(cells[0]),
-                     "column " + out.first_name + " is not strictly increasing: " + number(a) +
-                         " follows " + number(out.first.back()) + " (line " +
+                     "column " + out.first_name +
+                         " is not strictly increasing: " + core::format_value(a) + " follows " +
+                         core::format_value(out.first.back()) + " (line " +
                          std::to_string(out.lines.back()) + ");");
     }
     out.first.push_back(a);
@@ -177,14 +173,14 @@ struct NormalSource {
 
 void require_positive(std::string_view who, std::string_view name, double v) {
   if (!(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(who) + ": " + std::string(name) + " = " + number(v) +
-                                " must be finite and > 0");
+    throw std::invalid_argument(std::string(who) + ": " + std::string(name) + " = " +
+                                core::format_value(v) + " must be finite and > 0");
   }
 }
 
 std::string grade_range_warning(double deg, const std::string& where) {
-  return "grade " + number(deg) + " deg" + where + " is beyond Table 1's range of +/-" +
-         number(kTable1GradeDeg) + " deg";
+  return "grade " + core::format_value(deg) + " deg" + where + " is beyond Table 1's range of +/-" +
+         core::format_value(kTable1GradeDeg) + " deg";
 }
 
 }  // namespace
@@ -210,12 +206,14 @@ PiecewiseLinear::PiecewiseLinear(std::vector<double> x, std::vector<double> y)
   for (std::size_t i = 0; i < x_.size(); ++i) {
     if (!std::isfinite(x_[i]) || !std::isfinite(y_[i])) {
       throw std::invalid_argument("PiecewiseLinear: knot " + std::to_string(i) + " (" +
-                                  number(x_[i]) + ", " + number(y_[i]) + ") is not finite");
+                                  core::format_value(x_[i]) + ", " + core::format_value(y_[i]) +
+                                  ") is not finite");
     }
     if (i > 0 && !(x_[i] > x_[i - 1])) {
       throw std::invalid_argument("PiecewiseLinear: abscissae not strictly increasing: x[" +
-                                  std::to_string(i) + "] = " + number(x_[i]) + " after x[" +
-                                  std::to_string(i - 1) + "] = " + number(x_[i - 1]));
+                                  std::to_string(i) + "] = " + core::format_value(x_[i]) +
+                                  " after x[" + std::to_string(i - 1) +
+                                  "] = " + core::format_value(x_[i - 1]));
     }
   }
 }
@@ -252,9 +250,10 @@ ReferenceProfile::ReferenceProfile(const SineReference& shape, std::string name)
   if (!std::isfinite(shape.offset) || !std::isfinite(shape.amplitude) ||
       !std::isfinite(shape.frequency_hz) || !std::isfinite(shape.phase_rad)) {
     throw std::invalid_argument("ReferenceProfile: sine parameters must be finite (offset " +
-                                number(shape.offset) + ", amplitude " + number(shape.amplitude) +
-                                ", frequency " + number(shape.frequency_hz) + " Hz, phase " +
-                                number(shape.phase_rad) + " rad)");
+                                core::format_value(shape.offset) + ", amplitude " +
+                                core::format_value(shape.amplitude) + ", frequency " +
+                                core::format_value(shape.frequency_hz) + " Hz, phase " +
+                                core::format_value(shape.phase_rad) + " rad)");
   }
 }
 
@@ -277,10 +276,11 @@ ReferenceProfile paper_drive_profile() {
 
 ReferenceProfile throttle_sine_reference(const ThrottleSineOptions& o) {
   const auto bad = [&](const std::string& why) {
-    throw std::invalid_argument(
-        "throttle_sine_reference: " + why + " (offset " + number(o.offset_rad) +
-        " rad, amplitude " + number(o.amplitude_rad) + " rad, frequency " + number(o.frequency_hz) +
-        " Hz, phase " + number(o.phase_rad) + " rad)");
+    throw std::invalid_argument("throttle_sine_reference: " + why + " (offset " +
+                                core::format_value(o.offset_rad) + " rad, amplitude " +
+                                core::format_value(o.amplitude_rad) + " rad, frequency " +
+                                core::format_value(o.frequency_hz) + " Hz, phase " +
+                                core::format_value(o.phase_rad) + " rad)");
   };
   if (!std::isfinite(o.offset_rad) || !std::isfinite(o.amplitude_rad) ||
       !std::isfinite(o.frequency_hz) || !std::isfinite(o.phase_rad)) {
@@ -290,8 +290,9 @@ ReferenceProfile throttle_sine_reference(const ThrottleSineOptions& o) {
   if (!(o.frequency_hz > 0.0)) bad("frequency must be > 0");
   if (o.offset_rad - o.amplitude_rad < 0.0 ||
       o.offset_rad + o.amplitude_rad > std::numbers::pi / 2.0) {
-    bad("the sine spans [" + number(o.offset_rad - o.amplitude_rad) + ", " +
-        number(o.offset_rad + o.amplitude_rad) + "] rad, outside the throttle's travel [0, pi/2]");
+    bad("the sine spans [" + core::format_value(o.offset_rad - o.amplitude_rad) + ", " +
+        core::format_value(o.offset_rad + o.amplitude_rad) +
+        "] rad, outside the throttle's travel [0, pi/2]");
   }
   return {SineReference{o.offset_rad, o.amplitude_rad, o.frequency_hz, o.phase_rad},
           "throttle sine reference (Fig. 7)"};
@@ -301,7 +302,7 @@ ReferenceProfile parse_speed_profile_csv(std::string_view text, std::string_view
   CsvColumns c = parse_two_columns(text, source, {"t,v_ref"});
   for (std::size_t i = 0; i < c.second.size(); ++i) {
     if (c.second[i] < 0.0) {
-      throw CsvError(std::string(source), c.lines[i], number(c.second[i]),
+      throw CsvError(std::string(source), c.lines[i], core::format_value(c.second[i]),
                      "negative speed in column v_ref (m/s; the vehicle has no reverse)");
     }
   }
@@ -342,11 +343,11 @@ GradeProfile GradeProfile::none() {
 
 GradeProfile GradeProfile::constant_deg(double deg) {
   if (!std::isfinite(deg) || std::abs(deg) > kMaxGradeDeg) {
-    throw std::invalid_argument("GradeProfile::constant_deg: grade " + number(deg) +
-                                " deg is outside +/-" + number(kMaxGradeDeg) + " deg");
+    throw std::invalid_argument("GradeProfile::constant_deg: grade " + core::format_value(deg) +
+                                " deg is outside +/-" + core::format_value(kMaxGradeDeg) + " deg");
   }
   GradeProfile g(GradeDomain::kTime, PiecewiseLinear({0.0}, {deg / kDegPerRad}),
-                 "constant " + number(deg) + " deg");
+                 "constant " + core::format_value(deg) + " deg");
   if (std::abs(deg) > kTable1GradeDeg) g.warnings_.push_back(grade_range_warning(deg, ""));
   return g;
 }
@@ -355,12 +356,13 @@ GradeProfile GradeProfile::random(std::uint64_t seed, const RandomGradeOptions& 
   const char* who = "GradeProfile::random";
   require_positive(who, "variance_rad2", o.variance_rad2);
   if (!std::isfinite(o.mean_rad)) {
-    throw std::invalid_argument(std::string(who) + ": mean_rad = " + number(o.mean_rad) +
-                                " is not finite");
+    throw std::invalid_argument(
+        std::string(who) + ": mean_rad = " + core::format_value(o.mean_rad) + " is not finite");
   }
   if (!(o.clip_deg > 0.0) || o.clip_deg > kMaxGradeDeg) {
-    throw std::invalid_argument(std::string(who) + ": clip_deg = " + number(o.clip_deg) +
-                                " must be in (0, " + number(kMaxGradeDeg) + "]");
+    throw std::invalid_argument(std::string(who) +
+                                ": clip_deg = " + core::format_value(o.clip_deg) +
+                                " must be in (0, " + core::format_value(kMaxGradeDeg) + "]");
   }
   const bool by_time = o.domain == GradeDomain::kTime;
   const double correlation = by_time ? o.correlation_time_s : o.correlation_length_m;
@@ -371,7 +373,7 @@ GradeProfile GradeProfile::random(std::uint64_t seed, const RandomGradeOptions& 
   require_positive(who, by_time ? "duration_s" : "distance_m", length);
   const double intervals = std::ceil(length / step - 1e-9);
   if (intervals > 1e8) {
-    throw std::invalid_argument(std::string(who) + ": " + number(intervals) +
+    throw std::invalid_argument(std::string(who) + ": " + core::format_value(intervals) +
                                 " grid points requested (length / step), more than 1e8");
   }
   const std::size_t count = static_cast<std::size_t>(intervals) + 1;
@@ -387,10 +389,11 @@ GradeProfile GradeProfile::random(std::uint64_t seed, const RandomGradeOptions& 
   }
   std::ostringstream d;
   d << "random seed=" << seed << " (Gauss-Markov by " << (by_time ? "time" : "distance")
-    << ", variance " << number(o.variance_rad2) << " rad^2, mean " << number(o.mean_rad)
-    << " rad, correlation " << number(correlation) << (by_time ? " s" : " m") << ", grid "
-    << number(step) << (by_time ? " s" : " m") << " over " << number(length)
-    << (by_time ? " s" : " m") << ", clipped to +/-" << number(o.clip_deg) << " deg)";
+    << ", variance " << core::format_value(o.variance_rad2) << " rad^2, mean "
+    << core::format_value(o.mean_rad) << " rad, correlation " << core::format_value(correlation)
+    << (by_time ? " s" : " m") << ", grid " << core::format_value(step) << (by_time ? " s" : " m")
+    << " over " << core::format_value(length) << (by_time ? " s" : " m") << ", clipped to +/-"
+    << core::format_value(o.clip_deg) << " deg)";
   GradeProfile g(o.domain, PiecewiseLinear(std::move(x), std::move(beta)), d.str());
   std::ostringstream w;
   w.precision(3);
@@ -407,8 +410,8 @@ GradeProfile GradeProfile::piecewise_linear(GradeDomain domain, PiecewiseLinear 
     const double deg = beta_rad.y()[i] * kDegPerRad;
     if (std::abs(deg) > kMaxGradeDeg) {
       throw std::invalid_argument("GradeProfile::piecewise_linear: knot " + std::to_string(i) +
-                                  " has grade " + number(deg) + " deg, outside +/-" +
-                                  number(kMaxGradeDeg) + " deg");
+                                  " has grade " + core::format_value(deg) + " deg, outside +/-" +
+                                  core::format_value(kMaxGradeDeg) + " deg");
     }
   }
   GradeProfile g(domain, std::move(beta_rad), std::move(description));
@@ -425,8 +428,9 @@ GradeProfile parse_grade_csv(std::string_view text, std::string_view source) {
   for (std::size_t i = 0; i < c.second.size(); ++i) {
     const double deg = c.second[i];
     if (std::abs(deg) > kMaxGradeDeg) {
-      throw CsvError(std::string(source), c.lines[i], number(deg),
-                     "grade beyond +/-" + number(kMaxGradeDeg) + " deg in column beta_deg");
+      throw CsvError(
+          std::string(source), c.lines[i], core::format_value(deg),
+          "grade beyond +/-" + core::format_value(kMaxGradeDeg) + " deg in column beta_deg");
     }
     if (std::abs(deg) > kTable1GradeDeg) {
       if (beyond++ == 0) {

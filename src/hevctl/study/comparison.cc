@@ -9,15 +9,7 @@
 namespace hevctl::study {
 
 std::string_view to_string(ComparisonStatus status) {
-  switch (status) {
-    case ComparisonStatus::kReproduced:
-      return "reproduced";
-    case ComparisonStatus::kDiffers:
-      return "differs";
-    case ComparisonStatus::kNotComparable:
-      return "not-comparable";
-  }
-  return "unknown";
+  return core::name_of(kComparisonStatusNames, status);
 }
 
 namespace {

@@ -4,6 +4,8 @@
 #include <string>
 #include <string_view>
 
+#include "hevctl/core/name_table.h"
+
 namespace hevctl::study {
 
 /// How a number of ours compares with the paper's (the `status` of a reproduce entry).
@@ -12,6 +14,11 @@ enum class ComparisonStatus {
   kDiffers,        ///< outside the printed rounding; the entry's note says why
   kNotComparable,  ///< the paper gives nothing comparable (or ours is not a number)
 };
+inline constexpr core::NameTable<ComparisonStatus, 3> kComparisonStatusNames = {{
+    {ComparisonStatus::kReproduced, "reproduced"},
+    {ComparisonStatus::kDiffers, "differs"},
+    {ComparisonStatus::kNotComparable, "not-comparable"},
+}};
 std::string_view to_string(ComparisonStatus status);
 
 /// Half a unit in the last printed digit of `printed`, a decimal as the paper prints it

@@ -56,17 +56,7 @@ Eigen::MatrixXd matrix_from_json(const nlohmann::json& j, const std::string& pat
 }  // namespace
 
 std::string_view to_string(ControllerFamily family) {
-  switch (family) {
-    case ControllerFamily::kPid:
-      return "pid";
-    case ControllerFamily::kStfPid:
-      return "stf-pid";
-    case ControllerFamily::kSmMras:
-      return "sm-mras";
-    case ControllerFamily::kLti:
-      return "lti";
-  }
-  return "unknown";
+  return core::name_of(kControllerFamilyNames, family);
 }
 
 lti::StateSpace read_controller_file(const std::string& path) {

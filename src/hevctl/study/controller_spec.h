@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/transfer_function.h"
 
@@ -17,6 +18,12 @@ enum class ControllerFamily {
   kSmMras,  ///< "sm-mras": the sliding-mode MRAS (Section 4), sampled only
   kLti,     ///< any proper LTI controller: gain:K, paper:NAME, a TF string, a controller file
 };
+inline constexpr core::NameTable<ControllerFamily, 4> kControllerFamilyNames = {{
+    {ControllerFamily::kPid, "pid"},
+    {ControllerFamily::kStfPid, "stf-pid"},
+    {ControllerFamily::kSmMras, "sm-mras"},
+    {ControllerFamily::kLti, "lti"},
+}};
 std::string_view to_string(ControllerFamily family);
 
 /// A controller as named on the command line or in a scenario — one grammar for analyze,

@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "hevctl/core/format.h"
 #include "hevctl/plant/paper_data.h"
 
 namespace hevctl::study {
@@ -26,12 +27,6 @@ robust::IntervalPolynomial interval_from_rows(const std::vector<std::vector<doub
     hi.push_back(r[1]);
   }
   return robust::IntervalPolynomial(std::move(lo), std::move(hi));
-}
-
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
 }
 
 PaperLambda paper_lambda(const std::string& prefix) {
@@ -99,7 +94,8 @@ KharitonovCase kharitonov_case(int number) {
     if (!c.note.empty()) c.note += " ";
     c.note +=
         "Reproduced as printed. Numerically immaterial here: adding [" +
-        fmt(g.den.lower_coefficient(0)) + ", " + fmt(g.den.upper_coefficient(0)) +
+        core::format_number(g.den.lower_coefficient(0)) + ", " +
+        core::format_number(g.den.upper_coefficient(0)) +
         "] changes the constant by less than its printed digits, and the verdict from eq (61) is "
         "the same (" +
         (c.from_plant_robustly_stable ? "robustly stable" : "not robustly stable") + ").";

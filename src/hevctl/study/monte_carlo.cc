@@ -10,6 +10,7 @@
 
 #include "hevctl/control/pid.h"
 #include "hevctl/control/tuning.h"
+#include "hevctl/core/format.h"
 #include "hevctl/lti/frequency.h"
 #include "hevctl/plant/hev_model.h"
 #include "hevctl/plant/linearize.h"
@@ -192,12 +193,6 @@ NonlinearSample run_nonlinear(const PreparedScenario& scenario, const plant::Par
   return s;
 }
 
-std::string g_text(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-
 constexpr std::uint64_t kGradeStream = 0x67726164;  // "grad"
 
 }  // namespace
@@ -208,14 +203,14 @@ std::string integrator_text(const PreparedScenario& scenario) {
   const sim::IntegratorOptions& o = scenario.loop_options().integrator;
   switch (o.method) {
     case sim::IntegratorMethod::kRk4:
-      return "rk4 step " + g_text(o.rk4.step) + " s";
+      return "rk4 step " + core::format_value(o.rk4.step) + " s";
     case sim::IntegratorMethod::kCvodeBdf:
-      return "cvode rtol " + g_text(o.cvode.rtol);
+      return "cvode rtol " + core::format_value(o.cvode.rtol);
     case sim::IntegratorMethod::kDopri5:
     case sim::IntegratorMethod::kBs32:
       break;
   }
-  return std::string(sim::to_string(o.method)) + " rtol " + g_text(o.erk.rtol);
+  return std::string(sim::to_string(o.method)) + " rtol " + core::format_value(o.erk.rtol);
 }
 }  // namespace
 
@@ -272,9 +267,9 @@ NonlinearMonteCarloResult nonlinear_monte_carlo(const PreparedScenario& scenario
           "parameters and applied unchanged: controller " +
           sc.controller + " in the " + std::string(sim::to_string(scenario.topology())) +
           " loop (" + scenario.loop_description() + ")",
-      "profile " + scenario.profile().name() + ", " + g_text(sc.t_final) + " s" + ", start " +
-          sc.start + ", " + sc.realization + " realization, sample period " +
-          g_text(sc.sample_period) + " s" + ", solver " + integrator_text(scenario),
+      "profile " + scenario.profile().name() + ", " + core::format_value(sc.t_final) + " s" +
+          ", start " + sc.start + ", " + sc.realization + " realization, sample period " +
+          core::format_value(sc.sample_period) + " s" + ", solver " + integrator_text(scenario),
       nonlinear.random_grade_per_sample
           ? "grade: a random grade per sample (the paper's spectrum), seeded from (seed, index)"
           : "grade: " + scenario.grade().description() + " for every sample",

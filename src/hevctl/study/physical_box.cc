@@ -11,15 +11,10 @@
 
 namespace hevctl::study {
 
-std::string_view to_string(LumpedMode mode) {
-  return mode == LumpedMode::kDerived ? "derived" : "printed";
-}
+std::string_view to_string(LumpedMode mode) { return core::name_of(kLumpedModeNames, mode); }
 
 LumpedMode lumped_mode_from_string(std::string_view text) {
-  if (text == "derived") return LumpedMode::kDerived;
-  if (text == "printed") return LumpedMode::kPrinted;
-  throw std::invalid_argument("unknown lumped J/B mode '" + std::string(text) +
-                              "'; expected derived or printed");
+  return core::parse_name(kLumpedModeNames, text, "lumped J/B mode");
 }
 
 namespace {

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/lti/transfer_function.h"
 #include "hevctl/plant/parameters.h"
 #include "hevctl/robust/box_search.h"
@@ -24,8 +25,12 @@ enum class LumpedMode {
   /// (R_a, L_a, K_b, N, K_t, K_sp, J, B, m, gamma, tau_e, b_w, r_tire).
   kPrinted,
 };
+inline constexpr core::NameTable<LumpedMode, 2> kLumpedModeNames = {{
+    {LumpedMode::kDerived, "derived"},
+    {LumpedMode::kPrinted, "printed"},
+}};
 std::string_view to_string(LumpedMode mode);
-/// "derived", "printed"; throws std::invalid_argument quoting the text.
+/// "derived", "printed"; throws std::invalid_argument quoting the text and the names.
 LumpedMode lumped_mode_from_string(std::string_view text);
 
 /// The physical box: the Table 1 intervals of exactly the parameters that enter eq (16) × eq (27)

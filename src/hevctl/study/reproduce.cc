@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "hevctl/core/format.h"
 #include "hevctl/lti/frequency.h"
 #include "hevctl/lti/loop_analysis.h"
 #include "hevctl/lti/reduction.h"
@@ -58,11 +59,8 @@ std::string clean_exponent(std::string s) {
 }
 
 std::string format_g(double x, int significant) {
-  if (std::isnan(x)) return "NaN";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", significant, x);
-  return clean_exponent(buf);
+  if (!std::isfinite(x)) return core::format_number(x);
+  return clean_exponent(core::format_number(x, significant));
 }
 
 std::string join(const std::vector<std::string>& parts) {

@@ -13,6 +13,7 @@
 #include "hevctl/control/fuzzy_pid.h"
 #include "hevctl/control/lti_controller.h"
 #include "hevctl/control/sm_mras.h"
+#include "hevctl/core/format.h"
 #include "hevctl/lti/discretize.h"
 #include "hevctl/plant/parameter_sets.h"
 #include "hevctl/plant/vehicle_model.h"
@@ -21,13 +22,6 @@
 namespace hevctl::study {
 
 namespace {
-
-// A value as the user may have typed it (%g: "1e-06", "nan", "inf"), for messages.
-std::string as_typed(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
 
 double parse_number(std::string_view text, std::string_view what) {
   const std::optional<double> x = finite_number(text);
@@ -40,24 +34,24 @@ double parse_number(std::string_view text, std::string_view what) {
 
 void validate_numbers(const Scenario& s) {
   if (!(s.rtol >= 0.0 && s.rtol < 1.0)) {
-    throw std::invalid_argument("--rtol " + as_typed(s.rtol) +
+    throw std::invalid_argument("--rtol " + core::format_value(s.rtol) +
                                 ": expected 0 < rtol < 1 (or 0: the solver's default)");
   }
   if (!(s.sample_period > 0.0 && s.sample_period <= 0.1)) {
-    throw std::invalid_argument("--sample-period " + as_typed(s.sample_period) +
+    throw std::invalid_argument("--sample-period " + core::format_value(s.sample_period) +
                                 ": expected 0 < h <= 0.1 s");
   }
   if (!(s.t_final > 0.0 && s.t_final <= 1e5)) {
-    throw std::invalid_argument("--t-final " + as_typed(s.t_final) +
+    throw std::invalid_argument("--t-final " + core::format_value(s.t_final) +
                                 ": expected 0 < t_final <= 1e5 s");
   }
   if (!(s.rk4_step >= 0.0 && s.rk4_step <= s.sample_period)) {
-    throw std::invalid_argument("--rk4-step " + as_typed(s.rk4_step) +
+    throw std::invalid_argument("--rk4-step " + core::format_value(s.rk4_step) +
                                 ": expected 0 <= h <= the sample period " +
-                                as_typed(s.sample_period) + " s (0: a quarter of it)");
+                                core::format_value(s.sample_period) + " s (0: a quarter of it)");
   }
   if (!(s.prewarp >= 0.0) || !std::isfinite(s.prewarp)) {
-    throw std::invalid_argument("--prewarp " + as_typed(s.prewarp) +
+    throw std::invalid_argument("--prewarp " + core::format_value(s.prewarp) +
                                 ": expected a finite frequency >= 0 rad/s (0: none)");
   }
 }
@@ -89,14 +83,14 @@ void validate_names(const Scenario& s) {
     throw std::invalid_argument("--discretization '" + s.discretization + "': " + e.what());
   }
   if (s.prewarp > 0.0 && s.discretization != "tustin") {
-    throw std::invalid_argument("--prewarp " + as_typed(s.prewarp) +
+    throw std::invalid_argument("--prewarp " + core::format_value(s.prewarp) +
                                 ": a prewarp frequency needs --discretization tustin, not " +
                                 s.discretization);
   }
   if (s.prewarp > 0.0 && s.prewarp >= std::numbers::pi / s.sample_period) {
-    throw std::invalid_argument("--prewarp " + as_typed(s.prewarp) +
+    throw std::invalid_argument("--prewarp " + core::format_value(s.prewarp) +
                                 ": must lie below the Nyquist frequency pi/h = " +
-                                as_typed(std::numbers::pi / s.sample_period) + " rad/s");
+                                core::format_value(std::numbers::pi / s.sample_period) + " rad/s");
   }
 }
 
@@ -108,12 +102,6 @@ void validate_names(const Scenario& s) {
   message += "' must be ";
   message += expected;
   throw std::invalid_argument(message);
-}
-
-std::string format_gain(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
 }
 
 }  // namespace
@@ -322,7 +310,7 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
       topology_ == sim::LoopTopology::kSingle ? pi_spec.supply_voltage : std::numbers::pi / 2.0;
   const std::string out_text =
       topology_ == sim::LoopTopology::kSingle
-          ? "e_a limited to +-" + format_gain(pi_spec.supply_voltage) + " V (the supply)"
+          ? "e_a limited to +-" + core::format_number(pi_spec.supply_voltage) + " V (the supply)"
           : "theta_ref limited to [0, pi/2]";
   if (topology_ != sim::LoopTopology::kThrottleOnly) {
     switch (spec_.family) {
@@ -420,11 +408,12 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
             {"realization",
              s.realization == "sampled"
                  ? "discretized in state space by " + s.discretization +
-                       (s.prewarp > 0.0 ? " prewarped at " + format_gain(s.prewarp) + " rad/s"
-                                        : std::string()) +
-                       " at h = " + format_gain(s.sample_period) +
+                       (s.prewarp > 0.0
+                            ? " prewarped at " + core::format_number(s.prewarp) + " rad/s"
+                            : std::string()) +
+                       " at h = " + core::format_number(s.sample_period) +
                        " s (balanced realization; discrete dcgain " +
-                       format_gain(discrete.dcgain()(0, 0)) + ")"
+                       core::format_number(discrete.dcgain()(0, 0)) + ")"
                  : "continuous state space, integrated with the plant"}};
         break;
       }

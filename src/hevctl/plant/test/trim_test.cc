@@ -130,7 +130,7 @@ TEST(Trim, AsWrittenMapIsInfeasibleForTheScenario) {
     }
   }
   const TrimResult r = trim(model_with(TableColumn::kNominal, EngineMap::kAsWritten), 20.0, 0.0);
-  EXPECT_EQ(to_string(r.status), "closed-throttle-too-strong");
+  EXPECT_EQ(to_string(r.status), "closed_throttle_too_strong");
   EXPECT_PRED2(contains, r.message,
                "no steady state at V = 20 m/s, grade = 0 deg with theta in [0, pi/2]: the road "
                "needs 309.8 N but the engine map 'as-written' delivers 6400.0 N to 22066.4 N");

@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Every name table of study: each entry round-trips through to_string() (and the parse function
+// where there is one), and an unknown name's error lists every valid name.
+#include <string_view>
+
+#include <gtest/gtest.h>
+
+#include "hevctl/core/test/name_table_checks.h"
+#include "hevctl/study/comparison.h"
+#include "hevctl/study/controller_spec.h"
+#include "hevctl/study/physical_box.h"
+
+namespace hevctl::study {
+namespace {
+
+using core::testing::expect_names_match;
+using core::testing::expect_round_trip;
+
+TEST(StudyNameTables, LumpedMode) {
+  expect_round_trip(
+      kLumpedModeNames, [](LumpedMode v) { return to_string(v); },
+      [](std::string_view s) { return lumped_mode_from_string(s); });
+}
+
+TEST(StudyNameTables, ToStringOnly) {
+  expect_names_match(kComparisonStatusNames, [](ComparisonStatus v) { return to_string(v); });
+  expect_names_match(kControllerFamilyNames, [](ControllerFamily v) { return to_string(v); });
+}
+
+}  // namespace
+}  // namespace hevctl::study
