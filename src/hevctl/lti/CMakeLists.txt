@@ -18,7 +18,7 @@ target_include_directories(hevctl_lti PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hevctl_lti
   PUBLIC hevctl::core Eigen3::Eigen
-  PRIVATE ${HEVCTL_SLICOT_LIBRARY} LAPACK::LAPACK hevctl_warnings)
+  PRIVATE ${HEVCTL_SLICOT_LIBRARY} LAPACK::LAPACK Boost::headers hevctl_warnings)
 
 hevctl_add_test(NAME lti_polynomial_test SOURCES test/polynomial_test.cc LIBS hevctl::lti)
 hevctl_add_test(NAME lti_transfer_function_test SOURCES test/transfer_function_test.cc LIBS hevctl::lti)
@@ -35,4 +35,7 @@ hevctl_add_test(NAME lti_octave_reference_test SOURCES test/octave_reference_tes
 hevctl_add_test(NAME lti_discretize_test SOURCES test/discretize_test.cc
                 LIBS hevctl::lti nlohmann_json::nlohmann_json)
 hevctl_add_test(NAME lti_disk_margin_test SOURCES test/disk_margin_test.cc LIBS hevctl::lti)
+# The internal scalar_search.h (Boost.Math's root and minimum finders) directly.
+hevctl_add_test(NAME lti_scalar_search_test SOURCES test/scalar_search_test.cc
+                LIBS hevctl::lti Boost::headers)
 hevctl_add_test(NAME lti_name_tables_test SOURCES test/name_tables_test.cc LIBS hevctl::lti)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "hevctl/lti/scalar_search.h"
 
@@ -83,22 +84,18 @@ std::vector<double> nonnegative_real_roots(const Polynomial& q) {
   return unique;
 }
 
-// Bisection refinement of a sign change of f on [a, b].
+// Refinement of a sign change of f on [a, b] (fa, fb: f at the ends): TOMS 748 to 1e-14
+// relative.
 template <typename F>
-double refine_root(F f, double a, double b) {
-  double fa = f(a);
-  for (int i = 0; i < 200 && (b - a) > 1e-14 * b; ++i) {
-    const double m = std::sqrt(a * b);  // geometric midpoint: frequencies are log-spaced
-    const double fm = f(m);
-    if (fm == 0.0) return m;
-    if ((fm > 0) == (fa > 0)) {
-      a = m;
-      fa = fm;
-    } else {
-      b = m;
-    }
-  }
-  return std::sqrt(a * b);
+internal::SearchResult refine_root(F f, double a, double fa, double b, double fb) {
+  return internal::find_root(f, a, fa, b, fb, {.absolute = 0.0, .relative = 1e-14});
+}
+
+// Appends "what did not converge: how" to a margins' message, and marks them not ok.
+void add_failure(StabilityMargins& m, const std::string& what, const internal::SearchResult& r) {
+  m.ok = false;
+  if (!m.message.empty()) m.message += "; ";
+  m.message += "the refinement of " + what + " did not converge: " + internal::describe(r);
 }
 
 void merge_frequency(std::vector<double>& list, double w) {
@@ -207,7 +204,7 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
   auto loop_at = [&](double w) { return loop.freqresp(w); };
 
   // Exact candidates from the polynomials, then a dense-grid scan as a safety net
-  // (the union is polished by bisection on the rational function itself).
+  // (the union is polished by TOMS 748 on the rational function itself).
   std::vector<double> phase_cross = nonnegative_real_roots(im_part);
   std::vector<double> gain_cross = nonnegative_real_roots(mag_diff);
   const Eigen::VectorXd grid = default_frequencies(loop, 4000);
@@ -217,6 +214,8 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
   std::vector<std::complex<double>> on_grid(static_cast<std::size_t>(grid.size()));
   for (Eigen::Index k = 0; k < grid.size(); ++k)
     on_grid[static_cast<std::size_t>(k)] = loop_at(grid(k));
+  bool phase_failed = false;  // a crossover refinement did not converge: its margin is unknown
+  bool gain_failed = false;
   for (Eigen::Index k = 0; k + 1 < grid.size(); ++k) {
     const double a = grid(k);
     const double b = grid(k + 1);
@@ -225,12 +224,28 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
     const double ima = la.imag();
     const double imb = lb.imag();
     if ((ima > 0) != (imb > 0) && std::isfinite(ima) && std::isfinite(imb)) {
-      merge_frequency(phase_cross, refine_root(im_of, a, b));
+      const internal::SearchResult r = refine_root(im_of, a, ima, b, imb);
+      if (r.converged()) {
+        merge_frequency(phase_cross, r.x);
+      } else {
+        phase_failed = true;
+        add_failure(
+            m, "a phase crossover in [" + std::to_string(a) + ", " + std::to_string(b) + "] rad/s",
+            r);
+      }
     }
     const double ma = magnitude(la) - 1.0;
     const double mb = magnitude(lb) - 1.0;
     if ((ma > 0) != (mb > 0) && std::isfinite(ma) && std::isfinite(mb)) {
-      merge_frequency(gain_cross, refine_root(mag_of, a, b));
+      const internal::SearchResult r = refine_root(mag_of, a, ma, b, mb);
+      if (r.converged()) {
+        merge_frequency(gain_cross, r.x);
+      } else {
+        gain_failed = true;
+        add_failure(
+            m, "a gain crossover in [" + std::to_string(a) + ", " + std::to_string(b) + "] rad/s",
+            r);
+      }
     }
   }
   std::sort(phase_cross.begin(), phase_cross.end());
@@ -251,6 +266,7 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
     }
   }
   m.gain_margin_db = 20.0 * std::log10(m.gain_margin);
+  if (phase_failed) m.gain_margin = m.gain_margin_db = m.phase_crossover = kNaN;
 
   double best_pm = kInf;
   for (double w : gain_cross) {
@@ -265,8 +281,9 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
       m.gain_crossover = w;
     }
   }
+  if (gain_failed) m.phase_margin_deg = m.gain_crossover = kNaN;
 
-  // Vector margin min |1 + L(jω)| on the grid, refined by golden section.
+  // Vector margin min |1 + L(jω)| on the grid, refined by Brent's method.
   auto dist = [&](double w) { return std::abs(1.0 + loop_at(w)); };
   Eigen::Index kbest = 0;
   double dbest = magnitude(1.0 + on_grid[0]);
@@ -277,17 +294,22 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
       kbest = k;
     }
   }
-  const double wsm = internal::golden_section_max(
+  const internal::SearchResult sm = internal::find_maximum(
       [&](double w) { return -dist(w); }, grid(std::max<Eigen::Index>(kbest - 1, 0)),
-      grid(std::min<Eigen::Index>(kbest + 1, grid.size() - 1)), 1e-13);
-  m.sm_frequency = dist(wsm) <= dist(grid(kbest)) ? wsm : grid(kbest);
-  m.stability_margin = dist(m.sm_frequency);
-  // The infimum may be approached only as w -> inf: |1 + L(inf)|, L(inf) = 0 when strictly proper.
-  const double l_inf =
-      loop.is_strictly_proper() ? 0.0 : loop.num().leading() / loop.den().leading();
-  if (std::abs(1.0 + l_inf) < m.stability_margin) {
-    m.stability_margin = std::abs(1.0 + l_inf);
-    m.sm_frequency = kInf;
+      grid(std::min<Eigen::Index>(kbest + 1, grid.size() - 1)));
+  if (sm.converged()) {
+    m.sm_frequency = -sm.f <= dist(grid(kbest)) ? sm.x : grid(kbest);
+    m.stability_margin = dist(m.sm_frequency);
+    // The infimum may be approached only as w -> inf: |1 + L(inf)|, L(inf) = 0 when strictly
+    // proper.
+    const double l_inf =
+        loop.is_strictly_proper() ? 0.0 : loop.num().leading() / loop.den().leading();
+    if (std::abs(1.0 + l_inf) < m.stability_margin) {
+      m.stability_margin = std::abs(1.0 + l_inf);
+      m.sm_frequency = kInf;
+    }
+  } else {
+    add_failure(m, "the vector margin min |1 + L(jw)|", sm);  // both stay NaN
   }
 
   m.closed_loop_stable = is_hurwitz(loop.den() + loop.num());

@@ -50,6 +50,10 @@ Eigen::MatrixXd singular_values(const StateSpace& g, const Eigen::VectorXd& omeg
 /// - no phase crossover: gain_margin = +inf and phase_crossover = NaN; no gain crossover:
 ///   phase_margin = +inf and gain_crossover = NaN.
 /// - stability_margin: min over ω of |1 + L(jω)| (vector margin) at sm_frequency.
+/// Crossovers found by the grid scan are refined on L itself by TOMS 748 (Boost.Math
+/// toms748_solve, to 1e-14 relative), the vector margin by Brent's method (brent_find_minima,
+/// ω to ~3e-8 relative); when one of them does not converge, ok is false, message says which,
+/// and the margin it refines (gain, phase or vector margin, with its frequency) is NaN.
 struct StabilityMargins {
   double gain_margin = std::numeric_limits<double>::infinity();
   double gain_margin_db = std::numeric_limits<double>::infinity();
@@ -64,6 +68,9 @@ struct StabilityMargins {
   std::vector<double> all_phase_margins_deg;
   /// Closed loop 1/(1+L) internally stable (closed-loop characteristic polynomial Hurwitz).
   bool closed_loop_stable = false;
+  /// False when a refinement did not converge (see above); message then says why.
+  bool ok = true;
+  std::string message;
 };
 StabilityMargins stability_margins(const TransferFunction& loop);
 

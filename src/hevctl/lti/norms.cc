@@ -39,10 +39,11 @@ double sigma_max(const StateSpace& sys, double w) {
 }
 
 // Independent lower bound: σ_max on a log grid spanning two decades beyond the pole
-// magnitudes, with the best grid point refined by golden-section search.
+// magnitudes, with the best grid point refined by Brent's method.
 struct Peak {
   double value = 0.0;
   double frequency = 0.0;
+  internal::SearchResult refinement;  // of the best grid point (converged when none was refined)
 };
 
 Peak grid_peak(const StateSpace& sys, const std::vector<std::complex<double>>& poles) {
@@ -75,14 +76,13 @@ Peak grid_peak(const StateSpace& sys, const std::vector<std::complex<double>>& p
     }
   }
   if (best_index >= 0) {
-    const double w = internal::golden_section_max(
+    best.refinement = internal::find_maximum(
         [&](double x) { return sigma_max(sys, x); },
         grid[static_cast<std::size_t>(std::max(best_index - 1, 0))],
-        grid[static_cast<std::size_t>(std::min(best_index + 1, points - 1))], 1e-14);
-    const double v = sigma_max(sys, w);
-    if (v > best.value) {
-      best.value = v;
-      best.frequency = w;
+        grid[static_cast<std::size_t>(std::min(best_index + 1, points - 1))]);
+    if (best.refinement.converged() && best.refinement.f > best.value) {
+      best.value = best.refinement.f;
+      best.frequency = best.refinement.x;
     }
   }
   return best;
@@ -142,6 +142,16 @@ HinfNorm hinf_norm(const StateSpace& sys, double tol) {
   // scaled (seen on S = 1/(1 + C P) of paper eq 28: 1.0958 instead of 1.0968). Start it from the
   // peak of a dense grid and keep the larger of the two lower bounds.
   const Peak grid = grid_peak(sys, sys.poles());
+  if (!grid.refinement.converged()) {
+    result.ok = false;
+    result.value = std::numeric_limits<double>::quiet_NaN();
+    result.peak_frequency = std::numeric_limits<double>::quiet_NaN();
+    result.message =
+        "the refinement of the grid peak of sigma_max (Brent's method, "
+        "Boost.Math) did not converge: " +
+        internal::describe(grid.refinement);
+    return result;
+  }
   double fpeak[2] = {grid.frequency, 1.0};
   double gpeak[2] = {0.0, 0.0};
   int info = 0;

@@ -14,7 +14,8 @@ struct HinfNorm {
   /// Frequency (rad/s) where the peak is attained; +inf when the peak is at ω → ∞, 0 for a
   /// static gain, NaN for an unstable system (then `message` says so, with ok = true).
   double peak_frequency = 0.0;
-  /// False when SLICOT reported a failure; message then says why.
+  /// False when SLICOT reported a failure, or the refinement of the grid peak did not
+  /// converge (value and peak_frequency are then NaN); message then says why.
   bool ok = true;
   std::string message;
 };
@@ -23,7 +24,8 @@ struct HinfNorm {
 /// (SLICOT AB13DD, relative tolerance tol). The system's own stability is checked
 /// first: an unstable system has infinite H∞ norm (value = +inf, ok = true).
 /// AB13DD is started from the peak of an independent dense log-frequency grid (200 points
-/// per decade over the pole range ± 2 decades, refined by golden section), and the larger of
+/// per decade over the pole range ± 2 decades, refined by Brent's method, Boost.Math's
+/// brent_find_minima, to about 3e-8 relative in ω), and the larger of
 /// the two values is returned: both are attained values of σ_max, so the result is a lower
 /// bound that is exact unless both miss the peak. This guards against AB13DD stopping on a
 /// local maximum for poorly scaled realizations (observed with SLICOT 5.0).

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -19,12 +18,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Root of f on [a, b] where f(a) and f(b) have opposite signs (or one is zero): Brent's method
-// to 1e-13 relative (each evaluation is a matrix exponential, so the count matters).
-double bisect(const std::function<double(double)>& f, double a, double b) {
-  return internal::brent_root(f, a, b, 1e-13 * std::max(1.0, std::abs(b)));
-}
 
 StepInfo all_nan(StepStatus status, std::string message, double final_value) {
   StepInfo info;
@@ -53,6 +46,10 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
         << options.rise_high << "]";
     throw std::invalid_argument(msg.str());
   }
+  if (options.max_iterations < 1) {
+    throw std::invalid_argument("step_info: max_iterations must be >= 1, got " +
+                                std::to_string(options.max_iterations));
+  }
   for (const auto& p : sys.poles()) {
     if (p.real() >= 0.0) {
       std::ostringstream msg;
@@ -74,17 +71,36 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
     const Eigen::MatrixXd e = (sys.a() * t).exp();
     return (sys.c() * e * sys.b())(0, 0) / yf;
   };
+  // The first refinement that did not converge, and what it refined: the result is then
+  // kSolverFailure rather than the unconverged estimate.
+  internal::SearchResult failed;
+  std::string failed_what;
+  auto accept = [&](const internal::SearchResult& r, const char* what) {
+    if (!r.converged() && failed_what.empty()) {
+      failed = r;
+      failed_what = what;
+    }
+    return r.x;
+  };
+  // Root of f on [a, b] where f(a) and f(b) have opposite signs (or one is zero): TOMS 748 to
+  // 1e-13 relative (each evaluation is a matrix exponential, so the count matters).
+  auto root = [&](auto&& f, double a, double b, const char* what) {
+    const internal::RootTolerance tolerance{.absolute = 1e-13 * std::max(1.0, std::abs(b))};
+    return accept(internal::find_root(f, a, b, tolerance, options.max_iterations), what);
+  };
   // The time of the extremum of z in [a, b] (a maximum when `maximum`, else a minimum): the
-  // zero of dz/dt, bracketed by the grid, found by bisection (well conditioned, unlike a search
-  // on the flat top of z itself); golden section when dz/dt does not change sign there.
-  auto extremum_time = [&](double a, double b, bool maximum) {
+  // zero of dz/dt, bracketed by the grid, found by TOMS 748 (well conditioned, unlike a search
+  // on the flat top of z itself); Brent's minimizer when dz/dt does not change sign there.
+  auto extremum_time = [&](double a, double b, bool maximum, const char* what) {
     const double da = dz_of(a);
     const double db = dz_of(b);
     if ((maximum && da >= 0.0 && db <= 0.0) || (!maximum && da <= 0.0 && db >= 0.0)) {
-      return bisect(dz_of, a, b);
+      return root(dz_of, a, b, what);
     }
-    return internal::golden_section_max(
-        [&](double t) { return maximum ? std::abs(z_of(t)) : -z_of(t); }, a, b, 1e-12, 1.0);
+    return accept(
+        internal::find_maximum([&](double t) { return maximum ? std::abs(z_of(t)) : -z_of(t); }, a,
+                               b, options.max_iterations),
+        what);
   };
 
   Horizon h = default_horizon(sys);
@@ -123,7 +139,8 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
     for (Eigen::Index k = 0; k < nt; ++k) {
       if (z(k) >= level) {
         if (k == 0) return r.t(0);
-        return bisect([&](double t) { return z_of(t) - level; }, r.t(k - 1), r.t(k));
+        return root([&](double t) { return z_of(t) - level; }, r.t(k - 1), r.t(k),
+                    "a rise-threshold crossing");
       }
     }
     return kNaN;
@@ -136,8 +153,8 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
   if (last_out < 0) {
     info.settling_time = 0.0;
   } else {
-    info.settling_time = bisect([&](double t) { return std::abs(z_of(t) - 1.0) - thr; },
-                                r.t(last_out), r.t(last_out + 1));
+    info.settling_time = root([&](double t) { return std::abs(z_of(t) - 1.0) - thr; },
+                              r.t(last_out), r.t(last_out + 1), "the settling time");
   }
 
   // Peak of |y| (|z| scaled back).
@@ -147,7 +164,7 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
   double zpeak = std::abs(z(kmax));
   double tpeak = r.t(kmax);
   if (kmax > 0 && kmax < nt - 1) {
-    tpeak = extremum_time(r.t(kmax - 1), r.t(kmax + 1), z(kmax) >= 0.0);
+    tpeak = extremum_time(r.t(kmax - 1), r.t(kmax + 1), z(kmax) >= 0.0, "the peak time");
     zpeak = std::abs(z_of(tpeak));
   }
   // A response that approaches the final value monotonically attains its supremum only as
@@ -167,7 +184,7 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
     if (z(k) < z(kmin)) kmin = k;
   double zmin = z(kmin);
   if (zmin < 0.0 && kmin > 0 && kmin < nt - 1) {
-    const double tm = extremum_time(r.t(kmin - 1), r.t(kmin + 1), false);
+    const double tm = extremum_time(r.t(kmin - 1), r.t(kmin + 1), false, "the undershoot");
     zmin = std::min(zmin, z_of(tm));
   }
   info.undershoot = 100.0 * std::max(0.0, -zmin);
@@ -187,6 +204,12 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
   } else {
     info.settling_min = smax * yf;
     info.settling_max = smin * yf;
+  }
+  if (!failed_what.empty()) {
+    return all_nan(StepStatus::kSolverFailure,
+                   "the refinement of " + failed_what +
+                       " on the exact response did not converge: " + internal::describe(failed),
+                   yf);
   }
   return info;
 }

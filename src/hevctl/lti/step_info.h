@@ -14,17 +14,19 @@ enum class StepStatus {
   kUnstable,        ///< a pole with Re >= 0 (other than a non-excited one): no final value
   kNotSettled,      ///< the response did not enter the settling band within the horizon
   kZeroFinalValue,  ///< dcgain is 0: percentages are undefined
+  kSolverFailure,   ///< a crossing or extremum refinement did not converge; message says which
 };
 
 /// The one name table of StepStatus (snake_case, as every status hevctl writes).
-inline constexpr core::NameTable<StepStatus, 4> kStepStatusNames = {{
+inline constexpr core::NameTable<StepStatus, 5> kStepStatusNames = {{
     {StepStatus::kOk, "ok"},
     {StepStatus::kUnstable, "unstable"},
     {StepStatus::kNotSettled, "not_settled"},
     {StepStatus::kZeroFinalValue, "zero_final_value"},
+    {StepStatus::kSolverFailure, "solver_failure"},
 }};
 
-/// "ok", "unstable", "not_settled", "zero_final_value".
+/// "ok", "unstable", "not_settled", "zero_final_value", "solver_failure".
 constexpr std::string_view to_string(StepStatus status) {
   return core::name_of(kStepStatusNames, status);
 }
@@ -38,9 +40,11 @@ constexpr std::string_view to_string(StepStatus status) {
 ///   for yfinal > 0 (mirror for negative yfinal);
 /// - peak: max |y|, attained at peak_time.
 /// Unlike sample-based stepinfo, every crossing and the peak are refined on the exact
-/// response (step_value) by bisection / golden-section search to ~1e-10 relative, so the
-/// result does not depend on the sampling grid. Non-ok status: all fields NaN except those
-/// still meaningful, message says why.
+/// response (step_value) — crossings by TOMS 748 (Boost.Math toms748_solve) to 1e-13 relative,
+/// an extremum by a root of dy/dt the same way, or by Brent's method (brent_find_minima, to
+/// ~3e-8 relative in t) where dy/dt does not change sign — so the result does not depend on
+/// the sampling grid. Non-ok status: all fields NaN except those still meaningful, message
+/// says why.
 struct StepInfo {
   double rise_time = 0.0;
   double settling_time = 0.0;
@@ -62,6 +66,9 @@ struct StepInfoOptions {
   double rise_high = 0.9;
   /// Horizon; <= 0 uses default_horizon (extended until the response settles).
   double tfinal = 0.0;
+  /// Evaluations each refinement may make (>= 1); one that does not converge within them
+  /// gives StepStatus::kSolverFailure. Each evaluation is a matrix exponential.
+  int max_iterations = 100;
 };
 
 StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options = {});

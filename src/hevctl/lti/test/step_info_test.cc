@@ -124,5 +124,23 @@ TEST(StepInfo, RejectsBadThresholds) {
                std::invalid_argument);
 }
 
+TEST(StepInfo, UnconvergedRefinementIsASolverFailure) {
+  // One evaluation per refinement cannot locate RM-1's 10 % crossing to 1e-13: the status says
+  // so, instead of times from an unconverged estimate.
+  StepInfoOptions o;
+  o.max_iterations = 1;
+  const StepInfo i = step_info(TransferFunction(Polynomial{4.0}, Polynomial{1.0, 2.8, 4.0}), o);
+  EXPECT_EQ(i.status, StepStatus::kSolverFailure);
+  EXPECT_EQ(to_string(i.status), "solver_failure");
+  EXPECT_NE(i.message.find("rise-threshold crossing"), std::string::npos) << i.message;
+  EXPECT_NE(i.message.find("max_iterations after 1 evaluations"), std::string::npos) << i.message;
+  EXPECT_TRUE(std::isnan(i.rise_time));
+  EXPECT_TRUE(std::isnan(i.peak_time));
+  EXPECT_DOUBLE_EQ(i.final_value, 1.0);  // still meaningful
+  o.max_iterations = 0;
+  EXPECT_THROW(step_info(TransferFunction(Polynomial{1.0}, Polynomial{1.0, 1.0}), o),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace hevctl::lti
