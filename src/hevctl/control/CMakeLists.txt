@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Control laws: PI/PID, the self-tuning fuzzy PID (fuzzylite, behind one adapter, linked
-# privately: no public header includes a fuzzylite header), the sliding-mode MRAS, tuning.
+# privately: no public header includes a fuzzylite header), the sliding-mode MRAS, tuning
+# (Boost.Math's TOMS 748 through lti/scalar_search.h, also private).
 # Every .cc here is part of the library; every test/<unit>_test.cc is the test control_<unit>_test.
 file(GLOB HEVCTL_CONTROL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(hevctl_control ${HEVCTL_CONTROL_SOURCES})
@@ -11,7 +12,7 @@ target_include_directories(hevctl_control PUBLIC
 # data/paper.toml; DESIGN.md's layering has control above plant.
 target_link_libraries(hevctl_control
   PUBLIC hevctl::lti hevctl::plant
-  PRIVATE PkgConfig::fuzzylite hevctl_warnings)
+  PRIVATE PkgConfig::fuzzylite Boost::headers hevctl_warnings)
 # The fuzzy rule bases shipped in data/fuzzy/ (their build-tree location; tests and the CLI
 # may also read them through HEVCTL_SOURCE_DIR).
 target_compile_definitions(hevctl_control PRIVATE

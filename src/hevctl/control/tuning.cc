@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "hevctl/lti/polynomial.h"
+#include "hevctl/lti/scalar_search.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
 
@@ -66,6 +67,10 @@ void validate_spec(const PiTuningSpec& s) {
         "PiTuningSpec: crossover_frequency = " + format_value(s.crossover_frequency) +
         " rad/s; the crossover rule needs a finite value > 0");
   }
+  if (s.max_iterations < 1) {
+    throw std::invalid_argument(
+        "PiTuningSpec: max_iterations = " + std::to_string(s.max_iterations) + "; it must be >= 1");
+  }
   if (s.rule == PiTuningRule::kLambda && !std::isnan(s.crossover_frequency)) {
     throw std::invalid_argument(
         "PiTuningSpec: crossover_frequency = " + format_value(s.crossover_frequency) +
@@ -75,27 +80,27 @@ void validate_spec(const PiTuningSpec& s) {
 }
 
 // The lowest ω > 0 with f(ω) = 0, f(0+) > 0: a logarithmic scan for the first sign change,
-// then bisection to machine precision. NaN when f stays positive on [lo, hi].
+// then TOMS 748 to machine precision (4e-16 relative). kNoSignChange (x NaN) when f stays
+// positive on [lo, hi].
 template <typename F>
-double first_root(const F& f, double lo, double hi) {
+lti::internal::SearchResult first_root(const F& f, double lo, double hi, int max_iterations) {
   const int n = 2000;
   const double ratio = std::pow(hi / lo, 1.0 / n);
   double a = lo;
-  if (!(f(a) > 0.0)) return kNaN;
+  double fa = f(a);
+  const lti::internal::SearchResult none{kNaN, kNaN, 0, lti::internal::SearchStatus::kNoSignChange};
+  if (!(fa > 0.0)) return none;
   for (int i = 1; i <= n; ++i) {
     const double b = lo * std::pow(ratio, i);
-    if (f(b) <= 0.0) {
-      double left = a;
-      double right = b;
-      for (int k = 0; k < 200 && right - left > 4e-16 * right; ++k) {
-        const double mid = 0.5 * (left + right);
-        (f(mid) > 0.0 ? left : right) = mid;
-      }
-      return 0.5 * (left + right);
+    const double fb = f(b);
+    if (fb <= 0.0) {
+      return lti::internal::find_root(f, a, fa, b, fb, {.absolute = 0.0, .relative = 4e-16},
+                                      max_iterations);
     }
     a = b;
+    fa = fb;
   }
-  return kNaN;
+  return none;
 }
 
 }  // namespace
@@ -180,7 +185,15 @@ PiTuning tune_pi(const lti::TransferFunction& plant, const PiTuningSpec& spec) {
     double hi = lo;
     for (const auto& r : poles) lo = std::min(lo, std::abs(r)), hi = std::max(hi, std::abs(r));
     for (const auto& r : zeros) lo = std::min(lo, std::abs(r)), hi = std::max(hi, std::abs(r));
-    wc = first_root(f, 1e-4 * lo, 1e4 * hi);
+    const lti::internal::SearchResult crossover =
+        first_root(f, 1e-4 * lo, 1e4 * hi, spec.max_iterations);
+    if (crossover.status != lti::internal::SearchStatus::kNoSignChange && !crossover.converged()) {
+      return failure(t, TuningStatus::kNumericalFailure,
+                     "the search for the crossover where the phase of L = PI x G with Ti = " +
+                         format_value(ti) +
+                         " s is -180 + PM did not converge: " + lti::internal::describe(crossover));
+    }
+    wc = crossover.x;
     if (std::isnan(wc)) {
       return failure(t, TuningStatus::kInfeasible,
                      "the phase of L = PI x G with Ti = " + format_value(ti) +
@@ -217,7 +230,15 @@ PiTuning tune_pi(const lti::TransferFunction& plant, const PiTuningSpec& spec) {
   t.closed_loop = lti::feedback(t.loop);
   t.closed_loop_poles = t.closed_loop.poles();
   t.margins = lti::stability_margins(t.loop);
-  t.step = lti::step_info(t.closed_loop);
+  t.step = lti::step_info(t.closed_loop, {.max_iterations = spec.max_iterations});
+  if (!t.margins.ok) {
+    return failure(t, TuningStatus::kNumericalFailure,
+                   "the margins of the tuned loop: " + t.margins.message);
+  }
+  if (t.step.status == lti::StepStatus::kSolverFailure) {
+    return failure(t, TuningStatus::kNumericalFailure,
+                   "the step response of the tuned loop: " + t.step.message);
+  }
   if (!t.margins.closed_loop_stable) {
     return failure(t, TuningStatus::kInfeasible,
                    "the tuned loop is not closed-loop stable (Kp = " + format_value(kp) +

@@ -71,6 +71,10 @@ struct PiTuningSpec {
   /// h, s, of the sampled PI; > 0. The design is continuous; the ZOH costs about ωc h/2 rad of
   /// phase, reported as PiTuning::sampling_phase_loss_deg.
   double sample_period = kDefaultSamplePeriod;
+  /// Evaluations the lambda rule's crossover search (TOMS 748) may make, also passed to the
+  /// certificate's step_info; >= 1. A search that does not converge within them gives
+  /// TuningStatus::kNumericalFailure.
+  int max_iterations = 100;
 };
 
 enum class TuningStatus {
@@ -78,6 +82,8 @@ enum class TuningStatus {
   kUnsupportedPlant,  ///< not stable, not minimum phase, G(0) <= 0, or (lambda) slowest pole
                       ///< complex
   kInfeasible,        ///< no PI meets the spec on this plant; message says why
+  kNumericalFailure,  ///< a root search (the crossover, or one inside the margins or step
+                      ///< certificates) did not converge; message says which
 };
 
 /// The tuned PI and its certificates, all computed on the continuous loop with hevctl::lti.
@@ -106,8 +112,9 @@ struct PiTuning {
 };
 
 /// PI tuning on a SISO plant G by the rule of spec (see PiTuningRule). The crossover of the
-/// lambda rule is the lowest ω > 0 with ∠L(jω) = −180° + PM, found by bracketing and bisection
-/// on the exact, unwrapped phase ∠G(jω) = Σ arg(jω − z_i) − Σ arg(jω − p_i) (Franklin, Powell &
+/// lambda rule is the lowest ω > 0 with ∠L(jω) = −180° + PM, found by a logarithmic scan for the
+/// first sign change and TOMS 748 (Boost.Math toms748_solve, to 4e-16 relative) on the exact,
+/// unwrapped phase ∠G(jω) = Σ arg(jω − z_i) − Σ arg(jω − p_i) (Franklin, Powell &
 /// Emami-Naeini, "Feedback Control of Dynamic Systems", frequency-response design for a phase
 /// margin). Throws std::invalid_argument for a bad spec (quoting the value); plant properties that
 /// defeat the rule come back as a status.

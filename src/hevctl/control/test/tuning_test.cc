@@ -290,5 +290,32 @@ TEST(TunePi, BadSpecificationsThrowQuotingTheValue) {
   EXPECT_THROW(parse_pi_tuning_rule("simc"), std::invalid_argument);
 }
 
+TEST(TunePi, UnconvergedSearchesAreNumericalFailures) {
+  // One evaluation cannot take TOMS 748 from the scan's bracket to the crossover at machine
+  // precision: the lambda rule reports it rather than tune on the unconverged estimate.
+  PiTuningSpec spec;
+  spec.max_iterations = 1;
+  const PiTuning lambda = tune_pi(plant::paper_transfer_function("G_ETCS"), spec);
+  EXPECT_EQ(lambda.status, TuningStatus::kNumericalFailure);
+  EXPECT_TRUE(std::isnan(lambda.gains.kp));
+  EXPECT_NE(lambda.message.find("crossover"), std::string::npos) << lambda.message;
+  EXPECT_NE(lambda.message.find("did not converge: max_iterations after 1 evaluations"),
+            std::string::npos)
+      << lambda.message;
+  EXPECT_THROW(pi_parameters(lambda), std::invalid_argument);
+  // The crossover rule needs no search; the cap then reaches the certificate's step_info,
+  // whose solver failure becomes the tuning's.
+  spec.rule = PiTuningRule::kCrossover;
+  spec.crossover_frequency = 8.0;
+  spec.phase_margin_deg = 60.0;
+  const PiTuning crossover = tune_pi(plant::paper_transfer_function("G_ETCS"), spec);
+  EXPECT_EQ(crossover.status, TuningStatus::kNumericalFailure);
+  EXPECT_NE(crossover.message.find("the step response of the tuned loop"), std::string::npos)
+      << crossover.message;
+  EXPECT_EQ(crossover.step.status, lti::StepStatus::kSolverFailure);
+  spec.max_iterations = 0;
+  EXPECT_THROW(tune_pi(plant::paper_transfer_function("G_ETCS"), spec), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace hevctl::control
