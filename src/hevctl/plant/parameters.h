@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "hevctl/core/name_table.h"
+
 namespace hevctl::plant {
 
 /// A closed interval [lo, hi] of reals.
@@ -83,6 +85,15 @@ struct Parameters {
 
 /// The columns of Table 1.
 enum class TableColumn { kLower, kNominal, kUpper };
+inline constexpr core::NameTable<TableColumn, 3> kTableColumnNames = {{
+    {TableColumn::kLower, "lower"},
+    {TableColumn::kNominal, "nominal"},
+    {TableColumn::kUpper, "upper"},
+}};
+/// "lower", "nominal", "upper" (as parameters_from_spec() reads them).
+constexpr std::string_view to_string(TableColumn column) {
+  return core::name_of(kTableColumnNames, column);
+}
 
 /// The Table 1 "Value" column.
 Parameters nominal_parameters();

@@ -35,18 +35,6 @@ std::string agreement(double paper, double exact, double textbook) {
   return "neither";
 }
 
-const char* column_name(plant::TableColumn c) {
-  switch (c) {
-    case plant::TableColumn::kLower:
-      return "lower";
-    case plant::TableColumn::kNominal:
-      return "nominal";
-    case plant::TableColumn::kUpper:
-      return "upper";
-  }
-  return "?";
-}
-
 constexpr plant::TableColumn kColumns[] = {plant::TableColumn::kLower, plant::TableColumn::kNominal,
                                            plant::TableColumn::kUpper};
 constexpr const char* kModels[] = {"rm1", "rm2"};
@@ -192,7 +180,7 @@ std::vector<Table6Row> table6_sm_mras(const MrasScenario& scenario,
     if (configure != nullptr) configure(options);
     const std::string key = std::string("table6.") + (std::string(name) == "rm1" ? "RM1" : "RM2");
     for (plant::TableColumn column : kColumns) {
-      const std::string col = column_name(column);
+      const std::string col = std::string(plant::to_string(column));
       const MrasRun run = run_sm_mras(plant::table1_parameters(column), options, scenario);
       Table6Row row;
       row.model = name;
@@ -217,7 +205,7 @@ std::vector<MrasFigureRun> fig11_12_sm_mras(const MrasScenario& scenario) {
     const control::SmMrasOptions options =
         control::paper_sm_mras_options(name, scenario.loop.sample_period);
     for (plant::TableColumn column : kColumns) {
-      runs.push_back({name, column_name(column),
+      runs.push_back({name, std::string(plant::to_string(column)),
                       run_sm_mras(plant::table1_parameters(column), options, scenario)});
     }
   }
@@ -231,7 +219,7 @@ std::vector<MrasFigureRun> sm_mras_column_runs(const MrasScenario& scenario, uns
     const std::size_t column = k % 3;
     const control::SmMrasOptions options =
         control::paper_sm_mras_options(model, scenario.loop.sample_period);
-    runs[k] = {model, column_name(kColumns[column]),
+    runs[k] = {model, std::string(plant::to_string(kColumns[column])),
                run_sm_mras(plant::table1_parameters(kColumns[column]), options, scenario)};
   });
   return runs;

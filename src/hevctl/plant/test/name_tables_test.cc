@@ -7,6 +7,8 @@
 
 #include "hevctl/core/test/name_table_checks.h"
 #include "hevctl/plant/linearize.h"
+#include "hevctl/plant/parameter_sets.h"
+#include "hevctl/plant/parameters.h"
 #include "hevctl/plant/throttle_model.h"
 #include "hevctl/plant/trim.h"
 #include "hevctl/plant/vehicle_model.h"
@@ -50,6 +52,13 @@ TEST(PlantNameTables, LinearizationMethod) {
       kLinearizationMethodNames, [](LinearizationMethod v) { return to_string(v); },
       [](std::string_view s) { return linearization_method_from_string(s); });
   EXPECT_EQ(linearization_method_names(), core::names_of(kLinearizationMethodNames));
+}
+
+TEST(PlantNameTables, TableColumnNamesAreTheParameterSpecs) {
+  expect_names_match(kTableColumnNames, [](TableColumn v) { return to_string(v); });
+  for (const auto& [column, name] : kTableColumnNames) {
+    EXPECT_EQ(parameters_from_spec(name).K_t, table1_parameters(column).K_t) << name;
+  }
 }
 
 TEST(PlantNameTables, TrimStatusIsSnakeCase) {
