@@ -54,11 +54,11 @@ if(HEVCTL_BUILD_TESTS)
   # clang++. -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON builds without it (then each test must
   # still include what it uses, which the tests do: the PCH only adds, never replaces, them).
   add_library(hevctl_test_pch OBJECT "${PROJECT_SOURCE_DIR}/cmake/test_pch.cc")
-  target_link_libraries(hevctl_test_pch PRIVATE GTest::gtest Eigen3::Eigen
+  target_link_libraries(hevctl_test_pch PRIVATE GTest::gmock GTest::gtest Eigen3::Eigen
                         nlohmann_json::nlohmann_json hevctl_warnings)
   target_compile_options(hevctl_test_pch PRIVATE ${HEVCTL_TEST_OPTIMIZATION})
   target_precompile_headers(hevctl_test_pch PRIVATE
-    <gtest/gtest.h> <Eigen/Dense> <nlohmann/json.hpp>
+    <gmock/gmock.h> <gtest/gtest.h> <Eigen/Dense> <nlohmann/json.hpp>
     <algorithm> <cmath> <complex> <limits> <sstream> <stdexcept> <string> <vector>)
 endif()
 
@@ -71,7 +71,8 @@ function(hevctl_add_test)
     return()
   endif()
   add_executable(${T_NAME} ${T_SOURCES})
-  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest_main hevctl_warnings)
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} hevctl_test_support GTest::gtest_main
+                        hevctl_warnings)
   # The same options as hevctl_test_pch: a PCH is only valid for the flags it was built with.
   target_compile_options(${T_NAME} PRIVATE ${HEVCTL_TEST_OPTIMIZATION})
   target_precompile_headers(${T_NAME} REUSE_FROM hevctl_test_pch)
@@ -84,6 +85,11 @@ function(hevctl_add_test)
   endif()
 endfunction()
 
+# What the tests share (source-tree paths, the reference-JSON loader, golden text, test names,
+# gmock), linked into every test by hevctl_add_test.
+if(HEVCTL_BUILD_TESTS)
+  add_subdirectory(src/hevctl/test_support)
+endif()
 add_subdirectory(src/hevctl/core)
 add_subdirectory(src/hevctl/lti)
 add_subdirectory(src/hevctl/robust)
@@ -127,6 +133,7 @@ install(TARGETS ${hevctl_exported_libraries} hevctl_warnings hevctl
 install(DIRECTORY src/hevctl/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hevctl
   FILES_MATCHING PATTERN "*.h"
   PATTERN "test" EXCLUDE
+  PATTERN "test_support" EXCLUDE
   PATTERN "cli" EXCLUDE
   PATTERN "slicot.h" EXCLUDE
   PATTERN "scalar_search.h" EXCLUDE)

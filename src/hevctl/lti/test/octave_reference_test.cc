@@ -5,8 +5,6 @@
 // tolerances below are 1e-7 relative, far inside the 4 significant digits the issue asks for.
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <string>
 
@@ -14,6 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "hevctl/lti/loop_analysis.h"
+#include "hevctl/test_support/source_tree.h"
+#include "hevctl/test_support/test_name.h"
 
 namespace hevctl::lti {
 namespace {
@@ -21,15 +21,7 @@ namespace {
 using nlohmann::json;
 
 const json& reference() {
-  static const json kData = [] {
-    const char* dir = std::getenv("HEVCTL_SOURCE_DIR");
-    const std::string path =
-        std::string(dir ? dir : ".") + "/tools/reference/analyze_reference.json";
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("cannot open " + path);
-    return json::parse(in);
-  }();
-  return kData;
+  return test_support::reference_json("tools/reference/analyze_reference.json");
 }
 
 double value(const json& j) {
@@ -111,7 +103,12 @@ TEST_P(OctaveLoop, MatchesOctave) {
   expect_close(a.step.peak_time, value(s.at("peak_time")), 1e-6, "peak time");
 }
 
-INSTANTIATE_TEST_SUITE_P(AnalyzeReference, OctaveLoop, ::testing::Range(0, 14));
+// Each case is named after its loop in the file: .../OctaveLoop.MatchesOctave/G_N_1e_4.
+INSTANTIATE_TEST_SUITE_P(AnalyzeReference, OctaveLoop, ::testing::Range(0, 14),
+                         [](const ::testing::TestParamInfo<int>& p) {
+                           return test_support::test_name(
+                               reference().at("loops").at(p.param).at("name").get<std::string>());
+                         });
 
 TEST(OctaveReference, CoversEveryLoopInTheFile) { EXPECT_EQ(reference().at("loops").size(), 14u); }
 

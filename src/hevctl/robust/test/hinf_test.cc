@@ -3,8 +3,6 @@
 
 #include <cmath>
 #include <complex>
-#include <cstdlib>
-#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -12,6 +10,7 @@
 
 #include "hevctl/lti/norms.h"
 #include "hevctl/lti/state_space.h"
+#include "hevctl/test_support/source_tree.h"
 
 namespace hevctl::robust {
 namespace {
@@ -34,10 +33,8 @@ TransferFunction paper_controller() {
       "(s^7 + 824.4s^6 + 1.15e5s^5 + 5.16e6s^4 + 1.12e8s^3 + 1.23e9s^2 + 1.13e9s + 1.13e7)");
 }
 
-nlohmann::json octave_reference() {
-  const char* dir = std::getenv("HEVCTL_SOURCE_DIR");
-  std::ifstream in(std::string(dir ? dir : ".") + "/tools/reference/hinf_reference.json");
-  return nlohmann::json::parse(in);
+const nlohmann::json& octave_reference() {
+  return test_support::reference_json("tools/reference/hinf_reference.json");
 }
 
 double grid_peak(const lti::StateSpace& sys, double w_lo, double w_hi, int points) {
@@ -116,7 +113,7 @@ TEST(Mixsyn, GammaIsCertifiedAndNearOptimal) {
   const AugmentedPlant aug = augw(paper_plant(), paper_weights());
   EXPECT_FALSE(hinf_at_gamma(aug.p, 1, 1, r.gamma * (1.0 - 2.0 * options.tol)).feasible);
   // Octave's mixsyn (tools/reference/hinf_reference.m) stops at a suboptimal γ above ours.
-  const nlohmann::json ref = octave_reference();
+  const nlohmann::json& ref = octave_reference();
   const double octave_gamma = ref.at("mixsyn_gamma").get<double>();
   EXPECT_LE(r.gamma, octave_gamma);
   EXPECT_NEAR(r.gamma, octave_gamma, 0.005 * octave_gamma);
@@ -157,7 +154,7 @@ TEST(Mixsyn, PapersControllerMissesItsClaimedBound) {
   // tools/reference/hinf_reference.json), above the 1/ϑ = 1.306 the paper's ϑ implies.
   const AugmentedPlant aug = augw(paper_plant(), paper_weights());
   const HinfCertificate c = certify(aug.p, lti::ss(paper_controller()), 1, 1, aug.nz);
-  const nlohmann::json ref = octave_reference();
+  const nlohmann::json& ref = octave_reference();
   EXPECT_TRUE(c.closed_loop_stable);
   EXPECT_NEAR(c.closed_loop_norm, ref.at("eq56_closed_loop_norm").get<double>(), 1e-4);
   EXPECT_NEAR(c.channel_norms[0], ref.at("eq56_channel_norms")[0].get<double>(), 1e-4);

@@ -10,9 +10,6 @@
 // clamping, stops).
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
-#include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -23,6 +20,7 @@
 #include "hevctl/plant/hev_model.h"
 #include "hevctl/plant/trim.h"
 #include "hevctl/sim/closed_loop.h"
+#include "hevctl/test_support/source_tree.h"
 
 namespace hevctl::sim {
 namespace {
@@ -30,15 +28,7 @@ namespace {
 using nlohmann::json;
 
 const json& reference() {
-  static const json kData = [] {
-    const char* dir = std::getenv("HEVCTL_SOURCE_DIR");
-    const std::string path =
-        std::string(dir ? dir : ".") + "/tools/reference/scipy_closed_loop.json";
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("cannot open " + path);
-    return json::parse(in);
-  }();
-  return kData;
+  return test_support::reference_json("tools/reference/scipy_closed_loop.json");
 }
 
 // The scenario of the script, wired as bench/closed_loop_bench.cc wires it (continuous = true).

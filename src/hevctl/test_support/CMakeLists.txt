@@ -1,0 +1,17 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# hevctl_test_support: what the tests of every module share (cf. Drake's
+# systems/analysis/test_utilities): the source-tree paths and the reference-JSON loader, the
+# golden-text comparison of the CLI tests, readable parameterized-test names, and GoogleMock
+# for its matchers (HasSubstr, ThrowsMessage). hevctl_add_test links it into every test; it is
+# neither installed nor exported.
+add_library(hevctl_test_support STATIC source_tree.cc golden.cc test_name.cc)
+target_include_directories(hevctl_test_support PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(hevctl_test_support
+  PUBLIC GTest::gmock GTest::gtest nlohmann_json::nlohmann_json
+  PRIVATE hevctl_warnings)
+# The fallback of source_dir() when HEVCTL_SOURCE_DIR is unset (a test binary run by hand).
+target_compile_definitions(hevctl_test_support PRIVATE
+  HEVCTL_TEST_SUPPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(hevctl_test_support PRIVATE ${HEVCTL_TEST_OPTIMIZATION})
+
+hevctl_add_test(NAME test_support_test SOURCES test/test_support_test.cc)

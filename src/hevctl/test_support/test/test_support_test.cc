@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The test-support library itself: the loader's failure messages name the file, golden text
+// compares numbers to the stated digits and nothing else loosely, masks and test names.
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "hevctl/test_support/golden.h"
+#include "hevctl/test_support/source_tree.h"
+#include "hevctl/test_support/test_name.h"
+
+namespace hevctl::test_support {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+TEST(SourceTree, LoadsAReferenceFileOnceAndKeepsIt) {
+  const nlohmann::json& a = reference_json("tools/reference/hinf_reference.json");
+  EXPECT_TRUE(a.is_object());
+  EXPECT_EQ(&a, &reference_json("tools/reference/hinf_reference.json"));
+  EXPECT_TRUE(std::filesystem::exists(source_path("data/paper.toml")));
+}
+
+TEST(SourceTree, MissingFileIsNamed) {
+  EXPECT_THAT([] { (void)load_json("tools/reference/no_such_file.json"); },
+              ThrowsMessage<std::runtime_error>(
+                  AllOf(HasSubstr("cannot open"), HasSubstr("tools/reference/no_such_file.json"))));
+}
+
+TEST(SourceTree, MalformedFileIsNamedWithTheParserPosition) {
+  // A file of the source tree that is not JSON: the TOML of the paper's data.
+  EXPECT_THAT([] { (void)load_json("data/paper.toml"); },
+              ThrowsMessage<std::runtime_error>(
+                  AllOf(HasSubstr("data/paper.toml is not valid JSON"), HasSubstr("byte"))));
+}
+
+TEST(TestName, KeepsAlphanumericsAndJoinsTheRestWithOneUnderscore) {
+  EXPECT_EQ(test_name("kharitonov --case paper:4"), "kharitonov_case_paper_4");
+  EXPECT_EQ(test_name("G_N*6.82e-5"), "G_N_6_82e_5");
+  EXPECT_EQ(test_name("  --rtol 1e-6 "), "rtol_1e_6");
+  EXPECT_EQ(test_name("textbook 1/(s(s+1))"), "textbook_1_s_s_1");
+  EXPECT_EQ(test_name("--"), "empty");
+}
+
+TEST(MaskLines, ReplacesOnlyLinesWithThePrefix) {
+  EXPECT_EQ(mask_lines("a 1\ntiming      synthesis 27.7 ms\n  timing 3 s\nb timing\n", "timing"),
+            "a 1\ntiming <masked>\n  timing <masked>\nb timing\n");
+}
+
+class GoldenText : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // matches_golden_text resolves its path under source_dir(): point that at a scratch
+    // directory for this test only.
+    dir_ = std::filesystem::temp_directory_path() / ("hevctl_golden_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+    const char* old = std::getenv("HEVCTL_SOURCE_DIR");
+    old_ = old != nullptr ? old : "";
+    had_old_ = old != nullptr;
+    ::setenv("HEVCTL_SOURCE_DIR", dir_.c_str(), 1);
+    std::ofstream(dir_ / "g.txt") << "gamma = 1.30612 at iteration 7\nK = 4.4698e+01 (order 8)\n";
+  }
+  void TearDown() override {
+    if (had_old_) {
+      ::setenv("HEVCTL_SOURCE_DIR", old_.c_str(), 1);
+    } else {
+      ::unsetenv("HEVCTL_SOURCE_DIR");
+    }
+    std::filesystem::remove_all(dir_);
+  }
+  std::filesystem::path dir_;
+  std::string old_;
+  bool had_old_ = false;
+};
+
+TEST_F(GoldenText, NumbersToTheStatedDigitsTextExactly) {
+  const std::string same = "gamma = 1.30612 at iteration 7\nK = 4.4698e+01 (order 8)\n";
+  EXPECT_TRUE(matches_golden_text(same, "g.txt"));
+  // The 6th significant digit moves by one: equal to 6 digits, not as text.
+  const std::string last_digit = "gamma = 1.30613 at iteration 7\nK = 44.698 (order 8)\n";
+  EXPECT_FALSE(matches_golden_text(last_digit, "g.txt"));
+  EXPECT_TRUE(matches_golden_text(last_digit, "g.txt", {.digits = 6}));
+  // The 5th does not pass at 6 digits.
+  EXPECT_FALSE(matches_golden_text("gamma = 1.30622 at iteration 7\nK = 44.698 (order 8)\n",
+                                   "g.txt", {.digits = 6}));
+  // Integers count as numbers, words do not.
+  EXPECT_FALSE(matches_golden_text("gamma = 1.30612 at iteration 8\nK = 44.698 (order 8)\n",
+                                   "g.txt", {.digits = 6}));
+  EXPECT_FALSE(matches_golden_text("gamma = 1.30612 at step 7\nK = 44.698 (order 8)\n", "g.txt",
+                                   {.digits = 6}));
+  // A missing or an extra line fails.
+  EXPECT_FALSE(matches_golden_text("gamma = 1.30612 at iteration 7\n", "g.txt"));
+  EXPECT_FALSE(matches_golden_text(same + "more\n", "g.txt"));
+}
+
+TEST_F(GoldenText, FailureNamesTheFileTheLineAndTheRemedy) {
+  const ::testing::AssertionResult r = matches_golden_text("gamma = 2\nK = 1\n", "g.txt");
+  ASSERT_FALSE(r);
+  EXPECT_THAT(r.message(),
+              AllOf(HasSubstr("g.txt:1 differs"), HasSubstr("golden: gamma = 1.30612"),
+                    HasSubstr("actual: gamma = 2"), HasSubstr("HEVCTL_UPDATE_GOLDEN=1")));
+  const ::testing::AssertionResult missing = matches_golden_text("x\n", "none.txt");
+  EXPECT_FALSE(missing);
+  EXPECT_THAT(missing.message(), HasSubstr("no golden file"));
+}
+
+TEST_F(GoldenText, UpdateWritesTheFile) {
+  ::setenv("HEVCTL_UPDATE_GOLDEN", "1", 1);
+  const bool wrote = static_cast<bool>(matches_golden_text("new text 1\n", "g.txt"));
+  ::unsetenv("HEVCTL_UPDATE_GOLDEN");
+  EXPECT_TRUE(wrote);
+  EXPECT_TRUE(matches_golden_text("new text 1\n", "g.txt"));
+}
+
+}  // namespace
+}  // namespace hevctl::test_support
