@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "hevctl/control/fuzzy_pid.h"
@@ -17,6 +18,9 @@
 
 namespace hevctl::control {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 const std::array<const char*, 5> kInputTerms = {"NB", "NS", "ZE", "PS", "PB"};
 
@@ -183,13 +187,12 @@ TEST(FuzzyEngine, FuzzyliteErrorsBecomeOurs) {
                    "Engine: x\nInputVariable: a\n  range: 0 1\n  term: q Bogus 1 2\n",
                    FuzzyFormat::kFll, "bogus.fll"),
                FuzzyRuleBaseError);
-  try {
-    FuzzyInferenceSystem::from_text("Engine: x\nInputVariable: a\n  term: q Bogus 1 2\n",
-                                    FuzzyFormat::kFll, "bogus.fll");
-    FAIL();
-  } catch (const std::invalid_argument& e) {  // FuzzyRuleBaseError is an invalid_argument
-    EXPECT_NE(std::string(e.what()).find("bogus.fll"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT(
+      [] {
+        FuzzyInferenceSystem::from_text("Engine: x\nInputVariable: a\n  term: q Bogus 1 2\n",
+                                        FuzzyFormat::kFll, "bogus.fll");
+      },
+      ThrowsMessage<FuzzyRuleBaseError>(HasSubstr("bogus.fll")));
   // No rules.
   EXPECT_THROW(FuzzyInferenceSystem::from_text("Engine: x\n", FuzzyFormat::kFll, "empty"),
                FuzzyRuleBaseError);

@@ -14,12 +14,17 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "hevctl/control/controller.h"
 
 // Counts heap allocations, to check that update() allocates nothing.
 namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 std::atomic<long> g_allocations{0};
 }  // namespace
 
@@ -41,10 +46,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 PidParameters params(double kp, double ki, double kd) {
   PidParameters p;
@@ -385,20 +386,18 @@ TEST(Pid, ResetAndUpdateRejectBadValues) {
   p.u_min = -12.0;
   p.u_max = 12.0;
   PidController c(p);
-  try {
-    c.reset({0.0, 0.0, 0.0, 20.0});
-    FAIL() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_TRUE(contains(e.what(), "20 outside the limits [-12, 12]")) << e.what();
-  }
+  EXPECT_THAT(
+      [&] {
+        c.reset({0.0, 0.0, 0.0, 20.0});
+      },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("20 outside the limits [-12, 12]")));
   EXPECT_THROW(c.reset({0.0, kNaN, 0.0, 0.0}), std::invalid_argument);
-  try {
-    c.update({0.25, 1.0, kNaN, kNaN});
-    FAIL() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_TRUE(contains(e.what(), "t = 0.25 s")) << e.what();
-    EXPECT_TRUE(contains(e.what(), "measurement = nan")) << e.what();
-  }
+  EXPECT_THAT(
+      [&] {
+        c.update({0.25, 1.0, kNaN, kNaN});
+      },
+      ThrowsMessage<std::invalid_argument>(
+          AllOf(HasSubstr("t = 0.25 s"), HasSubstr("measurement = nan"))));
 }
 
 TEST(Pid, GainChangesKeepTheIntegratorAndRederiveTimeConstants) {
@@ -526,14 +525,10 @@ TEST(Pid, BadParametersThrowQuotingTheValues) {
   for (const Case& cs : cases) {
     PidParameters p = params(9.0, 0.1, 0.3);
     cs.edit(p);
-    try {
-      PidController c(p);
-      ADD_FAILURE() << cs.what << ": no throw";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_TRUE(contains(e.what(), cs.message_part))
-          << cs.what << ": '" << e.what() << "' lacks '" << cs.message_part << "'";
-      EXPECT_TRUE(contains(e.what(), "PidParameters: ")) << e.what();
-    }
+    EXPECT_THAT([&] { PidController c(p); },
+                ThrowsMessage<std::invalid_argument>(
+                    AllOf(HasSubstr("PidParameters: "), HasSubstr(cs.message_part))))
+        << cs.what;
   }
   // The unfiltered backward difference (N = inf) and Tf = 0 are legal with backward Euler.
   PidParameters unfiltered = params(9.0, 0.1, 0.3);
@@ -552,13 +547,9 @@ TEST(Pid, NamesRoundTripAndUnknownNamesAreListed) {
   }
   EXPECT_EQ(parse_derivative_on("measurement"), DerivativeOn::kMeasurement);
   EXPECT_EQ(to_string(AntiWindup::kBackCalculation), "back-calculation");
-  try {
-    parse_anti_windup("tracking");
-    FAIL() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_TRUE(contains(e.what(), "'tracking'")) << e.what();
-    EXPECT_TRUE(contains(e.what(), "none, clamping, back-calculation")) << e.what();
-  }
+  EXPECT_THAT([&] { parse_anti_windup("tracking"); },
+              ThrowsMessage<std::invalid_argument>(
+                  AllOf(HasSubstr("'tracking'"), HasSubstr("none, clamping, back-calculation"))));
 }
 
 // ---- Continuous-time realization ------------------------------------------------------------

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -21,11 +22,10 @@
 namespace hevctl::control {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 lti::TransferFunction tf(std::initializer_list<double> num, std::initializer_list<double> den) {
   return lti::TransferFunction(lti::Polynomial(num), lti::Polynomial(den));
@@ -137,8 +137,8 @@ TEST(ThrottlePi, InfeasibleCrossoverIsAStatusWithTheNumbers) {
   const PiTuning t = tune_throttle_pi(plant::nominal_parameters(), spec);
   EXPECT_EQ(t.status, TuningStatus::kInfeasible);
   EXPECT_TRUE(std::isnan(t.gains.kp));
-  EXPECT_TRUE(contains(t.message, "wc = 40 rad/s")) << t.message;
-  EXPECT_TRUE(contains(t.message, "a PI contributes between -90 and 0 deg")) << t.message;
+  EXPECT_THAT(t.message, HasSubstr("wc = 40 rad/s"));
+  EXPECT_THAT(t.message, HasSubstr("a PI contributes between -90 and 0 deg"));
   EXPECT_THROW(pi_parameters(t), std::invalid_argument);
 }
 
@@ -246,13 +246,13 @@ TEST(TunePi, UnsupportedPlantsComeBackAsStatus) {
     spec.rule = cs.rule;
     const PiTuning t = tune_pi(cs.g, spec);
     EXPECT_EQ(t.status, TuningStatus::kUnsupportedPlant) << cs.what;
-    EXPECT_TRUE(contains(t.message, cs.message_part)) << cs.what << ": " << t.message;
+    EXPECT_THAT(t.message, HasSubstr(cs.message_part)) << cs.what << ": " << t.message;
   }
   // A first-order plant under the lambda rule is L = Kp/(Ti s) · k: phase -90 deg at every
   // frequency, so no Kp gives PM = 70 deg exactly.
   const PiTuning first = tune_pi(tf({2.0}, {1.0, 4.0}));
   EXPECT_EQ(first.status, TuningStatus::kInfeasible);
-  EXPECT_TRUE(contains(first.message, "never reaches")) << first.message;
+  EXPECT_THAT(first.message, HasSubstr("never reaches"));
 }
 
 TEST(TunePi, BadSpecificationsThrowQuotingTheValue) {
@@ -279,12 +279,8 @@ TEST(TunePi, BadSpecificationsThrowQuotingTheValue) {
   for (const Case& cs : cases) {
     PiTuningSpec spec;
     cs.edit(spec);
-    try {
-      tune_throttle_pi(plant::nominal_parameters(), spec);
-      ADD_FAILURE() << cs.message_part << ": no throw";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_TRUE(contains(e.what(), cs.message_part)) << e.what();
-    }
+    EXPECT_THAT([&] { tune_throttle_pi(plant::nominal_parameters(), spec); },
+                ThrowsMessage<std::invalid_argument>(HasSubstr(cs.message_part)));
   }
   EXPECT_EQ(parse_pi_tuning_rule(to_string(PiTuningRule::kCrossover)), PiTuningRule::kCrossover);
   EXPECT_THROW(parse_pi_tuning_rule("simc"), std::invalid_argument);

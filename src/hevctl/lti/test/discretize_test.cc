@@ -13,31 +13,29 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <cstdlib>
-#include <fstream>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hevctl/test_support/source_tree.h"
+
 namespace hevctl::lti {
 namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 using Complex = std::complex<double>;
 using nlohmann::json;
 
 const json& reference() {
-  static const json kData = [] {
-    const char* dir = std::getenv("HEVCTL_SOURCE_DIR");
-    const std::string path = std::string(dir ? dir : ".") + "/tools/reference/c2d_reference.json";
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("cannot open " + path);
-    return json::parse(in);
-  }();
-  return kData;
+  return test_support::reference_json("tools/reference/c2d_reference.json");
 }
 
 Eigen::MatrixXd matrix(const json& rows) {
@@ -95,14 +93,10 @@ TEST(C2dMethod, NamesRoundTrip) {
 }
 
 TEST(C2dMethod, UnknownNameListsTheAcceptedOnes) {
-  try {
-    parse_c2d_method("bilinear");
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("'bilinear'"), std::string::npos) << what;
-    EXPECT_NE(what.find("zoh, foh, tustin, matched, backward-euler"), std::string::npos) << what;
-  }
+  EXPECT_THAT(
+      [] { parse_c2d_method("bilinear"); },
+      ThrowsMessage<std::invalid_argument>(
+          AllOf(HasSubstr("'bilinear'"), HasSubstr("zoh, foh, tustin, matched, backward-euler"))));
 }
 
 // ZOH of dx/dt = -a x + u: x[k+1] = e^{-aT} x[k] + (1 - e^{-aT})/a u[k] (Franklin, Powell &

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "hevctl/lti/norms.h"
@@ -20,6 +21,9 @@
 
 namespace hevctl::lti {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 using Complex = std::complex<double>;
 
@@ -161,13 +165,8 @@ TEST(RouthTableReductionTest, ConstantNumeratorKeepsConstant) {
 TEST(RouthTableReductionTest, RejectsBadOrdersAndImproperSystems) {
   const TransferFunction g = fourth_order_example();
   for (int k : {-1, 4, 5}) {
-    try {
-      (void)routh_table_reduction(g, k);
-      ADD_FAILURE() << "order " << k << " accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("order " + std::to_string(k)), std::string::npos)
-          << e.what();
-    }
+    EXPECT_THAT([&] { (void)routh_table_reduction(g, k); },
+                ThrowsMessage<std::invalid_argument>(HasSubstr("order " + std::to_string(k))));
   }
   EXPECT_THROW(
       routh_table_reduction(TransferFunction(Polynomial{1.0, 0.0, 0.0}, Polynomial{1.0, 1.0}), 0),

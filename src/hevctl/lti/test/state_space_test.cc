@@ -10,10 +10,14 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace hevctl::lti {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 using Complex = std::complex<double>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -101,18 +105,10 @@ TEST(StateSpaceTest, RejectsInconsistentSizesQuotingThem) {
   const Eigen::MatrixXd c12 = Eigen::MatrixXd::Ones(1, 2);
   const Eigen::MatrixXd d11 = Eigen::MatrixXd::Zero(1, 1);
   EXPECT_NO_THROW(StateSpace(a2, b21, c12, d11));
-  try {
-    const StateSpace bad(Eigen::MatrixXd::Zero(2, 3), b21, c12, d11);
-    FAIL() << "non-square A accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("2x3"), std::string::npos) << e.what();
-  }
-  try {
-    const StateSpace bad(a2, Eigen::MatrixXd::Ones(3, 1), c12, d11);
-    FAIL() << "B with 3 rows accepted for n = 2";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("3x1"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT([&] { const StateSpace bad(Eigen::MatrixXd::Zero(2, 3), b21, c12, d11); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("2x3")));
+  EXPECT_THAT([&] { const StateSpace bad(a2, Eigen::MatrixXd::Ones(3, 1), c12, d11); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("3x1")));
   EXPECT_THROW(StateSpace(a2, b21, Eigen::MatrixXd::Ones(1, 3), d11), std::invalid_argument);
   EXPECT_THROW(StateSpace(a2, b21, c12, Eigen::MatrixXd::Zero(2, 1)), std::invalid_argument);
   EXPECT_THROW(StateSpace(a2, b21, c12, Eigen::MatrixXd::Zero(1, 2)), std::invalid_argument);
@@ -189,12 +185,11 @@ TEST(StateSpaceTest, TfOfSsRoundTripsCoefficients) {
 }
 
 TEST(StateSpaceTest, SsRejectsImproperTransferFunction) {
-  try {
-    ss(TransferFunction(Polynomial{1.0, 0.0, 1.0}, Polynomial{1.0, 1.0}));
-    FAIL() << "improper tf accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("degree 2"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT(
+      [&] {
+        ss(TransferFunction(Polynomial{1.0, 0.0, 1.0}, Polynomial{1.0, 1.0}));
+      },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("degree 2")));
 }
 
 TEST(StateSpaceTest, TfKeepsUncontrollableModesAndPicksChannels) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "hevctl/plant/paper_data.h"
@@ -18,12 +19,12 @@
 namespace hevctl::plant {
 namespace {
 
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 // Half a unit in the last place of a number printed with `sig` significant figures (0 for exact
 // entries): the tolerance "to the printed digits".
@@ -276,13 +277,10 @@ TEST(Linearize, TrimLinearizationCertificates) {
 TEST(Linearize, ExactAtClosedThrottleThrows) {
   const HevModel model(nominal_parameters());
   for (Subsystem s : {Subsystem::kVehicle, Subsystem::kPlant}) {
-    try {
-      (void)linearize(model, s, origin_point(), LinearizationMethod::kExact);
-      FAIL() << "no exception";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_PRED2(contains, std::string(e.what()), "does not exist at theta = 0 rad");
-      EXPECT_PRED2(contains, std::string(e.what()), "use method 'linmod'");
-    }
+    EXPECT_THAT(
+        [&] { (void)linearize(model, s, origin_point(), LinearizationMethod::kExact); },
+        ThrowsMessage<std::invalid_argument>(
+            AllOf(HasSubstr("does not exist at theta = 0 rad"), HasSubstr("use method 'linmod'"))));
   }
 }
 
@@ -298,12 +296,9 @@ TEST(Linearize, NamesAndBadPoints) {
   HevOptions as_written;
   as_written.vehicle.engine_map = EngineMap::kAsWritten;
   const TrimResult t = trim(HevModel(nominal_parameters(), as_written), 20.0, 0.0);
-  try {
-    (void)trim_point(t);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_PRED2(contains, std::string(e.what()), "trim_point: no steady state at V = 20 m/s");
-  }
+  EXPECT_THAT(
+      [&] { (void)trim_point(t); },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("trim_point: no steady state at V = 20 m/s")));
   OperatingPoint bad = origin_point();
   bad.x[HevModel::kSpeed] = std::nan("");
   EXPECT_THROW((void)linmod(HevModel(nominal_parameters()), Subsystem::kPlant, bad),

@@ -6,44 +6,27 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "hevctl/test_support/source_tree.h"
 
 namespace hevctl::plant {
 namespace {
 
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-template <typename F>
-std::string invalid_argument_message(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no std::invalid_argument thrown";
-  return {};
-}
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 TEST(PaperData, EmbeddedTextIsTheSourceFile) {
   const std::string_view text = paper_toml_text();
   ASSERT_FALSE(text.empty());
   EXPECT_TRUE(text.starts_with("# SPDX-License-Identifier: GPL-3.0-or-later\n"));
-  const char* source_dir = std::getenv("HEVCTL_SOURCE_DIR");
-  if (source_dir == nullptr) GTEST_SKIP() << "HEVCTL_SOURCE_DIR not set";
-  std::ifstream file(std::string(source_dir) + "/data/paper.toml", std::ios::binary);
-  ASSERT_TRUE(file) << "cannot open data/paper.toml under " << source_dir;
-  std::ostringstream contents;
-  contents << file.rdbuf();
-  EXPECT_EQ(text, contents.str()) << "the embedded copy is stale: rebuild hevctl_plant";
+  EXPECT_EQ(text, test_support::read_source_file("data/paper.toml"))
+      << "the embedded copy is stale: rebuild hevctl_plant";
 }
 
 TEST(PaperData, Accessors) {
@@ -70,19 +53,22 @@ TEST(PaperData, Accessors) {
 }
 
 TEST(PaperData, MissingKeysAndWrongTypesThrowNamingTheKey) {
-  EXPECT_PRED2(contains, invalid_argument_message([] { paper_value("tf.G_X.num"); }),
-               "key 'tf.G_X.num' is not in data/paper.toml");
-  EXPECT_PRED2(contains, invalid_argument_message([] { paper_value("tf.G_N.den"); }),
-               "key 'tf.G_N.den' is not a number");
-  EXPECT_PRED2(contains, invalid_argument_message([] { paper_array("hinf.vartheta"); }),
-               "key 'hinf.vartheta' is not an array");
-  EXPECT_PRED2(contains, invalid_argument_message([] { paper_array("table2.rows"); }),
-               "not an array of numbers");
-  EXPECT_PRED2(contains, invalid_argument_message([] { paper_rows("tf.G_N.den"); }),
-               "not an array of arrays");
-  EXPECT_PRED2(contains, invalid_argument_message([] { paper_string("tf.G_N.den"); }),
-               "not a string");
-  EXPECT_PRED2(contains, invalid_argument_message([] { paper_keys("tf.G_N.den"); }), "not a table");
+  EXPECT_THAT([] { paper_value("tf.G_X.num"); },
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("key 'tf.G_X.num' is not in data/paper.toml")));
+  EXPECT_THAT([] { paper_value("tf.G_N.den"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("key 'tf.G_N.den' is not a number")));
+  EXPECT_THAT(
+      [] { paper_array("hinf.vartheta"); },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("key 'hinf.vartheta' is not an array")));
+  EXPECT_THAT([] { paper_array("table2.rows"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("not an array of numbers")));
+  EXPECT_THAT([] { paper_rows("tf.G_N.den"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("not an array of arrays")));
+  EXPECT_THAT([] { paper_string("tf.G_N.den"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("not a string")));
+  EXPECT_THAT([] { paper_keys("tf.G_N.den"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("not a table")));
 }
 
 // Eq (61)'s coefficient intervals are the elementwise range of eqs (29) and (30); same printed

@@ -7,14 +7,15 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace hevctl::plant {
 namespace {
 
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 // Half a unit in the last place of a number printed with `sig` significant figures; 0 for
 // exact (sig = 0) entries. This is the tolerance "to the printed digits".
@@ -145,20 +146,16 @@ TEST(EtcsTransferFunction, ExplicitLumpedMechanics) {
     }
     return std::string("no exception");
   };
-  EXPECT_PRED2(contains, message({0.0, 0.482}), "J = 0 must be finite and > 0");
-  EXPECT_PRED2(contains, message({0.021, -1.0}), "B = -1 must be finite and >= 0");
-  EXPECT_PRED2(contains, message({std::nan(""), 0.482}), "J = nan");
+  EXPECT_THAT(message({0.0, 0.482}), HasSubstr("J = 0 must be finite and > 0"));
+  EXPECT_THAT(message({0.021, -1.0}), HasSubstr("B = -1 must be finite and >= 0"));
+  EXPECT_THAT(message({std::nan(""), 0.482}), HasSubstr("J = nan"));
 }
 
 TEST(EtcsTransferFunction, InvalidParametersThrowNamingTheParameter) {
   Parameters p = nominal_parameters();
   p.L_a = 0.0;
-  try {
-    (void)etcs_transfer_function(p);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_PRED2(contains, std::string(e.what()), "parameter L_a = 0 must be > 0");
-  }
+  EXPECT_THAT([&] { (void)etcs_transfer_function(p); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("parameter L_a = 0 must be > 0")));
 }
 
 TEST(PaperModels, PublishedTransferFunctionsLoadWithTheirDegrees) {
@@ -200,14 +197,10 @@ TEST(PaperModels, PublishedTransferFunctionsLoadWithTheirDegrees) {
 TEST(PaperModels, UnknownNameListsTheValidOnes) {
   for (const char* bad : {"G_X", "", "tf", "G_N.num", "g_n"}) {
     SCOPED_TRACE(bad);
-    try {
-      (void)paper_transfer_function(bad);
-      FAIL() << "no exception";
-    } catch (const std::invalid_argument& e) {
-      const std::string message = e.what();
-      EXPECT_PRED2(contains, message, "unknown model '" + std::string(bad) + "'");
-      EXPECT_PRED2(contains, message, "G_ETCS, G_vehicle, G_N, G_L, G_U, W1, W2, W3, C_hinf");
-    }
+    EXPECT_THAT([&] { (void)paper_transfer_function(bad); },
+                ThrowsMessage<std::invalid_argument>(
+                    AllOf(HasSubstr("unknown model '" + std::string(bad) + "'"),
+                          HasSubstr("G_ETCS, G_vehicle, G_N, G_L, G_U, W1, W2, W3, C_hinf"))));
   }
 }
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "hevctl/plant/paper_data.h"
@@ -13,21 +14,9 @@
 namespace hevctl::plant {
 namespace {
 
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-// Runs f, expects std::invalid_argument, returns its message.
-template <typename F>
-std::string invalid_argument_message(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no std::invalid_argument thrown";
-  return {};
-}
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 struct Row {
   const char* name;
@@ -189,13 +178,13 @@ TEST(Parameters, ValidateNamesTheOffendingParameterAndValue) {
     SCOPED_TRACE(c.name);
     Parameters p = nominal_parameters();
     p.*c.member = c.value;  // bypasses set()'s own check to exercise validate()
-    const std::string message = invalid_argument_message([&] { validate(p); });
-    EXPECT_PRED2(contains, message, std::string("parameter ") + c.name + " = ");
-    EXPECT_PRED2(contains, message, c.requirement);
+    EXPECT_THAT([&] { validate(p); }, ThrowsMessage<std::invalid_argument>(AllOf(
+                                          HasSubstr(std::string("parameter ") + c.name + " = "),
+                                          HasSubstr(c.requirement))));
   }
   Parameters p = nominal_parameters();
   p.m = -1000.0;
-  EXPECT_PRED2(contains, invalid_argument_message([&] { validate(p); }), "m = -1000");
+  EXPECT_THAT([&] { validate(p); }, ThrowsMessage<std::invalid_argument>(HasSubstr("m = -1000")));
   // Boundary values that are allowed.
   p = nominal_parameters();
   p.B_m = 0.0;
@@ -205,8 +194,8 @@ TEST(Parameters, ValidateNamesTheOffendingParameterAndValue) {
 }
 
 TEST(Parameters, DefaultConstructedIsRejected) {
-  EXPECT_PRED2(contains, invalid_argument_message([] { validate(Parameters{}); }),
-               "parameter R_a = nan must be finite");
+  EXPECT_THAT([] { validate(Parameters{}); }, ThrowsMessage<std::invalid_argument>(
+                                                  HasSubstr("parameter R_a = nan must be finite")));
 }
 
 TEST(Parameters, SetAndGetByName) {
@@ -227,23 +216,20 @@ TEST(Parameters, SetAndGetByName) {
 
 TEST(Parameters, SetRejectsUnknownNamesListingTheValidOnes) {
   Parameters p = nominal_parameters();
-  const std::string message = invalid_argument_message([&] { set(p, "Ra", 2.1); });
-  EXPECT_PRED2(contains, message, "unknown parameter 'Ra'");
-  EXPECT_PRED2(contains, message, "R_a, L_a, K_b, N,");
-  EXPECT_PRED2(contains, message, "mu, g");
-  EXPECT_PRED2(contains, invalid_argument_message([&] { (void)get(p, "J"); }),
-               "unknown parameter 'J'");
+  EXPECT_THAT([&] { set(p, "Ra", 2.1); }, ThrowsMessage<std::invalid_argument>(AllOf(
+                                              HasSubstr("unknown parameter 'Ra'"),
+                                              HasSubstr("R_a, L_a, K_b, N,"), HasSubstr("mu, g"))));
+  EXPECT_THAT([&] { (void)get(p, "J"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("unknown parameter 'J'")));
 }
 
 TEST(Parameters, SetRejectsOutOfRangeValues) {
   Parameters p = nominal_parameters();
-  EXPECT_PRED2(contains, invalid_argument_message([&] { set(p, "m", -1.0); }),
-               "parameter m = -1 must be > 0");
+  EXPECT_THAT([&] { set(p, "m", -1.0); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("parameter m = -1 must be > 0")));
   EXPECT_EQ(p.m, 1000.0);  // unchanged
-  EXPECT_PRED2(contains, invalid_argument_message([&] {
-                 set(p, "b_w", std::numeric_limits<double>::quiet_NaN());
-               }),
-               "b_w");
+  EXPECT_THAT([&] { set(p, "b_w", std::numeric_limits<double>::quiet_NaN()); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("b_w")));
 }
 
 TEST(Interval, ValidatesAndMeasures) {
@@ -254,8 +240,8 @@ TEST(Interval, ValidatesAndMeasures) {
   EXPECT_EQ(i.width(), 1.0);
   EXPECT_EQ(i.midpoint(), 2.0);
   EXPECT_NO_THROW(Interval(3.0, 3.0));
-  EXPECT_PRED2(contains, invalid_argument_message([] { Interval(2.5, 1.5); }),
-               "lo = 2.5, hi = 1.5");
+  EXPECT_THAT([] { Interval(2.5, 1.5); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("lo = 2.5, hi = 1.5")));
   EXPECT_THROW(Interval(std::numeric_limits<double>::quiet_NaN(), 1.0), std::invalid_argument);
   EXPECT_THROW(Interval(0.0, std::numeric_limits<double>::infinity()), std::invalid_argument);
 }

@@ -9,27 +9,17 @@
 #include <stdexcept>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace hevctl::plant {
 namespace {
 
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
 constexpr double kPi = std::numbers::pi;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "no exception";
-}
 
 // Eq (10) with the sine-ratio ΔP, written out independently of the model:
 // T_a = R_af · P_atm (1 − r0)(1 − sin θ) · π R_p² · cos²θ.
@@ -114,8 +104,10 @@ TEST(ThrottleModel, HoldIsAnEquilibrium) {
   const ThrottleModel model(nominal_parameters());
   EXPECT_NEAR(model.hold(kPi / 2.0).i_a, kPi, 1e-12);
   EXPECT_NEAR(model.hold(kPi / 2.0).e_a, 2.0 * kPi, 1e-12);
-  EXPECT_PRED2(contains, error_of([&] { (void)model.hold(1.6); }), "theta = 1.6 rad");
-  EXPECT_PRED2(contains, error_of([&] { (void)model.hold(-0.1); }), "must be in [0, pi/2]");
+  EXPECT_THAT([&] { (void)model.hold(1.6); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("theta = 1.6 rad")));
+  EXPECT_THAT([&] { (void)model.hold(-0.1); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("must be in [0, pi/2]")));
 }
 
 TEST(ThrottleModel, StopTorqueIsOneSidedAndZeroInside) {
@@ -251,10 +243,12 @@ TEST(ThrottleModel, LumpedMechanicsOverride) {
 TEST(ThrottleModel, InvalidInputsNameTheParameter) {
   Parameters p = nominal_parameters();
   p.J_m = -1.0;
-  EXPECT_PRED2(contains, error_of([&] { ThrottleModel m(p); }), "parameter J_m = -1 must be > 0");
+  EXPECT_THAT([&] { ThrottleModel m(p); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("parameter J_m = -1 must be > 0")));
   p = nominal_parameters();
   p.L_a = std::nan("");
-  EXPECT_PRED2(contains, error_of([&] { ThrottleModel m(p); }), "parameter L_a = nan");
+  EXPECT_THAT([&] { ThrottleModel m(p); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("parameter L_a = nan")));
   struct Case {
     ThrottleOptions options;
     const char* expected;
@@ -274,8 +268,8 @@ TEST(ThrottleModel, InvalidInputsNameTheParameter) {
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.expected);
-    EXPECT_PRED2(contains, error_of([&] { ThrottleModel m(nominal_parameters(), c.options); }),
-                 c.expected);
+    EXPECT_THAT([&] { ThrottleModel m(nominal_parameters(), c.options); },
+                ThrowsMessage<std::invalid_argument>(HasSubstr(c.expected)));
   }
 }
 
@@ -284,8 +278,9 @@ TEST(ThrottleModel, ManifoldModelNames) {
     EXPECT_EQ(to_string(manifold_pressure_model_from_string(name)), name);
   }
   EXPECT_EQ(to_string(ThrottleOptions{}.manifold), "sine-ratio");
-  EXPECT_PRED2(contains, error_of([] { (void)manifold_pressure_model_from_string("table"); }),
-               "unknown manifold-pressure model 'table'; valid names: sine-ratio, none");
+  EXPECT_THAT([] { (void)manifold_pressure_model_from_string("table"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr(
+                  "unknown manifold-pressure model 'table'; valid names: sine-ratio, none")));
 }
 
 }  // namespace

@@ -8,18 +8,17 @@
 #include <stdexcept>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace hevctl::plant {
 namespace {
 
+using ::testing::HasSubstr;
+
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 HevModel model_with(TableColumn column, EngineMap map) {
   HevOptions options;
@@ -89,7 +88,7 @@ TEST(Trim, NominalIdleAsBrakingHandValues) {
   EXPECT_NEAR(r.input.e_a, 2.0 * i_a, 1e-12);
   EXPECT_EQ(r.state[HevModel::kRate], 0.0);
   EXPECT_EQ(r.state[HevModel::kSpeed], 20.0);
-  EXPECT_PRED2(contains, r.message, "steady state at V = 20 m/s, grade = 10 deg");
+  EXPECT_THAT(r.message, HasSubstr("steady state at V = 20 m/s, grade = 10 deg"));
 }
 
 // The closed-form grade threshold of the map as written, written out independently:
@@ -131,10 +130,11 @@ TEST(Trim, AsWrittenMapIsInfeasibleForTheScenario) {
   }
   const TrimResult r = trim(model_with(TableColumn::kNominal, EngineMap::kAsWritten), 20.0, 0.0);
   EXPECT_EQ(to_string(r.status), "closed_throttle_too_strong");
-  EXPECT_PRED2(contains, r.message,
-               "no steady state at V = 20 m/s, grade = 0 deg with theta in [0, pi/2]: the road "
-               "needs 309.8 N but the engine map 'as-written' delivers 6400.0 N to 22066.4 N");
-  EXPECT_PRED2(contains, r.message, "grades from 38.60 to 90.00 deg");
+  EXPECT_THAT(
+      r.message,
+      HasSubstr("no steady state at V = 20 m/s, grade = 0 deg with theta in [0, pi/2]: the road "
+                "needs 309.8 N but the engine map 'as-written' delivers 6400.0 N to 22066.4 N"));
+  EXPECT_THAT(r.message, HasSubstr("grades from 38.60 to 90.00 deg"));
 }
 
 // FINDING — the feasibility table of the scenario (speeds 20/24/32 m/s × grades −30°…30°) per
@@ -215,7 +215,7 @@ TEST(Trim, BoxCornersCanBeInfeasible) {
   EXPECT_EQ(up.status, TrimStatus::kWideOpenTooWeak);
   EXPECT_NEAR(up.required_force, 6851.1, 0.5);
   EXPECT_NEAR(up.max_force, -7300.0 + 10000.0 * std::sqrt(kPi / 2.0), 1e-9);
-  EXPECT_PRED2(contains, up.message, "the resistance exceeds its wide-open force");
+  EXPECT_THAT(up.message, HasSubstr("the resistance exceeds its wide-open force"));
   p = upper_parameters();
   p.F_i = 5500.0;
   p.mu = 0.010;
@@ -235,10 +235,10 @@ TEST(Trim, BadRequestsThrowWithTheValue) {
     }
     return std::string("no exception");
   };
-  EXPECT_PRED2(contains, message(-1.0, 0.0), "trim: speed = -1 m/s must be finite and >= 0");
-  EXPECT_PRED2(contains, message(std::nan(""), 0.0), "speed = nan");
-  EXPECT_PRED2(contains, message(20.0, 95.0 * kDeg), "grade = 1.658062789 rad must be finite");
-  EXPECT_PRED2(contains, message(20.0, kPi / 2.0), "|grade| < pi/2");
+  EXPECT_THAT(message(-1.0, 0.0), HasSubstr("trim: speed = -1 m/s must be finite and >= 0"));
+  EXPECT_THAT(message(std::nan(""), 0.0), HasSubstr("speed = nan"));
+  EXPECT_THAT(message(20.0, 95.0 * kDeg), HasSubstr("grade = 1.658062789 rad must be finite"));
+  EXPECT_THAT(message(20.0, kPi / 2.0), HasSubstr("|grade| < pi/2"));
   EXPECT_THROW((void)feasible_grades(model, -3.0), std::invalid_argument);
   // Standstill is a valid request: with the faded braking F_e1(0, 0) = 0 and the smooth
   // rolling resistance zero, the car stands on a level road with the throttle closed.

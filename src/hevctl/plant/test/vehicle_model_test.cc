@@ -10,12 +10,16 @@
 #include <stdexcept>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "hevctl/plant/hev_model.h"
 
 // Counts global allocations, to check that the right-hand sides allocate nothing.
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 std::atomic<long> g_allocations{0};
 }  // namespace
 
@@ -31,20 +35,6 @@ namespace hevctl::plant {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "no exception";
-}
 
 VehicleOptions with_map(EngineMap map) {
   VehicleOptions options;
@@ -170,25 +160,29 @@ TEST(VehicleModel, NamesAndOptions) {
   }
   EXPECT_EQ(to_string(VehicleOptions{}.engine_map), "idle-as-braking");
   EXPECT_EQ(to_string(VehicleOptions{}.rolling), "smooth");
-  EXPECT_PRED2(
-      contains, error_of([] { (void)engine_map_from_string("turbo"); }),
-      "unknown engine map 'turbo'; valid names: as-written, idle-as-braking, regenerative");
-  EXPECT_PRED2(contains, error_of([] { (void)rolling_resistance_from_string(""); }),
-               "unknown rolling-resistance model ''");
+  EXPECT_THAT(
+      [] { (void)engine_map_from_string("turbo"); },
+      ThrowsMessage<std::invalid_argument>(HasSubstr(
+          "unknown engine map 'turbo'; valid names: as-written, idle-as-braking, regenerative")));
+  EXPECT_THAT(
+      [] { (void)rolling_resistance_from_string(""); },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("unknown rolling-resistance model ''")));
   VehicleOptions bad;
   bad.v_eps = 0.0;
-  EXPECT_PRED2(contains, error_of([&] { VehicleModel m(nominal_parameters(), bad); }),
-               "v_eps = 0 must be finite and > 0");
+  EXPECT_THAT([&] { VehicleModel m(nominal_parameters(), bad); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("v_eps = 0 must be finite and > 0")));
   bad = {};
   bad.regen_force = -1.0;
-  EXPECT_PRED2(contains, error_of([&] { VehicleModel m(nominal_parameters(), bad); }),
-               "regen_force = -1 must be");
+  EXPECT_THAT([&] { VehicleModel m(nominal_parameters(), bad); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("regen_force = -1 must be")));
   Parameters p = nominal_parameters();
   p.m = 0.0;
-  EXPECT_PRED2(contains, error_of([&] { VehicleModel m(p); }), "parameter m = 0 must be > 0");
+  EXPECT_THAT([&] { VehicleModel m(p); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("parameter m = 0 must be > 0")));
   p = nominal_parameters();
   p.tau_e = -0.5;
-  EXPECT_PRED2(contains, error_of([&] { HevModel m(p); }), "parameter tau_e = -0.5 must be > 0");
+  EXPECT_THAT([&] { HevModel m(p); }, ThrowsMessage<std::invalid_argument>(
+                                          HasSubstr("parameter tau_e = -0.5 must be > 0")));
 }
 
 TEST(HevModel, DerivativesAreThrottleThenVehicle) {

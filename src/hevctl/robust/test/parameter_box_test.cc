@@ -4,10 +4,15 @@
 #include <set>
 #include <stdexcept>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace hevctl::robust {
 namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 ParameterBox unit_box(std::size_t d) {
   std::vector<std::string> names;
@@ -19,13 +24,8 @@ TEST(ParameterBox, RejectsBadBoxesNamingTheCoordinate) {
   EXPECT_THROW(ParameterBox({"a"}, {1.0, 2.0}, {3.0}), std::invalid_argument);
   EXPECT_THROW(ParameterBox({}, {}, {}), std::invalid_argument);
   EXPECT_THROW(ParameterBox({"a", "a"}, {0.0, 0.0}, {1.0, 1.0}), std::invalid_argument);
-  try {
-    const ParameterBox bad({"R_a"}, {2.5}, {1.5});
-    FAIL() << "expected std::invalid_argument, got a box of dimension " << bad.dimension();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("R_a"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("2.5"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT([&] { const ParameterBox bad({"R_a"}, {2.5}, {1.5}); },
+              ThrowsMessage<std::invalid_argument>(AllOf(HasSubstr("R_a"), HasSubstr("2.5"))));
 }
 
 TEST(ParameterBox, UnitMappingAndContainment) {

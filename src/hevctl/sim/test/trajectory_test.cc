@@ -9,10 +9,14 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace hevctl::sim {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 TEST(Trajectory, ReserveThenPushBackKeepsTheStorage) {
   Trajectory tr;
@@ -73,13 +77,8 @@ TEST(Trajectory, CsvOfEmptyTrajectoryIsTheHeaderAndRaggedColumnsThrow) {
   Trajectory tr;
   tr.push_back({});
   tr.F_e.push_back(1.0);
-  try {
-    (void)to_csv(tr);
-    FAIL() << "accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("column F_e has 2 entries but t has 1"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_THAT([&] { (void)to_csv(tr); }, ThrowsMessage<std::invalid_argument>(
+                                             HasSubstr("column F_e has 2 entries but t has 1")));
 }
 
 }  // namespace
