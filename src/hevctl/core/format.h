@@ -26,12 +26,12 @@ inline std::string non_finite_text(double x) {
 }  // namespace internal
 
 /// `x` rounded to `significant` significant digits as printf's "%.{significant}g" writes it
-/// (1234.5 → "1234.5" at 6, "1.23e+03" at 3), followed by `unit` (e.g. " dB"; the unit is also
-/// appended to "inf"). NaN is "undefined" (no unit), ±inf "inf" / "-inf". For a summary line; a
-/// value that must be read back exactly goes through format_value() or JSON.
+/// (1234.5 → "1234.5" at 6, "1.23e+03" at 3), followed by `unit` (e.g. " dB"). NaN is
+/// "undefined", ±inf "inf" / "-inf", both without the unit (a margin that does not exist has
+/// none). For a summary line; a value that must be read back exactly goes through
+/// format_value() or JSON.
 inline std::string format_number(double x, int significant = 6, std::string_view unit = {}) {
-  if (std::isnan(x)) return internal::non_finite_text(x);
-  if (std::isinf(x)) return internal::non_finite_text(x) + std::string(unit);
+  if (!std::isfinite(x)) return internal::non_finite_text(x);
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*g", significant, x);
   return std::string(buffer) + std::string(unit);

@@ -20,7 +20,7 @@ TEST(FormatNumberTest, NonFiniteSpelling) {
   EXPECT_EQ(format_number(kInf), "inf");
   EXPECT_EQ(format_number(-kInf), "-inf");
   EXPECT_EQ(format_number(kNaN, 6, " dB"), "undefined");
-  EXPECT_EQ(format_number(kInf, 6, " dB"), "inf dB");
+  EXPECT_EQ(format_number(-kInf, 6, " dB"), "-inf");
 }
 
 TEST(FormatNumberTest, SignificantDigits) {
