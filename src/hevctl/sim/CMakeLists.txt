@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The simulation core: integrators (Dormand-Prince and Bogacki-Shampine from Boost.Odeint,
 # CVODE BDF, fixed-step RK4), reference and road-grade profiles, trajectories and metrics. Only
-# this module links SUNDIALS and Boost, privately: its headers include neither (ode.cc and
-# erk.cc are the adapters).
+# this module links SUNDIALS; it links it and Boost privately: its headers include neither
+# (ode.cc and erk.cc are the adapters; Boost.Math's root finder also comes in through the
+# internal lti/scalar_search.h, in dense_quadrature.h).
 add_library(hevctl_sim
   ode.cc
   ode_support.cc
@@ -28,6 +29,9 @@ hevctl_add_test(NAME sim_ode_alloc_test SOURCES test/ode_alloc_test.cc LIBS hevc
 hevctl_add_test(NAME sim_profiles_test SOURCES test/profiles_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_trajectory_test SOURCES test/trajectory_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_metrics_test SOURCES test/metrics_test.cc LIBS hevctl::sim hevctl::lti)
+# The internal dense_quadrature.h directly (it includes Boost.Math through lti/scalar_search.h).
+hevctl_add_test(NAME sim_dense_quadrature_test SOURCES test/dense_quadrature_test.cc
+                LIBS hevctl::sim Boost::headers)
 hevctl_add_test(NAME sim_closed_loop_test SOURCES test/closed_loop_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_loop_convergence_test SOURCES test/loop_convergence_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_scipy_reference_test SOURCES test/scipy_reference_test.cc LIBS hevctl::sim nlohmann_json::nlohmann_json)

@@ -373,6 +373,10 @@ ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
     } catch (const DivergedRun&) {
       // diverged() has set the status and message.
     }
+    if (!quadrature.ok() && result.status == RunStatus::kOk) {
+      result.status = RunStatus::kSolverFailure;  // the |.| metric integrals are not reliable
+      result.message = quadrature.failure_message();
+    }
     result.elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
     detail::finish(

@@ -7,7 +7,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 
+#include "hevctl/lti/scalar_search.h"
 #include "hevctl/sim/metrics.h"
 
 namespace hevctl::sim::detail {
@@ -19,15 +21,29 @@ namespace hevctl::sim::detail {
 // integration restarts at its breakpoints), e_a (linear in the state, or frozen at a limit)
 // and dθ/dt: 3-point Gauss–Legendre integrates them exactly, and e², e_a², t|e| (degree <= 10)
 // to far below the interpolation error. The kinks of |e|, |e_a|, |dθ/dt| are located on the
-// dense output (Illinois method, Dahlquist & Björck, "Numerical Methods", 1974, §6.2.2) and
-// each piece between them integrated separately, so they cost the solver nothing. A zero
-// crossing is detected as a sign change among the step's end points and Gauss nodes: a pair
-// of crossings between two of these samples, an area of the order of the interpolation
-// error, is not split.
+// dense output (TOMS 748, Boost.Math toms748_solve, through lti/scalar_search.h) and each
+// piece between them integrated separately, so they cost the solver nothing. A zero crossing
+// is detected as a sign change among the step's end points and Gauss nodes: a pair of
+// crossings between two of these samples, an area of the order of the interpolation error, is
+// not split. A crossing whose search does not converge is not split either, and ok() turns
+// false (the caller reports a solver failure).
 class StepQuadrature {
  public:
   using Values = std::array<double, 3>;  // e, e_a, dθ/dt
   enum : int { kError = 0, kVoltage, kRate };
+
+  // max_iterations: evaluations of the dense output each crossing search may make.
+  explicit StepQuadrature(int max_iterations = 60) : max_iterations_(max_iterations) {}
+
+  // False once a crossing search has not converged; failure_message() says where.
+  bool ok() const { return !failed_; }
+  std::string failure_message() const {
+    static constexpr std::array<const char*, 3> kNames = {"e", "e_a", "dtheta/dt"};
+    return std::string("the zero crossing of ") + kNames[static_cast<std::size_t>(failure_k_)] +
+           " near t = " + std::to_string(failure_time_) +
+           " s (for the |.| metric integrals) was not located: " +
+           lti::internal::describe(failure_);
+  }
 
   // The integrands at the start, or after a mode change at t (e_a can jump there).
   void start(double t, const Values& v) {
@@ -134,34 +150,29 @@ class StepQuadrature {
     weighted += std::abs(sum_t);
   }
 
-  // The zero of s_k in [tl, tr], where it changes sign (Illinois: regula falsi that halves
-  // the retained end's value when the same end is kept twice).
+  // The zero of s_k in [tl, tr], where it changes sign, to 1e-12 (tr − tl) + 4 eps |t|; NaN
+  // (and the failure recorded) when the search does not converge.
   template <class At>
-  static double find_zero(double tl, double sl, double tr, double sr, int k, At& at) {
-    const double tolerance = 1e-12 * (tr - tl) + 4.0 * std::numeric_limits<double>::epsilon() *
-                                                     std::max(std::abs(tl), std::abs(tr));
-    int kept = 0;  // −1: the left end was kept last time, +1: the right end
-    double t = 0.5 * (tl + tr);
-    for (int iteration = 0; iteration < 60 && tr - tl > tolerance; ++iteration) {
-      t = tr - sr * (tr - tl) / (sr - sl);
-      if (!(t > tl && t < tr)) t = 0.5 * (tl + tr);
-      const double st = at(t)[static_cast<std::size_t>(k)];
-      if (st == 0.0) return t;
-      if ((st < 0.0) == (sl < 0.0)) {
-        tl = t;
-        sl = st;
-        if (kept == 1) sr *= 0.5;
-        kept = 1;
-      } else {
-        tr = t;
-        sr = st;
-        if (kept == -1) sl *= 0.5;
-        kept = -1;
-      }
+  double find_zero(double tl, double sl, double tr, double sr, int k, At& at) {
+    const lti::internal::RootTolerance tolerance{.absolute = 1e-12 * (tr - tl)};
+    const lti::internal::SearchResult r =
+        lti::internal::find_root([&](double t) { return at(t)[static_cast<std::size_t>(k)]; }, tl,
+                                 sl, tr, sr, tolerance, max_iterations_);
+    if (r.converged()) return r.x;
+    if (!failed_) {
+      failed_ = true;
+      failure_ = r;
+      failure_k_ = k;
+      failure_time_ = tl;
     }
-    return t;
+    return std::numeric_limits<double>::quiet_NaN();
   }
 
+  int max_iterations_;
+  lti::internal::SearchResult failure_;
+  int failure_k_ = 0;
+  double failure_time_ = 0.0;
+  bool failed_ = false;
   double t_ = 0.0;
   Values v_{};
   double iae_ = 0.0, ise_ = 0.0, itae_ = 0.0, effort_abs_ = 0.0, effort_sq_ = 0.0, travel_ = 0.0;
