@@ -13,12 +13,17 @@
 #include <string>
 
 #include "hevctl/cli/commands.h"
-#include "hevctl/cli/json_util.h"
 #include "hevctl/lti/state_space.h"
+#include "hevctl/report/json_util.h"
 #include "hevctl/study/controller_spec.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
+
+using report::complex_list;
+using report::matrix_json;
+using report::number;
+using report::number_list;
 
 namespace {
 

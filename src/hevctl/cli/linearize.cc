@@ -9,11 +9,14 @@
 #include <string>
 
 #include "hevctl/cli/commands.h"
-#include "hevctl/cli/json_util.h"
 #include "hevctl/plant/parameter_sets.h"
+#include "hevctl/report/json_util.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
+
+using report::matrix_json;
+using report::number;
 
 namespace {
 

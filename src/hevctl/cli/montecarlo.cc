@@ -13,14 +13,12 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <sstream>
 #include <string>
 
 #include "hevctl/cli/commands.h"
-#include "hevctl/cli/json_util.h"
 #include "hevctl/cli/scenario_options.h"
-#include "hevctl/plant/paper_data.h"
 #include "hevctl/report/atomic_file.h"
+#include "hevctl/report/montecarlo_output.h"
 #include "hevctl/study/controller_spec.h"
 #include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/monte_carlo.h"
@@ -92,84 +90,6 @@ class Progress {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-nlohmann::json stats_json(const robust::Statistics& s) {
-  return {{"min", number(s.min)}, {"max", number(s.max)},      {"median", number(s.median)},
-          {"p05", number(s.p05)}, {"p95", number(s.p95)},      {"mean", number(s.mean)},
-          {"count", s.count},     {"non_finite", s.non_finite}};
-}
-
-nlohmann::json parameters_json(const robust::ParameterBox& box, const robust::ParameterVector& x) {
-  nlohmann::json j = nlohmann::json::object();
-  for (std::size_t i = 0; i < x.size(); ++i) j[box.names()[i]] = number(x[i]);
-  return j;
-}
-
-nlohmann::json figures_json(const study::LoopFigures& f) {
-  return {{"stable", f.stable},
-          {"spectral_abscissa", number(f.spectral_abscissa)},
-          {"overshoot_pct", number(f.overshoot_pct)},
-          {"rise_time_s", number(f.rise_time_s)},
-          {"settling_time_s", number(f.settling_time_s)},
-          {"gain_margin_db", number(f.gain_margin_db)},
-          {"phase_crossover_rad_s", number(f.phase_crossover_rad_s)},
-          {"phase_margin_deg", number(f.phase_margin_deg)},
-          {"gain_crossover_rad_s", number(f.gain_crossover_rad_s)}};
-}
-
-nlohmann::json tf_json(const lti::TransferFunction& tf) {
-  return {{"num", tf.num().coefficients()}, {"den", tf.den().coefficients()}};
-}
-
-/// Table 7's printed rows for the two controllers it reports, else null.
-nlohmann::json paper_table7(const std::string& controller) {
-  std::string key;
-  if (controller == "gain:1e-4" || controller == "gain:0.0001") key = "P";
-  if (controller == "paper:C_hinf") key = "Hinf";
-  if (key.empty()) return nullptr;
-  nlohmann::json j;
-  for (const char* m : {"OS", "RT", "ST", "GM", "PM"}) {
-    const std::string base = "table7." + key;
-    j["nominal"][m] = plant::paper_value(base + ".nominal." + m);
-    j["uncertain"][m] = plant::paper_array(base + ".uncertain." + m);
-  }
-  j["source"] = "Table 7 (20 random samples, Figs 13-16)";
-  return j;
-}
-
-std::string lti_csv(const study::LtiMonteCarloResult& r) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "index";
-  for (const std::string& n : r.box.names()) os << "," << n;
-  os << ",stable,spectral_abscissa,overshoot_pct,rise_time_s,settling_time_s,gain_margin_db,"
-        "phase_margin_deg\n";
-  for (std::size_t i = 0; i < r.samples.size(); ++i) {
-    const study::LtiSample& s = r.samples[i];
-    os << i;
-    for (double x : s.x) os << "," << x;
-    const study::LoopFigures& f = s.figures;
-    os << "," << (f.stable ? 1 : 0) << "," << f.spectral_abscissa << "," << f.overshoot_pct << ","
-       << f.rise_time_s << "," << f.settling_time_s << "," << f.gain_margin_db << ","
-       << f.phase_margin_deg << "\n";
-  }
-  return os.str();
-}
-
-std::string nonlinear_csv(const study::NonlinearMonteCarloResult& r) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "index";
-  for (const std::string& n : r.box.names()) os << "," << n;
-  os << ",status,iae,ise\n";
-  for (std::size_t i = 0; i < r.samples.size(); ++i) {
-    const study::NonlinearSample& s = r.samples[i];
-    os << i;
-    for (double x : s.x) os << "," << x;
-    os << "," << s.status << "," << s.iae << "," << s.ise << "\n";
-  }
-  return os.str();
-}
-
 void print_stats(std::ostream& os, const char* name, const robust::Statistics& s) {
   char line[200];
   std::snprintf(line, sizeof line, "  %-18s %10s %10s %10s %10s %10s  (n = %zu)\n", name,
@@ -183,40 +103,12 @@ int run_lti(const MonteCarloCliOptions& o, const lti::TransferFunction& controll
   const study::LtiMonteCarloResult r = study::lti_monte_carlo(controller, mc);
   if (!o.out.empty()) {
     report::FileBatch batch;
-    batch.add(std::filesystem::path(o.out) / "samples.csv", lti_csv(r));
+    batch.add(std::filesystem::path(o.out) / "samples.csv", report::lti_samples_csv(r));
     batch.commit();
   }
   const study::LtiSample& worst = r.samples[r.worst_index];
   if (o.json) {
-    nlohmann::json j;
-    j["mode"] = "lti";
-    j["controller"] = o.controller;
-    j["samples"] = r.samples.size();
-    j["seed"] = mc.seed;
-    j["sampling"] = std::string(robust::to_string(mc.scheme));
-    j["stable_count"] = r.stable_count;
-    j["stable_fraction"] = r.stable_fraction;
-    j["stats"] = {{"overshoot_pct", stats_json(r.overshoot_pct)},
-                  {"rise_time_s", stats_json(r.rise_time_s)},
-                  {"settling_time_s", stats_json(r.settling_time_s)},
-                  {"gain_margin_db", stats_json(r.gain_margin_db)},
-                  {"phase_margin_deg", stats_json(r.phase_margin_deg)},
-                  {"spectral_abscissa", stats_json(r.spectral_abscissa)}};
-    j["worst"] = {{"criterion", "largest closed-loop spectral abscissa"},
-                  {"index", r.worst_index},
-                  {"parameters", parameters_json(r.box, worst.x)},
-                  {"figures", figures_json(worst.figures)}};
-    j["nominal"] = figures_json(r.nominal);
-    nlohmann::json columns = nlohmann::json::array();
-    for (const study::ColumnFigures& c : r.columns) {
-      columns.push_back({{"column", c.column},
-                         {"plant", tf_json(c.plant)},
-                         {"figures", figures_json(c.figures)}});
-    }
-    j["table1_columns"] = columns;
-    j["paper"] = paper_table7(o.controller);
-    j["assumptions"] = r.assumptions;
-    std::cout << j.dump(2) << "\n";
+    std::cout << report::lti_monte_carlo_json(o.controller, mc, r).dump(2) << "\n";
     return kExitOk;
   }
   std::cout << "montecarlo (lti): controller " << o.controller << ", " << r.samples.size()
@@ -271,37 +163,12 @@ int run_nonlinear(const MonteCarloCliOptions& o, const study::MonteCarloOptions&
   const study::NonlinearMonteCarloResult r = study::nonlinear_monte_carlo(scenario, mc, nl);
   if (!o.out.empty()) {
     report::FileBatch batch;
-    batch.add(std::filesystem::path(o.out) / "samples.csv", nonlinear_csv(r));
+    batch.add(std::filesystem::path(o.out) / "samples.csv", report::nonlinear_samples_csv(r));
     batch.commit();
   }
   if (o.json) {
-    nlohmann::json j;
-    j["mode"] = "nonlinear";
-    j["controller"] = o.controller;
-    j["samples"] = r.samples.size();
-    j["seed"] = mc.seed;
-    j["sampling"] = std::string(robust::to_string(mc.scheme));
-    j["ok_count"] = r.ok_count;
-    j["ok_fraction"] = r.ok_fraction;
-    j["loop"] = std::string(sim::to_string(scenario.topology()));
-    j["realization"] = scenario.scenario().realization;
-    j["grade"] = o.grade;
-    j["stats"] = {{"iae", stats_json(r.iae)}, {"ise", stats_json(r.ise)}};
-    if (r.ok_count > 0) {
-      const study::NonlinearSample& w = r.samples[r.worst_index];
-      j["worst"] = {{"criterion", "largest IAE"},
-                    {"index", r.worst_index},
-                    {"parameters", parameters_json(r.box, w.x)},
-                    {"iae", number(w.iae)},
-                    {"ise", number(w.ise)}};
-    } else {
-      j["worst"] = nullptr;
-    }
-    j["nominal"] = {{"status", r.nominal.status},
-                    {"iae", number(r.nominal.iae)},
-                    {"ise", number(r.nominal.ise)}};
-    j["assumptions"] = r.assumptions;
-    std::cout << j.dump(2) << "\n";
+    std::cout << report::nonlinear_monte_carlo_json(o.controller, o.grade, mc, scenario, r).dump(2)
+              << "\n";
     return kExitOk;
   }
   std::cout << "montecarlo (nonlinear): " << r.samples.size() << " samples ("
@@ -329,49 +196,12 @@ int run_worst_case(const MonteCarloCliOptions& o, const lti::TransferFunction& c
   const study::PhysicalBoxResult r = study::physical_box_search(controller, o.controller, po);
   const study::IntervalPlantVerdict kharitonov = study::verdict_on_paper_interval_plant(controller);
   if (!o.out.empty()) {
-    std::ostringstream csv;
-    csv.precision(17);
-    csv << "parameter,value\n";
-    for (std::size_t i = 0; i < r.box.dimension(); ++i)
-      csv << r.box.names()[i] << "," << r.search.worst[i] << "\n";
-    csv << "spectral_abscissa," << r.worst_spectral_abscissa << "\n";
     report::FileBatch batch;
-    batch.add(std::filesystem::path(o.out) / "worst_case.csv", csv.str());
+    batch.add(std::filesystem::path(o.out) / "worst_case.csv", report::worst_case_csv(r));
     batch.commit();
   }
   if (o.json) {
-    nlohmann::json j;
-    j["mode"] = "worst-case";
-    j["controller"] = o.controller;
-    j["box"] = std::string(study::to_string(r.mode));
-    j["dimension"] = r.box.dimension();
-    j["worst"] = {{"parameters", parameters_json(r.box, r.search.worst)},
-                  {"J", number(r.worst_lumped.J)},
-                  {"B", number(r.worst_lumped.B)},
-                  {"spectral_abscissa", number(r.worst_spectral_abscissa)},
-                  {"found_by", std::string(robust::to_string(r.search.stage))},
-                  {"plant", tf_json(r.worst_plant)},
-                  {"closed_loop_poles", complex_list(r.worst_closed_loop_poles)}};
-    j["no_unstable_point_found"] = r.no_unstable_point_found;
-    j["kharitonov"] = {{"robustly_stable", kharitonov.robustly_stable},
-                       {"vertices_stable", kharitonov.vertices_stable},
-                       {"method", kharitonov.method},
-                       {"conservative", !kharitonov.robustly_stable && r.no_unstable_point_found}};
-    j["nominal_spectral_abscissa"] = number(r.nominal_spectral_abscissa);
-    j["search"] = {{"vertices_evaluated", r.search.vertices_evaluated},
-                   {"samples_evaluated", r.search.samples_evaluated},
-                   {"sampling", std::string(robust::to_string(po.search.scheme))},
-                   {"local_evaluations", r.search.local_evaluations},
-                   {"best_vertex_value", number(r.search.best_vertex_value)},
-                   {"best_sample_value", number(r.search.best_sample_value)}};
-    j["assumptions"] = {
-        "physical box: Table 1 intervals of the parameters entering eq (16) x eq (27); J, B " +
-            std::string(r.mode == study::LumpedMode::kDerived
-                            ? "from eq (6) at each point"
-                            : "independent in Table 1's printed intervals"),
-        "worst = largest max Re(closed-loop pole) found by all vertices, Sobol' samples and "
-        "compass searches: a search, not a proof"};
-    std::cout << j.dump(2) << "\n";
+    std::cout << report::worst_case_json(r, kharitonov, po.search.scheme).dump(2) << "\n";
     return kExitOk;
   }
   std::cout << "worst case over the physical box (" << study::to_string(r.mode) << " J/B, "

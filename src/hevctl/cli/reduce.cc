@@ -13,18 +13,23 @@
 #include <vector>
 
 #include "hevctl/cli/commands.h"
-#include "hevctl/cli/json_util.h"
 #include "hevctl/lti/discretize.h"
 #include "hevctl/lti/loop_analysis.h"
 #include "hevctl/lti/reduction.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
 #include "hevctl/report/atomic_file.h"
+#include "hevctl/report/json_util.h"
 #include "hevctl/study/controller_spec.h"
 #include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
+
+using report::complex_list;
+using report::number;
+using report::number_list;
+using report::realization_json;
 
 namespace {
 

@@ -18,9 +18,9 @@
 #include <vector>
 
 #include "hevctl/cli/commands.h"
-#include "hevctl/cli/json_util.h"
 #include "hevctl/report/atomic_file.h"
 #include "hevctl/report/figures.h"
+#include "hevctl/report/json_util.h"
 #include "hevctl/report/reproduce_report.h"
 
 // The version is defined for the hevctl target only (src/hevctl/cli/CMakeLists.txt).
@@ -42,32 +42,6 @@ struct ReproduceCliOptions {
   bool no_figures = false;
   unsigned threads = 0;
 };
-
-nlohmann::json ours_json(const study::ReproduceValue& v) {
-  if (const auto* x = std::get_if<double>(&v)) return number(*x);
-  if (const auto* r = std::get_if<study::ValueRange>(&v)) {
-    return nlohmann::json::array({number(r->min), number(r->max)});
-  }
-  if (const auto* b = std::get_if<bool>(&v)) return *b;
-  if (const auto* c = std::get_if<std::vector<double>>(&v)) return number_list(*c);
-  return nullptr;
-}
-
-nlohmann::json results_json(const study::ReproduceResult& r) {
-  nlohmann::json entries = nlohmann::json::array();
-  for (const study::ReproduceEntry& e : r.entries) {
-    entries.push_back(
-        {{"id", e.id},
-         {"paper", e.paper.empty() ? nlohmann::json(nullptr) : nlohmann::json(e.paper)},
-         {"ours", ours_json(e.ours)},
-         {"unit", e.unit},
-         {"status", std::string(study::to_string(e.status))},
-         {"note", e.note}});
-  }
-  nlohmann::json assumptions = nlohmann::json::object();
-  for (const auto& [key, text] : r.assumptions) assumptions[key] = text;
-  return {{"entries", entries}, {"assumptions", assumptions}, {"version", HEVCTL_VERSION_TEXT}};
-}
 
 void print_summary(std::ostream& os, const study::ReproduceResult& r) {
   std::map<study::ComparisonStatus, int> counts;
@@ -133,15 +107,14 @@ int run_reproduce(const ReproduceCliOptions& o) {
     std::snprintf(buf, sizeof buf, "reproduce: %-40s %8.3f s\n", "figures (gnuplot)", figures_s);
     std::cerr << buf;
   }
-  const nlohmann::json j = results_json(r);
-  nlohmann::json timings = nlohmann::json::array();
-  for (const study::StageTiming& t : r.timings)
-    timings.push_back({{"stage", t.name}, {"elapsed_s", t.elapsed_s}});
-  if (!o.no_figures) timings.push_back({{"stage", "figures (gnuplot)"}, {"elapsed_s", figures_s}});
+  const nlohmann::json j = report::reproduce_results_json(r, HEVCTL_VERSION_TEXT);
+  std::vector<report::StageTime> timings;
+  for (const study::StageTiming& t : r.timings) timings.push_back({t.name, t.elapsed_s});
+  if (!o.no_figures) timings.push_back({"figures (gnuplot)", figures_s});
   const bool with_figures = !o.no_figures;
   report::FileBatch batch;
   batch.add(dir / "results.json", j.dump(2) + "\n");
-  batch.add(dir / "timings.json", nlohmann::json{{"stages", timings}}.dump(2) + "\n");
+  batch.add(dir / "timings.json", report::timings_json(timings));
   batch.add(dir / "report.md", report::reproduce_markdown(r, HEVCTL_VERSION_TEXT, with_figures));
   batch.add(dir / "report.html", report::reproduce_html(r, HEVCTL_VERSION_TEXT, with_figures));
   for (const auto& [name, entries] : report::reproduce_sections(r))

@@ -5,7 +5,9 @@
 #include <set>
 #include <sstream>
 #include <string_view>
+#include <variant>
 
+#include "hevctl/report/json_util.h"
 #include "hevctl/study/paper_issues.h"
 
 namespace hevctl::report {
@@ -338,6 +340,36 @@ window.addEventListener('load', function () {
 </html>
 )";
   return os.str();
+}
+
+namespace {
+
+nlohmann::json ours_json(const study::ReproduceValue& v) {
+  if (const auto* x = std::get_if<double>(&v)) return number(*x);
+  if (const auto* r = std::get_if<study::ValueRange>(&v)) {
+    return nlohmann::json::array({number(r->min), number(r->max)});
+  }
+  if (const auto* b = std::get_if<bool>(&v)) return *b;
+  if (const auto* c = std::get_if<std::vector<double>>(&v)) return number_list(*c);
+  return nullptr;
+}
+
+}  // namespace
+
+nlohmann::json reproduce_results_json(const study::ReproduceResult& r, const std::string& version) {
+  nlohmann::json entries = nlohmann::json::array();
+  for (const study::ReproduceEntry& e : r.entries) {
+    entries.push_back(
+        {{"id", e.id},
+         {"paper", e.paper.empty() ? nlohmann::json(nullptr) : nlohmann::json(e.paper)},
+         {"ours", ours_json(e.ours)},
+         {"unit", e.unit},
+         {"status", std::string(study::to_string(e.status))},
+         {"note", e.note}});
+  }
+  nlohmann::json assumptions = nlohmann::json::object();
+  for (const auto& [key, text] : r.assumptions) assumptions[key] = text;
+  return {{"entries", entries}, {"assumptions", assumptions}, {"version", version}};
 }
 
 }  // namespace hevctl::report

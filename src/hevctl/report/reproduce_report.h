@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "hevctl/study/reproduce.h"
 
 namespace hevctl::report {
@@ -32,5 +34,10 @@ std::string reproduce_section_csv(const std::vector<const study::ReproduceEntry*
 /// (data-loaded, data-total), no external reference.
 std::string reproduce_html(const study::ReproduceResult& result, const std::string& version,
                            bool with_figures);
+
+/// results.json of `hevctl reproduce`: {"entries": [{"id", "paper", "ours", "unit", "status",
+/// "note"}], "assumptions", "version"}; numbers null when not finite.
+nlohmann::json reproduce_results_json(const study::ReproduceResult& result,
+                                      const std::string& version);
 
 }  // namespace hevctl::report

@@ -37,7 +37,7 @@ const NumericalCase kCases[] = {
     // Closed-loop poles -1e-13 +/- 1.0000000000005j: stable, but the envelope exp(-1e-13 t)
     // stays outside the 2 % band for any horizon step_info can afford (lti/step_info.h).
     {"UnsettledStepResponse", "analyze --plant '1/(s^2+2e-13s+1)' --controller gain:1e-12",
-     "/loop/step/status", "not-settled", "not settled"},
+     "/loop/step/status", "not_settled", "not settled"},
     // The map as written cannot hold 20 m/s on a 10 deg grade (README, "hevctl simulate").
     {"InfeasibleStart", "simulate --engine-map as-written --grade const:10", "/status",
      "infeasible-start", "6400"},

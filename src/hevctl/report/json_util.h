@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
+// JSON values of results: numbers (null for inf/NaN), lists, matrices and state-space
+// realizations, shared by every command's output and by library users (find_package(hevctl)).
 
 #include <cmath>
 #include <complex>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -11,7 +14,7 @@
 
 #include "hevctl/lti/state_space.h"
 
-namespace hevctl::cli {
+namespace hevctl::report {
 
 /// A number for JSON: non-finite values (inf, NaN) become null, never a bare NaN.
 inline nlohmann::json number(double x) {
@@ -51,4 +54,19 @@ inline nlohmann::json realization_json(const lti::StateSpace& sys, const char* f
           {"d", matrix_json(sys.d())}, {"order", sys.nstates()},    {"form", form}};
 }
 
-}  // namespace hevctl::cli
+/// One stage's wall time, for timings.json.
+struct StageTime {
+  std::string stage;
+  double elapsed_s = 0.0;
+};
+
+/// timings.json: {"stages": [{"stage", "elapsed_s"}, ...]} and a newline. The one file under a
+/// command's --out that holds wall time (every other file depends on the inputs alone).
+inline std::string timings_json(const std::vector<StageTime>& stages) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const StageTime& s : stages)
+    list.push_back({{"stage", s.stage}, {"elapsed_s", s.elapsed_s}});
+  return nlohmann::json{{"stages", list}}.dump(2) + "\n";
+}
+
+}  // namespace hevctl::report

@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/report/montecarlo_output.h"
+
+#include <sstream>
+
+#include "hevctl/plant/paper_data.h"
+#include "hevctl/report/json_util.h"
+
+namespace hevctl::report {
+
+namespace {
+
+nlohmann::json parameters_json(const robust::ParameterBox& box, const robust::ParameterVector& x) {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t i = 0; i < x.size(); ++i) j[box.names()[i]] = number(x[i]);
+  return j;
+}
+
+nlohmann::json figures_json(const study::LoopFigures& f) {
+  return {{"stable", f.stable},
+          {"spectral_abscissa", number(f.spectral_abscissa)},
+          {"overshoot_pct", number(f.overshoot_pct)},
+          {"rise_time_s", number(f.rise_time_s)},
+          {"settling_time_s", number(f.settling_time_s)},
+          {"gain_margin_db", number(f.gain_margin_db)},
+          {"phase_crossover_rad_s", number(f.phase_crossover_rad_s)},
+          {"phase_margin_deg", number(f.phase_margin_deg)},
+          {"gain_crossover_rad_s", number(f.gain_crossover_rad_s)}};
+}
+
+nlohmann::json tf_json(const lti::TransferFunction& tf) {
+  return {{"num", tf.num().coefficients()}, {"den", tf.den().coefficients()}};
+}
+
+/// Table 7's printed rows for the two controllers it reports, else null.
+nlohmann::json paper_table7(const std::string& controller) {
+  std::string key;
+  if (controller == "gain:1e-4" || controller == "gain:0.0001") key = "P";
+  if (controller == "paper:C_hinf") key = "Hinf";
+  if (key.empty()) return nullptr;
+  nlohmann::json j;
+  for (const char* m : {"OS", "RT", "ST", "GM", "PM"}) {
+    const std::string base = "table7." + key;
+    j["nominal"][m] = plant::paper_value(base + ".nominal." + m);
+    j["uncertain"][m] = plant::paper_array(base + ".uncertain." + m);
+  }
+  j["source"] = "Table 7 (20 random samples, Figs 13-16)";
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json statistics_json(const robust::Statistics& s) {
+  return {{"min", number(s.min)}, {"max", number(s.max)},      {"median", number(s.median)},
+          {"p05", number(s.p05)}, {"p95", number(s.p95)},      {"mean", number(s.mean)},
+          {"count", s.count},     {"non_finite", s.non_finite}};
+}
+
+nlohmann::json lti_monte_carlo_json(const std::string& controller,
+                                    const study::MonteCarloOptions& options,
+                                    const study::LtiMonteCarloResult& result) {
+  const study::LtiSample& worst = result.samples[result.worst_index];
+  nlohmann::json j;
+  j["mode"] = "lti";
+  j["controller"] = controller;
+  j["samples"] = result.samples.size();
+  j["seed"] = options.seed;
+  j["sampling"] = std::string(robust::to_string(options.scheme));
+  j["stable_count"] = result.stable_count;
+  j["stable_fraction"] = result.stable_fraction;
+  j["stats"] = {{"overshoot_pct", statistics_json(result.overshoot_pct)},
+                {"rise_time_s", statistics_json(result.rise_time_s)},
+                {"settling_time_s", statistics_json(result.settling_time_s)},
+                {"gain_margin_db", statistics_json(result.gain_margin_db)},
+                {"phase_margin_deg", statistics_json(result.phase_margin_deg)},
+                {"spectral_abscissa", statistics_json(result.spectral_abscissa)}};
+  j["worst"] = {{"criterion", "largest closed-loop spectral abscissa"},
+                {"index", result.worst_index},
+                {"parameters", parameters_json(result.box, worst.x)},
+                {"figures", figures_json(worst.figures)}};
+  j["nominal"] = figures_json(result.nominal);
+  nlohmann::json columns = nlohmann::json::array();
+  for (const study::ColumnFigures& c : result.columns) {
+    columns.push_back(
+        {{"column", c.column}, {"plant", tf_json(c.plant)}, {"figures", figures_json(c.figures)}});
+  }
+  j["table1_columns"] = columns;
+  j["paper"] = paper_table7(controller);
+  j["assumptions"] = result.assumptions;
+  return j;
+}
+
+nlohmann::json nonlinear_monte_carlo_json(const std::string& controller, const std::string& grade,
+                                          const study::MonteCarloOptions& options,
+                                          const study::PreparedScenario& scenario,
+                                          const study::NonlinearMonteCarloResult& result) {
+  nlohmann::json j;
+  j["mode"] = "nonlinear";
+  j["controller"] = controller;
+  j["samples"] = result.samples.size();
+  j["seed"] = options.seed;
+  j["sampling"] = std::string(robust::to_string(options.scheme));
+  j["ok_count"] = result.ok_count;
+  j["ok_fraction"] = result.ok_fraction;
+  j["loop"] = std::string(sim::to_string(scenario.topology()));
+  j["realization"] = scenario.scenario().realization;
+  j["grade"] = grade;
+  j["stats"] = {{"iae", statistics_json(result.iae)}, {"ise", statistics_json(result.ise)}};
+  if (result.ok_count > 0) {
+    const study::NonlinearSample& w = result.samples[result.worst_index];
+    j["worst"] = {{"criterion", "largest IAE"},
+                  {"index", result.worst_index},
+                  {"parameters", parameters_json(result.box, w.x)},
+                  {"iae", number(w.iae)},
+                  {"ise", number(w.ise)}};
+  } else {
+    j["worst"] = nullptr;
+  }
+  j["nominal"] = {{"status", result.nominal.status},
+                  {"iae", number(result.nominal.iae)},
+                  {"ise", number(result.nominal.ise)}};
+  j["assumptions"] = result.assumptions;
+  return j;
+}
+
+nlohmann::json worst_case_json(const study::PhysicalBoxResult& r,
+                               const study::IntervalPlantVerdict& kharitonov,
+                               robust::SamplingScheme scheme) {
+  nlohmann::json j;
+  j["mode"] = "worst-case";
+  j["controller"] = r.controller_label;
+  j["box"] = std::string(study::to_string(r.mode));
+  j["dimension"] = r.box.dimension();
+  j["worst"] = {{"parameters", parameters_json(r.box, r.search.worst)},
+                {"J", number(r.worst_lumped.J)},
+                {"B", number(r.worst_lumped.B)},
+                {"spectral_abscissa", number(r.worst_spectral_abscissa)},
+                {"found_by", std::string(robust::to_string(r.search.stage))},
+                {"plant", tf_json(r.worst_plant)},
+                {"closed_loop_poles", complex_list(r.worst_closed_loop_poles)}};
+  j["no_unstable_point_found"] = r.no_unstable_point_found;
+  j["kharitonov"] = {{"robustly_stable", kharitonov.robustly_stable},
+                     {"vertices_stable", kharitonov.vertices_stable},
+                     {"method", kharitonov.method},
+                     {"conservative", !kharitonov.robustly_stable && r.no_unstable_point_found}};
+  j["nominal_spectral_abscissa"] = number(r.nominal_spectral_abscissa);
+  j["search"] = {{"vertices_evaluated", r.search.vertices_evaluated},
+                 {"samples_evaluated", r.search.samples_evaluated},
+                 {"sampling", std::string(robust::to_string(scheme))},
+                 {"local_evaluations", r.search.local_evaluations},
+                 {"best_vertex_value", number(r.search.best_vertex_value)},
+                 {"best_sample_value", number(r.search.best_sample_value)}};
+  j["assumptions"] = {
+      "physical box: Table 1 intervals of the parameters entering eq (16) x eq (27); J, B " +
+          std::string(r.mode == study::LumpedMode::kDerived
+                          ? "from eq (6) at each point"
+                          : "independent in Table 1's printed intervals"),
+      "worst = largest max Re(closed-loop pole) found by all vertices, Sobol' samples and "
+      "compass searches: a search, not a proof"};
+  return j;
+}
+
+std::string lti_samples_csv(const study::LtiMonteCarloResult& r) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "index";
+  for (const std::string& n : r.box.names()) os << "," << n;
+  os << ",stable,spectral_abscissa,overshoot_pct,rise_time_s,settling_time_s,gain_margin_db,"
+        "phase_margin_deg\n";
+  for (std::size_t i = 0; i < r.samples.size(); ++i) {
+    const study::LtiSample& s = r.samples[i];
+    os << i;
+    for (double x : s.x) os << "," << x;
+    const study::LoopFigures& f = s.figures;
+    os << "," << (f.stable ? 1 : 0) << "," << f.spectral_abscissa << "," << f.overshoot_pct << ","
+       << f.rise_time_s << "," << f.settling_time_s << "," << f.gain_margin_db << ","
+       << f.phase_margin_deg << "\n";
+  }
+  return os.str();
+}
+
+std::string nonlinear_samples_csv(const study::NonlinearMonteCarloResult& r) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "index";
+  for (const std::string& n : r.box.names()) os << "," << n;
+  os << ",status,iae,ise\n";
+  for (std::size_t i = 0; i < r.samples.size(); ++i) {
+    const study::NonlinearSample& s = r.samples[i];
+    os << i;
+    for (double x : s.x) os << "," << x;
+    os << "," << s.status << "," << s.iae << "," << s.ise << "\n";
+  }
+  return os.str();
+}
+
+std::string worst_case_csv(const study::PhysicalBoxResult& r) {
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "parameter,value\n";
+  for (std::size_t i = 0; i < r.box.dimension(); ++i)
+    csv << r.box.names()[i] << "," << r.search.worst[i] << "\n";
+  csv << "spectral_abscissa," << r.worst_spectral_abscissa << "\n";
+  return csv.str();
+}
+
+}  // namespace hevctl::report

@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/report/simulation_output.h"
+
+#include <string>
+#include <variant>
+
+#include "hevctl/control/tuning.h"
+#include "hevctl/report/json_util.h"
+
+namespace hevctl::report {
+
+nlohmann::json run_metrics_json(const sim::ClosedLoopResult& r) {
+  return {{"iae", number(r.integral.iae)},
+          {"ise", number(r.integral.ise)},
+          {"itae", number(r.integral.itae)},
+          {"overshoot_pct", number(r.step.overshoot_pct)},
+          {"rise_time_s", number(r.step.rise_time)},
+          {"settling_time_s", number(r.step.settling_time)},
+          {"steady_state_error", number(r.final_error)},
+          {"step_status", std::string(sim::to_string(r.step.status))},
+          {"step_message", r.step.message},
+          {"control_effort_abs_V_s", number(r.integral.effort_abs)},
+          {"control_effort_sq_V2_s", number(r.integral.effort_sq)},
+          {"throttle_travel_rad", number(r.integral.throttle_travel)}};
+}
+
+nlohmann::json assumptions_json(const study::Assumptions& assumptions) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [key, value] : assumptions) {
+    if (const auto* text = std::get_if<std::string>(&value)) {
+      j[key] = *text;
+    } else {
+      j[key] = number(std::get<double>(value));
+    }
+  }
+  return j;
+}
+
+nlohmann::json simulation_json(const study::PreparedScenario& p, const study::ScenarioRun& run) {
+  const study::Scenario& sc = p.scenario();
+  const sim::ClosedLoopResult& r = run.result;
+  nlohmann::json j;
+  j["status"] = std::string(sim::to_string(r.status));
+  if (!r.message.empty()) j["message"] = r.message;
+  j["metrics"] = run_metrics_json(r);
+  if (p.controller().family == study::ControllerFamily::kSmMras) {
+    j["metrics"]["iaae"] = number(run.iaae);
+    j["metrics"]["isae"] = number(run.isae);
+  }
+  const sim::ClosedLoopOptions& loop = p.loop_options();
+  const sim::IntegratorMethod method = loop.integrator.method;
+  const bool rk4 = method == sim::IntegratorMethod::kRk4;
+  j["solver"] = {
+      {"name", std::string(sim::to_string(method))},
+      {"rtol", rk4 ? nlohmann::json(nullptr)
+                   : number(method == sim::IntegratorMethod::kCvodeBdf ? loop.integrator.cvode.rtol
+                                                                       : loop.integrator.erk.rtol)},
+      {"rk4_step_s", rk4 ? number(loop.integrator.rk4.step) : nlohmann::json(nullptr)},
+      {"rhs_evals", r.counters.rhs_evals},
+      {"steps", r.counters.steps},
+      {"restarts", r.counters.restarts},
+      {"events", r.events}};
+  nlohmann::json assumptions = {
+      {"controller", assumptions_json(p.controller_assumptions())},
+      {"controller_name", sc.controller},
+      {"loop", std::string(sim::to_string(p.topology()))},
+      {"loop_description", p.loop_description()},
+      {"sample_period_s", sc.sample_period},
+      {"realization", sc.realization == "sampled"
+                          ? "sampled-data: controllers every sample period, zero-order hold"
+                          : "continuous: the laws' states integrated with the plant (no hold)"},
+      {"params", sc.params},
+      {"engine_map", sc.engine_map},
+      {"grade", p.grade().description()},
+      {"profile", p.profile().name()},
+      {"start", sc.start},
+      {"t_final_s", sc.t_final},
+      {"metrics",
+       "IAE/ISE/ITAE of v_ref - v integrated as quadrature states with the plant; "
+       "step metrics over the first step of the reference"}};
+  if (p.inner_pi()) {
+    const control::PiTuning& pi = *p.inner_pi();
+    assumptions["inner_pi"] = {{"kp", pi.gains.kp},
+                               {"ki", pi.gains.ki},
+                               {"rule",
+                                "lambda: PI zero cancels "
+                                "the slowest pole of eq (16) at nominal parameters, PM 70 deg"},
+                               {"supply_voltage_V", pi.spec.supply_voltage}};
+  }
+  j["assumptions"] = assumptions;
+  return j;
+}
+
+}  // namespace hevctl::report
