@@ -10,11 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <ostream>
 #include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "hevctl/test_support/test_name.h"
 
 #include "cli_runner.h"
 
@@ -156,6 +159,9 @@ struct BadInput {
   const char* needle;  // must appear in the one error line
 };
 
+// What GoogleTest prints for the parameter (ctest -N, failure messages) instead of its bytes.
+void PrintTo(const BadInput& c, std::ostream* os) { *os << "hevctl " << c.args; }
+
 class AnalyzeBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(AnalyzeBadInput, ExitsTwoWithOneLineNamingTheValue) {
@@ -183,7 +189,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"analyze --plant paper:G_N --skew nan", "--skew 'nan'"},
                       BadInput{"analyze --plant paper:G_N --skew 1x", "'1x'"},
                       BadInput{"analyze --plant paper:G_N --out /proc/hevctl-cannot-write",
-                               "/proc/hevctl-cannot-write"}));
+                               "/proc/hevctl-cannot-write"}),
+    hevctl::test_support::ParamName<&BadInput::args>());
 
 TEST(AnalyzeCli, OutWritesCsvFiles) {
   const fs::path dir =

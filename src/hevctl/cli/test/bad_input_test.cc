@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -73,6 +74,9 @@ struct BadInput {
   const char* args;       // {in}: the input files' directory; {out}: a fresh output path
   const char* offending;  // what the error line must quote
 };
+
+// What GoogleTest prints for the parameter (ctest -N, failure messages) instead of its bytes.
+void PrintTo(const BadInput& c, std::ostream* os) { *os << "hevctl " << c.args; }
 
 const BadInput kBadInputs[] = {
     // ---- the program ----

@@ -41,6 +41,16 @@ inline CommandResult run(const std::string& args) {
   return r;
 }
 
+// A golden-file record of one run: "$ hevctl <args>", its stdout, its stderr with each line
+// prefixed "stderr: ", and "exit <status>", for test_support::matches_golden_text.
+inline std::string transcript(const std::string& args, const CommandResult& r) {
+  std::string text = "$ hevctl " + args + "\n" + r.out;
+  if (!r.out.empty() && r.out.back() != '\n') text += '\n';
+  std::istringstream err(r.err);
+  for (std::string line; std::getline(err, line);) text += "stderr: " + line + "\n";
+  return text + "exit " + std::to_string(r.status) + "\n";
+}
+
 inline int lines(const std::string& s) {
   int n = 0;
   for (char c : s) n += c == '\n';

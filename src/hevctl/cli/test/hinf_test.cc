@@ -15,6 +15,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hevctl/test_support/golden.h"
+#include "hevctl/test_support/source_tree.h"
+
 #include "cli_runner.h"
 
 namespace {
@@ -24,10 +27,8 @@ using hevctl::cli::testing::lines;
 using hevctl::cli::testing::run;
 using nlohmann::json;
 
-json octave_reference() {
-  const char* dir = std::getenv("HEVCTL_SOURCE_DIR");
-  std::ifstream in(std::string(dir ? dir : ".") + "/tools/reference/hinf_reference.json");
-  return json::parse(in);
+const json& octave_reference() {
+  return hevctl::test_support::reference_json("tools/reference/hinf_reference.json");
 }
 
 // C(jω) of a realization {"a", "b", "c", "d"} (arrays of rows) by a complex LU solve.
@@ -113,7 +114,7 @@ TEST(HinfCli, DefaultRunReproducesThePapersTrace) {
   EXPECT_DOUBLE_EQ(paper.at("vartheta").get<double>(), 0.76563);
   EXPECT_EQ(paper.at("iteration"), 7);
   EXPECT_EQ(paper.at("iterations"), 9);
-  const json ref = octave_reference();
+  const json& ref = octave_reference();
   EXPECT_NEAR(paper.at("eq56_closed_loop_norm").get<double>(),
               ref.at("eq56_closed_loop_norm").get<double>(), 1e-4);
   EXPECT_GT(paper.at("eq56_closed_loop_norm").get<double>(), 1.0 / 0.76563);
@@ -128,6 +129,26 @@ TEST(HinfCli, HumanReadableSummary) {
   EXPECT_NE(r.out.find("certificate closed loop stable"), std::string::npos);
   EXPECT_NE(r.out.find("controller  K(s) = "), std::string::npos);
   EXPECT_NE(r.out.find("(order 8)"), std::string::npos);
+}
+
+// The human-readable tables of `hevctl hinf` (stdout without --json) for the paper's problem,
+// as hinfopt (the default) and as gamma bisection, against src/hevctl/cli/test/data/
+// hinf.golden.txt: every line's text exactly and its numbers to 6 significant digits (the
+// table prints 6 to 8; the 6th may move by one between compilers). The `timing` line carries
+// wall time, which differs from run to run: it is masked ("timing <masked>") before the
+// comparison and in the file. After a deliberate change of the output, regenerate with
+//   HEVCTL_UPDATE_GOLDEN=1 build/bin/cli_hinf_test --gtest_filter='*Golden*'
+// and review the diff.
+TEST(HinfCli, HumanTablesMatchGolden) {
+  std::string text;
+  for (const char* args : {"hinf", "hinf --method bisection"}) {
+    const CommandResult r = run(args);
+    EXPECT_EQ(r.status, 0) << args << ": " << r.err;
+    text += hevctl::cli::testing::transcript(args, r);
+  }
+  EXPECT_TRUE(hevctl::test_support::matches_golden_text(
+      hevctl::test_support::mask_lines(text, "timing"), "src/hevctl/cli/test/data/hinf.golden.txt",
+      {.digits = 6}));
 }
 
 TEST(HinfCli, BisectionAgainstOctave) {
@@ -178,7 +199,7 @@ TEST(HinfCli, IntegratorWeightNamesTheAssumptionAndTheRemedy) {
   EXPECT_NE(r.err.find("assumption"), std::string::npos) << r.err;
   const CommandResult j = run("hinf --w1 \"1/s\" --method bisection --json");
   EXPECT_EQ(j.status, 1);
-  EXPECT_EQ(json::parse(j.out).at("status"), "assumption-failed");
+  EXPECT_EQ(json::parse(j.out).at("status"), "assumption_failed");
 }
 
 TEST(HinfCli, BadInputIsOneLineAndExitTwo) {
@@ -231,7 +252,12 @@ TEST(HinfCli, OutWritesControllerAndIterations) {
   EXPECT_NE(csv.find("\n7,0.765625,"), std::string::npos) << csv;
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir)) ++files;
-  EXPECT_EQ(files, 2U);  // no temporaries left behind
+  EXPECT_EQ(files, 3U);  // controller.json, iterations.csv, timings.json; no temporaries
+  // The wall times are in timings.json only (checked above for controller.json).
+  const json timings = json::parse(read(dir / "timings.json"));
+  ASSERT_EQ(timings.at("stages").size(), 2U);
+  EXPECT_EQ(timings.at("stages")[0].at("stage"), "synthesis");
+  EXPECT_GT(timings.at("stages")[0].at("elapsed_s").get<double>(), 0.0);
   std::filesystem::remove_all(dir);
 }
 

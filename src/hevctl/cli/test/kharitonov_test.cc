@@ -3,10 +3,14 @@
 // numbers printed after eqs 66 and 67, to half a unit in their last printed digit), the robust
 // gain, the 16-plant test of eq (56) on eq (61), exit codes and one-line errors.
 #include <cstdio>
+#include <ostream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "hevctl/test_support/golden.h"
+#include "hevctl/test_support/test_name.h"
 
 #include "cli_runner.h"
 
@@ -122,10 +126,36 @@ TEST(KharitonovCli, IntervalsAndHumanSummary) {
   EXPECT_NE(r.out.find("robustly stable"), std::string::npos);
 }
 
+// The human-readable tables of `hevctl kharitonov` (stdout without --json, and the one stderr
+// line of a failed family) against src/hevctl/cli/test/data/kharitonov.golden.txt: every line's
+// text exactly and its numbers to 6 significant digits (the tables print 6). The command has no
+// default case (it asks for exactly one of --case, --lower/--upper, --plant), so the file holds
+// the paper's three cases of Sec. 5.3 (eqs 63, 65, 67: not robust, robust, robust with the
+// reduced controller), the interval plant of eq (61) with --max-gain, eq (56) on that plant
+// (the 16-plant test) and a plain interval polynomial. No line carries wall time. After a
+// deliberate change of the output, regenerate with
+//   HEVCTL_UPDATE_GOLDEN=1 build/bin/cli_kharitonov_test --gtest_filter='*Golden*'
+// and review the diff.
+TEST(KharitonovCli, HumanTablesMatchGolden) {
+  std::string text;
+  for (const char* args :
+       {"kharitonov --case paper:1", "kharitonov --case paper:2", "kharitonov --case paper:3",
+        "kharitonov --plant paper:G_interval --max-gain",
+        "kharitonov --plant paper:G_interval --controller paper:C_hinf",
+        "kharitonov --lower 1,2,3,0.5 --upper 1.5,2.5,4,1"}) {
+    text += hevctl::cli::testing::transcript(args, run(args));
+  }
+  EXPECT_TRUE(hevctl::test_support::matches_golden_text(
+      text, "src/hevctl/cli/test/data/kharitonov.golden.txt", {.digits = 6}));
+}
+
 struct BadInput {
   const char* args;
   const char* needle;
 };
+
+// What GoogleTest prints for the parameter (ctest -N, failure messages) instead of its bytes.
+void PrintTo(const BadInput& c, std::ostream* os) { *os << "hevctl " << c.args; }
 
 class KharitonovBadInput : public ::testing::TestWithParam<BadInput> {};
 
@@ -154,6 +184,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"kharitonov --plant paper:G_X", "G_X"},
                       BadInput{"kharitonov --controller gain:1", "--plant"},
                       BadInput{"kharitonov --plant paper:G_interval --controller gain:abc",
-                               "gain:abc"}));
+                               "gain:abc"}),
+    hevctl::test_support::ParamName<&BadInput::args>());
 
 }  // namespace

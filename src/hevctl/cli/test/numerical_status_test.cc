@@ -7,6 +7,7 @@
 // human summary without "nan".
 #include <algorithm>
 #include <cctype>
+#include <ostream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -28,6 +29,9 @@ struct NumericalCase {
   const char* status;       // its expected value
   const char* error;        // a substring of the error line
 };
+
+// What GoogleTest prints for the parameter (ctest -N, failure messages) instead of its bytes.
+void PrintTo(const NumericalCase& c, std::ostream* os) { *os << "hevctl " << c.args; }
 
 // clang-format off
 const NumericalCase kCases[] = {

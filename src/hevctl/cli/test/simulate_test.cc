@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 
@@ -15,6 +16,7 @@
 #include "hevctl/control/sm_mras.h"
 #include "hevctl/plant/parameters.h"
 #include "hevctl/study/mras_tables.h"
+#include "hevctl/test_support/test_name.h"
 
 #include "cli_runner.h"
 
@@ -74,7 +76,7 @@ TEST(SimulateCli, RandomGradeIsReproducible) {
 TEST(SimulateCli, InfeasibleEngineMapIsANumericalFailure) {
   const CommandResult r = run("simulate --engine-map as-written --grade const:10 --json");
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(json::parse(r.out).at("status"), "infeasible-start");
+  EXPECT_EQ(json::parse(r.out).at("status"), "infeasible_start");
   EXPECT_NE(r.err.find("6400"), std::string::npos) << r.err;
 }
 
@@ -163,6 +165,9 @@ struct BadInput {
   const char* needle;
 };
 
+// What GoogleTest prints for the parameter (ctest -N, failure messages) instead of its bytes.
+void PrintTo(const BadInput& c, std::ostream* os) { *os << "hevctl " << c.args; }
+
 class SimulateBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(SimulateBadInput, ExitsTwoWithOneLine) {
@@ -201,6 +206,7 @@ INSTANTIATE_TEST_SUITE_P(Table, SimulateBadInput,
                                                     "/nonexistent.fll"},
                                            BadInput{"simulate --controller stf-pid "
                                                     "--realization continuous",
-                                                    "continuous"}));
+                                                    "continuous"}),
+                         hevctl::test_support::ParamName<&BadInput::args>());
 
 }  // namespace
