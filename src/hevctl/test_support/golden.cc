@@ -116,7 +116,7 @@ std::string mask_lines(const std::string& text, std::string_view prefix) {
   for (std::string line; std::getline(in, line);) {
     const auto indent = line.find_first_not_of(" \t");
     if (indent != std::string::npos && std::string_view(line).substr(indent).starts_with(prefix)) {
-      line = line.substr(0, indent) + std::string(prefix) + " <masked>";
+      line.replace(indent, std::string::npos, std::string(prefix) + " <masked>");
     }
     masked += line;
     masked += '\n';

@@ -23,7 +23,7 @@ std::filesystem::path source_path(std::string_view relative);
 std::string read_source_file(std::string_view relative);
 
 // source_path(relative) parsed as JSON. Throws std::runtime_error naming the full path if the
-// file is missing, unreadable or not valid JSON (with the parser's byte position).
+// file is missing, unreadable or not valid JSON (with the parser's message and position).
 nlohmann::json load_json(std::string_view relative);
 
 // load_json(relative), parsed once per process and kept for the process's lifetime (the

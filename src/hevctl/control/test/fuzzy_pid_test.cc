@@ -14,10 +14,14 @@
 #include <sstream>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace hevctl::control {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 // ---- An independent Mamdani evaluator of Section 3 as docs/fuzzy_pid.md specifies it ----------
 // Inputs: triangles with peaks c_k = −0.1 + 0.05 k and feet c_k ± 0.05; outputs: triangles with
@@ -249,12 +253,8 @@ TEST(FuzzyPid, ValidatesOptionsAndUserRuleBases) {
   EXPECT_NEAR(c.surface(0.03, -0.07).kp, d.surface(0.03, -0.07).kp, 1e-12);
   FuzzyPidOptions renamed;
   renamed.error_input = "speed_error";
-  try {
-    load_fuzzy_rules(default_fuzzy_rules_file(), renamed);
-    FAIL();
-  } catch (const FuzzyRuleBaseError& e) {
-    EXPECT_NE(std::string(e.what()).find("speed_error"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT([&] { load_fuzzy_rules(default_fuzzy_rules_file(), renamed); },
+              ThrowsMessage<FuzzyRuleBaseError>(HasSubstr("speed_error")));
   // Output ranges outside [0, 1] would break eq (33)'s [0.1, 10].
   const std::filesystem::path tmp =
       std::filesystem::temp_directory_path() / "hevctl_fuzzy_pid_test_wide.fll";

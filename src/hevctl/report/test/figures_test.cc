@@ -13,10 +13,15 @@
 #include <sstream>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace hevctl::report {
 namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 namespace fs = std::filesystem;
 
@@ -130,13 +135,9 @@ TEST(RenderFigures, MissingGnuplotIsARenderErrorAndWritesNothing) {
   const fs::path dir = fresh_dir("missing");
   RenderOptions o;
   o.gnuplot = "hevctl-no-such-gnuplot";
-  try {
-    render_figures({two_panel_figure()}, dir, o);
-    FAIL() << "no RenderError";
-  } catch (const RenderError& e) {
-    EXPECT_NE(std::string(e.what()).find("hevctl-no-such-gnuplot"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("--no-figures"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT([&] { render_figures({two_panel_figure()}, dir, o); },
+              ThrowsMessage<RenderError>(
+                  AllOf(HasSubstr("hevctl-no-such-gnuplot"), HasSubstr("--no-figures"))));
   EXPECT_TRUE(fs::is_empty(dir));
   fs::remove_all(dir);
 }

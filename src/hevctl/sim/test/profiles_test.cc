@@ -10,10 +10,14 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace hevctl::sim {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 constexpr double kPi = std::numbers::pi;
 
@@ -220,11 +224,8 @@ TEST(GradeProfile, NoneAndConstant) {
   EXPECT_EQ(GradeProfile::constant_deg(-35.0).warnings().size(), 1u);
   EXPECT_THROW(GradeProfile::constant_deg(95.0), std::invalid_argument);
   EXPECT_THROW(GradeProfile::constant_deg(std::nan("")), std::invalid_argument);
-  try {
-    GradeProfile::constant_deg(-89.5);
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("-89.5"), std::string::npos);
-  }
+  EXPECT_THAT([] { (void)GradeProfile::constant_deg(-89.5); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("-89.5")));
 }
 
 // ---- Random grade ------------------------------------------------------------------------

@@ -39,8 +39,8 @@ TEST(SourceTree, MissingFileIsNamed) {
 TEST(SourceTree, MalformedFileIsNamedWithTheParserPosition) {
   // A file of the source tree that is not JSON: the TOML of the paper's data.
   EXPECT_THAT([] { (void)load_json("data/paper.toml"); },
-              ThrowsMessage<std::runtime_error>(
-                  AllOf(HasSubstr("data/paper.toml is not valid JSON"), HasSubstr("byte"))));
+              ThrowsMessage<std::runtime_error>(AllOf(
+                  HasSubstr("data/paper.toml is not valid JSON"), HasSubstr("line 1, column 1"))));
 }
 
 TEST(TestName, KeepsAlphanumericsAndJoinsTheRestWithOneUnderscore) {
