@@ -18,6 +18,8 @@
 #include <boost/math/tools/minima.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
 
+#include "hevctl/core/name_table.h"
+
 namespace hevctl::lti::internal {
 
 /// How a search ended. Only kConverged meets the requested tolerance; every caller turns the
@@ -29,18 +31,16 @@ enum class SearchStatus {
   kNonFinite,      ///< f returned inf or NaN (at x), or an end was not finite
 };
 
+/// The one name table of SearchStatus (snake_case, as every status hevctl writes).
+inline constexpr core::NameTable<SearchStatus, 4> kSearchStatusNames = {{
+    {SearchStatus::kConverged, "converged"},
+    {SearchStatus::kMaxIterations, "max_iterations"},
+    {SearchStatus::kNoSignChange, "no_sign_change"},
+    {SearchStatus::kNonFinite, "non_finite"},
+}};
+
 constexpr std::string_view to_string(SearchStatus status) {
-  switch (status) {
-    case SearchStatus::kConverged:
-      return "converged";
-    case SearchStatus::kMaxIterations:
-      return "max_iterations";
-    case SearchStatus::kNoSignChange:
-      return "no_sign_change";
-    case SearchStatus::kNonFinite:
-      return "non_finite";
-  }
-  return "(invalid)";
+  return core::name_of(kSearchStatusNames, status);
 }
 
 /// The outcome of find_root() or find_maximum().
@@ -158,7 +158,7 @@ SearchResult find_root(F&& f, double a, double fa, double b, double fb, RootTole
   auto value_at = [&](double x) {
     if (x == x_negative) return f_negative;
     if (x == x_positive) return f_positive;
-    return g(x);  // not reached: TOMS 748's ends are always its last points of each sign
+    return static_cast<double>(f(x));  // not reached: the ends are the last points of each sign
   };
   const double f_lo = value_at(bracket.first);
   const double f_hi = value_at(bracket.second);
@@ -166,6 +166,7 @@ SearchResult find_root(F&& f, double a, double fa, double b, double fb, RootTole
   r.x = lo_better ? bracket.first : bracket.second;
   r.f = lo_better ? f_lo : f_hi;
   if (!accept(bracket.first, bracket.second)) r.status = SearchStatus::kMaxIterations;
+  if (!std::isfinite(r.f)) r.status = SearchStatus::kNonFinite;
   return r;
 }
 
