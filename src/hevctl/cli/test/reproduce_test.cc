@@ -14,6 +14,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hevctl/test_support/source_tree.h"
+
 #include "cli_runner.h"
 
 namespace hevctl::cli {
@@ -89,8 +91,7 @@ std::map<std::string, std::string> files_under(const std::filesystem::path& dir)
 // nonlinear simulations of Tables 4-6, whose last digits move with the integrator's
 // tolerance-level details), as in SUNDIALS' answer files. Regenerate after a deliberate change
 // with HEVCTL_UPDATE_GOLDEN=1 and review the diff.
-const std::filesystem::path kGolden =
-    std::filesystem::path(HEVCTL_SOURCE_DIR) / "src/hevctl/cli/test/data/results.golden.json";
+constexpr const char* kGoldenFile = "src/hevctl/cli/test/data/results.golden.json";
 
 nlohmann::json rounded(const nlohmann::json& v, int digits) {
   if (v.is_number()) {
@@ -128,11 +129,11 @@ nlohmann::json golden_of(const nlohmann::json& results) {
 void expect_matches_golden(const nlohmann::json& results) {
   const nlohmann::json ours = golden_of(results);
   if (std::getenv("HEVCTL_UPDATE_GOLDEN") != nullptr) {
-    std::ofstream(kGolden) << ours.dump(1) << "\n";
-    GTEST_SKIP() << "golden file rewritten: " << kGolden;
+    const std::filesystem::path path = hevctl::test_support::source_path(kGoldenFile);
+    std::ofstream(path) << ours.dump(1) << "\n";
+    GTEST_SKIP() << "golden file rewritten: " << path;
   }
-  ASSERT_TRUE(std::filesystem::exists(kGolden)) << kGolden;
-  const nlohmann::json golden = nlohmann::json::parse(read(kGolden));
+  const nlohmann::json golden = hevctl::test_support::load_json(kGoldenFile);
   const auto& g = golden["entries"];
   const auto& o = ours["entries"];
   ASSERT_EQ(o.size(), g.size()) << "entries added or removed: update the golden file";
