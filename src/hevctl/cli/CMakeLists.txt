@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-add_library(hevctl_cli_lib STATIC scenario_options.cc analyze.cc simulate.cc linearize.cc
+add_library(hevctl_cli_lib STATIC exit_codes.cc scenario_options.cc analyze.cc simulate.cc linearize.cc
   kharitonov.cc montecarlo.cc reduce.cc hinf.cc discretize.cc reproduce.cc)
 target_include_directories(hevctl_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hevctl_cli_lib

@@ -12,6 +12,8 @@ namespace hevctl::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitNumericalFailure = 1;
 inline constexpr int kExitBadInput = 2;
+/// A bug in hevctl (std::logic_error that is not bad input, std::bad_alloc, ...), reported as such.
+inline constexpr int kExitInternalError = 3;
 
 /// A numerical outcome that makes the command fail with exit code 1 (unstable loop,
 /// solver failure, ...). The command has already printed what it could.

@@ -1,26 +1,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // hevctl: one binary, subcommands (../shared/DESIGN.md, "Command-line contract").
-// Exit codes: 0 success, 1 numerical failure, 2 bad input.
+// Exit codes: 0 success, 1 numerical failure, 2 bad input, 3 internal error (a bug in hevctl:
+// std::logic_error other than bad input, std::out_of_range, std::bad_alloc, anything not a
+// std::exception), 130/143 interrupted by SIGINT/SIGTERM (incomplete outputs removed).
 #include <exception>
 #include <functional>
 #include <iostream>
-#include <stdexcept>
 
 #include <CLI/CLI.hpp>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/exit_codes.h"
 #include "hevctl/report/atomic_file.h"
-
-namespace {
-
-// The contract is one error line: multi-line messages (a parser's caret line) are cut.
-std::string first_line(const char* what) {
-  std::string s(what);
-  const auto nl = s.find('\n');
-  return nl == std::string::npos ? s : s.substr(0, nl);
-}
-
-}  // namespace
 
 static int run_main(int argc, char** argv) {
   using namespace hevctl::cli;
@@ -61,27 +52,20 @@ static int run_main(int argc, char** argv) {
     return kExitBadInput;
   }
   try {
-    return run ? run() : kExitBadInput;
-  } catch (const NumericalFailure& e) {
-    std::cerr << "hevctl: numerical failure: " << first_line(e.what()) << "\n";
-    return kExitNumericalFailure;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "hevctl: " << first_line(e.what()) << "\n";
-    return kExitBadInput;
-  } catch (const std::domain_error& e) {
-    std::cerr << "hevctl: numerical failure: " << first_line(e.what()) << "\n";
-    return kExitNumericalFailure;
-  } catch (const std::exception& e) {
-    std::cerr << "hevctl: numerical failure: " << first_line(e.what()) << "\n";
-    return kExitNumericalFailure;
+    const int code = run ? run() : kExitBadInput;
+    hevctl::report::outputs_complete();
+    return code;
+  } catch (...) {
+    return exit_code_for(std::current_exception(), std::cerr);
   }
 }
 
 int main(int argc, char** argv) {
+  // First, before any thread: SIGINT/SIGTERM then leave no half-written --out.
+  hevctl::report::install_interrupt_cleanup();
   try {
     return run_main(argc, argv);
   } catch (...) {
-    std::cerr << "hevctl: internal error\n";
-    return 1;
+    return hevctl::cli::exit_code_for(std::current_exception(), std::cerr);
   }
 }

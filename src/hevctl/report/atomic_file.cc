@@ -2,17 +2,110 @@
 #include "hevctl/report/atomic_file.h"
 
 #include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <random>
+#include <set>
 #include <system_error>
+#include <thread>
 
 namespace hevctl::report {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// What the process wrote and has not declared complete. A recursive mutex: a FileBatch commit
+// holds it across its writes, each of which takes it again.
+struct Ledger {
+  std::recursive_mutex mutex;
+  std::vector<fs::path> created_directories;  // the topmost directory each call created
+  std::set<fs::path> created_set;
+  std::vector<fs::path> files;  // written into directories that existed before
+  std::multiset<fs::path> temporaries;
+};
+
+Ledger& ledger() {
+  static Ledger* l = new Ledger();  // never destroyed: the interrupt thread may use it at exit
+  return *l;
+}
+
+bool inside_created_directory(const Ledger& l, const fs::path& path) {
+  for (fs::path p = path.parent_path(); !p.empty() && p != p.parent_path(); p = p.parent_path()) {
+    if (l.created_set.contains(p)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+void record_output_file(const fs::path& path) {
+  Ledger& l = ledger();
+  const std::lock_guard<std::recursive_mutex> lock(l.mutex);
+  const fs::path absolute = fs::absolute(path).lexically_normal();
+  if (!inside_created_directory(l, absolute)) l.files.push_back(absolute);
+}
+
+TemporaryOutput::TemporaryOutput(fs::path path) : path_(fs::absolute(path).lexically_normal()) {
+  Ledger& l = ledger();
+  const std::lock_guard<std::recursive_mutex> lock(l.mutex);
+  l.temporaries.insert(path_);
+}
+
+TemporaryOutput::~TemporaryOutput() {
+  Ledger& l = ledger();
+  const std::lock_guard<std::recursive_mutex> lock(l.mutex);
+  const auto it = l.temporaries.find(path_);
+  if (it != l.temporaries.end()) l.temporaries.erase(it);
+}
+
+void outputs_complete() {
+  Ledger& l = ledger();
+  const std::lock_guard<std::recursive_mutex> lock(l.mutex);
+  l.created_directories.clear();
+  l.created_set.clear();
+  l.files.clear();
+  l.temporaries.clear();
+}
+
+std::size_t discard_incomplete_outputs() {
+  Ledger& l = ledger();
+  // Taken and never released: a write in flight finishes first, none starts after.
+  l.mutex.lock();
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (const fs::path& p : l.temporaries) removed += fs::remove_all(p, ec) > 0 ? 1 : 0;
+  for (const fs::path& p : l.files) removed += fs::remove(p, ec) ? 1 : 0;
+  for (auto it = l.created_directories.rbegin(); it != l.created_directories.rend(); ++it)
+    removed += fs::remove_all(*it, ec) > 0 ? 1 : 0;
+  return removed;
+}
+
+void install_interrupt_cleanup() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  if (pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;  // then the default action stays
+  std::thread([set] {
+    int signal = 0;
+    if (sigwait(&set, &signal) != 0) return;
+    discard_incomplete_outputs();
+    const char* text = signal == SIGINT ? "hevctl: interrupted by SIGINT; the incomplete output "
+                                          "was removed\n"
+                                        : "hevctl: terminated by SIGTERM; the incomplete output "
+                                          "was removed\n";
+    const ssize_t ignored = ::write(STDERR_FILENO, text, std::strlen(text));
+    static_cast<void>(ignored);
+    ::_exit(128 + signal);
+  }).detach();
+}
 
 void prepare_output_directory(const fs::path& dir) {
   std::error_code ec;
@@ -20,7 +113,20 @@ void prepare_output_directory(const fs::path& dir) {
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
     throw OutputError("output directory '" + dir.string() + "' exists and is not a directory");
   }
+  // The topmost ancestor that does not exist yet is what this call creates.
+  fs::path topmost;
+  for (fs::path p = fs::absolute(dir).lexically_normal(); !p.empty() && !fs::exists(p, ec);
+       p = p.parent_path()) {
+    topmost = p;
+    if (p == p.parent_path()) break;
+  }
+  Ledger& l = ledger();
+  const std::lock_guard<std::recursive_mutex> lock(l.mutex);
   fs::create_directories(dir, ec);
+  if (!ec && !topmost.empty() && !l.created_set.contains(topmost)) {
+    l.created_directories.push_back(topmost);
+    l.created_set.insert(topmost);
+  }
   if (ec) {
     throw OutputError("cannot create output directory '" + dir.string() + "': " + ec.message());
   }
@@ -34,6 +140,8 @@ void write_file_atomic(const fs::path& path, std::string_view contents) {
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   std::random_device rd;
   const fs::path tmp = dir / ("." + path.filename().string() + ".tmp" + std::to_string(rd()));
+  const std::lock_guard<std::recursive_mutex> lock(ledger().mutex);
+  const TemporaryOutput in_flight(tmp);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) {
     throw OutputError("cannot write '" + path.string() + "': " + std::strerror(errno));
@@ -60,6 +168,7 @@ void write_file_atomic(const fs::path& path, std::string_view contents) {
     ::unlink(tmp.c_str());
     throw OutputError("cannot write '" + path.string() + "': " + reason);
   }
+  record_output_file(path);
 }
 
 void FileBatch::add(fs::path path, std::string contents) {
@@ -68,6 +177,8 @@ void FileBatch::add(fs::path path, std::string contents) {
 }
 
 void FileBatch::commit() const {
+  // One interrupt-atomic unit: a signal during the batch waits for its end.
+  const std::lock_guard<std::recursive_mutex> lock(ledger().mutex);
   for (std::size_t i = 0; i < paths_.size(); ++i) write_file_atomic(paths_[i], contents_[i]);
 }
 

@@ -2,6 +2,7 @@
 #include "hevctl/report/figures.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -177,8 +178,17 @@ int run_program(const std::string& program, const fs::path& script, const fs::pa
   std::string arg0 = program;
   std::string arg1 = script.string();
   char* argv[] = {arg0.data(), arg1.data(), nullptr};
+  // gnuplot gets the default signal mask: hevctl blocks SIGINT/SIGTERM in every thread for its
+  // interrupt cleanup (install_interrupt_cleanup), and a blocked mask survives exec.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv, environ);
+  const int rc = posix_spawnp(&pid, program.c_str(), &actions, &attr, argv, environ);
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
     throw RenderError("cannot run '" + program + "' (" + std::strerror(rc) +
@@ -263,6 +273,7 @@ std::vector<fs::path> render_figures(const std::vector<study::Figure>& figures, 
                       "': " + std::strerror(errno));
   }
   const fs::path tmp(tmpl);
+  const TemporaryOutput staging(tmp);
   struct Cleanup {
     fs::path path;
     ~Cleanup() {
@@ -306,6 +317,7 @@ std::vector<fs::path> render_figures(const std::vector<study::Figure>& figures, 
       std::error_code ec;
       fs::rename(tmp / (f.id + ext), target, ec);
       if (ec) throw OutputError("cannot write '" + target.string() + "': " + ec.message());
+      record_output_file(target);
       written.push_back(target);
     }
     const fs::path data = dir / (f.id + ".csv");

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hevctl/report/atomic_file.h"
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -70,6 +71,47 @@ TEST(AtomicFile, UnwritableDirectoryThrowsAndWritesNothing) {
 TEST(AtomicFile, MissingParentDirectoryThrows) {
   const fs::path dir = fresh_dir("missing");
   EXPECT_THROW(write_file_atomic(dir / "no" / "a.txt", "x"), OutputError);
+}
+
+// The interrupt ledger. discard_incomplete_outputs() keeps the ledger locked for good (the
+// process is about to exit), so each case runs it in a forked child (a death test) and checks
+// the filesystem the child left.
+TEST(OutputLedger, DiscardRemovesCreatedDirectoriesAndNewFilesOnly) {
+  const fs::path root = fresh_dir("ledger");
+  fs::create_directories(root / "existing");
+  std::ofstream(root / "existing" / "keep.txt") << "user data\n";
+  EXPECT_EXIT(
+      {
+        prepare_output_directory(root / "new" / "deep");
+        write_file_atomic(root / "new" / "deep" / "a.csv", "1\n");
+        prepare_output_directory(root / "existing");
+        FileBatch batch;
+        batch.add(root / "existing" / "b.json", "{}\n");
+        batch.commit();
+        const TemporaryOutput staging(root / "existing" / ".staging");
+        fs::create_directories(root / "existing" / ".staging");
+        std::_Exit(discard_incomplete_outputs() == 3 ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "");
+  EXPECT_FALSE(fs::exists(root / "new"));  // the topmost directory the run created
+  EXPECT_TRUE(fs::exists(root / "existing" / "keep.txt"));
+  EXPECT_FALSE(fs::exists(root / "existing" / "b.json"));
+  EXPECT_FALSE(fs::exists(root / "existing" / ".staging"));
+  fs::remove_all(root);
+}
+
+TEST(OutputLedger, CompleteOutputsAreKept) {
+  const fs::path root = fresh_dir("ledger_complete");
+  EXPECT_EXIT(
+      {
+        prepare_output_directory(root / "out");
+        write_file_atomic(root / "out" / "a.csv", "1\n");
+        outputs_complete();
+        std::_Exit(discard_incomplete_outputs() == 0 ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "");
+  EXPECT_TRUE(fs::exists(root / "out" / "a.csv"));
+  fs::remove_all(root);
 }
 
 }  // namespace

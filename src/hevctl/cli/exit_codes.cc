@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/cli/exit_codes.h"
+
+#include <new>
+#include <stdexcept>
+
+#include "hevctl/cli/commands.h"
+
+namespace hevctl::cli {
+
+std::string first_line(const char* what) {
+  std::string s(what);
+  const auto nl = s.find('\n');
+  return nl == std::string::npos ? s : s.substr(0, nl);
+}
+
+int exit_code_for(const std::exception_ptr& error, std::ostream& err) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const NumericalFailure& e) {
+    err << "hevctl: numerical failure: " << first_line(e.what()) << "\n";
+    return kExitNumericalFailure;
+  } catch (const std::invalid_argument& e) {
+    err << "hevctl: " << first_line(e.what()) << "\n";
+    return kExitBadInput;
+  } catch (const std::domain_error& e) {
+    err << "hevctl: numerical failure: " << first_line(e.what()) << "\n";
+    return kExitNumericalFailure;
+  } catch (const std::logic_error& e) {
+    // out_of_range, length_error, a failed precondition: hevctl's bug, not the user's input.
+    err << "hevctl: internal error (please report it): " << first_line(e.what()) << "\n";
+    return kExitInternalError;
+  } catch (const std::bad_alloc&) {
+    err << "hevctl: internal error (please report it): out of memory\n";
+    return kExitInternalError;
+  } catch (const std::exception& e) {
+    // std::runtime_error and its kin: a computation that could not be completed.
+    err << "hevctl: numerical failure: " << first_line(e.what()) << "\n";
+    return kExitNumericalFailure;
+  } catch (...) {
+    err << "hevctl: internal error (please report it): an exception of unknown type\n";
+    return kExitInternalError;
+  }
+}
+
+}  // namespace hevctl::cli

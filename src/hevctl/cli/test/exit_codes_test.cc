@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The exit-code contract of main (cli/exit_codes.h): bad input 2, numerical failure 1, a bug 3,
+// each with its one line. The classes are the C++ standard's; the codes are DESIGN.md's.
+#include "hevctl/cli/exit_codes.h"
+
+#include <new>
+#include <sstream>
+#include <stdexcept>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "hevctl/cli/commands.h"
+
+namespace hevctl::cli {
+namespace {
+
+template <typename E>
+std::pair<int, std::string> code_of(const E& e) {
+  std::ostringstream err;
+  const int code = exit_code_for(std::make_exception_ptr(e), err);
+  return {code, err.str()};
+}
+
+TEST(ExitCodes, BadInputIsTwo) {
+  const auto [code, line] = code_of(std::invalid_argument("--rtol 2: expected 0 < rtol < 1"));
+  EXPECT_EQ(code, kExitBadInput);
+  EXPECT_EQ(line, "hevctl: --rtol 2: expected 0 < rtol < 1\n");
+}
+
+TEST(ExitCodes, NumericalFailuresAreOne) {
+  EXPECT_EQ(code_of(NumericalFailure("the closed loop is unstable")).first, kExitNumericalFailure);
+  EXPECT_EQ(code_of(std::domain_error("no solution")).first, kExitNumericalFailure);
+  const auto [code, line] = code_of(std::runtime_error("CVODE: too much work\nat t = 3"));
+  EXPECT_EQ(code, kExitNumericalFailure);
+  EXPECT_EQ(line, "hevctl: numerical failure: CVODE: too much work\n");  // one line
+}
+
+TEST(ExitCodes, BugsAreThreeAndSaySo) {
+  for (const auto& [code, line] :
+       {code_of(std::out_of_range("vector::_M_range_check")), code_of(std::logic_error("x")),
+        code_of(std::length_error("basic_string")), code_of(std::bad_alloc())}) {
+    EXPECT_EQ(code, kExitInternalError) << line;
+    EXPECT_THAT(line, ::testing::StartsWith("hevctl: internal error (please report it): "));
+  }
+  EXPECT_EQ(code_of(42).first, kExitInternalError);  // not even a std::exception
+}
+
+}  // namespace
+}  // namespace hevctl::cli
