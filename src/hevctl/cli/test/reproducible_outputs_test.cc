@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Output files are a pure function of the inputs: every command that writes under --out is run
+// twice into two directories, and every file is compared byte for byte. Wall time lives in
+// timings.json alone (the one file exempt), and no other file mentions an elapsed time.
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cli_runner.h"
+
+namespace hevctl::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run;
+
+struct WritingCommand {
+  const char* name;
+  const char* args;  // without --out
+};
+
+std::map<std::string, std::string> files_under(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    files[fs::relative(entry.path(), dir).string()] = bytes.str();
+  }
+  return files;
+}
+
+class ReproducibleOutputs : public ::testing::TestWithParam<WritingCommand> {};
+
+TEST_P(ReproducibleOutputs, TwoRunsWriteTheSameBytes) {
+  const WritingCommand& c = GetParam();
+  const fs::path root =
+      fs::temp_directory_path() / ("hevctl_repro_" + std::to_string(::getpid()) + "_" + c.name);
+  fs::remove_all(root);
+  std::map<std::string, std::string> first;
+  for (const char* run_name : {"one", "two"}) {
+    const std::string args = std::string(c.args) + " --out " + (root / run_name).string();
+    const testing::CommandResult r = run(args);
+    ASSERT_EQ(r.status, 0) << "hevctl " << args << "\n" << r.err;
+    std::map<std::string, std::string> files = files_under(root / run_name);
+    ASSERT_FALSE(files.empty()) << args;
+    files.erase("timings.json");
+    for (const auto& [path, bytes] : files) {
+      // A wall time is a JSON key elapsed_s (or *_elapsed_s); the conventions text may name it.
+      EXPECT_EQ(bytes.find("elapsed_s\":"), std::string::npos)
+          << path << ": wall time outside timings.json";
+    }
+    if (first.empty()) {
+      first = std::move(files);
+      continue;
+    }
+    ASSERT_EQ(files.size(), first.size());
+    for (const auto& [path, bytes] : files) {
+      ASSERT_TRUE(first.contains(path)) << path;
+      EXPECT_TRUE(bytes == first.at(path)) << path << " differs between two identical runs";
+    }
+  }
+  fs::remove_all(root);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryWritingCommand, ReproducibleOutputs,
+    ::testing::Values(
+        WritingCommand{"analyze", "analyze --plant paper:G_N --controller paper:C_hinf"},
+        WritingCommand{"simulate", "simulate"},
+        WritingCommand{"simulate_continuous_cvode",
+                       "simulate --controller paper:C_hinf --realization continuous "
+                       "--solver cvode --t-final 5"},
+        WritingCommand{"hinf", "hinf"}, WritingCommand{"hinf_bisection", "hinf --method bisection"},
+        WritingCommand{"montecarlo_lti", "montecarlo --controller paper:C_hinf -n 40 --threads 2"},
+        WritingCommand{"montecarlo_nonlinear",
+                       "montecarlo --controller pid --mode nonlinear -n 8 --threads 2"},
+        WritingCommand{"montecarlo_worst_case",
+                       "montecarlo --controller gain:1e-4 --worst-case --box-samples 64"},
+        WritingCommand{"reduce", "reduce --order 2"},
+        WritingCommand{"reproduce", "reproduce --only table4"},
+        WritingCommand{"reproduce_figure", "reproduce --only fig08"}),
+    [](const ::testing::TestParamInfo<WritingCommand>& param_info) {
+      return std::string(param_info.param.name);
+    });
+
+}  // namespace
+}  // namespace hevctl::cli
