@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/core/format.h"
 #include "hevctl/lti/loop_analysis.h"
 #include "hevctl/report/atomic_file.h"
 #include "hevctl/report/loop_analysis_output.h"
@@ -25,20 +26,13 @@ struct AnalyzeOptions {
   std::string out;
 };
 
-std::string fmt(double x, const char* unit = "") {
-  if (std::isnan(x)) return "undefined";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g%s", x, unit);
-  return buf;
-}
-
 std::string poles_text(const std::vector<std::complex<double>>& poles) {
   std::string out;
   for (const auto& p : poles) {
     if (!out.empty()) out += ", ";
-    out += fmt(p.real());
-    if (p.imag() != 0.0) out += (p.imag() > 0 ? "+" : "-") + fmt(std::abs(p.imag())) + "j";
+    out += core::format_number(p.real());
+    if (p.imag() != 0.0)
+      out += (p.imag() > 0 ? "+" : "-") + core::format_number(std::abs(p.imag())) + "j";
   }
   return out;
 }
@@ -49,35 +43,39 @@ void print_summary(const lti::LoopAnalysis& a, std::ostream& os) {
   os << "plant       P(s) = " << a.plant.to_string() << "\n"
      << "controller  C(s) = " << a.controller.to_string() << "\n"
      << "plant poles       " << poles_text(report::sorted_poles(a.plant_poles)) << "\n"
-     << "plant dcgain      " << fmt(a.plant_dcgain) << "\n"
+     << "plant dcgain      " << core::format_number(a.plant_dcgain) << "\n"
      << "closed loop       " << (a.stable ? "stable" : "UNSTABLE") << "; poles "
      << poles_text(report::sorted_poles(a.closed_loop_poles)) << "\n"
-     << "gain margin       " << fmt(m.gain_margin_db, " dB") << " (" << fmt(m.gain_margin)
-     << ") at " << fmt(m.phase_crossover, " rad/s") << "\n"
-     << "phase margin      " << fmt(m.phase_margin_deg, " deg") << " at "
-     << fmt(m.gain_crossover, " rad/s") << "\n"
+     << "gain margin       " << core::format_number(m.gain_margin_db, 6, " dB") << " ("
+     << core::format_number(m.gain_margin) << ") at "
+     << core::format_number(m.phase_crossover, 6, " rad/s") << "\n"
+     << "phase margin      " << core::format_number(m.phase_margin_deg, 6, " deg") << " at "
+     << core::format_number(m.gain_crossover, 6, " rad/s") << "\n"
      << "step response     ";
   if (s.status == lti::StepStatus::kOk) {
-    os << "rise " << fmt(s.rise_time, " s") << ", settling (2 %) " << fmt(s.settling_time, " s")
-       << ", overshoot " << fmt(s.overshoot, " %") << ", peak " << fmt(s.peak) << " at "
-       << fmt(s.peak_time, " s") << ", final " << fmt(s.final_value) << "\n";
+    os << "rise " << core::format_number(s.rise_time, 6, " s") << ", settling (2 %) "
+       << core::format_number(s.settling_time, 6, " s") << ", overshoot "
+       << core::format_number(s.overshoot, 6, " %") << ", peak " << core::format_number(s.peak)
+       << " at " << core::format_number(s.peak_time, 6, " s") << ", final "
+       << core::format_number(s.final_value) << "\n";
   } else {
     os << s.message << "\n";
   }
   const auto& dm = a.disk_margin;
   os << "disk margin       ";
   if (dm.closed_loop_stable) {
-    os << "alpha " << fmt(dm.alpha) << " (skew " << fmt(dm.skew) << ") at "
-       << fmt(dm.frequency_rad_s, " rad/s") << ": gain [" << fmt(dm.gain_min) << ", "
-       << fmt(dm.gain_max) << "], phase +-" << fmt(dm.phase_margin_deg, " deg") << "\n";
+    os << "alpha " << core::format_number(dm.alpha) << " (skew " << core::format_number(dm.skew)
+       << ") at " << core::format_number(dm.frequency_rad_s, 6, " rad/s") << ": gain ["
+       << core::format_number(dm.gain_min) << ", " << core::format_number(dm.gain_max)
+       << "], phase +-" << core::format_number(dm.phase_margin_deg, 6, " deg") << "\n";
   } else {
     os << "none (" << dm.message << ")\n";
   }
-  os << "H-inf norms       ||S|| = " << fmt(a.hinf_s.value) << ", ||T|| = " << fmt(a.hinf_t.value)
-     << "\n"
-     << "max stable gain   " << fmt(a.max_stable_gain)
-     << " (proportional K on the plant); loop gain multiplier " << fmt(a.max_gain_multiplier)
-     << "\n";
+  os << "H-inf norms       ||S|| = " << core::format_number(a.hinf_s.value)
+     << ", ||T|| = " << core::format_number(a.hinf_t.value) << "\n"
+     << "max stable gain   " << core::format_number(a.max_stable_gain)
+     << " (proportional K on the plant); loop gain multiplier "
+     << core::format_number(a.max_gain_multiplier) << "\n";
 }
 
 int run_analyze(const AnalyzeOptions& o) {

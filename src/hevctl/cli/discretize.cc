@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <numbers>
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/core/format.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/report/json_util.h"
 #include "hevctl/study/controller_spec.h"
@@ -34,14 +36,6 @@ struct DiscretizeOptions {
   std::string prewarp;  // empty: none
   bool json = false;
 };
-
-std::string fmt(double x, const char* format = "%.6g") {
-  if (std::isnan(x)) return "undefined";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, x);
-  return buf;
-}
 
 // The request after validation, in the order the flags are checked.
 struct Request {
@@ -69,7 +63,7 @@ Request parse_request(const DiscretizeOptions& o) {
     const double nyquist = std::numbers::pi / r.sample_period;
     if (!w || !(*w > 0.0) || !(*w < nyquist)) {
       throw std::invalid_argument("--prewarp '" + o.prewarp + "': must be in (0, pi/T) = (0, " +
-                                  fmt(nyquist, "%.9g") + ") rad/s for --sample-period " +
+                                  core::format_number(nyquist, 9) + ") rad/s for --sample-period " +
                                   o.sample_period);
     }
     r.options.prewarp_rad_s = *w;
@@ -120,20 +114,22 @@ int run_discretize(const DiscretizeOptions& o) {
     for (const auto& z : poles) radius = std::max(radius, std::abs(z));
     std::cout << "controller  C(s) = " << req.controller.to_string() << " (" << o.controller
               << "), balanced realization, " << continuous.nstates() << " states\n"
-              << "method      " << method << ", T = " << fmt(d.sample_period()) << " s"
+              << "method      " << method << ", T = " << core::format_number(d.sample_period())
+              << " s"
               << (req.options.prewarp_rad_s > 0.0
-                      ? ", prewarp " + fmt(req.options.prewarp_rad_s) + " rad/s"
+                      ? ", prewarp " + core::format_number(req.options.prewarp_rad_s) + " rad/s"
                       : std::string())
               << "\n"
               << "discrete    " << d.nstates() << " states, " << (stable ? "stable" : "NOT stable")
-              << " (largest |z| " << fmt(radius, "%.9g") << ")\n"
-              << "dcgain      " << fmt(dcgain) << " (continuous " << fmt(continuous_dcgain)
-              << ")\n";
+              << " (largest |z| " << core::format_number(radius, 9) << ")\n"
+              << "dcgain      " << core::format_number(dcgain) << " (continuous "
+              << core::format_number(continuous_dcgain) << ")\n";
     auto print = [](const char* name, const Eigen::MatrixXd& m) {
       std::cout << name << " =";
       for (Eigen::Index i = 0; i < m.rows(); ++i) {
         std::cout << (i == 0 ? " [" : "      ");
-        for (Eigen::Index j = 0; j < m.cols(); ++j) std::cout << " " << fmt(m(i, j), "%12.6g");
+        for (Eigen::Index j = 0; j < m.cols(); ++j)
+          std::cout << " " << std::setw(12) << core::format_number(m(i, j));
         std::cout << (i + 1 == m.rows() ? " ]" : "") << "\n";
       }
       if (m.rows() == 0) std::cout << " []\n";

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/core/format.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/report/atomic_file.h"
 #include "hevctl/report/hinf_output.h"
@@ -48,14 +49,6 @@ std::optional<double> parse_number(const std::string& text, const char* flag) {
   const std::optional<double> x = study::finite_number(text);
   if (!x) throw std::invalid_argument(std::string(flag) + " '" + text + "': not a finite number");
   return x;
-}
-
-std::string fmt(double x, const char* format = "%.6g") {
-  if (std::isnan(x)) return "undefined";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, x);
-  return buf;
 }
 
 std::optional<lti::TransferFunction> resolve_weight(const std::string& spec, const char* flag) {
@@ -107,9 +100,9 @@ study::HinfProblem parse_problem(const HinfCliOptions& o) {
     }
     if (gmax) p.hinfopt.vartheta_min = 1.0 / *gmax;
     if (!(p.hinfopt.vartheta_min < p.hinfopt.vartheta_max)) {
-      throw std::invalid_argument(
-          "--gamma-max " + o.gamma_max +
-          " must be above gamma_min = 1/vartheta_max = " + fmt(1.0 / p.hinfopt.vartheta_max));
+      throw std::invalid_argument("--gamma-max " + o.gamma_max +
+                                  " must be above gamma_min = 1/vartheta_max = " +
+                                  core::format_number(1.0 / p.hinfopt.vartheta_max));
     }
   }
   return p;
@@ -125,22 +118,25 @@ void print_summary(std::ostream& os, const study::HinfProblem& p, const study::H
      << ", W3 = " << weight_text(p.weights.w3) << "\n";
   if (p.method == study::HinfMethod::kHinfopt) {
     os << "method      hinfopt (legacy MATLAB): bisection on vartheta in ["
-       << fmt(p.hinfopt.vartheta_min) << ", " << fmt(p.hinfopt.vartheta_max)
-       << "] from the top, ||vartheta M||inf <= 1 at gamma = 1, tol " << fmt(p.tol) << "\n";
+       << core::format_number(p.hinfopt.vartheta_min) << ", "
+       << core::format_number(p.hinfopt.vartheta_max)
+       << "] from the top, ||vartheta M||inf <= 1 at gamma = 1, tol " << core::format_number(p.tol)
+       << "\n";
     if (!r.trace.empty()) os << "  iter  vartheta      1/vartheta    feasible  verdict\n";
   } else {
-    os << "method      bisection on gamma (mixsyn), stop when (hi - lo) <= " << fmt(p.tol)
-       << " hi\n";
+    os << "method      bisection on gamma (mixsyn), stop when (hi - lo) <= "
+       << core::format_number(p.tol) << " hi\n";
     if (!r.trace.empty()) os << "  iter  gamma         feasible  verdict\n";
   }
   for (const study::HinfTraceRow& t : r.trace) {
     char buf[160];
     if (p.method == study::HinfMethod::kHinfopt) {
-      std::snprintf(buf, sizeof buf, "  %4d  %-12.8g  %-12.8g  %-8s  ", t.iteration, t.value,
-                    1.0 / t.value, t.feasible ? "yes" : "no");
+      std::snprintf(buf, sizeof buf, "  %4d  %-12s  %-12s  %-8s  ", t.iteration,
+                    core::format_number(t.value, 8).c_str(),
+                    core::format_number(1.0 / t.value, 8).c_str(), t.feasible ? "yes" : "no");
     } else {
-      std::snprintf(buf, sizeof buf, "  %4d  %-12.8g  %-8s  ", t.iteration, t.value,
-                    t.feasible ? "yes" : "no");
+      std::snprintf(buf, sizeof buf, "  %4d  %-12s  %-8s  ", t.iteration,
+                    core::format_number(t.value, 8).c_str(), t.feasible ? "yes" : "no");
     }
     os << buf << robust::to_string(t.info) << (t.iteration == r.best_iteration ? "  <- best" : "")
        << "\n";
@@ -151,31 +147,31 @@ void print_summary(std::ostream& os, const study::HinfProblem& p, const study::H
   }
   if (p.method == study::HinfMethod::kHinfopt) {
     os << "best        iteration " << r.best_iteration << " of " << r.trace.size()
-       << ": vartheta = " << fmt(r.scaling, "%.8g") << ", gamma = 1/vartheta = " << fmt(r.gamma)
-       << "\n";
+       << ": vartheta = " << core::format_number(r.scaling, 8)
+       << ", gamma = 1/vartheta = " << core::format_number(r.gamma) << "\n";
   } else {
-    os << "best        gamma = " << fmt(r.gamma, "%.8g") << " (iteration " << r.best_iteration
-       << " of " << r.trace.size() << ")\n";
+    os << "best        gamma = " << core::format_number(r.gamma, 8) << " (iteration "
+       << r.best_iteration << " of " << r.trace.size() << ")\n";
   }
   const robust::HinfCertificate& c = r.certificate;
   os << "certificate closed loop " << (c.closed_loop_stable ? "stable" : "UNSTABLE")
-     << " (spectral abscissa " << fmt(c.spectral_abscissa)
-     << "); ||M||inf = " << fmt(c.closed_loop_norm, "%.8g")
+     << " (spectral abscissa " << core::format_number(c.spectral_abscissa)
+     << "); ||M||inf = " << core::format_number(c.closed_loop_norm, 8)
      << (c.closed_loop_norm <= r.gamma * (1.0 + study::kHinfCertificateSlack) ? " <= " : " > ")
-     << "gamma = " << fmt(r.gamma, "%.8g") << "\n           ";
+     << "gamma = " << core::format_number(r.gamma, 8) << "\n           ";
   for (std::size_t i = 0; i < z_names.size() && i < c.channel_norms.size(); ++i)
-    os << " ||" << z_names[i] << "|| = " << fmt(c.channel_norms[i]);
+    os << " ||" << z_names[i] << "|| = " << core::format_number(c.channel_norms[i]);
   os << "\n";
   os << "controller  K(s) = " << lti::tf(r.controller).to_string() << " (order "
      << r.controller.nstates() << ")\n";
-  os << "paper       vartheta " << fmt(paper.vartheta) << ", iteration " << paper.iteration
-     << " of " << paper.iterations << ", controller order " << paper.controller_order
-     << "; eq (56) in the loop of eqs (28), (55): "
+  os << "paper       vartheta " << core::format_number(paper.vartheta) << ", iteration "
+     << paper.iteration << " of " << paper.iterations << ", controller order "
+     << paper.controller_order << "; eq (56) in the loop of eqs (28), (55): "
      << (paper.eq56.closed_loop_stable ? "" : "UNSTABLE, ")
-     << "||M||inf = " << fmt(paper.eq56.closed_loop_norm)
-     << " (claimed 1/vartheta = " << fmt(1.0 / paper.vartheta) << ")\n";
-  os << "timing      synthesis " << fmt(1e3 * r.elapsed_s, "%.3g") << " ms, certificate "
-     << fmt(1e3 * r.certify_elapsed_s, "%.3g") << " ms\n";
+     << "||M||inf = " << core::format_number(paper.eq56.closed_loop_norm)
+     << " (claimed 1/vartheta = " << core::format_number(1.0 / paper.vartheta) << ")\n";
+  os << "timing      synthesis " << core::format_number(1e3 * r.elapsed_s, 3) << " ms, certificate "
+     << core::format_number(1e3 * r.certify_elapsed_s, 3) << " ms\n";
 }
 
 int run_hinf(const HinfCliOptions& o) {

@@ -17,6 +17,7 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/scenario_options.h"
+#include "hevctl/core/format.h"
 #include "hevctl/report/atomic_file.h"
 #include "hevctl/report/montecarlo_output.h"
 #include "hevctl/study/controller_spec.h"
@@ -52,14 +53,6 @@ struct MonteCarloCliOptions {
   std::string out;
 };
 
-std::string fmt(double x) {
-  if (std::isnan(x)) return "undefined";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
-
 std::size_t positive_count(const std::string& text, const char* what) {
   const std::optional<std::uint64_t> n = study::unsigned_number(text);
   if (!n || *n == 0) {
@@ -93,8 +86,9 @@ class Progress {
 void print_stats(std::ostream& os, const char* name, const robust::Statistics& s) {
   char line[200];
   std::snprintf(line, sizeof line, "  %-18s %10s %10s %10s %10s %10s  (n = %zu)\n", name,
-                fmt(s.min).c_str(), fmt(s.p05).c_str(), fmt(s.median).c_str(), fmt(s.p95).c_str(),
-                fmt(s.max).c_str(), s.count);
+                core::format_number(s.min, 4).c_str(), core::format_number(s.p05, 4).c_str(),
+                core::format_number(s.median, 4).c_str(), core::format_number(s.p95, 4).c_str(),
+                core::format_number(s.max, 4).c_str(), s.count);
   os << line;
 }
 
@@ -114,7 +108,7 @@ int run_lti(const MonteCarloCliOptions& o, const lti::TransferFunction& controll
   std::cout << "montecarlo (lti): controller " << o.controller << ", " << r.samples.size()
             << " samples (" << robust::to_string(mc.scheme) << ", seed " << mc.seed << ")\n"
             << "stable " << r.stable_count << "/" << r.samples.size() << " ("
-            << fmt(100.0 * r.stable_fraction) << " %)\n"
+            << core::format_number(100.0 * r.stable_fraction, 4) << " %)\n"
             << "  figure                    min        p05     median        p95        max\n";
   print_stats(std::cout, "overshoot %", r.overshoot_pct);
   print_stats(std::cout, "rise time s", r.rise_time_s);
@@ -122,11 +116,12 @@ int run_lti(const MonteCarloCliOptions& o, const lti::TransferFunction& controll
   print_stats(std::cout, "gain margin dB", r.gain_margin_db);
   print_stats(std::cout, "phase margin deg", r.phase_margin_deg);
   std::cout << "least stable sample #" << r.worst_index << ": spectral abscissa "
-            << fmt(worst.figures.spectral_abscissa) << " 1/s\n"
-            << "nominal: GM " << fmt(r.nominal.gain_margin_db) << " dB, PM "
-            << fmt(r.nominal.phase_margin_deg) << " deg, RT " << fmt(r.nominal.rise_time_s)
-            << " s, ST " << fmt(r.nominal.settling_time_s) << " s, OS "
-            << fmt(r.nominal.overshoot_pct) << " %\n";
+            << core::format_number(worst.figures.spectral_abscissa, 4) << " 1/s\n"
+            << "nominal: GM " << core::format_number(r.nominal.gain_margin_db, 4) << " dB, PM "
+            << core::format_number(r.nominal.phase_margin_deg, 4) << " deg, RT "
+            << core::format_number(r.nominal.rise_time_s, 4) << " s, ST "
+            << core::format_number(r.nominal.settling_time_s, 4) << " s, OS "
+            << core::format_number(r.nominal.overshoot_pct, 4) << " %\n";
   return kExitOk;
 }
 
@@ -180,8 +175,8 @@ int run_nonlinear(const MonteCarloCliOptions& o, const study::MonteCarloOptions&
             << "  figure                    min        p05     median        p95        max\n";
   print_stats(std::cout, "IAE m", r.iae);
   print_stats(std::cout, "ISE m^2/s", r.ise);
-  std::cout << "nominal: IAE " << fmt(r.nominal.iae) << " m, ISE " << fmt(r.nominal.ise)
-            << " m^2/s\n";
+  std::cout << "nominal: IAE " << core::format_number(r.nominal.iae, 4) << " m, ISE "
+            << core::format_number(r.nominal.ise, 4) << " m^2/s\n";
   return kExitOk;
 }
 
@@ -206,15 +201,17 @@ int run_worst_case(const MonteCarloCliOptions& o, const lti::TransferFunction& c
   }
   std::cout << "worst case over the physical box (" << study::to_string(r.mode) << " J/B, "
             << r.box.dimension() << " parameters), controller " << o.controller << "\n"
-            << "spectral abscissa " << fmt(r.worst_spectral_abscissa) << " 1/s (nominal "
-            << fmt(r.nominal_spectral_abscissa) << "), found by " << to_string(r.search.stage)
-            << "; "
+            << "spectral abscissa " << core::format_number(r.worst_spectral_abscissa, 4)
+            << " 1/s (nominal " << core::format_number(r.nominal_spectral_abscissa, 4)
+            << "), found by " << to_string(r.search.stage) << "; "
             << (r.no_unstable_point_found ? "no unstable point found" : "UNSTABLE points found")
             << "\n";
   for (std::size_t i = 0; i < r.box.dimension(); ++i) {
-    std::cout << "  " << r.box.names()[i] << " = " << fmt(r.search.worst[i]) << "\n";
+    std::cout << "  " << r.box.names()[i] << " = " << core::format_number(r.search.worst[i], 4)
+              << "\n";
   }
-  std::cout << "  (J = " << fmt(r.worst_lumped.J) << ", B = " << fmt(r.worst_lumped.B) << ")\n";
+  std::cout << "  (J = " << core::format_number(r.worst_lumped.J, 4)
+            << ", B = " << core::format_number(r.worst_lumped.B, 4) << ")\n";
   std::cout << "Kharitonov on the coefficient box (eq 61): "
             << (kharitonov.robustly_stable ? "robustly stable" : "not robustly stable")
             << (!kharitonov.robustly_stable && r.no_unstable_point_found

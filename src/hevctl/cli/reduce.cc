@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/core/format.h"
 #include "hevctl/lti/discretize.h"
 #include "hevctl/lti/loop_analysis.h"
 #include "hevctl/lti/reduction.h"
@@ -79,14 +80,6 @@ int parse_order(const std::string& text, int controller_order) {
   return k;
 }
 
-std::string fmt(double x, const char* unit = "") {
-  if (std::isnan(x)) return "undefined";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g%s", x, unit);
-  return buf;
-}
-
 nlohmann::json rows_json(const std::vector<std::vector<double>>& rows) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& r : rows) out.push_back(number_list(r));
@@ -108,7 +101,7 @@ void print_rows(std::ostream& os, const std::vector<std::vector<double>>& rows, 
     os << "    s^" << degree - static_cast<int>(i);
     for (double x : rows[i]) {
       char buf[32];
-      std::snprintf(buf, sizeof buf, " %12.6g", x);
+      std::snprintf(buf, sizeof buf, " %12s", core::format_number(x).c_str());
       os << buf;
     }
     os << "\n";
@@ -153,10 +146,10 @@ Reduced reduce(const lti::TransferFunction& c, Method method, int order) {
       r.details["beta"] = number_list(h.beta);
       r.details["feedthrough"] = number(h.feedthrough);
       r.text << "  alpha:";
-      for (double a : h.alpha) r.text << " " << fmt(a);
+      for (double a : h.alpha) r.text << " " << core::format_number(a);
       r.text << "\n  beta: ";
-      for (double b : h.beta) r.text << " " << fmt(b);
-      r.text << "\n  feedthrough " << fmt(h.feedthrough) << "\n";
+      for (double b : h.beta) r.text << " " << core::format_number(b);
+      r.text << "\n  feedthrough " << core::format_number(h.feedthrough) << "\n";
       break;
     }
     case Method::kBalanced: {
@@ -170,9 +163,9 @@ Reduced reduce(const lti::TransferFunction& c, Method method, int order) {
       r.details["stable_order"] = b.stable_order;
       if (!b.message.empty()) r.details["message"] = b.message;
       r.text << "  Hankel singular values:";
-      for (double s : b.hankel_singular_values) r.text << " " << fmt(s);
-      r.text << "\n  ||C - C_r||inf <= " << fmt(b.error_bound) << " (2 x discarded HSV); "
-             << b.unstable_states << " unstable state(s) kept\n";
+      for (double s : b.hankel_singular_values) r.text << " " << core::format_number(s);
+      r.text << "\n  ||C - C_r||inf <= " << core::format_number(b.error_bound)
+             << " (2 x discarded HSV); " << b.unstable_states << " unstable state(s) kept\n";
       if (!b.message.empty()) r.text << "  note: " << b.message << "\n";
       break;
     }
@@ -193,11 +186,13 @@ nlohmann::json closed_loop_json(const lti::LoopAnalysis& a) {
 
 std::string closed_loop_text(const lti::LoopAnalysis& a) {
   std::ostringstream os;
-  os << (a.stable ? "stable" : "UNSTABLE") << "; GM " << fmt(a.margins.gain_margin_db, " dB")
-     << ", PM " << fmt(a.margins.phase_margin_deg, " deg");
+  os << (a.stable ? "stable" : "UNSTABLE") << "; GM "
+     << core::format_number(a.margins.gain_margin_db, 6, " dB") << ", PM "
+     << core::format_number(a.margins.phase_margin_deg, 6, " deg");
   if (a.stable) {
-    os << "; overshoot " << fmt(a.step.overshoot, " %") << ", rise " << fmt(a.step.rise_time, " s")
-       << ", settling (2 %) " << fmt(a.step.settling_time, " s");
+    os << "; overshoot " << core::format_number(a.step.overshoot, 6, " %") << ", rise "
+       << core::format_number(a.step.rise_time, 6, " s") << ", settling (2 %) "
+       << core::format_number(a.step.settling_time, 6, " s");
   }
   return os.str();
 }
@@ -253,13 +248,13 @@ int run_reduce(const ReduceOptions& o) {
     std::cout << "controller  C(s) = " << controller.to_string() << " (order " << n << ")\n"
               << "method      " << method_title(method) << ", order " << order << "\n"
               << r.text.str() << "reduced     C_r(s) = " << r.tf.to_string() << "\n"
-              << "dcgain      " << fmt(r.tf.dcgain()) << " (full controller "
-              << fmt(controller.dcgain()) << ")\n";
+              << "dcgain      " << core::format_number(r.tf.dcgain()) << " (full controller "
+              << core::format_number(controller.dcgain()) << ")\n";
     if (paper_case && order <= 2) {
       const lti::TransferFunction p =
           plant::paper_transfer_function("C_hinf_r" + std::to_string(order));
       std::cout << "paper       C_r(s) = " << p.to_string() << " (Appendix, dcgain "
-                << fmt(p.dcgain()) << ")\n";
+                << core::format_number(p.dcgain()) << ")\n";
     }
     std::cout << "closed loop with P = " << o.plant << ":\n"
               << "  reduced   " << closed_loop_text(loop) << "\n"

@@ -57,7 +57,7 @@ void print_summary(std::ostream& os, const study::ReproduceResult& r) {
   }
   os << r.entries.size() << " entries: " << counts[study::ComparisonStatus::kReproduced]
      << " reproduced, " << counts[study::ComparisonStatus::kDiffers] << " differs, "
-     << counts[study::ComparisonStatus::kNotComparable] << " not-comparable\n";
+     << counts[study::ComparisonStatus::kNotComparable] << " not_comparable\n";
 }
 
 int run_reproduce(const ReproduceCliOptions& o) {
@@ -138,7 +138,7 @@ void register_reproduce(CLI::App& app, std::function<int()>& run) {
   CLI::App* cmd = app.add_subcommand(
       "reproduce",
       "Regenerate the paper's tables and figures: the paper's value beside ours with a status "
-      "(reproduced / differs / not-comparable) and the reason where they differ; writes "
+      "(reproduced / differs / not_comparable) and the reason where they differ; writes "
       "results.json, report.html, report.md, tables/*.csv and figures/ under --out");
   cmd->add_option("--out", options->out, "output directory (created if needed)")
       ->capture_default_str();

@@ -19,6 +19,7 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/scenario_options.h"
+#include "hevctl/core/format.h"
 #include "hevctl/report/atomic_file.h"
 #include "hevctl/report/json_util.h"
 #include "hevctl/report/simulation_output.h"
@@ -76,14 +77,6 @@ void apply_config(SimulateOptions& o, const CLI::App& cmd) {
   }
 }
 
-// A number for the summary: "undefined" for NaN, never "nan".
-std::string fmt(double x) {
-  if (std::isnan(x)) return "undefined";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-
 int run_simulate(const SimulateOptions& o) {
   const study::Scenario& sc = o.scenario;
   std::optional<study::PreparedScenario> prepared;
@@ -122,24 +115,25 @@ int run_simulate(const SimulateOptions& o) {
     std::cout << "status            " << j["status"].get<std::string>() << "\n"
               << "controller        " << sc.controller << " (" << sim::to_string(p.topology())
               << " loop, " << sc.realization << ")\n"
-              << "IAE               " << fmt(r.integral.iae) << " m\n"
-              << "ISE               " << fmt(r.integral.ise) << " m^2/s\n"
-              << "ITAE              " << fmt(r.integral.itae) << " m s\n"
-              << "final error       " << fmt(r.final_error) << " m/s\n";
+              << "IAE               " << core::format_number(r.integral.iae) << " m\n"
+              << "ISE               " << core::format_number(r.integral.ise) << " m^2/s\n"
+              << "ITAE              " << core::format_number(r.integral.itae) << " m s\n"
+              << "final error       " << core::format_number(r.final_error) << " m/s\n";
     // A run that could not start has no step to describe.
     if (r.status != sim::RunStatus::kInfeasibleStart) {
       std::cout << "first step        ";
       if (r.step.status == sim::StepMetricsStatus::kOk) {
-        std::cout << "overshoot " << fmt(r.step.overshoot_pct) << " %, rise "
-                  << fmt(r.step.rise_time) << " s, settling " << fmt(r.step.settling_time)
-                  << " s\n";
+        std::cout << "overshoot " << core::format_number(r.step.overshoot_pct) << " %, rise "
+                  << core::format_number(r.step.rise_time) << " s, settling "
+                  << core::format_number(r.step.settling_time) << " s\n";
       } else {
         std::cout << sim::to_string(r.step.status)
                   << (r.step.message.empty() ? "" : ": " + r.step.message) << "\n";
       }
     }
     std::cout << "solver            " << sc.solver << ", " << r.counters.steps << " steps, "
-              << r.counters.rhs_evals << " rhs evaluations, " << fmt(r.elapsed_s) << " s\n";
+              << r.counters.rhs_evals << " rhs evaluations, " << core::format_number(r.elapsed_s)
+              << " s\n";
   }
   // The step metrics' status is reported, not failed on: the paper's own scenario does not
   // settle in the 2 % band within its first step's window (6-12 s) with any of the controllers.

@@ -9,9 +9,9 @@
 
 namespace hevctl::core {
 
-/// How human-readable text (summaries, messages) spells a NaN, the value of a quantity that does
-/// not exist (docs/cli.md: `null` in JSON, `undefined` in a summary), and the infinities.
-/// JSON and CSV data are not human text and keep their own conventions.
+/// How a summary spells a NaN, the value of a quantity that does not exist (docs/cli.md: `null`
+/// in JSON, `undefined` in a summary), and the infinities. JSON and CSV data are not human text
+/// and keep their own conventions.
 inline constexpr std::string_view kUndefinedText = "undefined";
 inline constexpr std::string_view kInfinityText = "inf";
 inline constexpr std::string_view kNegativeInfinityText = "-inf";
@@ -39,9 +39,12 @@ inline std::string format_number(double x, int significant = 6, std::string_view
 
 /// The shortest text that reads back as exactly `x` (std::to_chars' shortest round trip: 30.8 →
 /// "30.8", not "30.800000000000001"; 1e-6 → "1e-06"), for echoing a value a person typed or a
-/// step value in a message. NaN is "undefined", ±inf "inf" / "-inf".
+/// step value in a message. A NaN is "nan" and ±inf "inf" / "-inf", as they are typed and read
+/// back (`--rtol nan` is quoted as typed; "undefined" is format_number's word for a result that
+/// does not exist, not a value anyone typed).
 inline std::string format_value(double x) {
-  if (!std::isfinite(x)) return internal::non_finite_text(x);
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return internal::non_finite_text(x);
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
   return {buffer, result.ptr};

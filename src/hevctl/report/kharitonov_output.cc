@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "hevctl/core/format.h"
 #include "hevctl/report/json_util.h"
 
 namespace hevctl::report {
@@ -11,14 +12,6 @@ namespace hevctl::report {
 namespace {
 
 using nlohmann::json;
-
-std::string fmt(double x) {
-  if (std::isnan(x)) return "undefined";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 json lambda_json(const robust::LambdaMargin& m) {
   return {{"r1", number(m.r1)},
@@ -62,18 +55,6 @@ constexpr const char* kLambdaNote =
     "divided by 2 beta_4, the zeros of E_max = beta_0 - alpha_2 w^2 + beta_4 w^4, equivalent to "
     "Kharitonov's theorem for positive intervals. null = not real (negative discriminant).";
 
-std::string status_name(robust::MaxRobustGain::Status s) {
-  switch (s) {
-    case robust::MaxRobustGain::Status::kOk:
-      return "ok";
-    case robust::MaxRobustGain::Status::kUnstableAtZero:
-      return "unstable-at-zero";
-    case robust::MaxRobustGain::Status::kUnbounded:
-      return "unbounded";
-  }
-  return "unknown";
-}
-
 }  // namespace
 
 KharitonovDocuments kharitonov_documents(const study::KharitonovStudy& st) {
@@ -99,11 +80,11 @@ KharitonovDocuments kharitonov_documents(const study::KharitonovStudy& st) {
                      : "characteristic interval polynomial");
     if (!p.equation.empty()) text << " (eq " << p.equation << ")";
     if (!p.plant_equation.empty()) text << " of the plant of eq (" << p.plant_equation << ")";
-    if (p.gain) text << ", C = " << fmt(*p.gain);
+    if (p.gain) text << ", C = " << core::format_number(*p.gain);
     text << "\n";
     for (int power = c.degree(); power >= 0; --power) {
-      text << "  s^" << power << "  [" << fmt(c.lower_coefficient(power)) << ", "
-           << fmt(c.upper_coefficient(power)) << "]\n";
+      text << "  s^" << power << "  [" << core::format_number(c.lower_coefficient(power)) << ", "
+           << core::format_number(c.upper_coefficient(power)) << "]\n";
     }
     text << "Kharitonov polynomials (eq 58)\n";
     for (int k = 0; k < 4; ++k) {
@@ -130,9 +111,10 @@ KharitonovDocuments kharitonov_documents(const study::KharitonovStudy& st) {
            << (paper ? "    paper" : "") << "\n";
       auto row = [&](const char* name, double x, double y, double z) {
         char buf[160];
-        std::snprintf(buf, sizeof buf, "  %-10s %22s %14s", name, fmt(x).c_str(), fmt(y).c_str());
+        std::snprintf(buf, sizeof buf, "  %-10s %22s %14s", name, core::format_number(x).c_str(),
+                      core::format_number(y).c_str());
         text << buf;
-        if (paper) text << "   " << fmt(z);
+        if (paper) text << "   " << core::format_number(z);
         text << "\n";
       };
       const study::PaperLambda none{};
@@ -215,7 +197,7 @@ KharitonovDocuments kharitonov_documents(const study::KharitonovStudy& st) {
     const robust::MaxRobustGain& m = *st.max_gain;
     j["max_robust_gain"] = number(m.gain);
     j["max_robust_gain_detail"] = {
-        {"status", status_name(m.status)},
+        {"status", std::string(robust::to_string(m.status))},
         {"bisection_bracket", {number(m.bracket_lo), number(m.bracket_hi)}},
         {"bisection_steps", m.bisection_steps},
         {"limiting_polynomial",
@@ -226,11 +208,12 @@ KharitonovDocuments kharitonov_documents(const study::KharitonovStudy& st) {
         {"methods_agree", m.methods_agree},
         {"definition",
          "largest K with D + K N robustly Hurwitz on (0, K) for the interval plant of eq (61)"}};
-    text << "max robust gain    K* = " << fmt(m.gain) << " (" << status_name(m.status)
-         << "); bisection bracket [" << fmt(m.bracket_lo) << ", " << fmt(m.bracket_hi) << "]";
+    text << "max robust gain    K* = " << core::format_number(m.gain) << " ("
+         << robust::to_string(m.status) << "); bisection bracket ["
+         << core::format_number(m.bracket_lo) << ", " << core::format_number(m.bracket_hi) << "]";
     if (m.limiting_polynomial >= 0) {
       text << "; " << robust::kharitonov_name(m.limiting_polynomial) << " crosses at "
-           << fmt(m.crossing_frequency) << " rad/s";
+           << core::format_number(m.crossing_frequency) << " rad/s";
     }
     text << "\n";
   }

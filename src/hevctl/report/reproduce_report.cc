@@ -186,8 +186,8 @@ std::string reproduce_markdown(const study::ReproduceResult& r, const std::strin
      << r.entries.size() << " entries: " << count(study::ComparisonStatus::kReproduced)
      << " reproduced, " << count(study::ComparisonStatus::kDiffers) << " differs, "
      << count(study::ComparisonStatus::kNotComparable)
-     << " not-comparable. Status: `reproduced` agrees to the paper's printed digits, `differs` "
-        "does not (the note says why), `not-comparable` has no printed value. The same report "
+     << " not_comparable. Status: `reproduced` agrees to the paper's printed digits, `differs` "
+        "does not (the note says why), `not_comparable` has no printed value. The same report "
         "with its figures: report.html.\n";
   const auto grouped = reproduce_sections(r);
   for (const std::string& name : section_order(r, with_figures)) {
@@ -252,7 +252,7 @@ th, td { border: 1px solid #ddd; padding: 0.2rem 0.4rem; vertical-align: top; te
 th { background: #f3f3f3; }
 td.num { font-family: monospace; white-space: nowrap; }
 .status { font-weight: bold; white-space: nowrap; }
-.reproduced { color: #1a7f37; } .differs { color: #b35900; } .not-comparable { color: #666; }
+.reproduced { color: #1a7f37; } .differs { color: #b35900; } .not_comparable { color: #666; }
 .issue { background: #fff8e5; border-left: 4px solid #e6a700; padding: 0.4rem 0.6rem;
          margin: 0.5rem 0; font-size: 0.9rem; }
 figure { margin: 1rem 0; } figure img { max-width: 100%; border: 1px solid #eee; }
@@ -268,10 +268,10 @@ electronic throttle. )"
      << r.entries.size() << " entries: <span class=\"reproduced\">"
      << count(study::ComparisonStatus::kReproduced)
      << " reproduced</span>, <span class=\"differs\">" << count(study::ComparisonStatus::kDiffers)
-     << " differs</span>, <span class=\"not-comparable\">"
+     << " differs</span>, <span class=\"not_comparable\">"
      << count(study::ComparisonStatus::kNotComparable)
-     << " not-comparable</span>. <em>reproduced</em>: agrees to the paper's printed digits; "
-        "<em>differs</em>: the note says why; <em>not-comparable</em>: the paper prints no "
+     << " not_comparable</span>. <em>reproduced</em>: agrees to the paper's printed digits; "
+        "<em>differs</em>: the note says why; <em>not_comparable</em>: the paper prints no "
         "value.</p>\n<p id=\"render-check\" data-loaded=\"0\" data-total=\"0\">"
      << (with_figures ? "figures: checking ..." : "figures: not rendered (--no-figures)")
      << "</p>\n";

@@ -121,8 +121,8 @@ enum class HinfStatus {
 };
 inline constexpr core::NameTable<HinfStatus, 3> kHinfStatusNames = {{
     {HinfStatus::kOk, "ok"},
-    {HinfStatus::kAssumptionFailed, "assumption-failed"},
-    {HinfStatus::kNoSolution, "no-solution"},
+    {HinfStatus::kAssumptionFailed, "assumption_failed"},
+    {HinfStatus::kNoSolution, "no_solution"},
 }};
 std::string_view to_string(HinfStatus status);
 

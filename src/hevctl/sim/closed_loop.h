@@ -66,8 +66,8 @@ struct ClosedLoopOptions {
 enum class RunStatus { kOk, kInfeasibleStart, kSolverFailure, kDiverged };
 inline constexpr core::NameTable<RunStatus, 4> kRunStatusNames = {{
     {RunStatus::kOk, "ok"},
-    {RunStatus::kInfeasibleStart, "infeasible-start"},
-    {RunStatus::kSolverFailure, "solver-failure"},
+    {RunStatus::kInfeasibleStart, "infeasible_start"},
+    {RunStatus::kSolverFailure, "solver_failure"},
     {RunStatus::kDiverged, "diverged"},
 }};
 std::string_view to_string(RunStatus status);

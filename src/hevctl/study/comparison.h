@@ -17,7 +17,7 @@ enum class ComparisonStatus {
 inline constexpr core::NameTable<ComparisonStatus, 3> kComparisonStatusNames = {{
     {ComparisonStatus::kReproduced, "reproduced"},
     {ComparisonStatus::kDiffers, "differs"},
-    {ComparisonStatus::kNotComparable, "not-comparable"},
+    {ComparisonStatus::kNotComparable, "not_comparable"},
 }};
 std::string_view to_string(ComparisonStatus status);
 

@@ -9,15 +9,10 @@
 
 namespace hevctl::study {
 
-std::string_view to_string(HinfMethod method) {
-  return method == HinfMethod::kHinfopt ? "hinfopt" : "bisection";
-}
+std::string_view to_string(HinfMethod method) { return core::name_of(kHinfMethodNames, method); }
 
 HinfMethod hinf_method_from_string(std::string_view text) {
-  if (text == "hinfopt") return HinfMethod::kHinfopt;
-  if (text == "bisection") return HinfMethod::kBisection;
-  throw std::invalid_argument("--method '" + std::string(text) +
-                              "': unknown synthesis method; expected hinfopt or bisection");
+  return core::parse_name(kHinfMethodNames, text, "synthesis method");
 }
 
 double default_hinf_tolerance(HinfMethod method) {

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/transfer_function.h"
 #include "hevctl/robust/hinf.h"
@@ -20,8 +21,12 @@ enum class HinfMethod {
   kHinfopt,    ///< bisection on the scaling vartheta = 1/gamma of eq (54), as the paper
   kBisection,  ///< bisection on gamma (mixsyn)
 };
+inline constexpr core::NameTable<HinfMethod, 2> kHinfMethodNames = {{
+    {HinfMethod::kHinfopt, "hinfopt"},
+    {HinfMethod::kBisection, "bisection"},
+}};
 
-/// "hinfopt" | "bisection".
+/// "hinfopt" | "bisection" (kHinfMethodNames).
 std::string_view to_string(HinfMethod method);
 /// Inverse of to_string; std::invalid_argument naming the text and the valid names otherwise.
 HinfMethod hinf_method_from_string(std::string_view text);

@@ -860,7 +860,7 @@ ReproduceResult reproduce(const ReproduceOptions& options, const ReproduceProgre
                           ", plant eq (16) x eq (27) with J, B from eq (6)"},
       {"status",
        "reproduced: |ours - paper| <= half a unit in the paper's last printed digit; "
-       "differs: outside it (see note); not-comparable: no printed value or ours is "
+       "differs: outside it (see note); not_comparable: no printed value or ours is "
        "not finite"},
   };
   return result;

@@ -44,16 +44,16 @@ const NumericalCase kCases[] = {
      "/loop/step/status", "not_settled", "not settled"},
     // The map as written cannot hold 20 m/s on a 10 deg grade (README, "hevctl simulate").
     {"InfeasibleStart", "simulate --engine-map as-written --grade const:10", "/status",
-     "infeasible-start", "6400"},
+     "infeasible_start", "6400"},
     // RK4 at h = 0.1 s is far outside its stability region for the throttle's stop-contact
     // mode near 1270 rad/s (hevctl simulate's --rk4-step note): the state blows up.
     {"DivergedIntegration", "simulate --solver rk4 --sample-period 0.1 --rk4-step 0.1", "/status",
      "diverged", "diverged"},
     // gamma_opt of the paper's problem is about 1.6 (docs/hinf.md): [0.1, 0.5] has no solution.
     {"GammaRangeTooLow", "hinf --method bisection --gamma-min 0.1 --gamma-max 0.5", "/status",
-     "no-solution", "up to gamma = 0.5"},
+     "no_solution", "up to gamma = 0.5"},
     {"HinfoptRangeTooLow", "hinf --method hinfopt --gamma-min 0.1 --gamma-max 0.5", "/status",
-     "no-solution", "vartheta in (2, 10]"},
+     "no_solution", "vartheta in (2, 10]"},
 };
 // clang-format on
 

@@ -43,8 +43,10 @@ TEST(FormatValueTest, ShortestRoundTrip) {
   }
 }
 
-TEST(FormatValueTest, NonFiniteSpelling) {
-  EXPECT_EQ(format_value(kNaN), "undefined");
+TEST(FormatValueTest, NonFiniteSpellingReadsBack) {
+  EXPECT_EQ(format_value(kNaN), "nan");
+  EXPECT_TRUE(std::isnan(std::stod(format_value(kNaN))));
+  EXPECT_EQ(std::stod(format_value(-kInf)), -kInf);
   EXPECT_EQ(format_value(kInf), "inf");
   EXPECT_EQ(format_value(-kInf), "-inf");
 }

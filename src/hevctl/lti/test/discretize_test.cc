@@ -399,7 +399,7 @@ TEST(C2d, BadInputThrowsQuotingTheValue) {
   };
   EXPECT_NE(message(0.0, {}).find("sample period 0 s"), std::string::npos);
   EXPECT_NE(message(-1e-3, {}).find("-0.001"), std::string::npos);
-  EXPECT_NE(message(std::nan(""), {}).find("sample period undefined s"), std::string::npos);
+  EXPECT_NE(message(std::nan(""), {}).find("sample period nan s"), std::string::npos);
   EXPECT_NE(message(1e-3, {C2dMethod::kZoh, 10.0}).find("needs the tustin method, not zoh"),
             std::string::npos);
   EXPECT_NE(message(1e-3, {C2dMethod::kTustin, 4000.0}).find("4000 rad/s must be in (0, pi/T)"),

@@ -79,7 +79,7 @@ TEST(ReproduceMarkdown, TablesEscapeAndLinkFigures) {
             std::string::npos)
       << md;
   EXPECT_NE(md.find("![Fig. 13: Step](figures/fig13-uncertain-step-p.svg)"), std::string::npos);
-  EXPECT_NE(md.find("2 entries: 1 reproduced, 1 differs, 0 not-comparable"), std::string::npos);
+  EXPECT_NE(md.find("2 entries: 1 reproduced, 1 differs, 0 not_comparable"), std::string::npos);
 }
 
 TEST(ReproduceSectionCsv, QuotesCells) {

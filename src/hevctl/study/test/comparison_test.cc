@@ -26,7 +26,7 @@ TEST(CompareToPrinted, RoundingDecides) {
   EXPECT_EQ(compare_to_printed("0.002", 0.0031207), ComparisonStatus::kDiffers);
   EXPECT_EQ(compare_to_printed("1.0", std::numeric_limits<double>::quiet_NaN()),
             ComparisonStatus::kNotComparable);
-  EXPECT_EQ(to_string(ComparisonStatus::kNotComparable), "not-comparable");
+  EXPECT_EQ(to_string(ComparisonStatus::kNotComparable), "not_comparable");
 }
 
 }  // namespace

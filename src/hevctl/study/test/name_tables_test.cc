@@ -8,6 +8,7 @@
 #include "hevctl/core/test/name_table_checks.h"
 #include "hevctl/study/comparison.h"
 #include "hevctl/study/controller_spec.h"
+#include "hevctl/study/hinf_design.h"
 #include "hevctl/study/physical_box.h"
 
 namespace hevctl::study {
@@ -20,6 +21,12 @@ TEST(StudyNameTables, LumpedMode) {
   expect_round_trip(
       kLumpedModeNames, [](LumpedMode v) { return to_string(v); },
       [](std::string_view s) { return lumped_mode_from_string(s); });
+}
+
+TEST(StudyNameTables, HinfMethod) {
+  expect_round_trip(
+      kHinfMethodNames, [](HinfMethod v) { return to_string(v); },
+      [](std::string_view s) { return hinf_method_from_string(s); });
 }
 
 TEST(StudyNameTables, ToStringOnly) {
