@@ -157,7 +157,8 @@ install(FILES "${PROJECT_BINARY_DIR}/hevctlConfig.cmake" "${PROJECT_BINARY_DIR}/
 install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # The consumer test: install into a prefix inside the build tree, then configure, build and
-# run tests/consumer against it with find_package(hevctl), as a user would.
+# run tests/consumer against it with find_package(hevctl), as a user would; then run the
+# installed program from a copy outside the tree, with the source tree hidden (HIDE_DIR).
 if(HEVCTL_BUILD_TESTS AND HEVCTL_TEST_INSTALL)
   add_test(NAME install_consumer_test
     COMMAND "${CMAKE_COMMAND}"
@@ -169,6 +170,7 @@ if(HEVCTL_BUILD_TESTS AND HEVCTL_TEST_INSTALL)
             "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
             "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
             "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+            "-DHIDE_DIR=${PROJECT_SOURCE_DIR}"
             -P "${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_test.cmake")
   set_tests_properties(install_consumer_test PROPERTIES LABELS install TIMEOUT 600)
 endif()

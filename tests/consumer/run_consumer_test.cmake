@@ -3,7 +3,11 @@
 #       [-DGENERATOR=...] [-DCXX_COMPILER=...] [-DCXX_FLAGS=...] [-DEXE_LINKER_FLAGS=...]
 #       -P run_consumer_test.cmake
 # Installs the hevctl build tree into WORK_DIR/prefix, then configures, builds and tests
-# tests/consumer against that prefix only. Any failing step fails the test.
+# tests/consumer against that prefix only. With -DHIDE_DIR=<source tree>, it then copies the
+# prefix outside that tree and runs the installed hevctl from there in a private mount
+# namespace (unshare -m) where HIDE_DIR is an empty tmpfs: the program must find everything it
+# needs (data/paper.toml, the fuzzy rule base) without the source tree. Any failing step fails
+# the test.
 foreach(var HEVCTL_BINARY_DIR CONSUMER_SOURCE_DIR WORK_DIR)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "run_consumer_test.cmake: ${var} is not set")
@@ -47,3 +51,23 @@ run_step(configure "${CMAKE_COMMAND}" ${configure_args})
 run_step(build "${CMAKE_COMMAND}" --build "${WORK_DIR}/build" --config "${CONFIG}")
 run_step(test "${CMAKE_CTEST_COMMAND}" --test-dir "${WORK_DIR}/build" -C "${CONFIG}"
          --output-on-failure)
+
+if(HIDE_DIR)
+  string(RANDOM LENGTH 8 tag)
+  set(outside "/tmp/hevctl-installed-${tag}")
+  file(REMOVE_RECURSE "${outside}")
+  file(COPY "${prefix}/" DESTINATION "${outside}")
+  # The source tree and everything in it (the build tree too) is an empty directory here.
+  set(script "set -e
+mount -t tmpfs hevctl-hidden '${HIDE_DIR}'
+test -z \"$(ls -A '${HIDE_DIR}')\"
+cd '${outside}'
+unset HEVCTL_SOURCE_DIR
+./bin/hevctl simulate --controller stf-pid --t-final 2 --json > simulate.json
+grep -q '\"status\": \"ok\"' simulate.json
+grep -q 'stf_pid.fll (embedded)' simulate.json
+./bin/hevctl reproduce --only table4 --no-figures --out out
+test -s out/results.json")
+  run_step(installed-outside-the-tree unshare --mount --propagation private sh -c "${script}")
+  file(REMOVE_RECURSE "${outside}")
+endif()

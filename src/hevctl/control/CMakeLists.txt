@@ -4,7 +4,22 @@
 # (Boost.Math's TOMS 748 through lti/scalar_search.h, also private).
 # Every .cc here is part of the library; every test/<unit>_test.cc is the test control_<unit>_test.
 file(GLOB HEVCTL_CONTROL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(hevctl_control ${HEVCTL_CONTROL_SOURCES})
+# The shipped rule base data/fuzzy/stf_pid.fll is compiled into the library, as data/paper.toml
+# is into plant, so that an installed hevctl needs no source tree.
+set(HEVCTL_FUZZY_RULES "${PROJECT_SOURCE_DIR}/data/fuzzy/stf_pid.fll")
+set(hevctl_fuzzy_rules_cc "${CMAKE_CURRENT_BINARY_DIR}/stf_pid_fll_embedded.cc")
+add_custom_command(
+  OUTPUT "${hevctl_fuzzy_rules_cc}"
+  COMMAND "${CMAKE_COMMAND}"
+          "-DINPUT=${HEVCTL_FUZZY_RULES}"
+          "-DOUTPUT=${hevctl_fuzzy_rules_cc}"
+          "-DNAMESPACE=hevctl::control::internal"
+          "-DFUNCTION=embedded_stf_pid_fll"
+          -P "${PROJECT_SOURCE_DIR}/cmake/embed_data.cmake"
+  DEPENDS "${HEVCTL_FUZZY_RULES}" "${PROJECT_SOURCE_DIR}/cmake/embed_data.cmake"
+  COMMENT "Embedding data/fuzzy/stf_pid.fll"
+  VERBATIM)
+add_library(hevctl_control ${HEVCTL_CONTROL_SOURCES} "${hevctl_fuzzy_rules_cc}")
 add_library(hevctl::control ALIAS hevctl_control)
 target_include_directories(hevctl_control PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
@@ -13,10 +28,6 @@ target_include_directories(hevctl_control PUBLIC
 target_link_libraries(hevctl_control
   PUBLIC hevctl::lti hevctl::plant
   PRIVATE PkgConfig::fuzzylite Boost::headers hevctl_warnings)
-# The fuzzy rule bases shipped in data/fuzzy/ (their build-tree location; tests and the CLI
-# may also read them through HEVCTL_SOURCE_DIR).
-target_compile_definitions(hevctl_control PRIVATE
-  HEVCTL_FUZZY_DATA_DIR="${PROJECT_SOURCE_DIR}/data/fuzzy")
 
 file(GLOB HEVCTL_CONTROL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cc)
 foreach(test_source ${HEVCTL_CONTROL_TESTS})

@@ -10,11 +10,6 @@
 #include "hevctl/control/tuning.h"
 #include "hevctl/core/format.h"
 
-#ifndef HEVCTL_FUZZY_DATA_DIR
-#error \
-    "HEVCTL_FUZZY_DATA_DIR must name the data/fuzzy directory (src/hevctl/control/CMakeLists.txt)"
-#endif
-
 namespace hevctl::control {
 
 namespace {
@@ -25,8 +20,15 @@ void require(bool ok, const std::string& what) {
 
 }  // namespace
 
-std::filesystem::path default_fuzzy_rules_file() {
-  return std::filesystem::path(HEVCTL_FUZZY_DATA_DIR) / "stf_pid.fll";
+namespace internal {
+std::string_view embedded_stf_pid_fll();  // generated from data/fuzzy/stf_pid.fll
+}  // namespace internal
+
+std::string_view default_fuzzy_rules_text() { return internal::embedded_stf_pid_fll(); }
+
+FuzzyInferenceSystem default_fuzzy_rules() {
+  return FuzzyInferenceSystem::from_text(default_fuzzy_rules_text(), FuzzyFormat::kFll,
+                                         kDefaultFuzzyRulesName);
 }
 
 std::string_view to_string(FuzzySurfaceEvaluation method) {
@@ -95,10 +97,10 @@ FuzzyPidOptions checked(const FuzzyPidOptions& options) {
 }  // namespace
 
 FuzzyPidController::FuzzyPidController(const FuzzyPidOptions& options)
-    : FuzzyPidController(
-          FuzzyInferenceSystem::from_file(options.rules_file.empty() ? default_fuzzy_rules_file()
-                                                                     : options.rules_file),
-          options) {}
+    : FuzzyPidController(options.rules_file.empty()
+                             ? default_fuzzy_rules()
+                             : FuzzyInferenceSystem::from_file(options.rules_file),
+                         options) {}
 
 FuzzyPidController::FuzzyPidController(FuzzyInferenceSystem rules, const FuzzyPidOptions& options)
     : options_(checked(options)), pid_(options_.pid) {

@@ -26,7 +26,12 @@ namespace hevctl::control {
 /// Kd (the normalized K′ of eq 32) on [0, 1] with triangles S MS M MB B (peaks 0, 0.25, …, 1,
 /// feet ±0.25); Table 2's 25 rules, one consequent per output, the same for all three;
 /// min/min/max Mamdani with centroid defuzzification on 200 midpoint intervals; default 0.5.
-std::filesystem::path default_fuzzy_rules_file();
+/// It is compiled into the library (an installed hevctl needs no source tree): its text, and
+/// the loaded rule base.
+std::string_view default_fuzzy_rules_text();
+FuzzyInferenceSystem default_fuzzy_rules();
+/// The source name of the embedded rule base (FuzzyInferenceSystem::source(), assumptions).
+inline constexpr const char* kDefaultFuzzyRulesName = "data/fuzzy/stf_pid.fll (embedded)";
 
 /// How the fuzzy surface K′(e, de) is evaluated each sample (strings in brackets as
 /// to_string() / parse_fuzzy_surface_evaluation()).
@@ -66,7 +71,7 @@ PidParameters fuzzy_pid_base_parameters(double sample_period = kDefaultSamplePer
 /// The paper does not give k_e and k_ė; the defaults map a 2 m/s speed error and a 5 m/s²
 /// error rate to the universe's edge ±0.1 (docs/fuzzy_pid.md shows IAE/ISE over a grid of both).
 struct FuzzyPidOptions {
-  /// FLL or FIS file of the rule base; empty: default_fuzzy_rules_file().
+  /// FLL or FIS file of the rule base; empty: the embedded default_fuzzy_rules().
   std::filesystem::path rules_file;
   /// k_e, 1/(m/s): scaled error x_e = k_e e. > 0, finite.
   double error_scale = 0.05;

@@ -11,8 +11,8 @@ add_custom_command(
           "-DOUTPUT=${hevctl_paper_toml_cc}"
           "-DNAMESPACE=hevctl::plant::internal"
           "-DFUNCTION=embedded_paper_toml"
-          -P "${CMAKE_CURRENT_SOURCE_DIR}/embed_data.cmake"
-  DEPENDS "${HEVCTL_PAPER_TOML}" "${CMAKE_CURRENT_SOURCE_DIR}/embed_data.cmake"
+          -P "${PROJECT_SOURCE_DIR}/cmake/embed_data.cmake"
+  DEPENDS "${HEVCTL_PAPER_TOML}" "${PROJECT_SOURCE_DIR}/cmake/embed_data.cmake"
   COMMENT "Embedding data/paper.toml"
   VERBATIM)
 

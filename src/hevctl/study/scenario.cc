@@ -332,7 +332,7 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
             {"law",
              "self-tuning fuzzy PID: Kp, Ki, Kd = 0.1 + 9.9 K' (eq 33), K' from Table 2's 25 "
              "rules (the same table for each output), Mamdani min/max, centroid"},
-            {"rules_file", fo.rules_file.empty() ? control::default_fuzzy_rules_file().string()
+            {"rules_file", fo.rules_file.empty() ? std::string(control::kDefaultFuzzyRulesName)
                                                  : fo.rules_file.string()},
             {"error_scale_per_m_s", fo.error_scale},
             {"error_rate_scale_s2_per_m", fo.error_rate_scale},

@@ -15,6 +15,7 @@
 
 #include "hevctl/control/fuzzy_pid.h"
 #include "hevctl/plant/paper_data.h"
+#include "hevctl/test_support/source_tree.h"
 
 namespace hevctl::control {
 namespace {
@@ -42,7 +43,7 @@ int term_index(const std::string& term) {
 }
 
 FuzzyInferenceSystem shipped() {
-  return FuzzyInferenceSystem::from_file(default_fuzzy_rules_file());
+  return FuzzyInferenceSystem::from_file(test_support::source_path("data/fuzzy/stf_pid.fll"));
 }
 
 TEST(FuzzyEngine, ShippedRuleBaseHasThePapersVariables) {
@@ -119,7 +120,7 @@ double evaluate_kp(FuzzyInferenceSystem& fis, double e, double de) {
 TEST(FuzzyEngine, FisExportMatchesTheShippedFisAndRoundTrips) {
   FuzzyInferenceSystem fll = shipped();
   const std::string fis_text = fll.to_text(FuzzyFormat::kFis);
-  std::ifstream in(default_fuzzy_rules_file().replace_extension(".fis"));
+  std::ifstream in(test_support::source_path("data/fuzzy/stf_pid.fis"));
   ASSERT_TRUE(in) << "data/fuzzy/stf_pid.fis missing";
   std::stringstream shipped_fis;
   shipped_fis << in.rdbuf();

@@ -17,6 +17,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/source_tree.h"
+
 namespace hevctl::control {
 namespace {
 
@@ -242,7 +244,7 @@ TEST(FuzzyPid, ValidatesOptionsAndUserRuleBases) {
   EXPECT_THROW(FuzzyPidController{o}, std::invalid_argument);
 
   // A user file: the shipped FIS works; renamed variables do not.
-  const std::filesystem::path fis = default_fuzzy_rules_file().replace_extension(".fis");
+  const std::filesystem::path fis = test_support::source_path("data/fuzzy/stf_pid.fis");
   const FuzzyInferenceSystem rules = load_fuzzy_rules(fis);
   EXPECT_EQ(rules.source(), fis.string());
   FuzzyPidOptions from_fis = engine_options();
@@ -253,16 +255,14 @@ TEST(FuzzyPid, ValidatesOptionsAndUserRuleBases) {
   EXPECT_NEAR(c.surface(0.03, -0.07).kp, d.surface(0.03, -0.07).kp, 1e-12);
   FuzzyPidOptions renamed;
   renamed.error_input = "speed_error";
-  EXPECT_THAT([&] { load_fuzzy_rules(default_fuzzy_rules_file(), renamed); },
-              ThrowsMessage<FuzzyRuleBaseError>(HasSubstr("speed_error")));
+  EXPECT_THAT(
+      [&] { load_fuzzy_rules(test_support::source_path("data/fuzzy/stf_pid.fll"), renamed); },
+      ThrowsMessage<FuzzyRuleBaseError>(HasSubstr("speed_error")));
   // Output ranges outside [0, 1] would break eq (33)'s [0.1, 10].
   const std::filesystem::path tmp =
       std::filesystem::temp_directory_path() / "hevctl_fuzzy_pid_test_wide.fll";
   {
-    std::ifstream in(default_fuzzy_rules_file());
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string s = text.str();
+    std::string s(default_fuzzy_rules_text());
     s.replace(s.find("range: 0.000 1.000"), 18, "range: 0.000 2.000");
     std::ofstream(tmp) << s;
   }
@@ -271,6 +271,20 @@ TEST(FuzzyPid, ValidatesOptionsAndUserRuleBases) {
   EXPECT_EQ(parse_fuzzy_surface_evaluation("table"), FuzzySurfaceEvaluation::kTable);
   EXPECT_EQ(to_string(FuzzySurfaceEvaluation::kEngine), "engine");
   EXPECT_THROW(parse_fuzzy_surface_evaluation("grid"), std::invalid_argument);
+}
+
+// The embedded rule base is data/fuzzy/stf_pid.fll byte for byte, and loads to the same
+// surface as the file.
+TEST(FuzzyPid, EmbeddedRuleBaseIsTheShippedFile) {
+  EXPECT_EQ(std::string(default_fuzzy_rules_text()),
+            test_support::read_source_file("data/fuzzy/stf_pid.fll"));
+  const FuzzyInferenceSystem embedded = default_fuzzy_rules();
+  EXPECT_EQ(embedded.source(), kDefaultFuzzyRulesName);
+  FuzzyPidOptions from_file = engine_options();
+  from_file.rules_file = test_support::source_path("data/fuzzy/stf_pid.fll");
+  FuzzyPidController a(from_file);
+  FuzzyPidController b(engine_options());
+  EXPECT_EQ(a.surface(0.03, -0.07).kd, b.surface(0.03, -0.07).kd);
 }
 
 }  // namespace
