@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <ostream>
 #include <sstream>
 #include <string>
 
@@ -22,6 +23,9 @@ struct WritingCommand {
   const char* name;
   const char* args;  // without --out
 };
+
+// What GoogleTest prints for the parameter (ctest -N, failure messages) instead of its bytes.
+void PrintTo(const WritingCommand& c, std::ostream* os) { *os << "hevctl " << c.args; }
 
 std::map<std::string, std::string> files_under(const fs::path& dir) {
   std::map<std::string, std::string> files;
