@@ -6,6 +6,8 @@
 # internal lti/scalar_search.h, in dense_quadrature.h).
 add_library(hevctl_sim
   ode.cc
+  cvode.cc
+  rk4.cc
   ode_support.cc
   erk.cc
   profiles.cc

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "hevctl/core/format.h"
+#include "hevctl/sim/ode_core.h"
 
 namespace hevctl::sim::detail {
 
@@ -58,3 +59,9 @@ int first_bad_entry(std::span<const double> x, double limit) {
 }
 
 }  // namespace hevctl::sim::detail
+
+namespace hevctl::sim {
+
+std::string_view to_string(OdeStatus status) { return core::name_of(kOdeStatusNames, status); }
+
+}  // namespace hevctl::sim
