@@ -103,8 +103,7 @@ FuzzyPidController::FuzzyPidController(const FuzzyPidOptions& options)
                          options) {}
 
 FuzzyPidController::FuzzyPidController(FuzzyInferenceSystem rules, const FuzzyPidOptions& options)
-    : options_(checked(options)), pid_(options_.pid) {
-  rules_source_ = rules.source();
+    : options_(checked(options)), rules_source_(rules.source()), pid_(options_.pid) {
   const std::vector<FuzzyVariable> inputs = rules.inputs();
   const std::vector<FuzzyVariable> outputs = rules.outputs();
   input_index_ = {rules.input_index(options_.error_input),
