@@ -27,6 +27,11 @@
 namespace hevctl::sim {
 namespace {
 
+// The cap on event-function evaluations of one TOMS 748 event location (hevctl's choice):
+// enough for a smooth function to reach the 4-ulp bracket from any step; a function that needs
+// more (discontinuous, or with a root TOMS 748 cannot refine) ends with kRootFindingFailure.
+constexpr std::uintmax_t kRootEvaluations = 60;
+
 // A state of fixed capacity and run-time size n: Odeint's range algebra works on [begin, end),
 // so the stages cost n, not kMaxSize, and nothing is ever allocated. Copies copy n entries.
 struct SmallState {
@@ -577,10 +582,21 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
           return m.g_root[k];
         };
         const double tol_t = 4.0 * std::numeric_limits<double>::epsilon() * (std::abs(m.t_end) + h);
-        std::uintmax_t iterations = 60;
+        std::uintmax_t iterations = kRootEvaluations;
         const auto bracket = boost::math::tools::toms748_solve(
             g_at, m.t_begin, m.t_end, m.g_begin[k], m.g_end[k],
             [tol_t](double a, double b) { return std::abs(b - a) <= tol_t; }, iterations);
+        // toms748_solve stops at the cap with whatever bracket it has: a root known only to
+        // that bracket is a failure, not a best guess.
+        if (!(std::abs(bracket.second - bracket.first) <= tol_t)) {
+          return fail(OdeStatus::kRootFindingFailure, "DOPRI5_ROOT_NOT_CONVERGED",
+                      "event function " + std::to_string(i) +
+                          " changed sign between t = " + number(m.t_begin) + " and " +
+                          number(m.t_end) + " but TOMS 748 left the bracket [" +
+                          number(bracket.first) + ", " + number(bracket.second) + "] after " +
+                          std::to_string(iterations) + " evaluations (tolerance " + number(tol_t) +
+                          " s); state at t = " + number(m.t) + ": " + format_state(m.x->view()));
+        }
         t_root = std::min(t_root, bracket.second);
       }
       if (std::isfinite(t_root)) {

@@ -101,7 +101,9 @@ class ErkIntegrator {
   /// root_directions() says which functions changed sign up to it, and the observer has seen
   /// the step up to the root. Functions that are 0 at the start of the call are not reported
   /// (CVODE's rule), nor two sign changes of one function within one step (bound max_step by
-  /// the spacing of such roots). Throws std::invalid_argument when root_count is 0.
+  /// the spacing of such roots). A root TOMS 748 does not bracket to that tolerance within 60
+  /// evaluations (a discontinuous function, typically) is kRootFindingFailure, the integrator
+  /// at the end of the step that holds it. Throws std::invalid_argument when root_count is 0.
   OdeResult advance_to_event(RhsFunction rhs, JacobianFunction jacobian, RootFunction roots,
                              double t_out, StepObserver observer = {});
   /// After a root_found result: +1 for each function that crossed rising, −1 falling, 0 for

@@ -98,8 +98,11 @@ enum class OdeStatus {
   kNonFiniteState,       ///< a step produced a non-finite state (RK4, or a CVODE step)
   kStateLimit,           ///< |x_i| exceeded the state_limit option: the run diverges
   kSolverError,          ///< any other SUNDIALS failure (memory, illegal input); see flag_name
+  /// an event function changed sign over a step but its root was not located to the
+  /// integrator's tolerance within its cap on evaluations (ErkIntegrator's TOMS 748)
+  kRootFindingFailure,
 };
-inline constexpr core::NameTable<OdeStatus, 10> kOdeStatusNames = {{
+inline constexpr core::NameTable<OdeStatus, 11> kOdeStatusNames = {{
     {OdeStatus::kOk, "ok"},
     {OdeStatus::kTooMuchWork, "too_much_work"},
     {OdeStatus::kTooMuchAccuracy, "too_much_accuracy"},
@@ -110,6 +113,7 @@ inline constexpr core::NameTable<OdeStatus, 10> kOdeStatusNames = {{
     {OdeStatus::kNonFiniteState, "non_finite_state"},
     {OdeStatus::kStateLimit, "state_limit"},
     {OdeStatus::kSolverError, "solver_error"},
+    {OdeStatus::kRootFindingFailure, "root_finding_failure"},
 }};
 
 std::string_view to_string(OdeStatus status);

@@ -216,6 +216,31 @@ TEST(Erk, EventsAreLocatedAtTheAnalyticRoots) {
   }
 }
 
+TEST(Erk, AnEventNotLocatedWithinTheCapIsAFailureStatus) {
+  // g jumps from −1 to +1e6 at t = 0.3 + 1e-9: TOMS 748's secant steps land next to the low
+  // end, so each iteration gains only its guaranteed halving and 60 evaluations leave a bracket
+  // far wider than 4 ulp ([0.2999999945, 0.3000000144] for both pairs, a root 1.4e-8 s off
+  // where the tolerance is 6e-16 s). That is kRootFindingFailure, not a root at its far end.
+  for (const ErkPair pair : kPairs) {
+    const double x0 = 0.0;
+    ErkIntegrator erk(1, 0.0, {&x0, 1}, {.pair = pair, .rtol = 1e-9, .root_count = 1});
+    const auto f = [](double, const double*, double* dx) { dx[0] = 1.0; };
+    const auto g = [](double t, const double*, double* out) {
+      out[0] = t < 0.3 + 1e-9 ? -1.0 : 1e6;
+    };
+    const OdeResult r = erk.advance_to_event(f, {}, g, 1.0);
+    EXPECT_EQ(r.status, OdeStatus::kRootFindingFailure) << name(pair) << ": " << r.message;
+    EXPECT_EQ(to_string(r.status), "root_finding_failure");
+    EXPECT_FALSE(r.root_found) << name(pair);
+    EXPECT_EQ(r.flag_name, "DOPRI5_ROOT_NOT_CONVERGED");
+    EXPECT_NE(r.message.find("event function 0"), std::string::npos) << r.message;
+    // The integrator stands at the end of the step that holds the jump.
+    EXPECT_GT(r.t, 0.3) << name(pair);
+    ASSERT_EQ(r.state.size(), 1U);
+    EXPECT_NEAR(r.state[0], r.t, 1e-9);
+  }
+}
+
 TEST(Erk, FailuresAreStatusesWithTheTimeAndState) {
   const double x0 = 1.0;
   {
