@@ -18,6 +18,9 @@ namespace {
 using hevctl::lti::Polynomial;
 using hevctl::lti::TransferFunction;
 
+// The paper's numbers below repeat data/paper.toml ([tf.G_N], [tf.C_hinf]): this bench links
+// only hevctl::lti, which sits below the plant library that embeds the file, and the parser
+// benchmarks measure exactly this text.
 // Eq (28): G_N(s) = 5e7 / (s^5 + 691.7 s^4 + 1.95e4 s^3 + 6.17e4 s^2 + 5.08e4 s + 25.4).
 constexpr const char* kPlantGn = "5e7/(s^5+691.7s^4+1.95e4s^3+6.17e4s^2+5.08e4s+25.4)";
 

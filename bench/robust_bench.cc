@@ -13,6 +13,8 @@ namespace {
 using hevctl::robust::IntervalPlant;
 using hevctl::robust::IntervalPolynomial;
 
+// The paper's numbers below repeat data/paper.toml ([kharitonov.case2], [interval_plant],
+// [tf.C_hinf]): this bench links only hevctl::robust, not the plant library that embeds it.
 IntervalPolynomial case2() {
   return IntervalPolynomial({1.0, 655.0, 1.19e4, 3.9e4, 1.56e4, 1705.5},
                             {1.0, 764.0, 2.2e4, 9.1e4, 2.5e5, 18900.0});

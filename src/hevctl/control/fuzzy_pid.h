@@ -79,7 +79,8 @@ struct FuzzyPidOptions {
   double error_rate_scale = 0.02;
   /// T_ė, s: first-order filter of the error rate. >= 0 (0: plain backward difference).
   double error_rate_filter_time_constant = 0.01;
-  /// K_min, K_max of eq (32), common to Kp, Ki, Kd (the paper: [0.1, 10]). 0 <= min < max.
+  /// K_min, K_max of eq (32), common to Kp, Ki, Kd (the paper: [0.1, 10], data/paper.toml
+  /// stf_pid.gain_range; study/test/paper_defaults_test.cc checks). 0 <= min < max.
   double gain_min = 0.1;
   double gain_max = 10.0;
   /// Names of the rule base's variables the law reads and writes.

@@ -14,6 +14,7 @@ namespace hevctl::control {
 /// A second-order reference model of the SM-MRAS (paper eq 34, Table 3),
 ///   ÿ_m = −2ξωn ẏ_m − ωn² y_m + ωn² r,   G_m(s) = ωn² / (s² + 2ξωn s + ωn²),
 /// unity DC gain: y_m follows r with the damping ξ and natural frequency ωn (rad/s).
+/// The defaults are RM-1's, data/paper.toml table3.RM1 (study/test/paper_defaults_test.cc).
 struct ReferenceModelSpec {
   std::string name;      ///< "rm1", "rm2" or the caller's label
   double zeta = 0.7;     ///< ξ > 0

@@ -53,7 +53,9 @@ std::string_view to_string(F1Terms terms);
 /// Inverse of to_string(); throws std::invalid_argument quoting the text and the names.
 F1Terms parse_f1_terms(std::string_view text);
 
-/// Everything that defines an SmMrasController (paper Section 4, eqs 34–51).
+/// Everything that defines an SmMrasController (paper Section 4, eqs 34–51). The defaults
+/// are paper_sm_mras_options()'s, from data/paper.toml, repeated here so that the struct stays
+/// a plain aggregate; study/test/paper_defaults_test.cc checks that they agree.
 struct SmMrasOptions {
   ReferenceModelSpec reference_model = {"rm1", 0.7, 2.0};
   ReferenceHold reference_hold = ReferenceHold::kFirstOrder;

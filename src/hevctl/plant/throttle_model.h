@@ -114,7 +114,9 @@ class ThrottleModel {
   static constexpr int kCurrent = 0;
   static constexpr int kAngle = 1;
   static constexpr int kRate = 2;
-  /// The closed and wide-open stops, rad.
+  /// The closed and wide-open stops, rad. A compile-time constant (loop_modes, switch
+  /// tables); equal to data/paper.toml [etcs] theta_range, which study/test/paper_defaults_test.cc
+  /// checks.
   static constexpr double kClosedAngle = 0.0;
   static constexpr double kOpenAngle = 1.57079632679489661923;
 

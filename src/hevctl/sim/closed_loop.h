@@ -39,7 +39,7 @@ StartMode start_mode_from_string(std::string_view name);
 /// and the trajectory's v_ref column is 0.
 struct ClosedLoopOptions {
   double sample_period = 1e-3;  ///< s
-  double t_final = 20.0;        ///< s
+  double t_final = 20.0;        ///< s; the paper's horizon, [drive_profile] duration (tested)
   StartMode start = StartMode::kSteady;
   IntegratorOptions integrator{};
   RestartPolicy restart = RestartPolicy::kOnInputChange;

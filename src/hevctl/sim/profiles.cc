@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "hevctl/core/format.h"
+#include "hevctl/plant/paper_data.h"
 
 namespace hevctl::sim {
 namespace {
@@ -270,7 +271,8 @@ double ReferenceProfile::next_breakpoint(double t) const {
 }
 
 ReferenceProfile paper_drive_profile() {
-  return {PiecewiseLinear({0.0, 6.0, 8.0, 12.0, 14.0, 20.0}, {20.0, 20.0, 32.0, 32.0, 24.0, 24.0}),
+  return {PiecewiseLinear(plant::paper_array("drive_profile.times"),
+                          plant::paper_array("drive_profile.speeds")),
           "paper drive profile (Section 6)"};
 }
 

@@ -132,6 +132,8 @@ enum class GradeDomain {
 /// Largest accepted |β|: 89° (a grade of 90° is a wall; the model's cos β rolling force
 /// vanishes). Grades beyond Table 1's ±30° are accepted with a warning.
 inline constexpr double kMaxGradeDeg = 89.0;
+/// Table 1's bound on |β|, deg: data/paper.toml table1.beta.magnitude_hi_deg, kept a constant
+/// for default arguments (study/test/paper_defaults_test.cc checks that they agree).
 inline constexpr double kTable1GradeDeg = 30.0;
 
 /// The paper's random road grade (§2: "β is taken as a random value with variance of π/10
@@ -147,7 +149,8 @@ inline constexpr double kTable1GradeDeg = 30.0;
 /// clipped and linearly
 /// interpolated (held constant past the end of the record). Defaults: by time, τ = 2 s,
 /// Δ = 10 ms, over 20 s (the paper's horizon); by distance, τ = 50 m, Δ = 0.25 m, over
-/// 1000 m.
+/// 1000 m. variance_rad2 and duration_s are data/paper.toml [road] random_variance_rad and
+/// [drive_profile] duration (study/test/paper_defaults_test.cc checks); the rest is hevctl's.
 struct RandomGradeOptions {
   GradeDomain domain = GradeDomain::kTime;
   double variance_rad2 = std::numbers::pi / 10.0;

@@ -22,6 +22,8 @@ namespace hevctl::study {
 /// (control::tune_throttle_pi, designed once on the nominal model and applied unchanged to the
 /// plant under test, as for Table 4's PID), the outer law sampled at h, integrated by
 /// sim::sampled_loop_integrator() (Bogacki–Shampine at rtol 1e-3) or at `rtol` when it is > 0.
+/// grade_deg and t_final are data/paper.toml road.beta_deg and drive_profile.duration
+/// (study/test/paper_defaults_test.cc checks).
 struct FuzzyScenario {
   sim::StartMode start = sim::StartMode::kSteady;
   double grade_deg = 10.0;

@@ -82,7 +82,7 @@ std::vector<Table3Row> table3_reference_models() {
 sim::ClosedLoopOptions MrasScenario::default_loop() {
   sim::ClosedLoopOptions o;
   o.sample_period = 1e-3;
-  o.t_final = 20.0;
+  o.t_final = plant::paper_value("drive_profile.duration");
   o.start = sim::StartMode::kSteady;
   o.integrator = sim::sampled_loop_integrator();
   o.log_every = 10;

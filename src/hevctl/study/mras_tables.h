@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hevctl/control/sm_mras.h"
+#include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/parameters.h"
 #include "hevctl/sim/closed_loop.h"
 #include "hevctl/sim/profiles.h"
@@ -45,7 +46,7 @@ std::vector<Table3Row> table3_reference_models();
 /// on eq (28) and applied unchanged to the plant under test.
 struct MrasScenario {
   sim::ReferenceProfile profile = sim::paper_drive_profile();
-  sim::GradeProfile grade = sim::GradeProfile::constant_deg(10.0);
+  sim::GradeProfile grade = sim::GradeProfile::constant_deg(plant::paper_value("road.beta_deg"));
   sim::ClosedLoopOptions loop = default_loop();
   /// Figure series are recorded every `series_every` samples (and at the last one).
   int series_every = 10;

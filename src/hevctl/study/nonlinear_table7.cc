@@ -10,6 +10,7 @@
 #include "hevctl/lti/frequency.h"
 #include "hevctl/plant/hev_model.h"
 #include "hevctl/plant/linearize.h"
+#include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
 #include "hevctl/plant/parameter_sets.h"
 #include "hevctl/plant/trim.h"
@@ -26,14 +27,14 @@ namespace {
 // (simulate's defaults: Dormand-Prince at rtol 1e-6).
 Scenario table7_scenario() { return Scenario{}; }
 
-constexpr double kTrimSpeed = 20.0;  // m/s, the profile's start
-constexpr double kTrimGradeDeg = 10.0;
-
 TrimHinfDesign trim_design() {
   TrimHinfDesign d;
   const plant::HevModel model(plant::nominal_parameters());
+  // The trim: the drive profile's start speed (m/s) on the constant grade of Fig. 2 (deg).
+  const double trim_speed = plant::paper_value("drive_profile.speeds[0]");
+  const double trim_grade_deg = plant::paper_value("road.beta_deg");
   const plant::TrimResult trim =
-      plant::trim(model, kTrimSpeed, kTrimGradeDeg * std::numbers::pi / 180.0);
+      plant::trim(model, trim_speed, trim_grade_deg * std::numbers::pi / 180.0);
   if (!trim.feasible()) {
     d.message = "no trim at 20 m/s, 10 deg: " + trim.message;
     return d;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "hevctl/plant/linearize.h"
+#include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
 
 namespace hevctl::study {
@@ -134,8 +135,13 @@ PhysicalBoxResult physical_box_search(const lti::TransferFunction& controller,
 
 std::vector<PhysicalBoxResult> paper_physical_box_cases(const PhysicalBoxOptions& options) {
   std::vector<PhysicalBoxResult> out;
-  out.push_back(physical_box_search(lti::TransferFunction(1e-4), "gain:1e-4", options));
-  out.push_back(physical_box_search(lti::TransferFunction(6.82e-5), "gain:6.82e-5", options));
+  // The labels spell the gains as the paper prints them (Sec. 5.3 Case 2, the Appendix).
+  out.push_back(physical_box_search(
+      lti::TransferFunction(plant::paper_value("kharitonov.case2.controller_gain")), "gain:1e-4",
+      options));
+  out.push_back(
+      physical_box_search(lti::TransferFunction(plant::paper_value("routh_tables.reduced_gain")),
+                          "gain:6.82e-5", options));
   out.push_back(
       physical_box_search(plant::paper_transfer_function("C_hinf"), "paper:C_hinf", options));
   return out;

@@ -226,9 +226,10 @@ struct Table7Loop {
 };
 
 std::vector<Table7Loop> table7_loops() {
-  return {
-      {"P", lti::TransferFunction(lti::Polynomial::constant(1e-4), lti::Polynomial::constant(1.0))},
-      {"Hinf", plant::paper_transfer_function("C_hinf")}};
+  return {{"P", lti::TransferFunction(lti::Polynomial::constant(
+                                          plant::paper_value("kharitonov.case2.controller_gain")),
+                                      lti::Polynomial::constant(1.0))},
+          {"Hinf", plant::paper_transfer_function("C_hinf")}};
 }
 
 std::string table7_unit(const std::string& q) { return plant::paper_string("table7.units." + q); }
@@ -420,7 +421,8 @@ void hinf(StageOutput& stage, const ReproduceOptions& options) {
       ": best iteration " + std::to_string(r.best_iteration) + " of " +
       std::to_string(r.iterations.size()) +
       ", certificate ||M||inf = " + format_g(r.certificate.closed_loop_norm, 7) + " <= 1/vartheta.";
-  out.push_back(number_entry("hinf.vartheta", "0.76563", r.vartheta, "1", trace));
+  out.push_back(number_entry("hinf.vartheta", printed_number(plant::paper_value("hinf.vartheta")),
+                             r.vartheta, "1", trace));
   if (options.figures) {
     stage.figures.push_back(hinfopt_trace_figure(r));
     stage.figures.push_back(fig17_figure(fig17_singular_values()));
