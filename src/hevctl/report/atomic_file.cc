@@ -52,7 +52,8 @@ void record_output_file(const fs::path& path) {
   if (!inside_created_directory(l, absolute)) l.files.push_back(absolute);
 }
 
-TemporaryOutput::TemporaryOutput(fs::path path) : path_(fs::absolute(path).lexically_normal()) {
+TemporaryOutput::TemporaryOutput(const fs::path& path)
+    : path_(fs::absolute(path).lexically_normal()) {
   Ledger& l = ledger();
   const std::lock_guard<std::recursive_mutex> lock(l.mutex);
   l.temporaries.insert(path_);

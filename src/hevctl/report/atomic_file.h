@@ -34,7 +34,7 @@ void record_output_file(const std::filesystem::path& path);
 /// while it is alive (the owner still removes it itself on the normal path).
 class TemporaryOutput {
  public:
-  explicit TemporaryOutput(std::filesystem::path path);
+  explicit TemporaryOutput(const std::filesystem::path& path);
   ~TemporaryOutput();
   TemporaryOutput(const TemporaryOutput&) = delete;
   TemporaryOutput& operator=(const TemporaryOutput&) = delete;
