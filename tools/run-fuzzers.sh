@@ -49,7 +49,8 @@ sources_of() {
     params_toml)
       echo "$src/plant/parameter_sets.cc $src/plant/parameters.cc $src/plant/paper_data.cc" \
            "$build_dir/paper_toml_embedded.cc" ;;
-    profile_csv) echo "$src/sim/profiles.cc" ;;
+    profile_csv)  # the paper's drive profile reads data/paper.toml
+      echo "$src/sim/profiles.cc $src/plant/paper_data.cc $build_dir/paper_toml_embedded.cc" ;;
     *)
       echo "run-fuzzers: unknown target '$1' (tf_parser, params_toml, profile_csv)" >&2
       return 2
@@ -60,7 +61,7 @@ sources_of() {
 # data/paper.toml as the plant library embeds it (src/hevctl/plant/CMakeLists.txt).
 cmake "-DINPUT=$root/data/paper.toml" "-DOUTPUT=$build_dir/paper_toml_embedded.cc" \
       "-DNAMESPACE=hevctl::plant::internal" "-DFUNCTION=embedded_paper_toml" \
-      -P "$src/plant/embed_data.cmake"
+      -P "$root/cmake/embed_data.cmake"
 
 flags=(-std=c++20 -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined
        -fno-sanitize-recover=all "-fsanitize-ignorelist=$root/fuzz/ubsan-ignorelist.txt"

@@ -107,6 +107,8 @@ int run_analyze(const AnalyzeOptions& o) {
   if (a.step.status == lti::StepStatus::kNotSettled) {
     throw NumericalFailure("step response: " + a.step.message);
   }
+  // A crossover or peak search that did not converge leaves its margin NaN: say so, exit 1.
+  if (!a.margins.ok) throw NumericalFailure("stability margins: " + a.margins.message);
   if (!a.hinf_s.ok || !a.hinf_t.ok) {
     throw NumericalFailure("H-inf norm computation failed: " + a.hinf_s.message + " " +
                            a.hinf_t.message);

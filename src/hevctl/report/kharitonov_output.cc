@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hevctl/report/kharitonov_output.h"
 
+#include <array>
 #include <cstdio>
 #include <sstream>
 
@@ -13,28 +14,43 @@ namespace {
 
 using nlohmann::json;
 
-json lambda_json(const robust::LambdaMargin& m) {
-  return {{"r1", number(m.r1)},
-          {"r2", number(m.r2)},
-          {"r3", number(m.r3)},
-          {"r4", number(m.r4)},
-          {"q1", number(m.q1)},
-          {"q2", number(m.q2)},
-          {"q3", number(m.q3)},
-          {"q4", number(m.q4)},
-          {"lambda1", number(m.lambda1)},
-          {"lambda2", number(m.lambda2)},
-          {"lambda3", number(m.lambda3)},
-          {"margin", number(m.margin)},
-          {"condition_holds", m.condition_holds()},
-          {"status", std::string(robust::to_string(m.status))}};
+// The twelve numbers of eqs (59)-(60), in one list for the JSON keys and the table rows, for
+// both robust::LambdaMargin and the paper's printed study::PaperLambda (the same member names).
+template <typename T>
+struct LambdaField {
+  const char* key;  // JSON
+  const char* row;  // the table
+  double T::*value;
+};
+
+template <typename T>
+constexpr std::array<LambdaField<T>, 12> lambda_fields() {
+  return {{{"r1", "lambda_r1", &T::r1},
+           {"r2", "lambda_r2", &T::r2},
+           {"r3", "lambda_r3", &T::r3},
+           {"r4", "lambda_r4", &T::r4},
+           {"q1", "lambda_q1", &T::q1},
+           {"q2", "lambda_q2", &T::q2},
+           {"q3", "lambda_q3", &T::q3},
+           {"q4", "lambda_q4", &T::q4},
+           {"lambda1", "lambda_1", &T::lambda1},
+           {"lambda2", "lambda_2", &T::lambda2},
+           {"lambda3", "lambda_3", &T::lambda3},
+           {"margin", "margin", &T::margin}}};
 }
 
-json paper_lambda_json(const study::PaperLambda& m) {
-  return {{"r1", m.r1},           {"r2", m.r2},           {"r3", m.r3},
-          {"r4", m.r4},           {"q1", m.q1},           {"q2", m.q2},
-          {"q3", m.q3},           {"q4", m.q4},           {"lambda1", m.lambda1},
-          {"lambda2", m.lambda2}, {"lambda3", m.lambda3}, {"margin", m.margin}};
+template <typename T>
+json lambda_values_json(const T& m) {
+  json j = json::object();
+  for (const LambdaField<T>& f : lambda_fields<T>()) j[f.key] = number(m.*f.value);
+  return j;
+}
+
+json lambda_json(const robust::LambdaMargin& m) {
+  json j = lambda_values_json(m);
+  j["condition_holds"] = m.condition_holds();
+  j["status"] = std::string(robust::to_string(m.status));
+  return j;
 }
 
 std::string segment_name(const robust::GeneralizedKharitonovAnalysis::Segment& s) {
@@ -109,28 +125,20 @@ KharitonovDocuments kharitonov_documents(const study::KharitonovStudy& st) {
           p.paper_case && p.paper_case->paper_lambda ? &*p.paper_case->paper_lambda : nullptr;
       text << "fifth-order condition (59), margin (60)   printed      corrected"
            << (paper ? "    paper" : "") << "\n";
-      auto row = [&](const char* name, double x, double y, double z) {
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "  %-10s %22s %14s", name, core::format_number(x).c_str(),
-                      core::format_number(y).c_str());
-        text << buf;
-        if (paper) text << "   " << core::format_number(z);
-        text << "\n";
-      };
       const study::PaperLambda none{};
       const study::PaperLambda& pp = paper ? *paper : none;
-      row("lambda_r1", pr.r1, co.r1, pp.r1);
-      row("lambda_r2", pr.r2, co.r2, pp.r2);
-      row("lambda_r3", pr.r3, co.r3, pp.r3);
-      row("lambda_r4", pr.r4, co.r4, pp.r4);
-      row("lambda_q1", pr.q1, co.q1, pp.q1);
-      row("lambda_q2", pr.q2, co.q2, pp.q2);
-      row("lambda_q3", pr.q3, co.q3, pp.q3);
-      row("lambda_q4", pr.q4, co.q4, pp.q4);
-      row("lambda_1", pr.lambda1, co.lambda1, pp.lambda1);
-      row("lambda_2", pr.lambda2, co.lambda2, pp.lambda2);
-      row("lambda_3", pr.lambda3, co.lambda3, pp.lambda3);
-      row("margin", pr.margin, co.margin, pp.margin);
+      const auto printed_fields = lambda_fields<robust::LambdaMargin>();
+      const auto paper_fields = lambda_fields<study::PaperLambda>();
+      for (std::size_t i = 0; i < printed_fields.size(); ++i) {
+        const auto& f = printed_fields[i];
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "  %-10s %22s %14s", f.row,
+                      core::format_number(pr.*f.value).c_str(),
+                      core::format_number(co.*f.value).c_str());
+        text << buf;
+        if (paper) text << "   " << core::format_number(pp.*paper_fields[i].value);
+        text << "\n";
+      }
       text << "  condition  " << robust::to_string(pr.status) << " (printed), "
            << robust::to_string(co.status) << " (corrected)\n";
     }
@@ -139,7 +147,7 @@ KharitonovDocuments kharitonov_documents(const study::KharitonovStudy& st) {
   if (p.paper_case) {
     const study::KharitonovCase& k = *p.paper_case;
     json paper = {{"robustly_stable", k.paper_robustly_stable}};
-    if (k.paper_lambda) paper["lambda"] = paper_lambda_json(*k.paper_lambda);
+    if (k.paper_lambda) paper["lambda"] = lambda_values_json(*k.paper_lambda);
     j["paper"] = paper;
     j["from_plant"] = {{"interval",
                         {{"lower", number_list(k.from_plant.lower())},

@@ -25,13 +25,6 @@
 namespace hevctl::sim {
 namespace {
 
-using detail::check_forward;
-using detail::check_state;
-using detail::check_time;
-using detail::first_bad_entry;
-using detail::format_state;
-using detail::number;
-
 // The name of a CVODE return flag (CVodeGetReturnFlagName allocates; this does not).
 std::string_view cvode_flag_name(int flag) {
   switch (flag) {
@@ -307,16 +300,16 @@ struct CvodeIntegrator::Impl {
 CvodeIntegrator::CvodeIntegrator(int n, double t0, std::span<const double> x0,
                                  const CvodeOptions& options)
     : impl_(std::make_unique<Impl>()), n_(n), t_(t0) {
-  check_state("CvodeIntegrator", n, x0);
-  check_time("CvodeIntegrator", t0);
+  detail::check_state("CvodeIntegrator", n, x0);
+  detail::check_time("CvodeIntegrator", t0);
   const auto bad = [](const std::string& what) {
     throw std::invalid_argument("CvodeIntegrator: " + what);
   };
   if (!(options.rtol >= 0.0) || !std::isfinite(options.rtol)) {
-    bad("rtol = " + number(options.rtol) + " must be finite and >= 0");
+    bad("rtol = " + detail::number(options.rtol) + " must be finite and >= 0");
   }
   if (!(options.atol >= 0.0) || !std::isfinite(options.atol)) {
-    bad("atol = " + number(options.atol) + " must be finite and >= 0");
+    bad("atol = " + detail::number(options.atol) + " must be finite and >= 0");
   }
   if (!options.atol_per_state.empty()) {
     if (options.atol_per_state.size() != static_cast<std::size_t>(n)) {
@@ -326,7 +319,7 @@ CvodeIntegrator::CvodeIntegrator(int n, double t0, std::span<const double> x0,
     for (std::size_t i = 0; i < options.atol_per_state.size(); ++i) {
       const double a = options.atol_per_state[i];
       if (!(a >= 0.0) || !std::isfinite(a)) {
-        bad("atol_per_state[" + std::to_string(i) + "] = " + number(a) +
+        bad("atol_per_state[" + std::to_string(i) + "] = " + detail::number(a) +
             " must be finite and >= 0");
       }
     }
@@ -338,12 +331,12 @@ CvodeIntegrator::CvodeIntegrator(int n, double t0, std::span<const double> x0,
   if (options.max_order < 1 || options.max_order > 5) {
     bad("max_order = " + std::to_string(options.max_order) + " is outside 1..5");
   }
-  if (!(options.max_step >= 0.0)) bad("max_step = " + number(options.max_step) + " < 0");
+  if (!(options.max_step >= 0.0)) bad("max_step = " + detail::number(options.max_step) + " < 0");
   if (!(options.initial_step >= 0.0) || !std::isfinite(options.initial_step)) {
-    bad("initial_step = " + number(options.initial_step) + " must be finite and >= 0");
+    bad("initial_step = " + detail::number(options.initial_step) + " must be finite and >= 0");
   }
   if (!(options.state_limit > 0.0)) {
-    bad("state_limit = " + number(options.state_limit) + " must be > 0");
+    bad("state_limit = " + detail::number(options.state_limit) + " must be > 0");
   }
   if (options.root_count < 0) {
     bad("root_count = " + std::to_string(options.root_count) + " < 0");
@@ -451,7 +444,7 @@ long CvodeIntegrator::root_returns() const { return impl_->root_returns; }
 OdeResult CvodeIntegrator::advance(RhsFunction rhs, JacobianFunction jacobian, RootFunction roots,
                                    double t_out, StepObserver observer) {
   if (!rhs) throw std::invalid_argument("CvodeIntegrator::advance_to: empty right-hand side");
-  check_forward("CvodeIntegrator::advance_to", t_, t_out);
+  detail::check_forward("CvodeIntegrator::advance_to", t_, t_out);
   Impl& m = *impl_;
   if (t_out == t_) return {.t = t_};
 
@@ -482,7 +475,7 @@ OdeResult CvodeIntegrator::advance(RhsFunction rhs, JacobianFunction jacobian, R
   m.last_nonfinite_t = std::numeric_limits<double>::quiet_NaN();
   const auto nonfinite_note = [&] {
     return std::isfinite(m.last_nonfinite_t)
-               ? "; the right-hand side was not finite at t = " + number(m.last_nonfinite_t)
+               ? "; the right-hand side was not finite at t = " + detail::number(m.last_nonfinite_t)
                : std::string();
   };
   long steps = 0;
@@ -492,9 +485,9 @@ OdeResult CvodeIntegrator::advance(RhsFunction rhs, JacobianFunction jacobian, R
     if (steps >= m.options.max_steps) {
       return failure(OdeStatus::kTooMuchWork, "CV_TOO_MUCH_WORK", CV_TOO_MUCH_WORK,
                      "CVODE took max_steps = " + std::to_string(m.options.max_steps) +
-                         " steps in this interval and stands at t = " + number(t_) +
-                         " short of t_out = " + number(t_out) + nonfinite_note() + "; state " +
-                         format_state(x));
+                         " steps in this interval and stands at t = " + detail::number(t_) +
+                         " short of t_out = " + detail::number(t_out) + nonfinite_note() +
+                         "; state " + detail::format_state(x));
     }
     const double t_begin = t_;
     double t_reached = t_;
@@ -512,25 +505,25 @@ OdeResult CvodeIntegrator::advance(RhsFunction rhs, JacobianFunction jacobian, R
     }
     if (flag < 0) {
       t_ = t_reached;
-      std::string message =
-          "CVODE failed at t = " + number(t_) + " (" + std::string(cvode_flag_name(flag)) + ")";
+      std::string message = "CVODE failed at t = " + detail::number(t_) + " (" +
+                            std::string(cvode_flag_name(flag)) + ")";
       message += nonfinite_note();
       if (m.error_text[0] != '\0') message += ": " + std::string(m.error_text.data());
-      message += "; state " + format_state(x);
+      message += "; state " + detail::format_state(x);
       return failure(cvode_status(flag), cvode_flag_name(flag), flag, std::move(message));
     }
     ++steps;
     t_ = t_reached;
-    const int bad = first_bad_entry(x, m.options.state_limit);
+    const int bad = detail::first_bad_entry(x, m.options.state_limit);
     if (bad >= 0) {
       const bool finite = std::isfinite(x[static_cast<std::size_t>(bad)]);
       return failure(finite ? OdeStatus::kStateLimit : OdeStatus::kNonFiniteState,
                      finite ? "STATE_LIMIT" : "NON_FINITE_STATE", 0,
                      "state entry x[" + std::to_string(bad) +
-                         "] = " + number(x[static_cast<std::size_t>(bad)]) +
-                         (finite ? " exceeds state_limit = " + number(m.options.state_limit)
+                         "] = " + detail::number(x[static_cast<std::size_t>(bad)]) +
+                         (finite ? " exceeds state_limit = " + detail::number(m.options.state_limit)
                                  : std::string(" is not finite")) +
-                         " at t = " + number(t_) + "; state " + format_state(x));
+                         " at t = " + detail::number(t_) + "; state " + detail::format_state(x));
     }
     if (observer) observer(t_begin, t_);
     if (flag == CV_ROOT_RETURN) {
@@ -550,8 +543,8 @@ OdeResult CvodeIntegrator::advance(RhsFunction rhs, JacobianFunction jacobian, R
 void CvodeIntegrator::restart() { impl_->reinit(t_); }
 
 void CvodeIntegrator::reinit(double t, std::span<const double> x) {
-  check_state("CvodeIntegrator::reinit", n_, x);
-  check_time("CvodeIntegrator::reinit", t);
+  detail::check_state("CvodeIntegrator::reinit", n_, x);
+  detail::check_time("CvodeIntegrator::reinit", t);
   std::copy(x.begin(), x.end(), N_VGetArrayPointer(impl_->y));
   t_ = t;
   impl_->reinit(t);
@@ -575,9 +568,9 @@ void CvodeIntegrator::dense(double t, std::span<double> out, int k) const {
   if (flag != CV_SUCCESS) {
     const DenseInterval iv = dense_interval();
     throw std::invalid_argument(
-        "CvodeIntegrator::dense: t = " + number(t) + ", k = " + std::to_string(k) + " (" +
+        "CvodeIntegrator::dense: t = " + detail::number(t) + ", k = " + std::to_string(k) + " (" +
         std::string(cvode_flag_name(flag)) + "): dense output is valid for t in [" +
-        number(iv.begin) + ", " + number(iv.end) + "] and 0 <= k <= order " +
+        detail::number(iv.begin) + ", " + detail::number(iv.end) + "] and 0 <= k <= order " +
         std::to_string(current_order()));
   }
   const double* w = N_VGetArrayPointer(m.work);

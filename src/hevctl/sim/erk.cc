@@ -127,12 +127,6 @@ struct resize_impl<hevctl::sim::SmallState, hevctl::sim::SmallState> {
 namespace hevctl::sim {
 
 namespace odeint = boost::numeric::odeint;
-using detail::check_forward;
-using detail::check_state;
-using detail::check_time;
-using detail::first_bad_entry;
-using detail::format_state;
-using detail::number;
 
 namespace {
 
@@ -372,8 +366,8 @@ struct Core final : detail::ErkCore {
 ErkIntegrator::ErkIntegrator(int n, double t0, std::span<const double> x0,
                              const ErkOptions& options)
     : n_(n) {
-  check_state("ErkIntegrator", n, x0);
-  check_time("ErkIntegrator", t0);
+  detail::check_state("ErkIntegrator", n, x0);
+  detail::check_time("ErkIntegrator", t0);
   if (n > kMaxSize) {
     throw std::invalid_argument("ErkIntegrator: n = " + std::to_string(n) + " states, at most " +
                                 std::to_string(kMaxSize));
@@ -381,21 +375,22 @@ ErkIntegrator::ErkIntegrator(int n, double t0, std::span<const double> x0,
   if (!(options.rtol >= 0.0) || !(options.atol >= 0.0) ||
       (options.rtol == 0.0 && options.atol == 0.0) || !std::isfinite(options.rtol) ||
       !std::isfinite(options.atol)) {
-    throw std::invalid_argument("ErkIntegrator: rtol = " + number(options.rtol) + " and atol = " +
-                                number(options.atol) + " must be finite, >= 0 and not both 0");
+    throw std::invalid_argument("ErkIntegrator: rtol = " + detail::number(options.rtol) +
+                                " and atol = " + detail::number(options.atol) +
+                                " must be finite, >= 0 and not both 0");
   }
   if (options.max_steps < 1) {
     throw std::invalid_argument("ErkIntegrator: max_steps = " + std::to_string(options.max_steps) +
                                 " < 1");
   }
   if (!(options.max_step >= 0.0) || !(options.initial_step >= 0.0)) {
-    throw std::invalid_argument("ErkIntegrator: max_step = " + number(options.max_step) +
-                                " and initial_step = " + number(options.initial_step) +
+    throw std::invalid_argument("ErkIntegrator: max_step = " + detail::number(options.max_step) +
+                                " and initial_step = " + detail::number(options.initial_step) +
                                 " must be >= 0");
   }
   if (!(options.state_limit > 0.0)) {
-    throw std::invalid_argument("ErkIntegrator: state_limit = " + number(options.state_limit) +
-                                " must be > 0");
+    throw std::invalid_argument(
+        "ErkIntegrator: state_limit = " + detail::number(options.state_limit) + " must be > 0");
   }
   if (options.root_count < 0 || options.root_count > kMaxRoots) {
     throw std::invalid_argument(
@@ -444,7 +439,7 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
                                StepObserver observer) {
   if (!rhs) throw std::invalid_argument("ErkIntegrator::advance_to: empty right-hand side");
   Core& m = *this;
-  check_forward("ErkIntegrator::advance_to", m.t, t_out);
+  detail::check_forward("ErkIntegrator::advance_to", m.t, t_out);
   const int nr = roots ? m.options.root_count : 0;
   const auto fail = [&](OdeStatus status, std::string_view flag, std::string message) {
     // The stages may have been overwritten by a rejected trial: the dense output is the
@@ -470,8 +465,8 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
   ++m.work.rhs_evals;
   if (!all_finite(*m.dxdt)) {
     return fail(OdeStatus::kRhsFailure, "DOPRI5_RHS_NON_FINITE",
-                "the right-hand side is not finite at t = " + number(m.t) +
-                    ", state: " + format_state(m.x->view()));
+                "the right-hand side is not finite at t = " + detail::number(m.t) +
+                    ", state: " + detail::format_state(m.x->view()));
   }
   if (nr > 0) roots(m.t, m.x->data(), m.g_begin.data());
   if (!(m.dt > 0.0)) m.dt = m.starting_step(rhs, t_out - m.t);
@@ -481,8 +476,8 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
     if (++trials > m.options.max_steps) {
       return fail(OdeStatus::kTooMuchWork, "DOPRI5_TOO_MUCH_WORK",
                   "Dormand-Prince took max_steps = " + std::to_string(m.options.max_steps) +
-                      " steps between t = " + number(m.t) + " and t_out = " + number(t_out) +
-                      " without reaching it");
+                      " steps between t = " + detail::number(m.t) +
+                      " and t_out = " + detail::number(t_out) + " without reaching it");
     }
     // The last step of the interval is stretched (by up to 1 %) rather than leave a sliver
     // (as Hairer's DOPRI5 does).
@@ -507,26 +502,29 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
       m.dt = h * (std::isfinite(err) ? std::min(1.0, m.step_factor(err)) : 0.25);
       if (m.dt < 16.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(m.t))) {
         return fail(OdeStatus::kErrorTestFailure, "DOPRI5_ERR_FAILURE",
-                    "the Dormand-Prince step fell to " + number(m.dt) + " s at t = " + number(m.t) +
+                    "the Dormand-Prince step fell to " + detail::number(m.dt) +
+                        " s at t = " + detail::number(m.t) +
                         (std::isfinite(err) ? " (the error test keeps failing)"
                                             : " (the stages are not finite)") +
-                        "; state: " + format_state(m.x->view()));
+                        "; state: " + detail::format_state(m.x->view()));
       }
       continue;
     }
     // (A non-finite state has failed the error test already: only a finite limit is left.)
     const int bad = std::isfinite(m.options.state_limit)
-                        ? first_bad_entry(m.x_new->view(), m.options.state_limit)
+                        ? detail::first_bad_entry(m.x_new->view(), m.options.state_limit)
                         : -1;
     if (bad >= 0) {
       const double v = m.x_new->v[static_cast<std::size_t>(bad)];
-      return fail(std::isfinite(v) ? OdeStatus::kStateLimit : OdeStatus::kNonFiniteState,
-                  std::isfinite(v) ? "STATE_LIMIT" : "DOPRI5_NON_FINITE",
-                  "the Dormand-Prince step from t = " + number(m.t) + " to " + number(t_next) +
-                      " gave x[" + std::to_string(bad) + "] = " + number(v) +
-                      (std::isfinite(v) ? " beyond state_limit = " + number(m.options.state_limit)
-                                        : std::string(" (not finite)")) +
-                      "; state at t = " + number(m.t) + ": " + format_state(m.x->view()));
+      return fail(
+          std::isfinite(v) ? OdeStatus::kStateLimit : OdeStatus::kNonFiniteState,
+          std::isfinite(v) ? "STATE_LIMIT" : "DOPRI5_NON_FINITE",
+          "the Dormand-Prince step from t = " + detail::number(m.t) + " to " +
+              detail::number(t_next) + " gave x[" + std::to_string(bad) +
+              "] = " + detail::number(v) +
+              (std::isfinite(v) ? " beyond state_limit = " + detail::number(m.options.state_limit)
+                                : std::string(" (not finite)")) +
+              "; state at t = " + detail::number(m.t) + ": " + detail::format_state(m.x->view()));
     }
     // Accepted: rotate the buffers (the start pair becomes x_begin/dxdt_begin, the new pair
     // the current point).
@@ -591,11 +589,12 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
         if (!(std::abs(bracket.second - bracket.first) <= tol_t)) {
           return fail(OdeStatus::kRootFindingFailure, "DOPRI5_ROOT_NOT_CONVERGED",
                       "event function " + std::to_string(i) +
-                          " changed sign between t = " + number(m.t_begin) + " and " +
-                          number(m.t_end) + " but TOMS 748 left the bracket [" +
-                          number(bracket.first) + ", " + number(bracket.second) + "] after " +
-                          std::to_string(iterations) + " evaluations (tolerance " + number(tol_t) +
-                          " s); state at t = " + number(m.t) + ": " + format_state(m.x->view()));
+                          " changed sign between t = " + detail::number(m.t_begin) + " and " +
+                          detail::number(m.t_end) + " but TOMS 748 left the bracket [" +
+                          detail::number(bracket.first) + ", " + detail::number(bracket.second) +
+                          "] after " + std::to_string(iterations) + " evaluations (tolerance " +
+                          detail::number(tol_t) + " s); state at t = " + detail::number(m.t) +
+                          ": " + detail::format_state(m.x->view()));
         }
         t_root = std::min(t_root, bracket.second);
       }
@@ -641,8 +640,8 @@ template <class State>
 void Core<State>::dense(double at, std::span<double> out) const {
   if (!have_step || at == t) {
     if (at != t) {
-      throw std::invalid_argument("ErkIntegrator::dense: t = " + number(at) +
-                                  " but no step has been taken since t = " + number(t));
+      throw std::invalid_argument("ErkIntegrator::dense: t = " + detail::number(at) +
+                                  " but no step has been taken since t = " + detail::number(t));
     }
     const std::span<const double> now = x->view();
     std::copy(now.begin(), now.end(), out.begin());
@@ -650,9 +649,9 @@ void Core<State>::dense(double at, std::span<double> out) const {
   }
   const double fuzz = 1e-12 * std::max(std::abs(t_end), std::abs(t_end - t_begin));
   if (at < t_begin - fuzz || at > dense_end + fuzz) {
-    throw std::invalid_argument("ErkIntegrator::dense: t = " + number(at) +
-                                " is outside the last step [" + number(t_begin) + ", " +
-                                number(dense_end) + "]");
+    throw std::invalid_argument("ErkIntegrator::dense: t = " + detail::number(at) +
+                                " is outside the last step [" + detail::number(t_begin) + ", " +
+                                detail::number(dense_end) + "]");
   }
   interpolate(at, dense_out);
   const std::span<const double> v = dense_out.view();
@@ -673,8 +672,8 @@ long ErkIntegrator::root_returns() const { return impl_->root_returns(); }
 void ErkIntegrator::restart() { impl_->restart(); }
 
 void ErkIntegrator::reinit(double t, std::span<const double> x) {
-  check_state("ErkIntegrator::reinit", n_, x);
-  check_time("ErkIntegrator::reinit", t);
+  detail::check_state("ErkIntegrator::reinit", n_, x);
+  detail::check_time("ErkIntegrator::reinit", t);
   impl_->reinit(t, x);
 }
 

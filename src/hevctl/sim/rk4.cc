@@ -9,24 +9,14 @@
 #include "hevctl/sim/ode_support.h"
 
 namespace hevctl::sim {
-namespace {
-
-using detail::check_forward;
-using detail::check_state;
-using detail::check_time;
-using detail::first_bad_entry;
-using detail::format_state;
-using detail::number;
-
-}  // namespace
 
 Rk4Integrator::Rk4Integrator(int n, double t0, std::span<const double> x0,
                              const Rk4Options& options)
     : n_(n), options_(options), t_(t0), t_last_(t0) {
-  check_state("Rk4Integrator", n, x0);
-  check_time("Rk4Integrator", t0);
+  detail::check_state("Rk4Integrator", n, x0);
+  detail::check_time("Rk4Integrator", t0);
   if (!(options.step > 0.0) || !std::isfinite(options.step)) {
-    throw std::invalid_argument("Rk4Integrator: step = " + number(options.step) +
+    throw std::invalid_argument("Rk4Integrator: step = " + detail::number(options.step) +
                                 " s must be finite and > 0");
   }
   if (options.max_steps < 1) {
@@ -34,8 +24,8 @@ Rk4Integrator::Rk4Integrator(int n, double t0, std::span<const double> x0,
                                 " < 1");
   }
   if (!(options.state_limit > 0.0)) {
-    throw std::invalid_argument("Rk4Integrator: state_limit = " + number(options.state_limit) +
-                                " must be > 0");
+    throw std::invalid_argument(
+        "Rk4Integrator: state_limit = " + detail::number(options.state_limit) + " must be > 0");
   }
   x_.assign(x0.begin(), x0.end());
   x_last_ = x_;
@@ -61,7 +51,7 @@ OdeResult Rk4Integrator::advance_to(RhsFunction rhs, JacobianFunction /*jacobian
 
 OdeResult Rk4Integrator::advance_to(RhsFunction rhs, double t_out, StepObserver observer) {
   if (!rhs) throw std::invalid_argument("Rk4Integrator::advance_to: empty right-hand side");
-  check_forward("Rk4Integrator::advance_to", t_, t_out);
+  detail::check_forward("Rk4Integrator::advance_to", t_, t_out);
   if (t_out == t_) return {.t = t_};
   const double t0 = t_;
   const double span = t_out - t0;
@@ -70,8 +60,9 @@ OdeResult Rk4Integrator::advance_to(RhsFunction rhs, double t_out, StepObserver 
   const double ratio = std::ceil(span / options_.step - 1e-9);
   if (ratio > static_cast<double>(options_.max_steps)) {
     return fail(OdeStatus::kTooMuchWork, "RK4_TOO_MUCH_WORK",
-                "RK4 would need " + number(ratio) + " steps of at most " + number(options_.step) +
-                    " s from t = " + number(t0) + " to t_out = " + number(t_out) +
+                "RK4 would need " + detail::number(ratio) + " steps of at most " +
+                    detail::number(options_.step) + " s from t = " + detail::number(t0) +
+                    " to t_out = " + detail::number(t_out) +
                     ", more than max_steps = " + std::to_string(options_.max_steps));
   }
   const long steps = std::max(1L, static_cast<long>(ratio));
@@ -97,17 +88,17 @@ OdeResult Rk4Integrator::advance_to(RhsFunction rhs, double t_out, StepObserver 
     for (std::size_t i = 0; i < n; ++i) {
       tmp[i] = x_[i] + hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
-    const int bad = first_bad_entry(std::span<const double>(tmp, n), options_.state_limit);
+    const int bad = detail::first_bad_entry(std::span<const double>(tmp, n), options_.state_limit);
     if (bad >= 0) {
       const double v = tmp[bad];
       const bool finite = std::isfinite(v);
       return fail(finite ? OdeStatus::kStateLimit : OdeStatus::kNonFiniteState,
                   finite ? "STATE_LIMIT" : "RK4_NON_FINITE",
-                  "the RK4 step from t = " + number(ts) + " to " + number(te) + " gave x[" +
-                      std::to_string(bad) + "] = " + number(v) +
-                      (finite ? " beyond state_limit = " + number(options_.state_limit)
+                  "the RK4 step from t = " + detail::number(ts) + " to " + detail::number(te) +
+                      " gave x[" + std::to_string(bad) + "] = " + detail::number(v) +
+                      (finite ? " beyond state_limit = " + detail::number(options_.state_limit)
                               : std::string(" (not finite)")) +
-                      "; state at t = " + number(ts) + ": " + format_state(x_));
+                      "; state at t = " + detail::number(ts) + ": " + detail::format_state(x_));
     }
     std::copy(x_.begin(), x_.end(), x_last_.begin());
     std::copy(tmp, tmp + n, x_.begin());
@@ -122,8 +113,8 @@ OdeResult Rk4Integrator::advance_to(RhsFunction rhs, double t_out, StepObserver 
 void Rk4Integrator::restart() { ++counters_.restarts; }
 
 void Rk4Integrator::reinit(double t, std::span<const double> x) {
-  check_state("Rk4Integrator::reinit", n_, x);
-  check_time("Rk4Integrator::reinit", t);
+  detail::check_state("Rk4Integrator::reinit", n_, x);
+  detail::check_time("Rk4Integrator::reinit", t);
   std::copy(x.begin(), x.end(), x_.begin());
   std::copy(x.begin(), x.end(), x_last_.begin());
   t_ = t;
@@ -143,8 +134,8 @@ void Rk4Integrator::dense(double t, std::span<double> out, int k) const {
   const double h = t_ - t_last_;
   if (h == 0.0) {
     if (t != t_) {
-      throw std::invalid_argument("Rk4Integrator::dense: t = " + number(t) +
-                                  " but no step has been taken since t = " + number(t_));
+      throw std::invalid_argument("Rk4Integrator::dense: t = " + detail::number(t) +
+                                  " but no step has been taken since t = " + detail::number(t_));
     }
     if (k == 0) {
       std::copy(x_.begin(), x_.end(), out.begin());
@@ -154,9 +145,9 @@ void Rk4Integrator::dense(double t, std::span<double> out, int k) const {
   }
   const double fuzz = 1e-12 * std::max(std::abs(t_), std::abs(h));
   if (t < t_last_ - fuzz || t > t_ + fuzz) {
-    throw std::invalid_argument("Rk4Integrator::dense: t = " + number(t) +
-                                " is outside the last step [" + number(t_last_) + ", " +
-                                number(t_) + "]");
+    throw std::invalid_argument("Rk4Integrator::dense: t = " + detail::number(t) +
+                                " is outside the last step [" + detail::number(t_last_) + ", " +
+                                detail::number(t_) + "]");
   }
   const double th = (t - t_last_) / h;
   const double th2 = th * th;

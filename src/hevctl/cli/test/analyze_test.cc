@@ -52,6 +52,9 @@ TEST(AnalyzeCli, PaperLoopJsonShapeAndValues) {
   // Octave (analyze_reference.json, loop "G_N*1e-4") and paper Table 7 "P Nominal"
   // (GM 29.9 dB, PM 83.5 deg, RT 19.4 s, ST 35.7 s).
   EXPECT_NEAR(j.at("plant").at("dcgain").get<double>(), 1968503.937007874, 1e-4 * 1968503.9);
+  // Every crossover search converged (Boost.Math TOMS 748 in lti/frequency.cc).
+  EXPECT_EQ(loop.at("margins").at("status"), "ok");
+  EXPECT_EQ(loop.at("margins").at("message"), "");
   EXPECT_NEAR(loop.at("margins").at("gain_margin_db").get<double>(), 29.885145, 1e-4 * 29.885);
   EXPECT_NEAR(loop.at("margins").at("phase_margin_deg").get<double>(), 83.466678, 1e-4 * 83.47);
   EXPECT_NEAR(loop.at("margins").at("phase_crossover_rad_s").get<double>(), 1.6141488,
