@@ -136,7 +136,8 @@ install(DIRECTORY src/hevctl/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hevctl
   PATTERN "test_support" EXCLUDE
   PATTERN "cli" EXCLUDE
   PATTERN "slicot.h" EXCLUDE
-  PATTERN "scalar_search.h" EXCLUDE)
+  PATTERN "scalar_search.h" EXCLUDE
+  PATTERN "dense_quadrature.h" EXCLUDE)
 set(HEVCTL_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hevctl)
 install(EXPORT hevctlTargets NAMESPACE hevctl:: DESTINATION ${HEVCTL_INSTALL_CMAKEDIR})
 include(CMakePackageConfigHelpers)

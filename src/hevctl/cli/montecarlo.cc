@@ -18,8 +18,10 @@
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/scenario_options.h"
 #include "hevctl/core/format.h"
+#include "hevctl/core/name_table.h"
 #include "hevctl/report/atomic_file.h"
 #include "hevctl/report/montecarlo_output.h"
+#include "hevctl/sim/ode.h"
 #include "hevctl/study/controller_spec.h"
 #include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/monte_carlo.h"
@@ -143,10 +145,9 @@ study::Scenario nonlinear_scenario(const MonteCarloCliOptions& o, bool& per_samp
     s.grade = o.grade;
   }
   if (!o.integrator.empty()) {
-    if (o.integrator != "rk4" && o.integrator != "cvode" && o.integrator != "dopri5" &&
-        o.integrator != "bs32") {
-      throw std::invalid_argument("--integrator '" + o.integrator +
-                                  "': expected dopri5, bs32, rk4 or cvode");
+    if (!core::is_name(sim::kIntegratorMethodNames, o.integrator)) {
+      throw std::invalid_argument("--integrator '" + o.integrator + "': expected " +
+                                  core::joined_names(sim::kIntegratorMethodNames));
     }
     s.solver = o.integrator;
   }

@@ -41,6 +41,15 @@ constexpr bool is_valid(const NameTable<Enum, n>& table, Enum value) {
 }
 
 /// The names in table order, joined by ", ".
+/// Whether `text` is one of the table's names.
+template <typename Enum, std::size_t n>
+constexpr bool is_name(const NameTable<Enum, n>& table, std::string_view text) {
+  for (const auto& entry : table) {
+    if (entry.second == text) return true;
+  }
+  return false;
+}
+
 template <typename Enum, std::size_t n>
 std::string joined_names(const NameTable<Enum, n>& table) {
   std::string joined;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hevctl/core/format.h"
 #include "hevctl/lti/scalar_search.h"
 
 namespace hevctl::lti {
@@ -229,9 +230,10 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
         merge_frequency(phase_cross, r.x);
       } else {
         phase_failed = true;
-        add_failure(
-            m, "a phase crossover in [" + std::to_string(a) + ", " + std::to_string(b) + "] rad/s",
-            r);
+        add_failure(m,
+                    "a phase crossover in [" + core::format_value(a) + ", " +
+                        core::format_value(b) + "] rad/s",
+                    r);
       }
     }
     const double ma = magnitude(la) - 1.0;
@@ -242,9 +244,10 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
         merge_frequency(gain_cross, r.x);
       } else {
         gain_failed = true;
-        add_failure(
-            m, "a gain crossover in [" + std::to_string(a) + ", " + std::to_string(b) + "] rad/s",
-            r);
+        add_failure(m,
+                    "a gain crossover in [" + core::format_value(a) + ", " + core::format_value(b) +
+                        "] rad/s",
+                    r);
       }
     }
   }

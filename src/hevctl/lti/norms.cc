@@ -141,17 +141,10 @@ HinfNorm hinf_norm(const StateSpace& sys, double tol) {
   // AB13DD's level-set iteration can stop on a local maximum when the realization is poorly
   // scaled (seen on S = 1/(1 + C P) of paper eq 28: 1.0958 instead of 1.0968). Start it from the
   // peak of a dense grid and keep the larger of the two lower bounds.
+  // The grid peak is only AB13DD's starting point and a lower bound (sigma_max at some
+  // frequency, refined or not), so a refinement that did not converge does not fail the norm:
+  // AB13DD's value is the result either way.
   const Peak grid = grid_peak(sys, sys.poles());
-  if (!grid.refinement.converged()) {
-    result.ok = false;
-    result.value = std::numeric_limits<double>::quiet_NaN();
-    result.peak_frequency = std::numeric_limits<double>::quiet_NaN();
-    result.message =
-        "the refinement of the grid peak of sigma_max (Brent's method, "
-        "Boost.Math) did not converge: " +
-        internal::describe(grid.refinement);
-    return result;
-  }
   double fpeak[2] = {grid.frequency, 1.0};
   double gpeak[2] = {0.0, 0.0};
   int info = 0;

@@ -86,7 +86,13 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
   // 1e-13 relative (each evaluation is a matrix exponential, so the count matters).
   auto root = [&](auto&& f, double a, double b, const char* what) {
     const internal::RootTolerance tolerance{.absolute = 1e-13 * std::max(1.0, std::abs(b))};
-    return accept(internal::find_root(f, a, b, tolerance, options.max_iterations), what);
+    internal::SearchResult r = internal::find_root(f, a, b, tolerance, options.max_iterations);
+    // The grid and the exact response can disagree at rounding level next to a crossing: an
+    // end that meets the level to 1e-12 (z is normalized to a final value of 1) is the crossing.
+    if (r.status == internal::SearchStatus::kNoSignChange && std::abs(r.f) <= 1e-12) {
+      r.status = internal::SearchStatus::kConverged;
+    }
+    return accept(r, what);
   };
   // The time of the extremum of z in [a, b] (a maximum when `maximum`, else a minimum): the
   // zero of dz/dt, bracketed by the grid, found by TOMS 748 (well conditioned, unlike a search

@@ -14,6 +14,7 @@
 #include <set>
 #include <system_error>
 #include <thread>
+#include <vector>
 
 namespace hevctl::report {
 
@@ -94,18 +95,23 @@ void install_interrupt_cleanup() {
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
   if (pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;  // then the default action stays
-  std::thread([set] {
-    int signal = 0;
-    if (sigwait(&set, &signal) != 0) return;
-    discard_incomplete_outputs();
-    const char* text = signal == SIGINT ? "hevctl: interrupted by SIGINT; the incomplete output "
-                                          "was removed\n"
-                                        : "hevctl: terminated by SIGTERM; the incomplete output "
-                                          "was removed\n";
-    const ssize_t ignored = ::write(STDERR_FILENO, text, std::strlen(text));
-    static_cast<void>(ignored);
-    ::_exit(128 + signal);
-  }).detach();
+  try {
+    std::thread([set] {
+      int signal = 0;
+      if (sigwait(&set, &signal) != 0) return;
+      discard_incomplete_outputs();
+      const char* text = signal == SIGINT ? "hevctl: interrupted by SIGINT; the incomplete "
+                                            "output was removed\n"
+                                          : "hevctl: terminated by SIGTERM; the incomplete "
+                                            "output was removed\n";
+      const ssize_t ignored = ::write(STDERR_FILENO, text, std::strlen(text));
+      static_cast<void>(ignored);
+      ::_exit(128 + signal);
+    }).detach();
+  } catch (const std::system_error&) {
+    // No thread to wait for the signals: give them back their default action.
+    pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+  }
 }
 
 void prepare_output_directory(const fs::path& dir) {
@@ -114,22 +120,31 @@ void prepare_output_directory(const fs::path& dir) {
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
     throw OutputError("output directory '" + dir.string() + "' exists and is not a directory");
   }
-  // The topmost ancestor that does not exist yet is what this call creates.
-  fs::path topmost;
-  for (fs::path p = fs::absolute(dir).lexically_normal(); !p.empty() && !fs::exists(p, ec);
-       p = p.parent_path()) {
-    topmost = p;
-    if (p == p.parent_path()) break;
-  }
+  // Each missing level is created here, top-down, under the ledger's lock; the first one that
+  // this call creates (create_directory returns true) is recorded, so that a directory someone
+  // else made in the meantime is never taken for this run's.
   Ledger& l = ledger();
   const std::lock_guard<std::recursive_mutex> lock(l.mutex);
-  fs::create_directories(dir, ec);
-  if (!ec && !topmost.empty() && !l.created_set.contains(topmost)) {
-    l.created_directories.push_back(topmost);
-    l.created_set.insert(topmost);
+  const fs::path absolute = fs::absolute(dir).lexically_normal();
+  std::vector<fs::path> levels;
+  for (fs::path p = absolute; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    levels.push_back(p);
+    if (p == p.parent_path()) break;
   }
-  if (ec) {
-    throw OutputError("cannot create output directory '" + dir.string() + "': " + ec.message());
+  bool recorded = false;
+  for (auto it = levels.rbegin(); it != levels.rend(); ++it) {
+    const bool created = fs::create_directory(*it, ec);
+    if (ec) {
+      throw OutputError("cannot create output directory '" + dir.string() + "': " + ec.message());
+    }
+    if (created && !recorded && !l.created_set.contains(*it) && !inside_created_directory(l, *it)) {
+      l.created_directories.push_back(*it);
+      l.created_set.insert(*it);
+      recorded = true;
+    }
+  }
+  if (!fs::is_directory(absolute, ec)) {
+    throw OutputError("cannot create output directory '" + dir.string() + "'");
   }
   if (::access(dir.c_str(), W_OK | X_OK) != 0) {
     throw OutputError("output directory '" + dir.string() +
@@ -159,8 +174,11 @@ void write_file_atomic(const fs::path& path, std::string_view contents) {
     }
     written += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string reason = std::strerror(errno);
+  const bool synced = ::fsync(fd) == 0;
+  const int sync_errno = errno;
+  const bool closed = ::close(fd) == 0;  // always closed, whatever fsync said
+  if (!synced || !closed) {
+    const std::string reason = std::strerror(synced ? errno : sync_errno);
     ::unlink(tmp.c_str());
     throw OutputError("cannot write '" + path.string() + "': " + reason);
   }
@@ -170,6 +188,25 @@ void write_file_atomic(const fs::path& path, std::string_view contents) {
     throw OutputError("cannot write '" + path.string() + "': " + reason);
   }
   record_output_file(path);
+}
+
+void rename_into_output(const fs::path& from, const fs::path& to) {
+  const std::lock_guard<std::recursive_mutex> lock(ledger().mutex);
+  std::error_code ec;
+  fs::rename(from, to, ec);
+  if (ec) throw OutputError("cannot write '" + to.string() + "': " + ec.message());
+  record_output_file(to);
+}
+
+fs::path make_temporary_directory(const fs::path& dir, std::optional<TemporaryOutput>& guard) {
+  const std::lock_guard<std::recursive_mutex> lock(ledger().mutex);
+  std::string tmpl = (dir / ".hevctl-tmp-XXXXXX").string();
+  if (::mkdtemp(tmpl.data()) == nullptr) {
+    throw OutputError("cannot create a temporary directory in '" + dir.string() +
+                      "': " + std::strerror(errno));
+  }
+  guard.emplace(tmpl);
+  return tmpl;
 }
 
 void FileBatch::add(fs::path path, std::string contents) {

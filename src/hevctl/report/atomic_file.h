@@ -2,6 +2,8 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,7 +26,8 @@ void prepare_output_directory(const std::filesystem::path& dir);
 void write_file_atomic(const std::filesystem::path& path, std::string_view contents);
 
 /// The ledger of what this process wrote under its output directories, so that an interrupted
-/// command leaves each --out either absent or complete (install_interrupt_cleanup).
+/// command leaves no half-written output (install_interrupt_cleanup): a --out it created is
+/// absent, and one that existed keeps its other files but none this run wrote.
 /// prepare_output_directory records the directories it created, write_file_atomic and
 /// record_output_file the files written into directories that existed before, and
 /// TemporaryOutput the temporaries in flight. Thread-safe.
@@ -49,8 +52,9 @@ void outputs_complete();
 
 /// Removes every output this process started and did not complete: the directories it created
 /// (recursively), the files it wrote into directories that existed before, the temporaries.
-/// Waits for a write or FileBatch commit in flight to finish first (all-or-nothing), and
-/// blocks any later write. Returns the number of paths removed.
+/// Waits for a write or FileBatch commit in flight to finish first (all-or-nothing), and keeps
+/// the ledger locked for good, so that no other thread writes after it: it is for the interrupt
+/// thread, just before the process exits. Returns the number of paths removed.
 std::size_t discard_incomplete_outputs();
 
 /// Blocks SIGINT and SIGTERM in the calling thread (call it first in main, before any thread
@@ -58,6 +62,15 @@ std::size_t discard_incomplete_outputs();
 /// discard_incomplete_outputs(), prints one line "hevctl: interrupted by SIGINT; ..." on
 /// stderr and exits with 128 + the signal number (130 for SIGINT, 143 for SIGTERM).
 void install_interrupt_cleanup();
+
+/// Renames `from` (a temporary under an output directory) to `to` and records `to` in the
+/// ledger, as one step for an interrupt. Throws OutputError naming `to` on failure.
+void rename_into_output(const std::filesystem::path& from, const std::filesystem::path& to);
+
+/// Creates a temporary directory under `dir` (mkdtemp) and registers it in `guard` in the same
+/// step, so that an interrupt in between cannot leave it behind; returns its path.
+std::filesystem::path make_temporary_directory(const std::filesystem::path& dir,
+                                               std::optional<TemporaryOutput>& guard);
 
 /// A batch of files written only once every one of them has been rendered: call add() for
 /// each, then commit(), which writes them atomically one by one (each file is whole or absent).

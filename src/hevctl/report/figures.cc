@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <system_error>
 
@@ -267,13 +268,8 @@ std::vector<fs::path> render_figures(const std::vector<study::Figure>& figures, 
   prepare_output_directory(dir);
   std::vector<fs::path> written;
   if (figures.empty()) return written;
-  std::string tmpl = (dir / ".hevctl-figures-XXXXXX").string();
-  if (::mkdtemp(tmpl.data()) == nullptr) {
-    throw OutputError("cannot create a temporary directory in '" + dir.string() +
-                      "': " + std::strerror(errno));
-  }
-  const fs::path tmp(tmpl);
-  const TemporaryOutput staging(tmp);
+  std::optional<TemporaryOutput> staging;
+  const fs::path tmp = make_temporary_directory(dir, staging);
   struct Cleanup {
     fs::path path;
     ~Cleanup() {
@@ -314,10 +310,7 @@ std::vector<fs::path> render_figures(const std::vector<study::Figure>& figures, 
     const study::Figure& f = figures[k];
     for (const std::string& ext : extensions) {
       const fs::path target = dir / (f.id + ext);
-      std::error_code ec;
-      fs::rename(tmp / (f.id + ext), target, ec);
-      if (ec) throw OutputError("cannot write '" + target.string() + "': " + ec.message());
-      record_output_file(target);
+      rename_into_output(tmp / (f.id + ext), target);
       written.push_back(target);
     }
     const fs::path data = dir / (f.id + ".csv");

@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 
+#include "hevctl/core/format.h"
 #include "hevctl/lti/scalar_search.h"
 #include "hevctl/sim/metrics.h"
 
@@ -40,7 +41,7 @@ class StepQuadrature {
   std::string failure_message() const {
     static constexpr std::array<const char*, 3> kNames = {"e", "e_a", "dtheta/dt"};
     return std::string("the zero crossing of ") + kNames[static_cast<std::size_t>(failure_k_)] +
-           " near t = " + std::to_string(failure_time_) +
+           " near t = " + core::format_value(failure_time_) +
            " s (for the |.| metric integrals) was not located: " +
            lti::internal::describe(failure_);
   }

@@ -14,6 +14,7 @@
 #include "hevctl/control/lti_controller.h"
 #include "hevctl/control/sm_mras.h"
 #include "hevctl/core/format.h"
+#include "hevctl/core/name_table.h"
 #include "hevctl/lti/discretize.h"
 #include "hevctl/plant/parameter_sets.h"
 #include "hevctl/plant/vehicle_model.h"
@@ -61,10 +62,9 @@ void validate_names(const Scenario& s) {
     throw std::invalid_argument("--realization '" + s.realization +
                                 "': expected sampled or continuous");
   }
-  if (s.solver != "auto" && s.solver != "dopri5" && s.solver != "bs32" && s.solver != "cvode" &&
-      s.solver != "rk4") {
-    throw std::invalid_argument("--solver '" + s.solver +
-                                "': expected auto, dopri5, bs32, cvode or rk4");
+  if (s.solver != "auto" && !core::is_name(sim::kIntegratorMethodNames, s.solver)) {
+    throw std::invalid_argument("--solver '" + s.solver + "': expected auto, " +
+                                core::joined_names(sim::kIntegratorMethodNames));
   }
   if (s.loop != "auto" && s.loop != "cascade" && s.loop != "single") {
     throw std::invalid_argument("--loop '" + s.loop + "': expected auto, cascade or single");

@@ -26,6 +26,14 @@ TEST(NameTableTest, EveryEntryRoundTrips) {
   }
 }
 
+TEST(NameTableTest, IsNameAcceptsExactlyTheTablesNames) {
+  static_assert(is_name(kColorNames, "dark_blue"));
+  EXPECT_TRUE(is_name(kColorNames, "red"));
+  EXPECT_FALSE(is_name(kColorNames, "Red"));
+  EXPECT_FALSE(is_name(kColorNames, "dark-blue"));
+  EXPECT_FALSE(is_name(kColorNames, ""));
+}
+
 TEST(NameTableTest, NameOfIsConstexpr) {
   static_assert(name_of(kColorNames, Color::kDarkBlue) == "dark_blue");
   static_assert(is_valid(kColorNames, Color::kGreen));
