@@ -18,58 +18,36 @@ namespace {
 
 using core::testing::expect_round_trip;
 
-TEST(ControlNameTables, AntiWindup) {
-  expect_round_trip(
-      kAntiWindupNames, [](AntiWindup v) { return to_string(v); },
-      [](std::string_view s) { return parse_anti_windup(s); });
-}
+TEST(ControlNameTables, AntiWindup) { expect_round_trip(kAntiWindupNames, parse_anti_windup); }
 
 TEST(ControlNameTables, Discretization) {
-  expect_round_trip(
-      kDiscretizationNames, [](Discretization v) { return to_string(v); },
-      [](std::string_view s) { return parse_discretization(s); });
+  expect_round_trip(kDiscretizationNames, parse_discretization);
 }
 
 TEST(ControlNameTables, DerivativeOn) {
-  expect_round_trip(
-      kDerivativeOnNames, [](DerivativeOn v) { return to_string(v); },
-      [](std::string_view s) { return parse_derivative_on(s); });
+  expect_round_trip(kDerivativeOnNames, parse_derivative_on);
 }
 
 TEST(ControlNameTables, LtiAntiWindup) {
-  expect_round_trip(
-      kLtiAntiWindupNames, [](LtiAntiWindup v) { return to_string(v); },
-      [](std::string_view s) { return parse_lti_anti_windup(s); });
+  expect_round_trip(kLtiAntiWindupNames, parse_lti_anti_windup);
 }
 
 TEST(ControlNameTables, SwitchingFunction) {
-  expect_round_trip(
-      kSwitchingFunctionNames, [](SwitchingFunction v) { return to_string(v); },
-      [](std::string_view s) { return parse_switching_function(s); });
+  expect_round_trip(kSwitchingFunctionNames, parse_switching_function);
 }
 
-TEST(ControlNameTables, F1Terms) {
-  expect_round_trip(
-      kF1TermsNames, [](F1Terms v) { return to_string(v); },
-      [](std::string_view s) { return parse_f1_terms(s); });
-}
+TEST(ControlNameTables, F1Terms) { expect_round_trip(kF1TermsNames, parse_f1_terms); }
 
 TEST(ControlNameTables, ReferenceHold) {
-  expect_round_trip(
-      kReferenceHoldNames, [](ReferenceHold v) { return to_string(v); },
-      [](std::string_view s) { return parse_reference_hold(s); });
+  expect_round_trip(kReferenceHoldNames, parse_reference_hold);
 }
 
 TEST(ControlNameTables, FuzzySurfaceEvaluation) {
-  expect_round_trip(
-      kFuzzySurfaceEvaluationNames, [](FuzzySurfaceEvaluation v) { return to_string(v); },
-      [](std::string_view s) { return parse_fuzzy_surface_evaluation(s); });
+  expect_round_trip(kFuzzySurfaceEvaluationNames, parse_fuzzy_surface_evaluation);
 }
 
 TEST(ControlNameTables, PiTuningRule) {
-  expect_round_trip(
-      kPiTuningRuleNames, [](PiTuningRule v) { return to_string(v); },
-      [](std::string_view s) { return parse_pi_tuning_rule(s); });
+  expect_round_trip(kPiTuningRuleNames, parse_pi_tuning_rule);
 }
 
 }  // namespace

@@ -47,4 +47,17 @@ void expect_round_trip(const NameTable<Enum, n>& table, ToString to_string, Pars
   }
 }
 
+/// expect_names_match with the enum's own to_string (found by argument-dependent lookup).
+template <typename Enum, std::size_t n>
+void expect_names_match(const NameTable<Enum, n>& table) {
+  expect_names_match(table, [](Enum value) { return to_string(value); });
+}
+
+/// expect_round_trip with the enum's own to_string (found by argument-dependent lookup).
+template <typename Enum, std::size_t n, typename Parse>
+void expect_round_trip(const NameTable<Enum, n>& table, Parse parse) {
+  expect_round_trip(
+      table, [](Enum value) { return to_string(value); }, parse);
+}
+
 }  // namespace hevctl::core::testing

@@ -14,14 +14,10 @@ namespace {
 using core::testing::expect_names_match;
 using core::testing::expect_round_trip;
 
-TEST(LtiNameTables, C2dMethod) {
-  expect_round_trip(
-      kC2dMethodNames, [](C2dMethod m) { return to_string(m); },
-      [](std::string_view s) { return parse_c2d_method(s); });
-}
+TEST(LtiNameTables, C2dMethod) { expect_round_trip(kC2dMethodNames, parse_c2d_method); }
 
 TEST(LtiNameTables, StepStatusIsSnakeCase) {
-  expect_names_match(kStepStatusNames, [](StepStatus s) { return to_string(s); });
+  expect_names_match(kStepStatusNames);
   EXPECT_EQ(to_string(StepStatus::kNotSettled), "not_settled");
   EXPECT_EQ(to_string(StepStatus::kZeroFinalValue), "zero_final_value");
 }

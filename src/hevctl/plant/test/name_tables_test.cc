@@ -20,49 +20,39 @@ using core::testing::expect_names_match;
 using core::testing::expect_round_trip;
 
 TEST(PlantNameTables, EngineMap) {
-  expect_round_trip(
-      kEngineMapNames, [](EngineMap v) { return to_string(v); },
-      [](std::string_view s) { return engine_map_from_string(s); });
+  expect_round_trip(kEngineMapNames, engine_map_from_string);
   EXPECT_EQ(engine_map_names(), core::names_of(kEngineMapNames));
 }
 
 TEST(PlantNameTables, RollingResistance) {
-  expect_round_trip(
-      kRollingResistanceNames, [](RollingResistance v) { return to_string(v); },
-      [](std::string_view s) { return rolling_resistance_from_string(s); });
+  expect_round_trip(kRollingResistanceNames, rolling_resistance_from_string);
   EXPECT_EQ(rolling_resistance_names(), core::names_of(kRollingResistanceNames));
 }
 
 TEST(PlantNameTables, ManifoldPressureModel) {
-  expect_round_trip(
-      kManifoldPressureModelNames, [](ManifoldPressureModel v) { return to_string(v); },
-      [](std::string_view s) { return manifold_pressure_model_from_string(s); });
+  expect_round_trip(kManifoldPressureModelNames, manifold_pressure_model_from_string);
   EXPECT_EQ(manifold_pressure_model_names(), core::names_of(kManifoldPressureModelNames));
 }
 
 TEST(PlantNameTables, Subsystem) {
-  expect_round_trip(
-      kSubsystemNames, [](Subsystem v) { return to_string(v); },
-      [](std::string_view s) { return subsystem_from_string(s); });
+  expect_round_trip(kSubsystemNames, subsystem_from_string);
   EXPECT_EQ(subsystem_names(), core::names_of(kSubsystemNames));
 }
 
 TEST(PlantNameTables, LinearizationMethod) {
-  expect_round_trip(
-      kLinearizationMethodNames, [](LinearizationMethod v) { return to_string(v); },
-      [](std::string_view s) { return linearization_method_from_string(s); });
+  expect_round_trip(kLinearizationMethodNames, linearization_method_from_string);
   EXPECT_EQ(linearization_method_names(), core::names_of(kLinearizationMethodNames));
 }
 
 TEST(PlantNameTables, TableColumnNamesAreTheParameterSpecs) {
-  expect_names_match(kTableColumnNames, [](TableColumn v) { return to_string(v); });
+  expect_names_match(kTableColumnNames);
   for (const auto& [column, name] : kTableColumnNames) {
     EXPECT_EQ(parameters_from_spec(name).K_t, table1_parameters(column).K_t) << name;
   }
 }
 
 TEST(PlantNameTables, TrimStatusIsSnakeCase) {
-  expect_names_match(kTrimStatusNames, [](TrimStatus v) { return to_string(v); });
+  expect_names_match(kTrimStatusNames);
   EXPECT_EQ(to_string(TrimStatus::kWideOpenTooWeak), "wide_open_too_weak");
 }
 

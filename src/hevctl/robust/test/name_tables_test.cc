@@ -19,19 +19,16 @@ using core::testing::expect_names_match;
 using core::testing::expect_round_trip;
 
 TEST(RobustNameTables, SamplingScheme) {
-  expect_round_trip(
-      kSamplingSchemeNames, [](SamplingScheme v) { return to_string(v); },
-      [](std::string_view s) { return sampling_scheme_from_string(s); });
+  expect_round_trip(kSamplingSchemeNames, sampling_scheme_from_string);
 }
 
 TEST(RobustNameTables, ToStringOnly) {
-  expect_names_match(kLambdaFormulaNames, [](LambdaFormula v) { return to_string(v); });
-  expect_names_match(kLambdaStatusNames, [](LambdaStatus v) { return to_string(v); });
-  expect_names_match(kHinfInfoNames, [](HinfInfo v) { return to_string(v); });
-  expect_names_match(kHinfStatusNames, [](HinfStatus v) { return to_string(v); });
-  expect_names_match(kSearchStageNames, [](SearchStage v) { return to_string(v); });
-  expect_names_match(kMaxRobustGainStatusNames,
-                     [](MaxRobustGain::Status v) { return to_string(v); });
+  expect_names_match(kLambdaFormulaNames);
+  expect_names_match(kLambdaStatusNames);
+  expect_names_match(kHinfInfoNames);
+  expect_names_match(kHinfStatusNames);
+  expect_names_match(kSearchStageNames);
+  expect_names_match(kMaxRobustGainStatusNames);
 }
 
 TEST(RobustNameTables, StatusNamesAreSnakeCase) {

@@ -18,23 +18,17 @@ using core::testing::expect_names_match;
 using core::testing::expect_round_trip;
 
 TEST(SimNameTables, IntegratorMethod) {
-  expect_round_trip(
-      kIntegratorMethodNames, [](IntegratorMethod v) { return to_string(v); },
-      [](std::string_view s) { return integrator_method_from_string(s); });
+  expect_round_trip(kIntegratorMethodNames, integrator_method_from_string);
 }
 
-TEST(SimNameTables, StartMode) {
-  expect_round_trip(
-      kStartModeNames, [](StartMode v) { return to_string(v); },
-      [](std::string_view s) { return start_mode_from_string(s); });
-}
+TEST(SimNameTables, StartMode) { expect_round_trip(kStartModeNames, start_mode_from_string); }
 
 TEST(SimNameTables, ToStringOnly) {
-  expect_names_match(kOdeStatusNames, [](OdeStatus v) { return to_string(v); });
-  expect_names_match(kRestartPolicyNames, [](RestartPolicy v) { return to_string(v); });
-  expect_names_match(kRunStatusNames, [](RunStatus v) { return to_string(v); });
-  expect_names_match(kLoopTopologyNames, [](LoopTopology v) { return to_string(v); });
-  expect_names_match(kStepMetricsStatusNames, [](StepMetricsStatus v) { return to_string(v); });
+  expect_names_match(kOdeStatusNames);
+  expect_names_match(kRestartPolicyNames);
+  expect_names_match(kRunStatusNames);
+  expect_names_match(kLoopTopologyNames);
+  expect_names_match(kStepMetricsStatusNames);
 }
 
 }  // namespace

@@ -17,21 +17,13 @@ namespace {
 using core::testing::expect_names_match;
 using core::testing::expect_round_trip;
 
-TEST(StudyNameTables, LumpedMode) {
-  expect_round_trip(
-      kLumpedModeNames, [](LumpedMode v) { return to_string(v); },
-      [](std::string_view s) { return lumped_mode_from_string(s); });
-}
+TEST(StudyNameTables, LumpedMode) { expect_round_trip(kLumpedModeNames, lumped_mode_from_string); }
 
-TEST(StudyNameTables, HinfMethod) {
-  expect_round_trip(
-      kHinfMethodNames, [](HinfMethod v) { return to_string(v); },
-      [](std::string_view s) { return hinf_method_from_string(s); });
-}
+TEST(StudyNameTables, HinfMethod) { expect_round_trip(kHinfMethodNames, hinf_method_from_string); }
 
 TEST(StudyNameTables, ToStringOnly) {
-  expect_names_match(kComparisonStatusNames, [](ComparisonStatus v) { return to_string(v); });
-  expect_names_match(kControllerFamilyNames, [](ControllerFamily v) { return to_string(v); });
+  expect_names_match(kComparisonStatusNames);
+  expect_names_match(kControllerFamilyNames);
 }
 
 }  // namespace
