@@ -8,6 +8,10 @@ option(HEVCTL_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" O
 option(HEVCTL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 set(HEVCTL_TEST_OPTIMIZATION "" CACHE STRING
     "Extra compile options of the test executables only, after CMAKE_CXX_FLAGS (e.g. -O0)")
+option(HEVCTL_UNITY_BUILD
+       "Compile each library's sources in unity batches (ON in the asan and tidy presets)" OFF)
+set(HEVCTL_UNITY_BUILD_BATCH_SIZE 0 CACHE STRING
+    "Sources per unity batch with HEVCTL_UNITY_BUILD (0: one batch per library)")
 option(HEVCTL_TEST_INSTALL
        "Add a test that installs hevctl into a temporary prefix and builds tests/consumer against it" ON)
 
@@ -65,8 +69,10 @@ endif()
 # hevctl_add_test(NAME name SOURCES a.cc ... LIBS target ...)
 # ONE_PROCESS: one ctest entry for the whole executable instead of one per test (for suites
 # whose tests share an expensive fixture computed once per process, e.g. a full reproduce run).
+# LABEL label FILTER pattern: the tests that the GoogleTest filter pattern (e.g. Suite.Name*)
+# selects get the ctest label, which `ctest -L label` runs and `ctest -LE label` leaves out.
 function(hevctl_add_test)
-  cmake_parse_arguments(T "ONE_PROCESS" "NAME" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "ONE_PROCESS" "NAME;LABEL;FILTER" "SOURCES;LIBS" ${ARGN})
   if(NOT HEVCTL_BUILD_TESTS)
     return()
   endif()
@@ -79,6 +85,14 @@ function(hevctl_add_test)
   if(T_ONE_PROCESS)
     add_test(NAME ${T_NAME} COMMAND ${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "HEVCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  elseif(T_LABEL)
+    gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         TEST_FILTER "-${T_FILTER}"
+                         PROPERTIES ENVIRONMENT "HEVCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         TEST_FILTER "${T_FILTER}"
+                         PROPERTIES ENVIRONMENT "HEVCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                                    LABELS ${T_LABEL})
   else()
     gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          PROPERTIES ENVIRONMENT "HEVCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
@@ -176,3 +190,38 @@ if(HEVCTL_BUILD_TESTS AND HEVCTL_TEST_INSTALL)
             -P "${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_test.cmake")
   set_tests_properties(install_consumer_test PROPERTIES LABELS install TIMEOUT 600)
 endif()
+
+# ---- Unity builds (HEVCTL_UNITY_BUILD) ----------------------------------------------------
+# Each library (test_support too) compiles as one translation unit, or as batches of
+# HEVCTL_UNITY_BUILD_BATCH_SIZE sources, so the Eigen, CLI11 and nlohmann/json code its sources
+# share is parsed, instantiated and optimised once instead of once per source: half the CPU time
+# of the libraries, or less, with clang -O1 (ASan) and with g++ -O2. ON in the asan preset, and
+# in the tidy preset, whose batches tools/run-clang-tidy.sh -u checks one translation unit each.
+# OFF in the default preset, which so still compiles every source on its own (each must include
+# what it uses), rebuilds only the file edited and lists the real sources in its
+# compile_commands.json. The tests and the executables stay one source per translation unit.
+# In one library, helpers in the sources' anonymous namespaces must have distinct names.
+# Generated sources (embedded data) stay out of the batches: the tidy preset is never built.
+set(hevctl_unity_targets ${hevctl_exported_libraries} hevctl_cli_lib)
+if(TARGET hevctl_test_support)
+  list(APPEND hevctl_unity_targets hevctl_test_support)
+endif()
+foreach(target IN LISTS hevctl_unity_targets)
+  get_target_property(target_type ${target} TYPE)
+  if(target_type STREQUAL "INTERFACE_LIBRARY")
+    continue()
+  endif()
+  set_target_properties(${target} PROPERTIES
+    UNITY_BUILD ${HEVCTL_UNITY_BUILD}
+    UNITY_BUILD_BATCH_SIZE ${HEVCTL_UNITY_BUILD_BATCH_SIZE}
+    # The batch file includes the .cc files on purpose.
+    UNITY_BUILD_CODE_BEFORE_INCLUDE "// NOLINTNEXTLINE(bugprone-suspicious-include)")
+  get_target_property(target_sources ${target} SOURCES)
+  foreach(source IN LISTS target_sources)
+    get_source_file_property(generated "${source}" TARGET_DIRECTORY ${target} GENERATED)
+    if(generated)
+      set_source_files_properties("${source}" TARGET_DIRECTORY ${target}
+                                  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+    endif()
+  endforeach()
+endforeach()

@@ -1,24 +1,30 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Runs clang-tidy (checks and options: .clang-tidy) on hevctl's own .cc files, in parallel.
-#   tools/run-clang-tidy.sh [-p BUILD_DIR] [-j JOBS] [-T] [FILE.cc ...]
+#   tools/run-clang-tidy.sh [-p BUILD_DIR] [-u UNITY_BUILD_DIR] [-j JOBS] [-T] [FILE.cc ...]
 # BUILD_DIR (default build/) must hold compile_commands.json: configure first, e.g.
 # `cmake --preset default`. Without FILEs, every .cc under src/ and bench/ that the
 # compilation database lists (generated sources in the build directory are skipped);
 # -T leaves out the tests (src/hevctl/*/test/, about 45 % of the files and of the time).
+# A unity batch (CMake's Unity/unity_N_cxx.cxx, HEVCTL_UNITY_BUILD) is checked as one
+# translation unit for the sources it includes, parsing the headers they share once: the batches
+# of UNITY_BUILD_DIR's database with -u (what CI does: -u build-tidy, `cmake --preset tidy`,
+# configure only), else those of BUILD_DIR's; a FILE in a batch is checked with its batch.
 # Exit status 0 when clean, 1 when clang-tidy reported an error (every enabled check is one).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$root/build"
+unity_dir=""
 jobs=2
 skip_tests=0
-while getopts "p:j:Th" opt; do
+while getopts "p:u:j:Th" opt; do
   case "$opt" in
     p) build_dir="$(cd "$OPTARG" && pwd)" ;;
+    u) unity_dir="$(cd "$OPTARG" && pwd)" ;;
     j) jobs="$OPTARG" ;;
     T) skip_tests=1 ;;
-    *) sed -n '3,9p' "${BASH_SOURCE[0]}"; exit 2 ;;
+    *) sed -n '3,13p' "${BASH_SOURCE[0]}"; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -27,20 +33,54 @@ clang_tidy="${CLANG_TIDY:-clang-tidy}"
 command -v "$clang_tidy" >/dev/null || { echo "run-clang-tidy: $clang_tidy not found" >&2; exit 2; }
 db="$build_dir/compile_commands.json"
 [[ -f "$db" ]] || { echo "run-clang-tidy: no $db (configure first)" >&2; exit 2; }
+batch_db="${unity_dir:-$build_dir}/compile_commands.json"
+[[ -f "$batch_db" ]] || { echo "run-clang-tidy: no $batch_db (configure first)" >&2; exit 2; }
 
+# The translation units to run clang-tidy on (units) and the project's .cc files they check
+# (files); batch_of maps a source to the unity batch that includes it.
+db_files() { grep -o '"file": *"[^"]*"' "$1" | sed 's/.*"file": *"\(.*\)"/\1/' | sort -u; }
+is_batch() { [[ "$1" =~ /Unity/unity_[0-9]+_cxx\.cxx$ ]]; }
+is_project_source() {
+  [[ "$1" =~ ^"$root"/(src|bench)/.*\.cc$ ]] &&
+    ! { ((skip_tests == 1)) && [[ "$1" =~ ^"$root"/src/.*/test/ ]]; }
+}
+declare -A batch_of=()
+batches=()
+while read -r b; do
+  is_batch "$b" || continue
+  batches+=("$b")
+  while read -r s; do batch_of["$s"]="$b"; done < <(sed -n 's/^#include "\(.*\)"$/\1/p' "$b")
+done < <(db_files "$batch_db")
+units=()
 files=()
 if (($# > 0)); then
-  for f in "$@"; do files+=("$(realpath "$f")"); done
+  for arg in "$@"; do
+    f="$(realpath "$arg")"
+    files+=("$f")
+    unit="${batch_of["$f"]:-$f}"
+    printf '%s\n' "${units[@]}" | grep -qxF "$unit" || units+=("$unit")
+  done
 else
   # The project's sources as the compilation database names them (absolute paths), minus
-  # anything generated into a build directory.
-  mapfile -t files < <(grep -o '"file": *"[^"]*"' "$db" | sed 's/.*"file": *"\(.*\)"/\1/' |
-    grep -E "^$root/(src|bench)/.*\.cc$" | sort -u)
-  if ((skip_tests == 1)); then
-    mapfile -t files < <(printf '%s\n' "${files[@]}" | grep -v -E "^$root/src/.*/test/")
-  fi
+  # anything else generated into a build directory; the batches first, as the longest units.
+  for b in "${batches[@]}"; do
+    checked=0
+    for s in "${!batch_of[@]}"; do
+      if [[ "${batch_of["$s"]}" == "$b" ]] && is_project_source "$s"; then
+        files+=("$s")
+        checked=1
+      fi
+    done
+    ((checked == 0)) || units+=("$b")
+  done
+  while read -r f; do
+    if ! is_batch "$f" && is_project_source "$f" && [[ -z "${batch_of["$f"]:-}" ]]; then
+      files+=("$f")
+      units+=("$f")
+    fi
+  done < <(db_files "$db")
 fi
-((${#files[@]} > 0)) || { echo "run-clang-tidy: no files to check" >&2; exit 2; }
+((${#units[@]} > 0)) || { echo "run-clang-tidy: no files to check" >&2; exit 2; }
 
 logs="$(mktemp -d)"
 trap 'rm -rf "$logs"' EXIT
@@ -55,13 +95,18 @@ if grep -q 'cmake_pch\.hxx' "$db"; then
          -e 's# -include [^ "]*cmake_pch\.hxx##g' "$db" >"$logs/db/compile_commands.json"
   build_dir="$logs/db"
 fi
-export clang_tidy build_dir logs
-echo "run-clang-tidy: $("$clang_tidy" --version | grep -o 'version [0-9.]*'), ${#files[@]} files, -j$jobs"
+batch_dir="$(dirname "$batch_db")"
+[[ -n "$unity_dir" ]] || batch_dir="$build_dir"
+export clang_tidy build_dir batch_dir logs
+echo "run-clang-tidy: $("$clang_tidy" --version | grep -o 'version [0-9.]*'), ${#files[@]} files" \
+     "in ${#units[@]} translation units, -j$jobs"
 start=$SECONDS
 status=0
-printf '%s\0' "${files[@]}" | xargs -0 -n1 -P"$jobs" bash -c '
+printf '%s\0' "${units[@]}" | xargs -0 -n1 -P"$jobs" bash -c '
   log="$logs/$(echo "$1" | tr / _).log"
-  if "$clang_tidy" -p "$build_dir" --quiet "$1" >"$log" 2>&1; then rm -f "$log"; else exit 1; fi
+  db_dir="$build_dir"
+  [[ "$1" =~ /Unity/unity_[0-9]+_cxx\.cxx$ ]] && db_dir="$batch_dir"
+  if "$clang_tidy" -p "$db_dir" --quiet "$1" >"$log" 2>&1; then rm -f "$log"; else exit 1; fi
 ' _ || status=1
 # Print the failing files' diagnostics once each (a header's finding shows up in every file that
 # includes it), without clang-tidy's "N warnings generated" chatter.

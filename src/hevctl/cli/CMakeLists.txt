@@ -20,7 +20,14 @@ file(GLOB HEVCTL_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_
 foreach(test_source ${HEVCTL_CLI_TESTS})
   get_filename_component(cli_test ${test_source} NAME_WE)
   string(REGEX REPLACE "_test$" "" cli_test ${cli_test})
-  hevctl_add_test(NAME cli_${cli_test}_test SOURCES test/${cli_test}_test.cc LIBS hevctl_cli_lib)
+  # The full `hevctl reproduce`, run twice and rendered in headless Chromium, has the label
+  # full_reproduce: the asan stage of .ci/run leaves it out (.ci/run says why).
+  set(label "")
+  if(cli_test STREQUAL "reproduce")
+    set(label LABEL full_reproduce FILTER "CliReproduce.FullRun*")
+  endif()
+  hevctl_add_test(NAME cli_${cli_test}_test SOURCES test/${cli_test}_test.cc LIBS hevctl_cli_lib
+                  ${label})
   if(HEVCTL_BUILD_TESTS)
     target_compile_definitions(cli_${cli_test}_test PRIVATE HEVCTL_BINARY="$<TARGET_FILE:hevctl>")
     add_dependencies(cli_${cli_test}_test hevctl)

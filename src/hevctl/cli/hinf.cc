@@ -44,7 +44,7 @@ struct HinfCliOptions {
   std::string out;
 };
 
-std::optional<double> parse_number(const std::string& text, const char* flag) {
+std::optional<double> optional_number(const std::string& text, const char* flag) {
   if (text.empty()) return std::nullopt;
   const std::optional<double> x = study::finite_number(text);
   if (!x) throw std::invalid_argument(std::string(flag) + " '" + text + "': not a finite number");
@@ -67,9 +67,9 @@ study::HinfProblem parse_problem(const HinfCliOptions& o) {
   p.weights.w1 = resolve_weight(o.w1, "--w1");
   p.weights.w2 = resolve_weight(o.w2, "--w2");
   p.weights.w3 = resolve_weight(o.w3, "--w3");
-  const std::optional<double> tol = parse_number(o.tol, "--tol");
-  const std::optional<double> gmin = parse_number(o.gamma_min, "--gamma-min");
-  const std::optional<double> gmax = parse_number(o.gamma_max, "--gamma-max");
+  const std::optional<double> tol = optional_number(o.tol, "--tol");
+  const std::optional<double> gmin = optional_number(o.gamma_min, "--gamma-min");
+  const std::optional<double> gmax = optional_number(o.gamma_max, "--gamma-max");
   if (tol && !(*tol > 0.0)) throw std::invalid_argument("--tol " + o.tol + ": must be > 0");
   if (gmin && *gmin < 0.0) {
     throw std::invalid_argument("--gamma-min " + o.gamma_min + ": must be >= 0");

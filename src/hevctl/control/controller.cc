@@ -2,21 +2,17 @@
 #include "hevctl/control/controller.h"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 #include "hevctl/control/continuous_law.h"
+#include "hevctl/core/format.h"
 
 namespace hevctl::control {
 
 namespace {
 
-std::string format_value(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
-  return buffer;
-}
+using core::format_ten_digits;
 
 }  // namespace
 
@@ -25,15 +21,15 @@ void check_controller_init(const ControllerInit& init, double u_min, double u_ma
   if (!std::isfinite(init.t) || !std::isfinite(init.reference) ||
       !std::isfinite(init.measurement) || !std::isfinite(init.output)) {
     throw std::invalid_argument(std::string(who) +
-                                ": non-finite initial value (t = " + format_value(init.t) +
-                                ", reference = " + format_value(init.reference) +
-                                ", measurement = " + format_value(init.measurement) +
-                                ", output = " + format_value(init.output) + ")");
+                                ": non-finite initial value (t = " + format_ten_digits(init.t) +
+                                ", reference = " + format_ten_digits(init.reference) +
+                                ", measurement = " + format_ten_digits(init.measurement) +
+                                ", output = " + format_ten_digits(init.output) + ")");
   }
   if (init.bumpless && (init.output < u_min || init.output > u_max)) {
-    throw std::invalid_argument(std::string(who) + ": initial output " + format_value(init.output) +
-                                " outside the limits [" + format_value(u_min) + ", " +
-                                format_value(u_max) + "]");
+    throw std::invalid_argument(std::string(who) + ": initial output " +
+                                format_ten_digits(init.output) + " outside the limits [" +
+                                format_ten_digits(u_min) + ", " + format_ten_digits(u_max) + "]");
   }
 }
 

@@ -3,27 +3,23 @@
 
 #include <cmath>
 #include <complex>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "hevctl/core/format.h"
 #include "hevctl/core/name_table.h"
 
 namespace hevctl::control {
 namespace {
 
-std::string format_value(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
-  return buffer;
-}
+using core::format_ten_digits;
 
-[[noreturn]] void fail(const std::string& message) {
+[[noreturn]] void reject(const std::string& message) {
   throw std::invalid_argument("LtiControllerParameters: " + message);
 }
 
-double saturate(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
+double clamp_output(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
 }  // namespace
 
@@ -38,25 +34,26 @@ LtiAntiWindup parse_lti_anti_windup(std::string_view text) {
 void validate(const LtiControllerParameters& p) {
   const lti::StateSpace& law = p.law;
   if (law.ninputs() != 1 || law.noutputs() != 1) {
-    fail("the law must be SISO, got " + std::to_string(law.noutputs()) + " outputs and " +
-         std::to_string(law.ninputs()) + " inputs");
+    reject("the law must be SISO, got " + std::to_string(law.noutputs()) + " outputs and " +
+           std::to_string(law.ninputs()) + " inputs");
   }
   if (law.nstates() > ContinuousLaw::kMaxStates - 1) {
-    fail("the law has " + std::to_string(law.nstates()) + " states; at most " +
-         std::to_string(ContinuousLaw::kMaxStates - 1) + " are supported");
+    reject("the law has " + std::to_string(law.nstates()) + " states; at most " +
+           std::to_string(ContinuousLaw::kMaxStates - 1) + " are supported");
   }
   if (!(p.sample_period > 0.0) || !std::isfinite(p.sample_period)) {
-    fail("sample_period = " + format_value(p.sample_period) + "; must be positive and finite");
+    reject("sample_period = " + format_ten_digits(p.sample_period) +
+           "; must be positive and finite");
   }
   if (std::isnan(p.u_min) || std::isnan(p.u_max) || p.u_min > p.u_max) {
-    fail("limits [" + format_value(p.u_min) + ", " + format_value(p.u_max) +
-         "]; need u_min <= u_max");
+    reject("limits [" + format_ten_digits(p.u_min) + ", " + format_ten_digits(p.u_max) +
+           "]; need u_min <= u_max");
   }
-  if (!core::is_valid(kLtiAntiWindupNames, p.anti_windup)) fail("unknown anti-windup scheme");
+  if (!core::is_valid(kLtiAntiWindupNames, p.anti_windup)) reject("unknown anti-windup scheme");
   if (p.anti_windup == LtiAntiWindup::kHanus) {
     const double d = law.d()(0, 0);
     if (d == 0.0) {
-      fail(
+      reject(
           "hanus anti-windup needs a controller with a direct feedthrough D != 0 (this one is "
           "strictly proper); use clamping or none");
     }
@@ -65,9 +62,9 @@ void validate(const LtiControllerParameters& p) {
       const Eigen::VectorXcd zeros = inverse_a.eigenvalues();
       for (Eigen::Index i = 0; i < zeros.size(); ++i) {
         if (!(zeros(i).real() < 0.0)) {
-          fail("hanus anti-windup needs a minimum-phase controller; it has a zero at " +
-               format_value(zeros(i).real()) + (zeros(i).imag() >= 0 ? "+" : "") +
-               format_value(zeros(i).imag()) + "j; use clamping or none");
+          reject("hanus anti-windup needs a minimum-phase controller; it has a zero at " +
+                 format_ten_digits(zeros(i).real()) + (zeros(i).imag() >= 0 ? "+" : "") +
+                 format_ten_digits(zeros(i).imag()) + "j; use clamping or none");
         }
       }
     }
@@ -87,9 +84,9 @@ LtiController::LtiController(LtiControllerParameters parameters)
   d_ = parameters_.law.d()(0, 0);
   if (parameters_.anti_windup == LtiAntiWindup::kHanus) {
     if (dd_ == 0.0) {
-      fail("hanus anti-windup needs D_d != 0 for the sampled law; the " +
-           std::string(lti::to_string(parameters_.discretization.method)) +
-           " discretization has D_d = 0; use tustin, or clamping or none");
+      reject("hanus anti-windup needs D_d != 0 for the sampled law; the " +
+             std::string(lti::to_string(parameters_.discretization.method)) +
+             " discretization has D_d = 0; use tustin, or clamping or none");
     }
     hanus_d_ = bd_ / dd_;
     hanus_c_ = b_ / d_;
@@ -116,13 +113,13 @@ double LtiController::update(const ControllerInput& input) {
   const double r = input.reference;
   const double y = input.measurement;
   if (!std::isfinite(r) || !std::isfinite(y)) {
-    throw std::invalid_argument("LtiController::update: at t = " + format_value(input.t) +
-                                " s, reference = " + format_value(r) +
-                                ", measurement = " + format_value(y) + "; both must be finite");
+    throw std::invalid_argument("LtiController::update: at t = " + format_ten_digits(input.t) +
+                                " s, reference = " + format_ten_digits(r) + ", measurement = " +
+                                format_ten_digits(y) + "; both must be finite");
   }
   const double e = r - y;
   const double v = cd_.dot(x_) + dd_ * e + bias_;
-  const double u = saturate(v, parameters_.u_min, parameters_.u_max);
+  const double u = clamp_output(v, parameters_.u_min, parameters_.u_max);
   const OutputMode mode = mode_of(v, e);
   if (!mode.holding) {
     next_.noalias() = discrete_.a() * x_;

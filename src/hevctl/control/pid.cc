@@ -4,21 +4,17 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "hevctl/core/format.h"
 #include "hevctl/core/name_table.h"
 
 namespace hevctl::control {
 namespace {
 
-std::string format_value(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
-  return buffer;
-}
+using core::format_ten_digits;
 
 [[noreturn]] void fail(const std::string& message) {
   throw std::invalid_argument("PidParameters: " + message);
@@ -26,7 +22,7 @@ std::string format_value(double x) {
 
 void check_gain(const char* name, double value) {
   if (!std::isfinite(value) || value < 0.0) {
-    fail(std::string(name) + " = " + format_value(value) + "; gains must be finite and >= 0");
+    fail(std::string(name) + " = " + format_ten_digits(value) + "; gains must be finite and >= 0");
   }
 }
 
@@ -82,31 +78,31 @@ void validate(const PidParameters& p) {
   check_gain("kd", p.gains.kd);
   const double h = p.sample_period;
   if (!std::isfinite(h) || h <= 0.0) {
-    fail("sample_period h = " + format_value(h) + " s; it must be finite and > 0");
+    fail("sample_period h = " + format_ten_digits(h) + " s; it must be finite and > 0");
   }
   if (std::isnan(p.filter_n) || p.filter_n <= 0.0) {
-    fail("filter_n N = " + format_value(p.filter_n) + "; N must be > 0 (+inf: no filter)");
+    fail("filter_n N = " + format_ten_digits(p.filter_n) + "; N must be > 0 (+inf: no filter)");
   }
   if (std::isinf(p.filter_time_constant) || p.filter_time_constant < 0.0) {
-    fail("filter_time_constant Tf = " + format_value(p.filter_time_constant) +
+    fail("filter_time_constant Tf = " + format_ten_digits(p.filter_time_constant) +
          " s; Tf must be finite and >= 0 (NaN: Tf = Td/N)");
   }
   if (std::isnan(p.u_min) || std::isnan(p.u_max) || p.u_min > p.u_max) {
-    fail("output limits u_min = " + format_value(p.u_min) + ", u_max = " + format_value(p.u_max) +
-         "; need u_min <= u_max");
+    fail("output limits u_min = " + format_ten_digits(p.u_min) +
+         ", u_max = " + format_ten_digits(p.u_max) + "; need u_min <= u_max");
   }
   if (!std::isfinite(p.setpoint_weight_b)) {
-    fail("setpoint_weight_b = " + format_value(p.setpoint_weight_b) + "; it must be finite");
+    fail("setpoint_weight_b = " + format_ten_digits(p.setpoint_weight_b) + "; it must be finite");
   }
   if (!std::isfinite(p.setpoint_weight_c)) {
-    fail("setpoint_weight_c = " + format_value(p.setpoint_weight_c) + "; it must be finite");
+    fail("setpoint_weight_c = " + format_ten_digits(p.setpoint_weight_c) + "; it must be finite");
   }
   if (!core::is_valid(kDerivativeOnNames, p.derivative_on)) {
     fail("derivative_on = " + std::to_string(static_cast<int>(p.derivative_on)) +
          " is not a DerivativeOn value");
   }
   if (p.derivative_on == DerivativeOn::kMeasurement && p.setpoint_weight_c != 1.0) {
-    fail("setpoint_weight_c = " + format_value(p.setpoint_weight_c) +
+    fail("setpoint_weight_c = " + format_ten_digits(p.setpoint_weight_c) +
          " has no effect with derivative_on = measurement (which is c = 0); leave c = 1");
   }
   if (!core::is_valid(kAntiWindupNames, p.anti_windup)) {
@@ -128,19 +124,20 @@ void validate(const PidParameters& p) {
   }
   const double tt = p.tracking_time_constant;
   if (!std::isnan(tt) && !(tt >= h)) {
-    fail("tracking_time_constant Tt = " + format_value(tt) + " s is below the sample period h = " +
-         format_value(h) + " s; the discrete tracking I += (h/Tt)(u - v) overshoots for Tt < h");
+    fail("tracking_time_constant Tt = " + format_ten_digits(tt) +
+         " s is below the sample period h = " + format_ten_digits(h) +
+         " s; the discrete tracking I += (h/Tt)(u - v) overshoots for Tt < h");
   }
   if (p.gains.kd > 0.0) {
     const double tf = effective_filter_time_constant(p);
     if (std::isnan(tf)) {
-      fail("Tf = Td/N with Td = kd/kp is undefined for kp = 0 (kd = " + format_value(p.gains.kd) +
-           "); set filter_time_constant");
+      fail("Tf = Td/N with Td = kd/kp is undefined for kp = 0 (kd = " +
+           format_ten_digits(p.gains.kd) + "); set filter_time_constant");
     }
     if (tf == 0.0 && p.derivative_method != Discretization::kBackwardEuler) {
       fail("derivative_method = " + std::string(to_string(p.derivative_method)) +
-           " needs Tf > 0, got Tf = 0 (kd = " + format_value(p.gains.kd) +
-           ", filter_n = " + format_value(p.filter_n) +
+           " needs Tf > 0, got Tf = 0 (kd = " + format_ten_digits(p.gains.kd) +
+           ", filter_n = " + format_ten_digits(p.filter_n) +
            "); with Tf = 0 Tustin's pole is at z = -1 and the ZOH " + "equivalent does not exist");
     }
   }
@@ -200,9 +197,9 @@ double PidController::update(const ControllerInput& input) {
   const double r = input.reference;
   const double y = input.measurement;
   if (!std::isfinite(r) || !std::isfinite(y)) {
-    throw std::invalid_argument("PidController::update: at t = " + format_value(input.t) +
-                                " s, reference = " + format_value(r) +
-                                ", measurement = " + format_value(y) + "; both must be finite");
+    throw std::invalid_argument("PidController::update: at t = " + format_ten_digits(input.t) +
+                                " s, reference = " + format_ten_digits(r) + ", measurement = " +
+                                format_ten_digits(y) + "; both must be finite");
   }
   const PidParameters& p = parameters_;
   const PidGains& g = p.gains;
@@ -332,7 +329,7 @@ namespace {
 
 void check_proper(const PidGains& g, double tf) {
   if (g.kd > 0.0 && tf == 0.0) {
-    throw std::domain_error("PidController: kd = " + format_value(g.kd) +
+    throw std::domain_error("PidController: kd = " + format_ten_digits(g.kd) +
                             " without a derivative filter (Tf = 0) is improper; no state-space "
                             "realization exists");
   }

@@ -3,30 +3,26 @@
 
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "hevctl/core/format.h"
 #include "hevctl/plant/paper_models.h"
 
 namespace hevctl::control {
 namespace {
 
-std::string format_value(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
-  return buffer;
-}
+using core::format_ten_digits;
 
 void validate(const ReferenceModelSpec& spec) {
   if (!(spec.zeta > 0.0) || !std::isfinite(spec.zeta) || !(spec.omega_n > 0.0) ||
       !std::isfinite(spec.omega_n)) {
     throw std::invalid_argument(
         "reference model '" + spec.name + "': need zeta > 0 and omega_n > 0, got zeta = " +
-        format_value(spec.zeta) + ", omega_n = " + format_value(spec.omega_n));
+        format_ten_digits(spec.zeta) + ", omega_n = " + format_ten_digits(spec.omega_n));
   }
 }
 
@@ -72,7 +68,7 @@ ReferenceModel::ReferenceModel(const ReferenceModelSpec& spec, double sample_per
   validate(spec);
   if (!(sample_period > 0.0) || !std::isfinite(sample_period)) {
     throw std::invalid_argument("reference model: sample period must be positive, got " +
-                                format_value(sample_period));
+                                format_ten_digits(sample_period));
   }
   const double w = spec.omega_n;
   Eigen::Matrix4d m = Eigen::Matrix4d::Zero();

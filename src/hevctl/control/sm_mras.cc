@@ -3,24 +3,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 
+#include "hevctl/core/format.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
 
 namespace hevctl::control {
 namespace {
 
-std::string format_value(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
-  return buffer;
-}
+using core::format_ten_digits;
 
 [[noreturn]] void bad(const std::string& what, double value, const std::string& expected) {
-  throw std::invalid_argument("SM-MRAS option " + what + " = " + format_value(value) + ": " +
+  throw std::invalid_argument("SM-MRAS option " + what + " = " + format_ten_digits(value) + ": " +
                               expected);
 }
 
@@ -74,8 +70,9 @@ void validate(const SmMrasOptions& o) {
     bad("f2", o.f2, "must be non-zero and finite (NaN: k1)");
   }
   if (std::isnan(o.u_min) || std::isnan(o.u_max) || o.u_min > o.u_max) {
-    throw std::invalid_argument("SM-MRAS output limits: need u_min <= u_max, got u_min = " +
-                                format_value(o.u_min) + ", u_max = " + format_value(o.u_max));
+    throw std::invalid_argument(
+        "SM-MRAS output limits: need u_min <= u_max, got u_min = " + format_ten_digits(o.u_min) +
+        ", u_max = " + format_ten_digits(o.u_max));
   }
   if (!positive_finite(o.sample_period)) bad("sample_period", o.sample_period, "need > 0 s");
 }
@@ -117,9 +114,9 @@ void SmMrasController::reset(const ControllerInit& init) {
 
 double SmMrasController::update(const ControllerInput& input) {
   if (!std::isfinite(input.reference) || !std::isfinite(input.measurement)) {
-    throw std::invalid_argument("SM-MRAS update at t = " + format_value(input.t) +
-                                ": non-finite reference " + format_value(input.reference) +
-                                " or measurement " + format_value(input.measurement));
+    throw std::invalid_argument("SM-MRAS update at t = " + format_ten_digits(input.t) +
+                                ": non-finite reference " + format_ten_digits(input.reference) +
+                                " or measurement " + format_ten_digits(input.measurement));
   }
   const double h = options_.sample_period;
   const double y_m = model_.output();
@@ -186,9 +183,9 @@ std::unique_ptr<Controller> SmMrasController::clone() const {
 
 void AdaptationErrorIntegrals::add(double t, double e) {
   if (!std::isfinite(t) || !std::isfinite(e) || (samples_ > 0 && !(t > t_))) {
-    throw std::invalid_argument("adaptation-error integrals: sample (t = " + format_value(t) +
-                                ", e = " + format_value(e) + ") after t = " + format_value(t_) +
-                                ": need finite values at increasing times");
+    throw std::invalid_argument("adaptation-error integrals: sample (t = " + format_ten_digits(t) +
+                                ", e = " + format_ten_digits(e) + ") after t = " +
+                                format_ten_digits(t_) + ": need finite values at increasing times");
   }
   if (samples_ > 0) {
     const double dt = t - t_;

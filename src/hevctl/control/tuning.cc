@@ -3,12 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "hevctl/core/format.h"
 #include "hevctl/lti/polynomial.h"
 #include "hevctl/lti/scalar_search.h"
 #include "hevctl/plant/paper_data.h"
@@ -20,11 +20,7 @@ namespace {
 constexpr double kDeg = 180.0 / std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string format_value(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
-  return buffer;
-}
+using core::format_ten_digits;
 
 // ∠G(jω) in degrees, continuous in ω for a plant whose poles and zeros all lie in the open
 // left half plane: each arg(jω − r) then stays in (−90°, 90°).
@@ -50,21 +46,23 @@ void validate_spec(const PiTuningSpec& s) {
   }
   if (!(s.phase_margin_deg > 0.0 && s.phase_margin_deg < 90.0)) {
     throw std::invalid_argument(
-        "PiTuningSpec: phase_margin_deg = " + format_value(s.phase_margin_deg) +
+        "PiTuningSpec: phase_margin_deg = " + format_ten_digits(s.phase_margin_deg) +
         "; a PI design needs 0 < PM < 90 degrees");
   }
   if (!(std::isfinite(s.supply_voltage) && s.supply_voltage > 0.0)) {
-    throw std::invalid_argument("PiTuningSpec: supply_voltage = " + format_value(s.supply_voltage) +
-                                " V; it must be finite and > 0");
+    throw std::invalid_argument(
+        "PiTuningSpec: supply_voltage = " + format_ten_digits(s.supply_voltage) +
+        " V; it must be finite and > 0");
   }
   if (!(std::isfinite(s.sample_period) && s.sample_period > 0.0)) {
-    throw std::invalid_argument("PiTuningSpec: sample_period = " + format_value(s.sample_period) +
-                                " s; it must be finite and > 0");
+    throw std::invalid_argument(
+        "PiTuningSpec: sample_period = " + format_ten_digits(s.sample_period) +
+        " s; it must be finite and > 0");
   }
   if (s.rule == PiTuningRule::kCrossover &&
       !(std::isfinite(s.crossover_frequency) && s.crossover_frequency > 0.0)) {
     throw std::invalid_argument(
-        "PiTuningSpec: crossover_frequency = " + format_value(s.crossover_frequency) +
+        "PiTuningSpec: crossover_frequency = " + format_ten_digits(s.crossover_frequency) +
         " rad/s; the crossover rule needs a finite value > 0");
   }
   if (s.max_iterations < 1) {
@@ -73,7 +71,7 @@ void validate_spec(const PiTuningSpec& s) {
   }
   if (s.rule == PiTuningRule::kLambda && !std::isnan(s.crossover_frequency)) {
     throw std::invalid_argument(
-        "PiTuningSpec: crossover_frequency = " + format_value(s.crossover_frequency) +
+        "PiTuningSpec: crossover_frequency = " + format_ten_digits(s.crossover_frequency) +
         " rad/s is chosen by the lambda rule; leave it NaN or use "
         "rule = crossover");
   }
@@ -143,23 +141,25 @@ PiTuning tune_pi(const lti::TransferFunction& plant, const PiTuningSpec& spec) {
   for (const auto& p : poles) {
     if (!(p.real() < 0.0)) {
       return failure(t, TuningStatus::kUnsupportedPlant,
-                     "the plant " + plant.to_string() + " has a pole at " + format_value(p.real()) +
-                         (p.imag() >= 0 ? " + " : " - ") + format_value(std::abs(p.imag())) +
+                     "the plant " + plant.to_string() + " has a pole at " +
+                         format_ten_digits(p.real()) + (p.imag() >= 0 ? " + " : " - ") +
+                         format_ten_digits(std::abs(p.imag())) +
                          "j; the rule needs a stable plant");
     }
   }
   for (const auto& z : zeros) {
     if (!(z.real() < 0.0)) {
       return failure(t, TuningStatus::kUnsupportedPlant,
-                     "the plant " + plant.to_string() + " has a zero at " + format_value(z.real()) +
-                         (z.imag() >= 0 ? " + " : " - ") + format_value(std::abs(z.imag())) +
+                     "the plant " + plant.to_string() + " has a zero at " +
+                         format_ten_digits(z.real()) + (z.imag() >= 0 ? " + " : " - ") +
+                         format_ten_digits(std::abs(z.imag())) +
                          "j; the rule needs a minimum-phase plant");
     }
   }
   const double dc = plant.dcgain();
   if (!(dc > 0.0)) {
     return failure(t, TuningStatus::kUnsupportedPlant,
-                   "the plant's static gain G(0) = " + format_value(dc) +
+                   "the plant's static gain G(0) = " + format_ten_digits(dc) +
                        " is not positive; negate the plant or the controller");
   }
 
@@ -172,8 +172,8 @@ PiTuning tune_pi(const lti::TransferFunction& plant, const PiTuningSpec& spec) {
     if (std::abs(slowest.imag()) > 1e-9 * std::abs(slowest)) {
       return failure(
           t, TuningStatus::kUnsupportedPlant,
-          "the slowest pole " + format_value(slowest.real()) + " ± " +
-              format_value(std::abs(slowest.imag())) +
+          "the slowest pole " + format_ten_digits(slowest.real()) + " ± " +
+              format_ten_digits(std::abs(slowest.imag())) +
               "j is complex; the lambda rule cancels a real pole (use rule = crossover)");
     }
     ti = -1.0 / slowest.real();
@@ -190,14 +190,14 @@ PiTuning tune_pi(const lti::TransferFunction& plant, const PiTuningSpec& spec) {
     if (crossover.status != lti::internal::SearchStatus::kNoSignChange && !crossover.converged()) {
       return failure(t, TuningStatus::kNumericalFailure,
                      "the search for the crossover where the phase of L = PI x G with Ti = " +
-                         format_value(ti) +
+                         format_ten_digits(ti) +
                          " s is -180 + PM did not converge: " + lti::internal::describe(crossover));
     }
     wc = crossover.x;
     if (std::isnan(wc)) {
       return failure(t, TuningStatus::kInfeasible,
-                     "the phase of L = PI x G with Ti = " + format_value(ti) +
-                         " s never reaches -180 + PM = " + format_value(-180.0 + pm) +
+                     "the phase of L = PI x G with Ti = " + format_ten_digits(ti) +
+                         " s never reaches -180 + PM = " + format_ten_digits(-180.0 + pm) +
                          " degrees (relative degree " + std::to_string(plant.relative_degree()) +
                          "): every Kp gives a larger phase margin");
     }
@@ -207,9 +207,9 @@ PiTuning tune_pi(const lti::TransferFunction& plant, const PiTuningSpec& spec) {
     const double pi_phase = -180.0 + pm - plant_phase;  // atan(ωc Ti) − 90°
     if (!(pi_phase > -90.0 && pi_phase < 0.0)) {
       return failure(t, TuningStatus::kInfeasible,
-                     "PM = " + format_value(pm) + " deg at wc = " + format_value(wc) +
-                         " rad/s needs a PI phase of " + format_value(pi_phase) +
-                         " deg (the plant's phase there is " + format_value(plant_phase) +
+                     "PM = " + format_ten_digits(pm) + " deg at wc = " + format_ten_digits(wc) +
+                         " rad/s needs a PI phase of " + format_ten_digits(pi_phase) +
+                         " deg (the plant's phase there is " + format_ten_digits(plant_phase) +
                          " deg); a PI contributes between -90 and 0 deg");
     }
     ti = std::tan((pi_phase + 90.0) / kDeg) / wc;
@@ -241,12 +241,13 @@ PiTuning tune_pi(const lti::TransferFunction& plant, const PiTuningSpec& spec) {
   }
   if (!t.margins.closed_loop_stable) {
     return failure(t, TuningStatus::kInfeasible,
-                   "the tuned loop is not closed-loop stable (Kp = " + format_value(kp) +
-                       ", Ti = " + format_value(ti) + " s)");
+                   "the tuned loop is not closed-loop stable (Kp = " + format_ten_digits(kp) +
+                       ", Ti = " + format_ten_digits(ti) + " s)");
   }
-  t.message = "PI by the " + std::string(to_string(spec.rule)) + " rule: Kp = " + format_value(kp) +
-              ", Ki = " + format_value(t.gains.ki) + ", Ti = " + format_value(ti) +
-              " s, crossover " + format_value(wc) + " rad/s";
+  t.message = "PI by the " + std::string(to_string(spec.rule)) +
+              " rule: Kp = " + format_ten_digits(kp) + ", Ki = " + format_ten_digits(t.gains.ki) +
+              ", Ti = " + format_ten_digits(ti) + " s, crossover " + format_ten_digits(wc) +
+              " rad/s";
   return t;
 }
 

@@ -50,4 +50,12 @@ inline std::string format_value(double x) {
   return {buffer, result.ptr};
 }
 
+/// `x` as printf's "%.10g" writes it: ten significant digits (1/3 → "0.3333333333"), "nan",
+/// "inf" and "-inf". The values quoted by plant's and control's validation messages.
+inline std::string format_ten_digits(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", x);
+  return buffer;
+}
+
 }  // namespace hevctl::core

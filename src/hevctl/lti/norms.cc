@@ -15,8 +15,6 @@
 namespace hevctl::lti {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 std::string ab13dd_meaning(int info) {
   switch (info) {
     case 1:
@@ -104,7 +102,7 @@ HinfNorm hinf_norm(const StateSpace& sys, double tol) {
     return result;
   }
   if (!sys.is_stable()) {
-    result.value = kInf;
+    result.value = std::numeric_limits<double>::infinity();
     result.peak_frequency = std::numeric_limits<double>::quiet_NaN();
     result.message = "unstable: a pole has a non-negative real part";
     return result;
@@ -162,8 +160,8 @@ HinfNorm hinf_norm(const StateSpace& sys, double tol) {
   }
   // GPEAK(2) = 0 codes an infinite norm (a pole on the imaginary axis), FPEAK(2) = 0 an
   // infinite frequency.
-  result.value = gpeak[1] == 0.0 ? kInf : gpeak[0];
-  result.peak_frequency = fpeak[1] == 0.0 ? kInf : fpeak[0];
+  result.value = gpeak[1] == 0.0 ? std::numeric_limits<double>::infinity() : gpeak[0];
+  result.peak_frequency = fpeak[1] == 0.0 ? std::numeric_limits<double>::infinity() : fpeak[0];
   if (std::isfinite(result.value)) {
     // AB13DD's value must be attained at its own peak frequency. On ill-conditioned
     // realizations (near pole-zero cancellations, poles spread over eight decades, as in the

@@ -268,7 +268,7 @@ bool all_stable(const Eigen::MatrixXd& a) {
   return true;
 }
 
-Eigen::MatrixXd block_diagonal(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+Eigen::MatrixXd diag(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
   Eigen::MatrixXd r = Eigen::MatrixXd::Zero(x.rows() + y.rows(), x.cols() + y.cols());
   r.topLeftCorner(x.rows(), x.cols()) = x;
   r.bottomRightCorner(y.rows(), y.cols()) = y;
@@ -386,7 +386,7 @@ BalancedTruncation balanced_truncation(const StateSpace& sys, int order) {
   b_all << br, bu;
   Eigen::MatrixXd c_all(p, cr.cols() + cu.cols());
   c_all << cr, cu;
-  r.reduced = StateSpace(block_diagonal(ar, au), std::move(b_all), std::move(c_all), sys.d());
+  r.reduced = StateSpace(diag(ar, au), std::move(b_all), std::move(c_all), sys.d());
   if (r.reduced.ninputs() == 1 && r.reduced.noutputs() == 1) r.reduced_tf = tf(r.reduced);
   return r;
 }
@@ -413,8 +413,8 @@ StateSpace balanced_realization(const StateSpace& sys) {
   b_all << br, split.b.bottomRows(nu);
   Eigen::MatrixXd c_all(p, cr.cols() + nu);
   c_all << cr, split.c.rightCols(nu);
-  return StateSpace(block_diagonal(ar, split.a.bottomRightCorner(nu, nu)), std::move(b_all),
-                    std::move(c_all), sys.d());
+  return StateSpace(diag(ar, split.a.bottomRightCorner(nu, nu)), std::move(b_all), std::move(c_all),
+                    sys.d());
 }
 
 BalancedTruncation balanced_truncation(const TransferFunction& g, int order) {

@@ -16,10 +16,8 @@ namespace hevctl::lti {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 StepInfo all_nan(StepStatus status, std::string message, double final_value) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   StepInfo info;
   info.rise_time = info.settling_time = info.settling_min = info.settling_max = kNaN;
   info.overshoot = info.undershoot = info.peak = info.peak_time = kNaN;
@@ -32,6 +30,8 @@ StepInfo all_nan(StepStatus status, std::string message, double final_value) {
 }  // namespace
 
 StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   if (sys.ninputs() != 1 || sys.noutputs() != 1) {
     throw std::invalid_argument("step_info: needs a SISO system, got " +
                                 std::to_string(sys.noutputs()) + "x" +

@@ -15,9 +15,9 @@ namespace hevctl::plant {
 namespace {
 
 constexpr double kLinmodDelta = 1e-5;
-constexpr double kDegree = std::numbers::pi / 180.0;
+constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
 
-std::string format(const char* spec, double x) {
+std::string printf_text(const char* spec, double x) {
   char buffer[48];
   std::snprintf(buffer, sizeof buffer, spec, x);
   return buffer;
@@ -134,7 +134,7 @@ void exact_jacobian(const HevModel& model, Subsystem subsystem, const OperatingP
   if (!a.allFinite() || !b.allFinite()) {
     throw std::invalid_argument(
         "linearize: the exact Jacobian of the " + to_string(subsystem) +
-        " does not exist at theta = " + format("%.10g", point.x[HevModel::kAngle]) +
+        " does not exist at theta = " + printf_text("%.10g", point.x[HevModel::kAngle]) +
         " rad (dF_e1/dtheta = gamma/(2 sqrt(theta)) is infinite at theta = 0); use method "
         "'linmod' (as the paper's eq 27) or a point with theta > 0");
   }
@@ -171,8 +171,8 @@ OperatingPoint trim_point(const TrimResult& trim) {
   OperatingPoint point;
   point.x = trim.state;
   point.u = trim.input;
-  point.label = "trim: V = " + format("%.6g", trim.speed) +
-                " m/s, grade = " + format("%.6g", trim.grade / kDegree) + " deg";
+  point.label = "trim: V = " + printf_text("%.6g", trim.speed) +
+                " m/s, grade = " + printf_text("%.6g", trim.grade / kRadiansPerDegree) + " deg";
   return point;
 }
 
@@ -181,12 +181,12 @@ Linearization linearize(const HevModel& model, Subsystem subsystem, const Operat
   for (int i = 0; i < HevModel::kStateSize; ++i) {
     if (!std::isfinite(point.x[i])) {
       throw std::invalid_argument("linearize: state " + HevModel::state_names()[i] + " = " +
-                                  format("%.10g", point.x[i]) + " is not finite");
+                                  printf_text("%.10g", point.x[i]) + " is not finite");
     }
   }
   if (!std::isfinite(point.u.e_a) || !std::isfinite(point.u.beta)) {
-    throw std::invalid_argument("linearize: inputs e_a = " + format("%.10g", point.u.e_a) +
-                                " V, beta = " + format("%.10g", point.u.beta) +
+    throw std::invalid_argument("linearize: inputs e_a = " + printf_text("%.10g", point.u.e_a) +
+                                " V, beta = " + printf_text("%.10g", point.u.beta) +
                                 " rad must be finite");
   }
   Eigen::MatrixXd a, b;

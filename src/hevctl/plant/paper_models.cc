@@ -2,18 +2,15 @@
 #include "hevctl/plant/paper_models.h"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
+
+#include "hevctl/core/format.h"
 
 namespace hevctl::plant {
 namespace {
 
-std::string format_value(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
-  return buffer;
-}
+using core::format_ten_digits;
 
 std::string join(const std::vector<std::string>& names) {
   std::string out;
@@ -29,11 +26,11 @@ std::string join(const std::vector<std::string>& names) {
 lti::TransferFunction etcs_transfer_function(const Parameters& p, const LumpedMechanics& jb) {
   validate(p);
   if (!std::isfinite(jb.J) || !(jb.J > 0.0)) {
-    throw std::invalid_argument("etcs_transfer_function: J = " + format_value(jb.J) +
+    throw std::invalid_argument("etcs_transfer_function: J = " + format_ten_digits(jb.J) +
                                 " must be finite and > 0");
   }
   if (!std::isfinite(jb.B) || !(jb.B >= 0.0)) {
-    throw std::invalid_argument("etcs_transfer_function: B = " + format_value(jb.B) +
+    throw std::invalid_argument("etcs_transfer_function: B = " + format_ten_digits(jb.B) +
                                 " must be finite and >= 0");
   }
   const double la_j = p.L_a * jb.J;

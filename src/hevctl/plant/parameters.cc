@@ -3,20 +3,16 @@
 
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 
+#include "hevctl/core/format.h"
 #include "hevctl/plant/paper_data.h"
 
 namespace hevctl::plant {
 namespace {
 
-std::string format_value(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
-  return buffer;
-}
+using core::format_ten_digits;
 
 enum class Range { kPositive, kNonNegative, kFinite };
 
@@ -80,7 +76,7 @@ void check_range(const Field& field, double value, const char* caller) {
   }
   if (requirement != nullptr) {
     throw std::invalid_argument(std::string(caller) + ": parameter " + field.name + " = " +
-                                format_value(value) + " " + requirement);
+                                format_ten_digits(value) + " " + requirement);
   }
 }
 
@@ -107,8 +103,8 @@ Parameters read_column(TableColumn column) {
 
 Interval::Interval(double lo_value, double hi_value) : lo(lo_value), hi(hi_value) {
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo <= hi)) {
-    throw std::invalid_argument("Interval: need finite lo <= hi, got lo = " + format_value(lo) +
-                                ", hi = " + format_value(hi));
+    throw std::invalid_argument("Interval: need finite lo <= hi, got lo = " +
+                                format_ten_digits(lo) + ", hi = " + format_ten_digits(hi));
   }
 }
 

@@ -3,23 +3,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 
+#include "hevctl/core/format.h"
+
 namespace hevctl::plant {
 namespace {
 
-std::string format_value(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
-  return buffer;
-}
+using core::format_ten_digits;
 
 [[noreturn]] void reject(const char* name, double value, const char* requirement) {
   throw std::invalid_argument(std::string("ThrottleOptions: ") + name + " = " +
-                              format_value(value) + " " + requirement);
+                              format_ten_digits(value) + " " + requirement);
 }
 
 }  // namespace
@@ -157,7 +154,7 @@ void ThrottleModel::derivatives(const State& x, double e_a, State& dxdt) const {
 
 ThrottleModel::Hold ThrottleModel::hold(double theta) const {
   if (!std::isfinite(theta) || theta < kClosedAngle || theta > kOpenAngle) {
-    throw std::invalid_argument("ThrottleModel::hold: theta = " + format_value(theta) +
+    throw std::invalid_argument("ThrottleModel::hold: theta = " + format_ten_digits(theta) +
                                 " rad must be in [0, pi/2]");
   }
   const double i_a = (spring_torque(theta) + airflow_torque(theta)) / (p_.N * p_.K_t);

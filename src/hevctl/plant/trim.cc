@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "hevctl/core/format.h"
+
 namespace hevctl::plant {
 namespace {
 
@@ -21,11 +23,11 @@ std::string format(const char* spec, double x) {
   return buffer;
 }
 
-std::string format_value(double x) { return format("%.10g", x); }
+using core::format_ten_digits;
 
 void check_speed(double speed, const char* caller) {
   if (!std::isfinite(speed) || speed < 0.0) {
-    throw std::invalid_argument(std::string(caller) + ": speed = " + format_value(speed) +
+    throw std::invalid_argument(std::string(caller) + ": speed = " + format_ten_digits(speed) +
                                 " m/s must be finite and >= 0");
   }
 }
@@ -65,7 +67,7 @@ GradeRange feasible_grades(const HevModel& model, double speed) {
 TrimResult trim(const HevModel& model, double speed, double grade) {
   check_speed(speed, "trim");
   if (!std::isfinite(grade) || !(std::abs(grade) < kHalfPi)) {
-    throw std::invalid_argument("trim: grade = " + format_value(grade) +
+    throw std::invalid_argument("trim: grade = " + format_ten_digits(grade) +
                                 " rad must be finite with |grade| < pi/2");
   }
   const VehicleModel& vehicle = model.vehicle();

@@ -2,20 +2,17 @@
 #include "hevctl/plant/vehicle_model.h"
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 
+#include "hevctl/core/format.h"
+
 namespace hevctl::plant {
 namespace {
 
-std::string format_value(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
-  return buffer;
-}
+using core::format_ten_digits;
 
 constexpr double kOpenAngle = std::numbers::pi / 2.0;
 
@@ -43,12 +40,13 @@ RollingResistance rolling_resistance_from_string(std::string_view name) {
 
 void validate(const VehicleOptions& options) {
   if (!std::isfinite(options.v_eps) || !(options.v_eps > 0.0)) {
-    throw std::invalid_argument("VehicleOptions: v_eps = " + format_value(options.v_eps) +
+    throw std::invalid_argument("VehicleOptions: v_eps = " + format_ten_digits(options.v_eps) +
                                 " must be finite and > 0 (m/s)");
   }
   if (!std::isfinite(options.regen_force) || !(options.regen_force >= 0.0)) {
-    throw std::invalid_argument("VehicleOptions: regen_force = " +
-                                format_value(options.regen_force) + " must be finite and >= 0 (N)");
+    throw std::invalid_argument(
+        "VehicleOptions: regen_force = " + format_ten_digits(options.regen_force) +
+        " must be finite and >= 0 (N)");
   }
 }
 

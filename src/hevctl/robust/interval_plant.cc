@@ -17,7 +17,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string num(double x) {
+std::string to_text(double x) {
   std::ostringstream os;
   os.precision(10);
   os << x;
@@ -155,7 +155,7 @@ IntervalPlant::IntervalPlant(IntervalPolynomial numerator, IntervalPolynomial de
 
 IntervalPolynomial closed_loop_interval(const IntervalPlant& g, double gain) {
   if (!std::isfinite(gain)) {
-    throw std::invalid_argument("closed-loop interval polynomial: gain " + num(gain) +
+    throw std::invalid_argument("closed-loop interval polynomial: gain " + to_text(gain) +
                                 " is not finite");
   }
   const int n = g.den.degree();
@@ -177,8 +177,8 @@ std::string_view to_string(MaxRobustGain::Status status) {
 
 MaxRobustGain max_robust_gain(const IntervalPlant& g, double relative_tolerance) {
   if (!(relative_tolerance > 0.0 && relative_tolerance < 1.0)) {
-    throw std::invalid_argument("max robust gain: relative tolerance " + num(relative_tolerance) +
-                                " is not in (0, 1)");
+    throw std::invalid_argument("max robust gain: relative tolerance " +
+                                to_text(relative_tolerance) + " is not in (0, 1)");
   }
   const GainFamily f = gain_family(g);
   MaxRobustGain out;
@@ -318,7 +318,7 @@ GeneralizedKharitonovAnalysis generalized_kharitonov(const IntervalPlant& g,
         throw std::invalid_argument(
             "generalized Kharitonov test: the closed-loop degree is not invariant (vertex D" +
             std::to_string(i + 1) + "/N" + std::to_string(j + 1) + " has degree " +
-            std::to_string(v.degree()) + " and leading coefficient " + num(v.leading()) +
+            std::to_string(v.degree()) + " and leading coefficient " + to_text(v.leading()) +
             ", vertex D1/N1 degree " + std::to_string(out.vertices[0][0].degree()) + ")");
       }
       out.vertex_hurwitz[i][j] = lti::is_hurwitz(v);

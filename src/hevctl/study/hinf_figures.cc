@@ -28,11 +28,11 @@ void check_grid(const Eigen::VectorXd& omega) {
   }
 }
 
-std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.begin(), v.end()}; }
+std::vector<double> to_std_vector(const Eigen::VectorXd& v) { return {v.begin(), v.end()}; }
 
 // 20 log10 |G(jω)| (the only singular value of a SISO system), by polynomial evaluation.
 std::vector<double> magnitude_db(const lti::TransferFunction& g, const Eigen::VectorXd& omega) {
-  return to_vector(lti::bode(g, omega).magnitude_db);
+  return to_std_vector(lti::bode(g, omega).magnitude_db);
 }
 
 // 20 log10 σ_max(G(jω)) of a state-space system.
@@ -70,7 +70,7 @@ Eigen::VectorXd hinf_figure_frequencies() { return lti::logspace(-4.0, 4.0, 401)
 FrequencyFigure fig6c_singular_values(const Eigen::VectorXd& omega) {
   check_grid(omega);
   FrequencyFigure fig;
-  fig.omega = to_vector(omega);
+  fig.omega = to_std_vector(omega);
   const lti::TransferFunction w1 = plant::paper_transfer_function("W1");
   const lti::TransferFunction w3 = plant::paper_transfer_function("W3");
   fig.series.push_back({"G_N", "nominal plant, eq (28)",
@@ -101,7 +101,7 @@ Fig17Data fig17_singular_values(const Eigen::VectorXd& omega) {
   for (int order : {2, 1, 0}) out.reduced.push_back(lti::routh_table_reduction(c56, order).reduced);
 
   FrequencyFigure& fig = out.figure;
-  fig.omega = to_vector(omega);
+  fig.omega = to_std_vector(omega);
   fig.series.push_back({"C56", "H-infinity controller, eq (56)", magnitude_db(c56, omega)});
   fig.series.push_back({"C_ours", "our hinfopt controller (iteration 7 of 9, 8 states)",
                         magnitude_db(out.ours, omega)});

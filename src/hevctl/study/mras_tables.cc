@@ -20,15 +20,15 @@
 namespace hevctl::study {
 namespace {
 
-std::string printed(double x) {
+std::string as_printed(double x) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.10g", x);
   return buffer;
 }
 
 std::string agreement(double paper, double exact, double textbook) {
-  const bool e = compare_to_printed(printed(paper), exact) == ComparisonStatus::kReproduced;
-  const bool t = compare_to_printed(printed(paper), textbook) == ComparisonStatus::kReproduced;
+  const bool e = compare_to_printed(as_printed(paper), exact) == ComparisonStatus::kReproduced;
+  const bool t = compare_to_printed(as_printed(paper), textbook) == ComparisonStatus::kReproduced;
   if (e && t) return "both";
   if (e) return "exact";
   if (t) return "textbook";
@@ -68,7 +68,7 @@ std::vector<Table3Row> table3_reference_models() {
     rows.push_back({spec.name, "RT", "s", ramp_paper, info.rise_time, rt_textbook,
                     agreement(ramp_paper, info.rise_time, rt_textbook),
                     "the value printed in Table 3's last column equals 2 zeta/omega_n (" +
-                        printed(ramp) + "), the ramp error, not a 10-90 % rise time"});
+                        as_printed(ramp) + "), the ramp error, not a 10-90 % rise time"});
     rows.push_back({spec.name, "E_ss_step", "1", step_paper, 1.0 - g.dcgain(), 0.0,
                     agreement(step_paper, 1.0 - g.dcgain(), 0.0), "1 - G_m(0)"});
     rows.push_back({spec.name, "E_ss_ramp", "s", ramp_paper, ramp, ramp,

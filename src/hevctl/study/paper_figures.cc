@@ -30,7 +30,7 @@ namespace hevctl::study {
 
 namespace {
 
-constexpr const char* kColumns[] = {"lower", "nominal", "upper"};
+constexpr const char* kParameterSetLabels[] = {"lower", "nominal", "upper"};
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 FigureSeries series(std::string label, std::vector<double> x, std::vector<double> y,
@@ -144,8 +144,8 @@ FigurePanel speed_panel(const std::string& title, const std::vector<FuzzyRun>& r
   }
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const sim::Trajectory& tr = runs[i].result.trajectory;
-    p.series.push_back(series(std::string(kColumns[i]) + status_suffix(runs[i].result), tr.t, tr.v,
-                              SeriesStyle::kLine, static_cast<int>(i)));
+    p.series.push_back(series(std::string(kParameterSetLabels[i]) + status_suffix(runs[i].result),
+                              tr.t, tr.v, SeriesStyle::kLine, static_cast<int>(i)));
   }
   return p;
 }

@@ -51,5 +51,17 @@ TEST(FormatValueTest, NonFiniteSpellingReadsBack) {
   EXPECT_EQ(format_value(-kInf), "-inf");
 }
 
+TEST(FormatTenDigitsTest, PrintfG10) {
+  EXPECT_EQ(format_ten_digits(1.0 / 3.0), "0.3333333333");
+  EXPECT_EQ(format_ten_digits(0.1 + 0.2), "0.3");
+  EXPECT_EQ(format_ten_digits(-4.0), "-4");
+  EXPECT_EQ(format_ten_digits(1e-6), "1e-06");
+  EXPECT_EQ(format_ten_digits(12345678901.0), "1.23456789e+10");
+  EXPECT_EQ(format_ten_digits(-1e300), "-1e+300");
+  EXPECT_EQ(format_ten_digits(kNaN), "nan");
+  EXPECT_EQ(format_ten_digits(kInf), "inf");
+  EXPECT_EQ(format_ten_digits(-kInf), "-inf");
+}
+
 }  // namespace
 }  // namespace hevctl::core
