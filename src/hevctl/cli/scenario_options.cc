@@ -41,6 +41,10 @@ void add_scenario_options(CLI::App& cmd, study::Scenario& s, const std::vector<s
        "auto | steady (in trim at r(0)) | standing (at rest); auto: standing for a drive cycle, "
        "steady otherwise");
   text("--engine-map", s.engine_map, "as-written|idle-as-braking|regenerative");
+  text("--brake", s.brake,
+       "auto | none | friction (a friction brake commanded by theta_ref below 0, and a "
+       "standstill hold; sampled only); auto: friction for a drive cycle, none otherwise");
+  number("--brake-decel", s.brake_decel, "the friction brake's full deceleration, m/s^2");
   text("--solver", s.solver,
        "auto (bs32 sampled, dopri5 continuous) | dopri5 (Dormand-Prince 5(4)) | bs32 "
        "(Bogacki-Shampine 3(2)) | cvode (BDF, for stiff cases) | rk4 (fixed step)");

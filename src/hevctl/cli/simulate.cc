@@ -146,7 +146,15 @@ int run_simulate(const SimulateOptions& o) {
                 << num(tt["violation_time_s"]) << " s), " << tt["short_excursions"].get<int>()
                 << " excursions under 2 s\n"
                 << "closed throttle   reference decelerates beyond it for "
-                << num(ct["unreachable_time_s"]) << " s (no friction brake in the model)\n";
+                << num(ct["unreachable_time_s"]) << " s"
+                << (j["metrics"].contains("brake") ? " (the friction brake's work)\n"
+                                                   : " (no friction brake in this run)\n");
+    }
+    if (j["metrics"].contains("brake")) {
+      const nlohmann::json& b = j["metrics"]["brake"];
+      std::cout << "brake             applied for "
+                << core::format_number(b["braking_time_s"].get<double>(), 4) << " s, "
+                << b["holds"].get<long>() << " standstill holds\n";
     }
     std::cout << "solver            " << sc.solver << ", " << r.counters.steps << " steps, "
               << r.counters.rhs_evals << " rhs evaluations, " << core::format_number(r.elapsed_s)

@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "hevctl/control/tuning.h"
+#include "hevctl/core/format.h"
 #include "hevctl/report/drive_quality_output.h"
 #include "hevctl/report/json_util.h"
 #include "hevctl/study/drive_metrics.h"
@@ -64,6 +65,10 @@ nlohmann::json simulation_json(const study::PreparedScenario& p, const study::Sc
   if (const std::optional<study::DriveMetrics> d = study::drive_metrics(p, run, p.parameters())) {
     add_drive_metrics(j["metrics"], *d);
   }
+  if (p.loop_options().brake.enabled) {
+    j["metrics"]["brake"] = {{"holds", r.brake_holds},
+                             {"braking_time_s", number(r.braking_time_s)}};
+  }
   const sim::ClosedLoopOptions& loop = p.loop_options();
   const sim::IntegratorMethod method = loop.integrator.method;
   const bool rk4 = method == sim::IntegratorMethod::kRk4;
@@ -88,6 +93,12 @@ nlohmann::json simulation_json(const study::PreparedScenario& p, const study::Sc
                           : "continuous: the laws' states integrated with the plant (no hold)"},
       {"params", sc.params},
       {"engine_map", sc.engine_map},
+      {"brake", sc.brake == "friction"
+                    ? "friction: full brake " + core::format_number(sc.brake_decel) +
+                          " m/s^2 of deceleration at theta_ref = -pi/2, proportional "
+                          "above, standstill hold while v_ref = 0 and |v| < 0.5 m/s "
+                          "(docs/cycles.md)"
+                    : std::string("none (the paper's plant)")},
       {"grade", p.grade().description()},
       {"profile", p.profile().name()},
       {"start", sc.start},
@@ -97,8 +108,8 @@ nlohmann::json simulation_json(const study::PreparedScenario& p, const study::Sc
        "step metrics over the first step of the reference; drive_quality (SAE J2951), "
        "trace_tolerance (EPA, 2 mph within +/-1 s) and energy of the logged v against v_ref with "
        "the road load of the parameters (docs/drive-quality.md); closed_throttle_limit: where "
-       "dv_ref/dt is below the closed throttle's deceleration at v_ref (the model has no "
-       "friction brake)"}};
+       "dv_ref/dt is below the closed throttle's deceleration at v_ref (what the friction "
+       "brake, when on, delivers)"}};
   if (p.inner_pi()) {
     const control::PiTuning& pi = *p.inner_pi();
     assumptions["inner_pi"] = {{"kp", pi.gains.kp},

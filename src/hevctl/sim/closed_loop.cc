@@ -4,8 +4,11 @@
 // machinery in loop_modes.h and the dense-output quadrature in dense_quadrature.h.
 #include "hevctl/sim/closed_loop.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "hevctl/core/format.h"
 
 namespace hevctl::sim {
 
@@ -13,6 +16,19 @@ std::string_view to_string(StartMode mode) { return core::name_of(kStartModeName
 
 StartMode start_mode_from_string(std::string_view name) {
   return core::parse_name(kStartModeNames, name, "start mode");
+}
+
+void validate(const BrakeOptions& brake) {
+  auto check = [](double x, const char* name) {
+    if (!(x > 0.0) || !std::isfinite(x)) {
+      throw std::invalid_argument(std::string("brake ") + name + " " + core::format_value(x) +
+                                  ": expected a finite value > 0");
+    }
+  };
+  check(brake.max_deceleration, "max_deceleration");
+  check(brake.hold_speed, "hold_speed");
+  check(brake.stiction_time, "stiction_time");
+  check(brake.demand_span, "demand_span");
 }
 
 std::string_view to_string(RunStatus status) { return core::name_of(kRunStatusNames, status); }

@@ -29,6 +29,48 @@ std::string_view to_string(StartMode mode);
 /// Inverse of to_string(); throws std::invalid_argument quoting the text and the names.
 StartMode start_mode_from_string(std::string_view name);
 
+/// A friction brake and a standstill hold, which the paper's model does not have (its only
+/// deceleration is the closed throttle's engine drag and the road load). Sampled loop only.
+///
+/// The brake force is a Coulomb friction of capacity F_b = m a_b u_b, u_b ∈ [0, 1], regularized
+/// as a saturated stiff damper: with a_0 = dV/dt of the plant without the brake,
+///
+///   dV/dt = a_0 − a_f,   a_f = clamp(a_0 + V/τ_s, −a_b u_b, a_b u_b).
+///
+/// While the capacity suffices, a_f cancels a_0 and the speed decays as dV/dt = −V/τ_s, so a
+/// stopped car stays stopped on any grade the brake can hold; otherwise a_f = ±a_b u_b opposes
+/// the motion (kinetic friction). a_f is continuous in (V, a_0), so an error-controlled step
+/// sees kinks, not jumps (Karnopp's stick/slip logic without its switching; the stiff damper's
+/// rate 1/τ_s = 20 s⁻¹ is slow next to the throttle's modes).
+///
+/// Who commands it (every sample):
+/// - the standstill hold: when v_ref(t_k) = 0 and |V| < hold_speed, u_b = 1 and the throttle is
+///   closed (θ_ref = 0 to the inner loop in the cascade, e_a = 0 in the single loop); the speed
+///   law is not updated. When v_ref rises above 0 the law is reset as for a standing start
+///   (states zero) and drives off;
+/// - in the cascade, the speed law's output below the closed throttle: the law's lower limit
+///   becomes −demand_span, the inner loop tracks max(θ_ref, 0), and u_b = min(1, −θ_ref/span).
+///   The trajectory's theta_ref column holds the law's output, so a negative value is the brake
+///   demand (−span during a hold).
+struct BrakeOptions {
+  bool enabled = false;
+  double max_deceleration = 8.0;                ///< a_b, m/s²: the full brake force is m a_b
+  double hold_speed = 0.5;                      ///< m/s
+  double stiction_time = 0.05;                  ///< τ_s, s
+  double demand_span = 1.57079632679489661923;  ///< rad: θ_ref = −span is the full brake
+};
+
+/// Throws std::invalid_argument naming the field and its value unless every BrakeOptions
+/// number is finite and positive.
+void validate(const BrakeOptions& brake);
+
+/// a_f of BrakeOptions for the plant's acceleration a_0 = dV/dt without the brake, the speed v
+/// and the commanded deceleration capacity a_cmd = a_b u_b (m/s²).
+inline double brake_deceleration(double a0, double v, double a_cmd, double stiction_time) {
+  const double a = a0 + v / stiction_time;
+  return a > a_cmd ? a_cmd : (a < -a_cmd ? -a_cmd : a);
+}
+
 /// The sampled-data cascade of the paper's Fig. 3. Every `sample_period` h, at t_k = k h:
 /// the outer controller maps the speed error to θ_ref (its own limits, [0, π/2] for the paper's
 /// PID), the inner PI maps θ_ref − θ to the armature voltage e_a (±supply), and e_a is held
@@ -61,6 +103,9 @@ struct ClosedLoopOptions {
   /// for metrics on controller-internal signals. Must not throw; may be empty.
   std::function<void(double t, std::span<const double> x, const control::Controller* outer)>
       on_sample;
+  /// The friction brake and standstill hold (disabled: the paper's plant). simulate_loop
+  /// only; simulate_loop_continuous refuses it.
+  BrakeOptions brake{};
 };
 
 enum class RunStatus { kOk, kInfeasibleStart, kSolverFailure, kDiverged };
@@ -88,6 +133,10 @@ struct ClosedLoopResult {
   /// Restarts at the knots of a grade by distance (simulate_cascade_continuous with
   /// locate_events: the distance travelled reaching a knot is located as a root).
   long grade_restarts = 0;
+  /// With ClosedLoopOptions::brake: how many times the standstill hold engaged, and the time
+  /// with the brake applied (u_b > 0, the holds included), s.
+  long brake_holds = 0;
+  double braking_time_s = 0.0;
 };
 
 /// The control laws of a closed loop, which also fix its topology (Fig. 3 and Table 7):

@@ -78,6 +78,10 @@ ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
                                           const GradeProfile& grade,
                                           const ClosedLoopOptions& options) {
   detail::check_options(options);
+  if (options.brake.enabled) {
+    throw std::invalid_argument(
+        "the friction brake runs in the sampled loop only; the continuous realization has none");
+  }
   const LoopTopology topology = topology_of(speed, throttle);
   const LawChain chain = chain_of(speed, throttle, topology);
   const double h = options.sample_period;

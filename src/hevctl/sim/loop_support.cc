@@ -37,6 +37,7 @@ void check_options(const ClosedLoopOptions& options) {
   if (options.log_every < 1) {
     throw std::invalid_argument("log_every must be >= 1, got " + std::to_string(options.log_every));
   }
+  if (options.brake.enabled) validate(options.brake);
 }
 
 bool initial_state(const HevModel& model, const ReferenceProfile& reference,

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The sampled-data realization of the loop: every law updated at t_k = k h, e_a held.
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -64,8 +65,14 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
   const long samples = std::lround(options.t_final / h);
   result.trajectory.reserve(static_cast<std::size_t>(samples / options.log_every + 2));
   Integrator integrator(kStates, 0.0, x0, options.integrator);
-  InputHold hold(1);
+  InputHold hold(2);  // e_a and the brake's a_b u_b
   double held_voltage = 0.0;
+  // The friction brake (BrakeOptions): the deceleration capacity a_b u_b held over the sample
+  // (0: released), and whether the standstill hold is on.
+  const BrakeOptions& brake = options.brake;
+  const bool brake_model = brake.enabled && speed_loop;
+  double held_brake = 0.0;
+  bool holding = false;
   const int output_index = speed_loop ? HevModel::kSpeed : HevModel::kAngle;
 
   plant::GradeTrig trig;  // sin β, cos β: recomputed only when the grade changes
@@ -81,6 +88,10 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
   auto rhs = [&](double t, const double* x, double* dx) {
     if (!constant_grade) trig.set(grade.beta(t, x[kPosition]));
     model.derivatives(x, held_voltage, trig, dx);
+    if (held_brake > 0.0) {
+      dx[HevModel::kSpeed] -= brake_deceleration(dx[HevModel::kSpeed], x[HevModel::kSpeed],
+                                                 held_brake, brake.stiction_time);
+    }
     const double r = linear_k ? r_k + slope_k * (t - t_k) : reference.value(t);
     const double e = r - x[output_index];
     MetricQuadrature::derivatives(t, e, held_voltage, x[HevModel::kRate], dx + kQuadrature);
@@ -96,13 +107,32 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
     const double r = reference.value(tk);
     double theta_ref = std::numeric_limits<double>::quiet_NaN();
     double e_a = 0.0;
+    double brake_use = 0.0;  // u_b
+    if (brake_model) {
+      const bool hold_now = r <= 0.0 && std::abs(v) < brake.hold_speed;
+      if (hold_now && !holding) ++result.brake_holds;
+      // Drive-off: the speed law starts afresh, as from a standing start.
+      if (!hold_now && holding) laws.speed->reset({tk, r, v, 0.0, false});
+      holding = hold_now;
+    }
     switch (topology) {
       case LoopTopology::kCascade:
-        theta_ref = laws.speed->update({tk, r, v, reference.derivative(tk)});
-        e_a = laws.throttle->update({tk, theta_ref, theta});
+        if (holding) {
+          theta_ref = -brake.demand_span;
+          e_a = laws.throttle->update({tk, 0.0, theta});
+        } else {
+          theta_ref = laws.speed->update({tk, r, v, reference.derivative(tk)});
+          e_a = laws.throttle->update(
+              {tk, brake_model ? std::max(theta_ref, 0.0) : theta_ref, theta});
+        }
+        if (brake_model) brake_use = std::clamp(-theta_ref / brake.demand_span, 0.0, 1.0);
         break;
       case LoopTopology::kSingle:
-        e_a = laws.speed->update({tk, r, v, reference.derivative(tk)});
+        if (holding) {
+          brake_use = 1.0;  // e_a = 0: the return spring holds the throttle on its closed stop
+        } else {
+          e_a = laws.speed->update({tk, r, v, reference.derivative(tk)});
+        }
         break;
       case LoopTopology::kThrottleOnly:
         theta_ref = r;
@@ -117,7 +147,10 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
     }
     result.t_end = tk;
     if (k == samples) break;
-    const bool changed = hold.update(std::span<const double>(&e_a, 1));
+    held_brake = brake_use * brake.max_deceleration;
+    if (brake_use > 0.0) result.braking_time_s += h;
+    const std::array<double, 2> held{e_a, held_brake};
+    const bool changed = hold.update(held);
     held_voltage = e_a;
     const double t_next = static_cast<double>(k + 1) * h;
     linear_k = reference.piecewise_linear() && reference.next_breakpoint(tk) >= t_next;

@@ -51,6 +51,10 @@ void validate_numbers(const Scenario& s) {
                                 ": expected 0 <= h <= the sample period " +
                                 core::format_value(s.sample_period) + " s (0: a quarter of it)");
   }
+  if (!(s.brake_decel > 0.0 && s.brake_decel <= 20.0)) {
+    throw std::invalid_argument("--brake-decel " + core::format_value(s.brake_decel) +
+                                ": expected 0 < a_b <= 20 m/s^2");
+  }
   if (!(s.prewarp >= 0.0) || !std::isfinite(s.prewarp)) {
     throw std::invalid_argument("--prewarp " + core::format_value(s.prewarp) +
                                 ": expected a finite frequency >= 0 rad/s (0: none)");
@@ -126,8 +130,9 @@ const std::vector<std::string_view>& scenario_keys() {
   static const std::vector<std::string_view> kKeys = {
       "controller",  "loop",           "reference-model", "switching",   "boundary-layer",
       "fuzzy-rules", "discretization", "prewarp",         "anti-windup", "params",
-      "grade",       "profile",        "start",           "engine-map",  "solver",
-      "realization", "rtol",           "sample-period",   "t-final",     "rk4-step"};
+      "grade",       "profile",        "start",           "engine-map",  "brake",
+      "brake-decel", "solver",         "realization",     "rtol",        "sample-period",
+      "t-final",     "rk4-step"};
   return kKeys;
 }
 
@@ -197,6 +202,10 @@ std::vector<std::string> apply_scenario_toml(Scenario& s, std::string_view toml_
       s.start = text();
     else if (key == "engine-map")
       s.engine_map = text();
+    else if (key == "brake")
+      s.brake = text();
+    else if (key == "brake-decel")
+      s.brake_decel = number();
     else if (key == "solver")
       s.solver = text();
     else if (key == "realization")
@@ -285,8 +294,20 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
     scenario_.start =
         std::string(sim::to_string(at_rest ? sim::StartMode::kStanding : sim::StartMode::kSteady));
   }
+  if (s.brake == "auto") {
+    scenario_.brake = cycle && s.realization == "sampled" ? "friction" : "none";
+  }
   validate_numbers(s);
   validate_names(s);
+  if (s.brake != "none" && s.brake != "friction") {
+    throw std::invalid_argument("--brake '" + s.brake + "': expected auto, none or friction");
+  }
+  const bool brake = s.brake == "friction";
+  if (brake && s.realization != "sampled") {
+    throw std::invalid_argument(
+        "--brake friction: the brake runs in the sampled realization only (--realization " +
+        s.realization + ")");
+  }
   const bool lti_law = spec_.family == ControllerFamily::kLti;
   const bool throttle_only = s.profile == "throttle-sine";
   if (throttle_only) {
@@ -334,14 +355,20 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
     }
     throttle_ = std::make_unique<control::PidController>(control::pi_parameters(*pi_));
   }
-  // The speed law's output: θ_ref in [0, π/2] in the cascade, e_a in ±U_B in the single loop.
-  const double out_lo = topology_ == sim::LoopTopology::kSingle ? -pi_spec.supply_voltage : 0.0;
+  // The speed law's output: θ_ref in [0, π/2] in the cascade (from −π/2 with the brake, whose
+  // demand is θ_ref below 0), e_a in ±U_B in the single loop.
+  const sim::BrakeOptions brake_options{};
+  const bool brake_demand = brake && topology_ == sim::LoopTopology::kCascade;
+  const double out_lo = topology_ == sim::LoopTopology::kSingle ? -pi_spec.supply_voltage
+                        : brake_demand                          ? -brake_options.demand_span
+                                                                : 0.0;
   const double out_hi =
       topology_ == sim::LoopTopology::kSingle ? pi_spec.supply_voltage : std::numbers::pi / 2.0;
   const std::string out_text =
       topology_ == sim::LoopTopology::kSingle
           ? "e_a limited to +-" + core::format_number(pi_spec.supply_voltage) + " V (the supply)"
-          : "theta_ref limited to [0, pi/2]";
+          : (brake_demand ? "theta_ref limited to [-pi/2, pi/2] (below 0: the brake's demand)"
+                          : "theta_ref limited to [0, pi/2]");
   if (topology_ != sim::LoopTopology::kThrottleOnly) {
     switch (spec_.family) {
       case ControllerFamily::kPid: {
@@ -357,6 +384,7 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
         control::FuzzyPidOptions fo;
         fo.rules_file = s.fuzzy_rules;
         fo.pid = control::fuzzy_pid_base_parameters(s.sample_period);
+        fo.pid.u_min = out_lo;
         speed_ = std::make_unique<control::FuzzyPidController>(fo);
         controller_assumptions_ = {
             {"law",
@@ -375,13 +403,16 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
         control::SmMrasOptions mo =
             control::paper_sm_mras_options(s.reference_model, s.sample_period);
         mo.switching = control::parse_switching_function(s.switching);
+        mo.u_min = out_lo;
         if (mo.switching == control::SwitchingFunction::kSaturation)
           mo.boundary_layer = s.boundary_layer;
         speed_ = std::make_unique<control::SmMrasController>(mo);
         controller_assumptions_ = {
             {"law",
              "sliding-mode MRAS (eqs 34-51): u = u_eq + M sw(s), s = y_e + k int y_e, "
-             "f2 by its numerical value k1 of eq (28); output theta_ref in [0, pi/2]"},
+             "f2 by its numerical value k1 of eq (28); output theta_ref in " +
+                 std::string(brake_demand ? "[-pi/2, pi/2] (below 0: the brake's demand)"
+                                          : "[0, pi/2]")},
             {"reference_model", s.reference_model},
             {"k", mo.k},
             {"M", mo.hitting_gain},
@@ -470,6 +501,9 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
   loop_.t_final = s.t_final;
   loop_.start = start;
   loop_.integrator = scenario_integrator(s);
+  loop_.brake = brake_options;
+  loop_.brake.enabled = brake;
+  loop_.brake.max_deceleration = s.brake_decel;
   // RK4 at the sample period is inaccurate for Table 1's lower column (its throttle stop
   // contact mode is near 1270 rad/s): a quarter period keeps IAE within ~0.1 % of CVODE.
   loop_.integrator.rk4.step = s.rk4_step > 0.0 ? s.rk4_step : s.sample_period / 4.0;

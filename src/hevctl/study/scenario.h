@@ -57,6 +57,12 @@ struct Scenario {
   /// it: its scenario().start is steady or standing.
   std::string start = "auto";
   std::string engine_map = "idle-as-braking";  ///< as-written | idle-as-braking | regenerative
+  /// auto | none | friction: the friction brake and standstill hold of sim::BrakeOptions
+  /// (sampled realization only). auto: friction for a drive cycle in the sampled realization
+  /// (the cycles stop and decelerate harder than the closed throttle), none otherwise (the
+  /// paper's plant has no brake). PreparedScenario resolves it to none or friction.
+  std::string brake = "auto";
+  double brake_decel = 8.0;  ///< the brake's full deceleration a_b, m/s², (0, 20]
   /// auto | dopri5 | bs32 | cvode | rk4 (auto: bs32 sampled, dopri5 continuous;
   /// sim::sampled_loop_integrator() and sim::continuous_loop_integrator())
   std::string solver = "auto";

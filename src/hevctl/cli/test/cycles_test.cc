@@ -66,6 +66,24 @@ TEST(CyclesCli, SimulateACycleResolvesLengthAndStart) {
     EXPECT_EQ(j.at("assumptions").at("t_final_s").get<double>(), 600.0);
     EXPECT_EQ(j.at("assumptions").at("start"), "standing");
     EXPECT_THAT(j.at("assumptions").at("profile").get<std::string>(), HasSubstr("us06"));
+    // The friction brake is on for a cycle (--brake auto): it holds each idle and the car
+    // stays inside the trace's tolerance (measured 0.13 m/s RMSSE, no excursion).
+    EXPECT_THAT(j.at("assumptions").at("brake").get<std::string>(), HasSubstr("friction"));
+    EXPECT_EQ(j.at("metrics").at("brake").at("holds").get<long>(), 6);
+    EXPECT_GT(j.at("metrics").at("closed_throttle_limit").at("min_speed_mps").get<double>(), -1e-3);
+    EXPECT_EQ(j.at("metrics").at("trace_tolerance").at("violations").get<int>(), 0);
+    EXPECT_LT(j.at("metrics").at("drive_quality").at("rmsse_mps").get<double>(), 0.2);
+  }
+  {
+    // --brake none: the paper's plant, which rolls back at the start of the default 10° climb.
+    const CommandResult r =
+        run("simulate --profile cycle:us06 --t-final 30.001 --brake none "
+            "--json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json j = json::parse(r.out);
+    EXPECT_EQ(j.at("assumptions").at("brake"), "none (the paper's plant)");
+    EXPECT_FALSE(j.at("metrics").contains("brake"));
+    EXPECT_LT(j.at("metrics").at("closed_throttle_limit").at("min_speed_mps").get<double>(), -0.1);
   }
   {
     const CommandResult r =
@@ -82,6 +100,7 @@ TEST(CyclesCli, SimulateACycleResolvesLengthAndStart) {
     const json j = json::parse(r.out);
     EXPECT_EQ(j.at("assumptions").at("t_final_s").get<double>(), 20.0);
     EXPECT_EQ(j.at("assumptions").at("start"), "steady");
+    EXPECT_EQ(j.at("assumptions").at("brake"), "none (the paper's plant)");
   }
 }
 

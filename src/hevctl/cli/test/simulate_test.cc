@@ -178,35 +178,40 @@ TEST_P(SimulateBadInput, ExitsTwoWithOneLine) {
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Table, SimulateBadInput,
-                         ::testing::Values(BadInput{"simulate --controller fuzzy", "fuzzy"},
-                                           BadInput{"simulate --grade const:95", "const:95"},
-                                           BadInput{"simulate --grade const:abc", "abc"},
-                                           BadInput{"simulate --grade random:-1", "random:-1"},
-                                           BadInput{"simulate --profile /nonexistent.csv",
-                                                    "/nonexistent.csv"},
-                                           BadInput{"simulate --params sample:x", "sample:x"},
-                                           BadInput{"simulate --params heavy", "heavy"},
-                                           BadInput{"simulate --engine-map turbo", "turbo"},
-                                           BadInput{"simulate --solver euler", "euler"},
-                                           BadInput{"simulate --rtol 2", "rtol"},
-                                           BadInput{"simulate --start flying", "flying"},
-                                           BadInput{"linearize --subsystem engine", "engine"},
-                                           BadInput{"linearize --at trim:speed=abc", "speed=abc"},
-                                           BadInput{"linearize --at trim:grade=3", "speed"},
-                                           BadInput{"linearize --method guess", "guess"},
-                                           BadInput{"simulate --controller sm-mras "
-                                                    "--reference-model rm3",
-                                                    "rm3"},
-                                           BadInput{"simulate --controller sm-mras --switching "
-                                                    "tanh",
-                                                    "tanh"},
-                                           BadInput{"simulate --controller stf-pid --fuzzy-rules "
-                                                    "/nonexistent.fll",
-                                                    "/nonexistent.fll"},
-                                           BadInput{"simulate --controller stf-pid "
-                                                    "--realization continuous",
-                                                    "continuous"}),
-                         hevctl::test_support::ParamName<&BadInput::args>());
+INSTANTIATE_TEST_SUITE_P(
+    Table, SimulateBadInput,
+    ::testing::Values(BadInput{"simulate --controller fuzzy", "fuzzy"},
+                      BadInput{"simulate --grade const:95", "const:95"},
+                      BadInput{"simulate --grade const:abc", "abc"},
+                      BadInput{"simulate --grade random:-1", "random:-1"},
+                      BadInput{"simulate --profile /nonexistent.csv", "/nonexistent.csv"},
+                      BadInput{"simulate --params sample:x", "sample:x"},
+                      BadInput{"simulate --params heavy", "heavy"},
+                      BadInput{"simulate --engine-map turbo", "turbo"},
+                      BadInput{"simulate --solver euler", "euler"},
+                      BadInput{"simulate --rtol 2", "rtol"},
+                      BadInput{"simulate --start flying", "flying"},
+                      BadInput{"simulate --brake disc", "disc"},
+                      BadInput{"simulate --brake friction --brake-decel 0", "--brake-decel 0"},
+                      BadInput{"simulate --brake friction --realization "
+                               "continuous",
+                               "--brake friction"},
+                      BadInput{"linearize --subsystem engine", "engine"},
+                      BadInput{"linearize --at trim:speed=abc", "speed=abc"},
+                      BadInput{"linearize --at trim:grade=3", "speed"},
+                      BadInput{"linearize --method guess", "guess"},
+                      BadInput{"simulate --controller sm-mras "
+                               "--reference-model rm3",
+                               "rm3"},
+                      BadInput{"simulate --controller sm-mras --switching "
+                               "tanh",
+                               "tanh"},
+                      BadInput{"simulate --controller stf-pid --fuzzy-rules "
+                               "/nonexistent.fll",
+                               "/nonexistent.fll"},
+                      BadInput{"simulate --controller stf-pid "
+                               "--realization continuous",
+                               "continuous"}),
+    hevctl::test_support::ParamName<&BadInput::args>());
 
 }  // namespace

@@ -355,6 +355,99 @@ TEST(ClosedLoop, ThrottleTracksTheSineOfFig7) {
   EXPECT_NEAR(worst, linear, 0.2 * linear);
 }
 
+TEST(ClosedLoop, BrakeFrictionSticksWhileItsCapacitySufficesAndSlipsBeyond) {
+  // Analytic: a_f = clamp(a_0 + V/τ, ±a_cmd) (BrakeOptions). At rest with a_0 inside the
+  // capacity the brake cancels a_0 (dV/dt = 0); just off rest the speed decays as −V/τ; moving
+  // or overloaded it is kinetic friction of the full capacity, opposing the motion.
+  constexpr double tau = 0.05;
+  EXPECT_DOUBLE_EQ(brake_deceleration(-1.6, 0.0, 8.0, tau), -1.6);
+  EXPECT_DOUBLE_EQ(-0.0 - brake_deceleration(0.0, 0.01, 8.0, tau), -0.01 / tau);
+  EXPECT_DOUBLE_EQ(brake_deceleration(0.3, 10.0, 8.0, tau), 8.0);
+  EXPECT_DOUBLE_EQ(brake_deceleration(-0.3, -10.0, 8.0, tau), -8.0);
+  EXPECT_DOUBLE_EQ(brake_deceleration(-9.0, 0.0, 8.0, tau), -8.0);  // a grade it cannot hold
+  EXPECT_DOUBLE_EQ(brake_deceleration(5.0, 0.0, 0.0, tau), 0.0);    // released
+  BrakeOptions bad;
+  bad.max_deceleration = -1.0;
+  EXPECT_THROW(validate(bad), std::invalid_argument);
+}
+
+TEST(ClosedLoop, FrictionBrakeHoldsTheStandstillWithoutThrottleChatter) {
+  // Idle 3 s, up to 8 m/s, cruise, down to rest at 15 s, idle to 25 s, on a 5° climb, with the
+  // paper's PID cascade from standstill. Without a brake the car rolls back at the start and
+  // cannot come to rest after the stop (the closed throttle's force fades at standstill); with
+  // the friction brake and its standstill hold it does not move during either idle and the
+  // throttle stays on its closed stop there.
+  const ReferenceProfile cycle(
+      PiecewiseLinear({0.0, 3.0, 8.0, 12.0, 15.0, 25.0}, {0.0, 0.0, 8.0, 8.0, 0.0, 0.0}), "stop");
+  const GradeProfile climb = GradeProfile::constant_deg(5.0);
+  auto run = [&](bool brake) {
+    const plant::Parameters p = plant::nominal_parameters();
+    control::PidParameters outer = control::paper_pid_parameters();
+    if (brake) outer.u_min = -BrakeOptions{}.demand_span;
+    Loop l{plant::HevModel(p), control::PidController(outer),
+           control::PidController(control::pi_parameters(control::tune_throttle_pi(p)))};
+    ClosedLoopOptions o;
+    o.start = StartMode::kStanding;
+    o.t_final = 25.0;
+    o.log_every = 1;
+    o.brake.enabled = brake;
+    return simulate_cascade(l.model, &l.outer, l.inner, cycle, climb, o);
+  };
+  auto extremes = [](const ClosedLoopResult& r, double t0, double t1, const auto& column) {
+    double lo = INFINITY;
+    double hi = -INFINITY;
+    for (std::size_t i = 0; i < r.trajectory.t.size(); ++i) {
+      if (r.trajectory.t[i] < t0 || r.trajectory.t[i] > t1) continue;
+      lo = std::min(lo, column[i]);
+      hi = std::max(hi, column[i]);
+    }
+    return std::pair{lo, hi};
+  };
+  const ClosedLoopResult braked = run(true);
+  ASSERT_EQ(braked.status, RunStatus::kOk) << braked.message;
+  EXPECT_EQ(braked.brake_holds, 2);
+  const auto [v_lo0, v_hi0] = extremes(braked, 0.0, 3.0, braked.trajectory.v);
+  EXPECT_GT(v_lo0, -1e-9);
+  EXPECT_LT(v_hi0, 1e-9);
+  const auto [v_lo, v_hi] = extremes(braked, 18.0, 25.0, braked.trajectory.v);
+  EXPECT_GT(v_lo, -1e-4);
+  EXPECT_LT(v_hi, 1e-4);
+  const auto [th_lo, th_hi] = extremes(braked, 18.0, 25.0, braked.trajectory.theta);
+  EXPECT_LT(th_hi, 1e-3);  // on the closed stop: no chatter
+  // e_a's total variation: the inner PI holds the plate at its stop (2.44 V against the
+  // return spring's preload) and creeps by 4 mV over 7 s as it integrates the stop's 14 µrad
+  // penetration; a chattering throttle would add volts per reversal.
+  double variation = 0.0;
+  for (std::size_t i = 1; i < braked.trajectory.t.size(); ++i) {
+    if (braked.trajectory.t[i - 1] >= 18.0) {
+      variation += std::abs(braked.trajectory.e_a[i] - braked.trajectory.e_a[i - 1]);
+    }
+  }
+  EXPECT_LT(variation, 0.01);
+  // The cycle is still followed: the drive between the idles tracks within 1 m/s.
+  const auto [cruise_lo, cruise_hi] = extremes(braked, 11.0, 12.0, braked.trajectory.v);
+  EXPECT_NEAR(cruise_lo, 8.0, 1.0);
+  EXPECT_NEAR(cruise_hi, 8.0, 1.0);
+  EXPECT_GT(braked.braking_time_s, 10.0);  // both idles, at least
+
+  const ClosedLoopResult free = run(false);
+  ASSERT_EQ(free.status, RunStatus::kOk) << free.message;
+  EXPECT_EQ(free.brake_holds, 0);
+  EXPECT_EQ(free.braking_time_s, 0.0);
+  EXPECT_LT(extremes(free, 0.0, 3.0, free.trajectory.v).first, -0.1);  // rolls back
+  const auto [f_lo, f_hi] = extremes(free, 18.0, 25.0, free.trajectory.v);
+  EXPECT_GT(f_hi - f_lo, 0.1);  // does not come to rest
+}
+
+TEST(ClosedLoop, TheContinuousRealizationRefusesTheBrake) {
+  Loop l = paper_loop(plant::nominal_parameters());
+  ClosedLoopOptions o;
+  o.brake.enabled = true;
+  EXPECT_THROW(simulate_cascade_continuous(l.model, &l.outer, l.inner, paper_drive_profile(),
+                                           GradeProfile::none(), o),
+               std::invalid_argument);
+}
+
 TEST(ClosedLoop, RejectsBadOptions) {
   Loop l = paper_loop(plant::nominal_parameters());
   ClosedLoopOptions o;
