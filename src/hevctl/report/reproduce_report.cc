@@ -79,6 +79,7 @@ const std::map<std::string, std::string>& section_titles() {
       {"montecarlo", "Beyond the paper: Monte Carlo at scale"},
       {"physical_box", "Beyond the paper: the physical parameter box"},
       {"nonlinear", "Beyond the paper: Table 7's controllers on the nonlinear plant"},
+      {"cycles", "Beyond the paper: standard cycles"},
       {"kharitonov", "Kharitonov robust stability (Section 5.2, eqs 57-67)"},
       {"hinf", "Mixed-sensitivity H-infinity design (Section 5.1, eqs 52-56; Fig. 6c)"},
       {"routh", "Routh approximation of the H-infinity controller (Appendix; Fig. 17)"},
@@ -167,6 +168,7 @@ std::string figure_section(const std::string& id) {
       {"mc-", "montecarlo"},
       {"physical-box", "physical_box"},
       {"nonlinear-table7", "nonlinear"},
+      {"cycles-", "cycles"},
   };
   for (const auto& [prefix, section] : kPrefixes) {
     if (std::string_view(id).substr(0, prefix.size()) == prefix) return std::string(section);

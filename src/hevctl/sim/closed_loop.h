@@ -100,7 +100,8 @@ struct ClosedLoopOptions {
   /// after both controllers' update(), with the plant state x(t_k) (HevModel's five states
   /// first) and the outer controller (null in the throttle-only experiment): the hook for
   /// logging a controller's diagnostics() over time (fuzzy gains, the sliding variable) and
-  /// for metrics on controller-internal signals. Must not throw; may be empty.
+  /// for metrics on controller-internal signals; the outer controller is null too while the
+  /// brake's standstill hold keeps it idle. Must not throw; may be empty.
   std::function<void(double t, std::span<const double> x, const control::Controller* outer)>
       on_sample;
   /// The friction brake and standstill hold (disabled: the paper's plant). simulate_loop

@@ -96,19 +96,19 @@ void validate(const SpeedTrace& trace, std::string_view what) {
                                                 " speeds (sizes differ)");
   require(trace.t.size() >= 2,
           name + ": " + std::to_string(trace.t.size()) + " samples; at least 2 are needed");
+  // The messages are built only for a failing sample: a logged run has 10^5 or more.
   for (std::size_t i = 0; i < trace.t.size(); ++i) {
+    const double t = trace.t[i];
+    const double v = trace.v[i];
+    const bool increasing = i == 0 || t > trace.t[i - 1];
+    if (std::isfinite(t) && std::isfinite(v) && v >= 0.0 && increasing) continue;
     const std::string at = name + ": sample " + std::to_string(i) + ": ";
-    require(std::isfinite(trace.t[i]),
-            at + "time t = " + value_text(trace.t[i]) + " is not finite");
-    require(std::isfinite(trace.v[i]),
-            at + "speed v = " + value_text(trace.v[i]) + " is not finite");
-    require(trace.v[i] >= 0.0,
-            at + "speed v = " + value_text(trace.v[i]) + " m/s is negative (no reverse gear)");
-    if (i > 0) {
-      require(trace.t[i] > trace.t[i - 1], at + "time t = " + value_text(trace.t[i]) +
-                                               " s does not increase (the one before is " +
-                                               value_text(trace.t[i - 1]) + " s)");
-    }
+    require(std::isfinite(t), at + "time t = " + value_text(t) + " is not finite");
+    require(std::isfinite(v), at + "speed v = " + value_text(v) + " is not finite");
+    require(v >= 0.0, at + "speed v = " + value_text(v) + " m/s is negative (no reverse gear)");
+    require(increasing, at + "time t = " + value_text(t) +
+                            " s does not increase (the one before is " +
+                            value_text(trace.t[i - 1]) + " s)");
   }
 }
 

@@ -139,7 +139,7 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
         e_a = laws.throttle->update({tk, r, theta});
         break;
     }
-    if (options.on_sample) options.on_sample(tk, x, laws.speed);
+    if (options.on_sample) options.on_sample(tk, x, holding ? nullptr : laws.speed);
     if (k % options.log_every == 0 || k == samples) {
       result.trajectory.push_back({tk, speed_loop ? r : 0.0, v, theta_ref, theta,
                                    x[HevModel::kCurrent], e_a, x[HevModel::kForce],

@@ -27,7 +27,9 @@ namespace {
 // (simulate's defaults: Dormand-Prince at rtol 1e-6).
 Scenario table7_scenario() { return Scenario{}; }
 
-TrimHinfDesign trim_design() {
+}  // namespace
+
+TrimHinfDesign trim_hinf_design() {
   TrimHinfDesign d;
   const plant::HevModel model(plant::nominal_parameters());
   // The trim: the drive profile's start speed (m/s) on the constant grade of Fig. 2 (deg).
@@ -61,12 +63,10 @@ TrimHinfDesign trim_design() {
   return d;
 }
 
-}  // namespace
-
 NonlinearTable7Result nonlinear_table7(const NonlinearTable7Options& options) {
   NonlinearTable7Result out;
   out.scenario = table7_scenario();
-  out.trim = trim_design();
+  out.trim = trim_hinf_design();
   struct Case {
     const char* id;
     const char* label;

@@ -65,6 +65,11 @@ struct NonlinearTable7Result {
   Scenario scenario;  ///< the runs' scenario (controller field varies)
 };
 
+/// The paper's mixed-sensitivity weights (eq 55) applied to the plant linearized at the trim
+/// of 20 m/s on a 10° grade (central differences), with the gains that explain why Table 7's
+/// designs on G_N barely act there. ok is false, with the synthesis's message, when it fails.
+TrimHinfDesign trim_hinf_design();
+
 /// Runs everything (see the file comment). Columns run the sampled loop (RK4 at h/4, 1 ms
 /// sampling); the Monte Carlo runs the continuous realization (CVODE, event-located), its
 /// h → 0 limit (the two agree to ~1e-5 relative for these controllers: study_scenario_test).

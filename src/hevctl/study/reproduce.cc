@@ -29,6 +29,7 @@
 #include "hevctl/study/nonlinear_table7.h"
 #include "hevctl/study/paper_figures.h"
 #include "hevctl/study/physical_box.h"
+#include "hevctl/study/standard_cycles.h"
 #include "hevctl/study/uncertain_figures.h"
 
 namespace hevctl::study {
@@ -705,6 +706,79 @@ void nonlinear_table7_stage(StageOutput& stage, const ReproduceOptions& options)
   }
 }
 
+// --- beyond the paper: the standard drive cycles ----------------------------------------------
+
+void standard_cycles_stage(StageOutput& stage, const ReproduceOptions& options) {
+  StandardCyclesOptions o;
+  o.threads = options.threads;
+  const StandardCyclesResult r = standard_cycles(o);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const StandardCycleStudy& c : r.cycles) {
+    for (const StandardCycleRun& run : c.runs) {
+      std::string label = run.controller;
+      for (const auto& [id, text] : r.controllers)
+        if (id == run.controller) label = text;
+      const sim::ClosedLoopResult& res = run.result;
+      const std::string what =
+          label + " on " + sim::cycle_info(c.cycle).name + " at Table 1 " + run.column +
+          ", from standstill on a level road, friction brake and standstill hold, sampled at "
+          "1 ms; status " +
+          std::string(sim::to_string(res.status)) +
+          (res.message.empty() ? "" : ": " + res.message) + "; brake applied for " +
+          format_g(res.braking_time_s, 4) + " s, " + std::to_string(res.brake_holds) +
+          " standstill holds" +
+          (run.controller == "hinf_trim" ? ". " + r.lti_note +
+                                               " (the single loop commands "
+                                               "no brake: only the hold brakes)"
+                                         : std::string()) +
+          ".";
+      const std::string prefix = "cycles." + c.name + "." + run.controller + "." + run.column + ".";
+      const bool ok = run.metrics.has_value();
+      ReproduceEntry j2951;
+      j2951.id = prefix + "j2951";
+      j2951.unit = "%, m/s";
+      if (ok) {
+        const sim::DriveQualityRatings& q = run.metrics->quality.ratings;
+        j2951.ours =
+            std::vector<double>{q.er_pct, q.dr_pct, q.eer_pct, q.ascr_pct, q.iwr_pct, q.rmsse_mps};
+      }
+      j2951.note =
+          "SAE J2951's ER, DR, EER, ASCR, IWR (%) and RMSSE (m/s) of the driven speed "
+          "against the cycle, with the road load of the parameters (F0 = mu m g, "
+          "F1 = b_w/r_tire, F2 = alpha). " +
+          what;
+      stage.entries.push_back(std::move(j2951));
+      const sim::TraceTolerance* tol = ok ? &run.metrics->quality.tolerance : nullptr;
+      stage.entries.push_back(number_entry(
+          prefix + "trace_violations", "", tol != nullptr ? tol->violations : nan, "1",
+          "EPA's speed-trace tolerance (2 mph within +/-1 s): excursions of 2 s or more" +
+              (tol != nullptr
+                   ? ", " + format_g(tol->violation_time_s, 4) + " s in all; " +
+                         std::to_string(tol->short_excursions) + " shorter excursions (allowed), " +
+                         format_g(tol->short_excursion_time_s, 4) + " s"
+                   : std::string()) +
+              ". " + what));
+      ReproduceEntry energy;
+      energy.id = prefix + "energy";
+      energy.unit = "J/km";
+      if (ok) {
+        const sim::TraceEnergy& e = run.metrics->quality.energy;
+        energy.ours = std::vector<double>{e.tractive_j_per_km, e.closed_throttle_j_per_km};
+      }
+      energy.note =
+          "Positive tractive work at the wheels per km, and the work the closed "
+          "throttle and the brake absorb per km (J2951's pre-processing). " +
+          what;
+      stage.entries.push_back(std::move(energy));
+    }
+  }
+  if (options.figures) {
+    for (const StandardCycleStudy& c : r.cycles) {
+      stage.figures.push_back(standard_cycle_figure(r, c));
+    }
+  }
+}
+
 void fig6c(StageOutput& stage, const ReproduceOptions&) {
   stage.figures.push_back(fig6c_figure(fig6c_singular_values()));
 }
@@ -759,6 +833,10 @@ std::vector<Stage> stages() {
        {"nonlinear.", "nonlinear-table7"},
        false,
        nonlinear_table7_stage},
+      {"standard cycles (NEDC, WLTC class 3b, FTP-75)",
+       {"cycles.", "cycles-"},
+       false,
+       standard_cycles_stage},
   };
 }
 

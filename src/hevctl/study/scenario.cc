@@ -547,7 +547,8 @@ ScenarioRun PreparedScenario::run(const plant::Parameters& parameters,
   if (mras) {
     options.on_sample = [&adaptation](double t, std::span<const double>,
                                       const control::Controller* c) {
-      if (c != nullptr) adaptation.add(t, c->diagnostics().adaptation_error);
+      // Null while the standstill hold keeps the law idle: at rest, y_m = y = 0.
+      adaptation.add(t, c != nullptr ? c->diagnostics().adaptation_error : 0.0);
     };
   }
   run.result =

@@ -88,9 +88,9 @@ std::map<std::string, std::string> files_under(const std::filesystem::path& dir)
 
 // The golden file of results.json (src/hevctl/cli/test/data/results.golden.json): every
 // entry's id, paper, unit and status exactly, and our values to 7 significant digits (4 for the
-// nonlinear simulations of Tables 4-6, whose last digits move with the integrator's
-// tolerance-level details), as in SUNDIALS' answer files. Regenerate after a deliberate change
-// with HEVCTL_UPDATE_GOLDEN=1 and review the diff.
+// nonlinear simulations of Tables 4-6 and of the standard cycles, whose last digits move with the
+// integrator's tolerance-level details), as in SUNDIALS' answer files. Regenerate after a
+// deliberate change with HEVCTL_UPDATE_GOLDEN=1 and review the diff.
 constexpr const char* kGoldenFile = "src/hevctl/cli/test/data/results.golden.json";
 
 nlohmann::json rounded(const nlohmann::json& v, int digits) {
@@ -108,7 +108,7 @@ nlohmann::json rounded(const nlohmann::json& v, int digits) {
 }
 
 int golden_digits(const std::string& id) {
-  for (const char* p : {"table4.", "table5.", "table6."})
+  for (const char* p : {"table4.", "table5.", "table6.", "cycles."})
     if (id.rfind(p, 0) == 0) return 4;
   return 7;
 }

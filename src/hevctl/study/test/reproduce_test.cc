@@ -5,6 +5,7 @@
 #include "hevctl/study/reproduce.h"
 
 #include <algorithm>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -14,6 +15,8 @@
 #include <gtest/gtest.h>
 
 #include "hevctl/study/comparison.h"
+#include "hevctl/study/drive_metrics.h"
+#include "hevctl/study/scenario.h"
 
 namespace hevctl::study {
 namespace {
@@ -67,6 +70,11 @@ std::vector<std::string> required_ids() {
   }
   ids.push_back("routh.order0.gain");
   ids.push_back("rootlocus.marginal_gain");
+  for (const char* cycle : {"nedc", "wltc3b", "ftp75"})
+    for (const char* c : {"pid", "stf-pid", "sm-mras", "hinf_trim"})
+      for (const char* col : {"nominal", "lower", "upper"})
+        for (const char* q : {"j2951", "trace_violations", "energy"})
+          ids.push_back(std::string("cycles.") + cycle + "." + c + "." + col + "." + q);
   return ids;
 }
 
@@ -130,6 +138,56 @@ TEST(Reproduce, KnownResults) {
     ASSERT_NE(e, nullptr) << id;
     EXPECT_EQ(e->status, ComparisonStatus::kDiffers) << id;
   }
+}
+
+TEST(Reproduce, StandardCycles) {
+  // The section's runs are simulate's: the PID on WLTC class 3b at nominal parameters, level
+  // road (the default brake for a cycle: friction), gives the same J2951 ratings and trace
+  // figures when run on its own.
+  const ReproduceResult& r = full_run();
+  auto ratings = [&](const std::string& id) {
+    const ReproduceEntry* e = find(r.entries, id);
+    EXPECT_NE(e, nullptr) << id;
+    return e == nullptr ? std::vector<double>{} : std::get<std::vector<double>>(e->ours);
+  };
+  auto number = [&](const std::string& id) {
+    const ReproduceEntry* e = find(r.entries, id);
+    EXPECT_NE(e, nullptr) << id;
+    return e == nullptr ? 0.0 : std::get<double>(e->ours);
+  };
+  Scenario s;
+  s.profile = "cycle:wltc3b";
+  s.grade = "none";
+  const PreparedScenario p(s);
+  const ScenarioRun run = p.run();
+  const std::optional<DriveMetrics> m = drive_metrics(p, run, p.parameters());
+  ASSERT_TRUE(m.has_value());
+  const sim::DriveQualityRatings& q = m->quality.ratings;
+  EXPECT_EQ(
+      ratings("cycles.wltc3b.pid.nominal.j2951"),
+      (std::vector<double>{q.er_pct, q.dr_pct, q.eer_pct, q.ascr_pct, q.iwr_pct, q.rmsse_mps}));
+  EXPECT_EQ(number("cycles.wltc3b.pid.nominal.trace_violations"), m->quality.tolerance.violations);
+  EXPECT_EQ(ratings("cycles.wltc3b.pid.nominal.energy"),
+            (std::vector<double>{m->quality.energy.tractive_j_per_km,
+                                 m->quality.energy.closed_throttle_j_per_km}));
+  // What the section reports (docs/cycles.md): the PID and the STF-PID stay inside EPA's
+  // band on every cycle and column (RMSSE under 0.2 m/s); the SM-MRAS runs away (the distance
+  // driven many times the cycle's); the trim H-inf, in the single loop without integral
+  // action from rest, falls far behind (DR below -50 %).
+  for (const char* cycle : {"nedc", "wltc3b", "ftp75"}) {
+    for (const char* col : {"nominal", "lower", "upper"}) {
+      const std::string base = std::string("cycles.") + cycle + ".";
+      for (const char* c : {"pid.", "stf-pid."}) {
+        EXPECT_EQ(number(base + c + col + ".trace_violations"), 0.0) << base << c << col;
+        EXPECT_LT(ratings(base + c + col + ".j2951").at(5), 0.2) << base << c << col;
+      }
+      EXPECT_GT(ratings(base + "sm-mras." + col + ".j2951").at(1), 100.0) << base << col;
+      EXPECT_LT(ratings(base + "hinf_trim." + col + ".j2951").at(1), -50.0) << base << col;
+    }
+  }
+  EXPECT_EQ(std::count_if(r.figures.begin(), r.figures.end(),
+                          [](const Figure& f) { return f.id.rfind("cycles-", 0) == 0; }),
+            3);
 }
 
 TEST(Reproduce, OnlySelectsByPrefix) {
