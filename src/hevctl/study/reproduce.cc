@@ -711,6 +711,7 @@ void nonlinear_table7_stage(StageOutput& stage, const ReproduceOptions& options)
 void standard_cycles_stage(StageOutput& stage, const ReproduceOptions& options) {
   StandardCyclesOptions o;
   o.threads = options.threads;
+  o.t_final = options.cycle_seconds;
   const StandardCyclesResult r = standard_cycles(o);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (const StandardCycleStudy& c : r.cycles) {

@@ -55,6 +55,9 @@ struct ReproduceOptions {
   /// The nonlinear Monte Carlo of Table 7's controllers (nonlinear.*.mc entries): 200 samples
   /// per controller by default, 1,000 with `hevctl reproduce --full`.
   std::size_t nonlinear_monte_carlo_samples = 200;
+  /// The standard cycles' runs (cycles.* entries) cover the first `cycle_seconds` of each
+  /// cycle; 0 (the default): the whole cycles. Tests shorten them.
+  double cycle_seconds = 0.0;
   /// Build the figures (the stages that produce only figures are skipped when false).
   bool figures = true;
 };

@@ -74,11 +74,15 @@ StandardCyclesResult standard_cycles(const StandardCyclesOptions& options) {
     study.cycle = cycle;
     study.name = std::string(sim::to_string(cycle));
     study.target = sim::drive_cycle(cycle);
+    study.t_final_s = options.t_final > 0.0
+                          ? std::min(options.t_final, sim::cycle_info(cycle).duration_s)
+                          : sim::cycle_info(cycle).duration_s;
     out.cycles.push_back(std::move(study));
     for (const auto& [id, label] : out.controllers) {
       Scenario s = out.scenario;
       s.profile = "cycle:" + std::string(sim::to_string(cycle));
       s.controller = id;
+      if (options.t_final > 0.0) s.t_final = options.t_final;
       if (id == "hinf_trim") {
         ControllerSpec spec;
         spec.text = "hinf_trim";
@@ -137,7 +141,7 @@ Figure standard_cycle_figure(const StandardCyclesResult& result, const StandardC
   std::vector<double> hi;
   std::vector<double> lo_offset;
   std::vector<double> hi_offset;
-  const double t_end = info.duration_s;
+  const double t_end = cycle.t_final_s;
   for (double s = 0.0; s <= t_end + 1e-9; s += 1.0) {
     const double r = cycle.target.value(s);
     const auto [l, h] = tolerance_band(cycle.target, s, t_end, o);

@@ -22,6 +22,8 @@ namespace hevctl::study {
 
 struct StandardCyclesOptions {
   unsigned threads = 0;  ///< 0 = all cores; results do not depend on it
+  /// Each run's length, s; 0: the whole cycle (what the report shows; tests shorten it).
+  double t_final = 0.0;
 };
 
 /// One controller on one cycle at one Table 1 column.
@@ -36,6 +38,7 @@ struct StandardCycleStudy {
   sim::DriveCycle cycle = sim::DriveCycle::kNedc;
   std::string name;  ///< "nedc", "wltc3b", "ftp75"
   sim::ReferenceProfile target = sim::paper_drive_profile();
+  double t_final_s = 0.0;              ///< the runs' length, s
   std::vector<StandardCycleRun> runs;  ///< controller-major, columns nominal, lower, upper
 };
 

@@ -142,6 +142,30 @@ void expect_matches_golden(const nlohmann::json& results) {
   }
 }
 
+// What the report's standard-cycles section says (docs/cycles.md), on the whole cycles: the PID
+// and the STF-PID stay inside EPA's band on every cycle and column (RMSSE under 0.2 m/s); the
+// SM-MRAS runs away (DR, the distance driven beyond the cycle's, over 100 %); the trim H-inf,
+// in the single loop without integral action from rest, falls far behind (DR below -50 %).
+void expect_standard_cycle_verdicts(const nlohmann::json& results) {
+  std::map<std::string, nlohmann::json> ours;
+  for (const auto& e : results["entries"]) ours[e["id"].get<std::string>()] = e["ours"];
+  auto at = [&](const std::string& id) {
+    EXPECT_TRUE(ours.count(id)) << id;
+    return ours.count(id) ? ours[id] : nlohmann::json();
+  };
+  for (const char* cycle : {"nedc", "wltc3b", "ftp75"}) {
+    for (const char* col : {"nominal", "lower", "upper"}) {
+      const std::string base = std::string("cycles.") + cycle + ".";
+      for (const char* c : {"pid.", "stf-pid."}) {
+        EXPECT_EQ(at(base + c + col + ".trace_violations"), 0) << base << c << col;
+        EXPECT_LT(at(base + c + col + ".j2951").at(5).get<double>(), 0.2) << base << c << col;
+      }
+      EXPECT_GT(at(base + "sm-mras." + col + ".j2951").at(1).get<double>(), 100.0) << base << col;
+      EXPECT_LT(at(base + "hinf_trim." + col + ".j2951").at(1).get<double>(), -50.0) << base << col;
+    }
+  }
+}
+
 // Loads `html` in headless Chromium and returns the #render-check element's data-loaded and
 // data-total attributes (set by the page's script once every image has loaded or failed).
 std::pair<int, int> images_loaded_in_chromium(const std::filesystem::path& html,
@@ -170,7 +194,9 @@ TEST(CliReproduce, FullRunIsByteIdenticalForAnyThreadCountAndRendersInChromium) 
   const auto ra = run("reproduce --threads 2 --out " + a.string());
   ASSERT_EQ(ra.status, 0) << ra.err;
   EXPECT_NE(ra.out.find("report: " + (a / "report.html").string()), std::string::npos) << ra.out;
-  expect_matches_golden(nlohmann::json::parse(read(a / "results.json")));
+  const nlohmann::json results = nlohmann::json::parse(read(a / "results.json"));
+  expect_matches_golden(results);
+  expect_standard_cycle_verdicts(results);
   const auto rb = run("reproduce --threads 1 --out " + b.string());
   ASSERT_EQ(rb.status, 0) << rb.err;
   EXPECT_EQ(ra.out.substr(0, ra.out.find("report: ")), rb.out.substr(0, rb.out.find("report: ")));

@@ -21,10 +21,15 @@
 namespace hevctl::study {
 namespace {
 
+constexpr double kCycleSeconds = 120.0;
+
 // The whole run once (about 10-20 s: the nonlinear tables dominate).
 const ReproduceResult& full_run() {
   static const ReproduceResult kRun = [] {
     ReproduceOptions o;
+    // The first 120 s of each standard cycle: the section's code and ids at a tenth of its
+    // cost (this test also runs under ASan); the whole cycles run in cli_reproduce_test.
+    o.cycle_seconds = kCycleSeconds;
     return reproduce(o);
   }();
   return kRun;
@@ -143,7 +148,8 @@ TEST(Reproduce, KnownResults) {
 TEST(Reproduce, StandardCycles) {
   // The section's runs are simulate's: the PID on WLTC class 3b at nominal parameters, level
   // road (the default brake for a cycle: friction), gives the same J2951 ratings and trace
-  // figures when run on its own.
+  // figures when run on its own (here the first 120 s; cli_reproduce_test checks the whole
+  // cycles' verdicts).
   const ReproduceResult& r = full_run();
   auto ratings = [&](const std::string& id) {
     const ReproduceEntry* e = find(r.entries, id);
@@ -158,6 +164,7 @@ TEST(Reproduce, StandardCycles) {
   Scenario s;
   s.profile = "cycle:wltc3b";
   s.grade = "none";
+  s.t_final = kCycleSeconds;
   const PreparedScenario p(s);
   const ScenarioRun run = p.run();
   const std::optional<DriveMetrics> m = drive_metrics(p, run, p.parameters());
@@ -170,21 +177,6 @@ TEST(Reproduce, StandardCycles) {
   EXPECT_EQ(ratings("cycles.wltc3b.pid.nominal.energy"),
             (std::vector<double>{m->quality.energy.tractive_j_per_km,
                                  m->quality.energy.closed_throttle_j_per_km}));
-  // What the section reports (docs/cycles.md): the PID and the STF-PID stay inside EPA's
-  // band on every cycle and column (RMSSE under 0.2 m/s); the SM-MRAS runs away (the distance
-  // driven many times the cycle's); the trim H-inf, in the single loop without integral
-  // action from rest, falls far behind (DR below -50 %).
-  for (const char* cycle : {"nedc", "wltc3b", "ftp75"}) {
-    for (const char* col : {"nominal", "lower", "upper"}) {
-      const std::string base = std::string("cycles.") + cycle + ".";
-      for (const char* c : {"pid.", "stf-pid."}) {
-        EXPECT_EQ(number(base + c + col + ".trace_violations"), 0.0) << base << c << col;
-        EXPECT_LT(ratings(base + c + col + ".j2951").at(5), 0.2) << base << c << col;
-      }
-      EXPECT_GT(ratings(base + "sm-mras." + col + ".j2951").at(1), 100.0) << base << col;
-      EXPECT_LT(ratings(base + "hinf_trim." + col + ".j2951").at(1), -50.0) << base << col;
-    }
-  }
   EXPECT_EQ(std::count_if(r.figures.begin(), r.figures.end(),
                           [](const Figure& f) { return f.id.rfind("cycles-", 0) == 0; }),
             3);
