@@ -151,6 +151,7 @@ BENCHMARK(BM_PaperScenarioRk4QuarterMs)->Unit(benchmark::kMillisecond);
 // a flat road, the default sampled-loop integrator (Bogacki–Shampine, rtol 1e-3, one step a
 // sample), nominal parameters.
 void BM_WltcPidCascade(benchmark::State& state) {
+  const bool friction_brake = state.range(0) != 0;
   const plant::Parameters p = plant::nominal_parameters();
   const plant::HevModel model(p);
   const control::PiTuning pi = control::tune_throttle_pi(p);
@@ -160,6 +161,7 @@ void BM_WltcPidCascade(benchmark::State& state) {
   o.integrator = sim::sampled_loop_integrator();
   o.start = sim::StartMode::kStanding;
   o.t_final = 1800.0;
+  o.brake.enabled = friction_brake;
   sim::OdeCounters counters;
   for (auto _ : state) {
     control::PidController outer(control::paper_pid_parameters());
@@ -171,4 +173,6 @@ void BM_WltcPidCascade(benchmark::State& state) {
   state.counters["rhs_evals"] = static_cast<double>(counters.rhs_evals);
   state.counters["steps"] = static_cast<double>(counters.steps);
 }
-BENCHMARK(BM_WltcPidCascade)->Unit(benchmark::kMillisecond);
+// /0: no brake (the figure of docs/cycles.md); /1: the friction brake and standstill hold
+// that `hevctl simulate` runs on a drive cycle by default (BrakeOptions).
+BENCHMARK(BM_WltcPidCascade)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

@@ -152,6 +152,9 @@ class ThrottleModel {
   double airflow_torque_slope(double theta) const;
   /// T_stop(θ, ω), N m: zero inside [0, π/2] (see ThrottleOptions).
   double stop_torque(double theta, double omega) const;
+  /// di_a/dt of eq (5) at the state x (kStateSize entries) under e_a, A/s: the one entry of
+  /// derivatives() that e_a enters, computed as derivatives() computes it.
+  double current_rate(const double* x, double e_a) const;
   /// The contact state at (θ, ω); a point on the boundary (p = 0 or k p + c dp/dt = 0) is
   /// out of contact, as stop_torque() is zero there.
   StopContact stop_contact(double theta, double omega) const;
@@ -214,13 +217,17 @@ inline double ThrottleModel::stop_torque(double theta, double omega) const {
   return 0.0;
 }
 
+inline double ThrottleModel::current_rate(const double* x, double e_a) const {
+  return (-p_.R_a * x[kCurrent] - p_.K_b * p_.N * x[kRate] + e_a) * inv_l_a_;
+}
+
 inline void ThrottleModel::derivatives_with_stop(const double* x, double e_a, double stop,
                                                  double* dxdt) const {
   const double i_a = x[kCurrent];
   const double theta = x[kAngle];
   const double omega = x[kRate];
   const double n = p_.N;
-  dxdt[kCurrent] = (-p_.R_a * i_a - p_.K_b * n * omega + e_a) * inv_l_a_;
+  dxdt[kCurrent] = current_rate(x, e_a);
   dxdt[kAngle] = omega;
   const double torque =
       -b_ * omega + n * p_.K_t * i_a - spring_torque(theta) - airflow_torque(theta) + stop;

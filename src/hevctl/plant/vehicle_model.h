@@ -193,7 +193,11 @@ class VehicleModel {
 // The right-hand side, inline: a simulator evaluates it millions of times.
 
 inline double VehicleModel::fade(double v) const {
-  const double t = std::tanh(v / options_.v_eps);
+  // tanh(u) is ±1 exactly for |u| >= 22 (1 − tanh 22 ≈ 1.6e-19 is below half an ulp of 1,
+  // and glibc returns ±1 there without computing): most of a drive cycle pays no tanh.
+  const double u = v / options_.v_eps;
+  if (std::abs(u) >= 22.0) return u > 0.0 ? 1.0 : -1.0;
+  const double t = std::tanh(u);
   return t * t * t;
 }
 

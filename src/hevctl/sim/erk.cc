@@ -10,14 +10,11 @@
 #include <string>
 #include <utility>
 
-#include <boost/array.hpp>
-#include <boost/fusion/include/make_vector.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <boost/numeric/odeint/algebra/array_algebra.hpp>
 #include <boost/numeric/odeint/algebra/default_operations.hpp>
 #include <boost/numeric/odeint/algebra/range_algebra.hpp>
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
-#include <boost/numeric/odeint/stepper/explicit_error_generic_rk.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
 #include <boost/numeric/odeint/util/resize.hpp>
 #include <boost/numeric/odeint/util/same_size.hpp>
@@ -134,40 +131,40 @@ template <class State>
 using Dopri5Stepper =
     odeint::runge_kutta_dopri5<State, double, State, double, typename AlgebraOf<State>::type,
                                odeint::default_operations, odeint::initially_resizer>;
-// Bogacki–Shampine 3(2): 4 stages, order 3, error estimate of order 2.
-template <class State>
-using Bs32Base =
-    odeint::explicit_error_generic_rk<4, 3, 3, 2, State, double, State, double,
-                                      typename AlgebraOf<State>::type, odeint::default_operations,
-                                      odeint::initially_resizer>;
-template <class State>
-class Bs32Stepper : public Bs32Base<State> {
-  using Base = Bs32Base<State>;
-
- public:
-  Bs32Stepper() : Base(coefficients_a(), coefficients_b(), coefficients_db(), nodes()) {}
-
- private:
-  // The tableau of Bogacki & Shampine (1989): c = (0, 1/2, 3/4, 1); the fourth stage is at
-  // the third-order solution (a_4j = b_j), so it is f at the step's end.
-  static typename Base::coef_a_type coefficients_a() {
-    const boost::array<double, 1> a1 = {{1.0 / 2.0}};
-    const boost::array<double, 2> a2 = {{0.0, 3.0 / 4.0}};
-    const boost::array<double, 3> a3 = {{2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0}};
-    return boost::fusion::make_vector(a1, a2, a3);
-  }
-  static typename Base::coef_b_type coefficients_b() {
-    return {{2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0, 0.0}};
-  }
-  // b − b̂ with the second-order weights b̂ = (7/24, 1/4, 1/3, 1/8): the error estimate.
-  static typename Base::coef_b_type coefficients_db() {
-    return {{2.0 / 9.0 - 7.0 / 24.0, 1.0 / 3.0 - 1.0 / 4.0, 4.0 / 9.0 - 1.0 / 3.0, -1.0 / 8.0}};
-  }
-  static typename Base::coef_c_type nodes() { return {{0.0, 1.0 / 2.0, 3.0 / 4.0, 1.0}}; }
-};
 template <class State>
 using ErrorChecker = odeint::default_error_checker<double, typename AlgebraOf<State>::type,
                                                    odeint::default_operations>;
+
+// The number of entries the loops of a state run over: the compile-time capacity of a
+// FixedState (a trip count the compiler knows: the stage loops of bs32_step vectorize; the
+// padding stays 0), the run-time size of a SmallState.
+template <class State>
+int loop_size(const State& x) {
+  return x.n;
+}
+template <typename T, std::size_t N>
+constexpr int loop_size(const FixedState<T, N>& /*x*/) {
+  return static_cast<int>(N);
+}
+
+// The loops of a Bogacki–Shampine step on distinct buffers (the restrict parameters let them
+// vectorize without run-time alias checks): out = x0 + a k.
+inline void stage_state(int n, const double* __restrict x0, double a, const double* __restrict k,
+                        double* __restrict out) {
+  for (int i = 0; i < n; ++i) out[i] = x0[i] + a * k[i];
+}
+// out = x0 + b1 k1 + b2 k2 + b3 k3, summed from the left.
+inline void solution_state(int n, const double* __restrict x0, double b1,
+                           const double* __restrict k1, double b2, const double* __restrict k2,
+                           double b3, const double* __restrict k3, double* __restrict out) {
+  for (int i = 0; i < n; ++i) out[i] = x0[i] + b1 * k1[i] + b2 * k2[i] + b3 * k3[i];
+}
+// out = e1 k1 + e2 k2 + e3 k3 + e4 k4, summed from the left.
+inline void error_estimate(int n, double e1, const double* __restrict k1, double e2,
+                           const double* __restrict k2, double e3, const double* __restrict k3,
+                           double e4, const double* __restrict k4, double* __restrict out) {
+  for (int i = 0; i < n; ++i) out[i] = e1 * k1[i] + e2 * k2[i] + e3 * k3[i] + e4 * k4[i];
+}
 
 template <class State>
 bool all_finite(const State& x) {
@@ -206,7 +203,6 @@ template <class State>
 struct Core final : detail::ErkCore {
   ErkOptions options;
   Dopri5Stepper<State> dopri5;
-  Bs32Stepper<State> bs32;
   bool is_bs32 = false;
   ErrorChecker<State> checker;
 
@@ -222,7 +218,8 @@ struct Core final : detail::ErkCore {
   State* x_begin = &buffers[4];
   State* dxdt_begin = &buffers[5];
   State x_err, scratch;
-  mutable State dense_out;  // dense()'s interpolant, written by a const member
+  std::array<State, 2> bs32_stage{};  // k2, k3 of a Bogacki–Shampine step
+  mutable State dense_out;            // dense()'s interpolant, written by a const member
   double t = 0.0;
   // The last accepted step [t_begin, t_end] and how far the dense output is valid in it
   // (t_end, or a root inside the step).
@@ -251,12 +248,12 @@ struct Core final : detail::ErkCore {
     t = t_begin = t_end = dense_end = t0;
     for (State& b : buffers) b.n = n;
     x_err.n = scratch.n = dense_out.n = n;
+    for (State& k : bs32_stage) k.n = n;
     std::copy(x0.begin(), x0.end(), x->v.begin());
     dt = o.initial_step;
     if (o.max_step > 0.0 && dt > o.max_step) dt = o.max_step;
     // Odeint's steppers size their stage vectors on the first step: do it now, not in the loop.
     dopri5.adjust_size(*x);
-    bs32.adjust_size(*x);
   }
 
   OdeResult advance(RhsFunction rhs, RootFunction roots, double t_out,
@@ -295,6 +292,39 @@ struct Core final : detail::ErkCore {
         kSafety * (is_bs32 ? 1.0 / std::cbrt(err)
                            : static_cast<double>(std::pow(static_cast<float>(err), -0.2F)));
     return std::clamp(f, kMaxShrink, kMaxGrowth);
+  }
+  // One Bogacki–Shampine step of size h from (t, x, k1 = dxdt): x_new, the error estimate
+  // x_err and the last stage k4 = f(t + h, x_new) into dxdt_new; returns the error norm
+  // max |x_err_i| / (atol + rtol |x_i|) (Odeint's default_error_checker).
+  // The tableau of Bogacki & Shampine (1989): c = (0, 1/2, 3/4, 1), a_21 = 1/2, a_32 = 3/4,
+  // the third-order weights b = (2/9, 1/3, 4/9) (a_4j = b_j: the fourth stage is f at the
+  // solution), and the error estimate from b − b̂ with the second-order b̂ = (7/24, 1/4, 1/3,
+  // 1/8). The arithmetic is that of Odeint's explicit_error_generic_rk with this tableau,
+  // operation for operation (coefficients a_ij h, sums from the left; its zero terms, exact for
+  // finite stages, left out), so the results are the same to the bit; what Odeint keeps to
+  // itself is k4, f at the step's end, which here becomes the next step's first stage.
+  double bs32_step(RhsFunction rhs, double h) {
+    const int n = loop_size(*x);
+    const double* x0 = x->data();
+    const double* k1 = dxdt->data();
+    double* k2 = bs32_stage[0].data();
+    double* k3 = bs32_stage[1].data();
+    double* k4 = dxdt_new->data();
+    double* xs = x_new->data();  // the stage states, then the solution
+    stage_state(n, x0, (1.0 / 2.0) * h, k1, xs);
+    rhs(t + (1.0 / 2.0) * h, xs, k2);
+    stage_state(n, x0, (3.0 / 4.0) * h, k2, xs);
+    rhs(t + (3.0 / 4.0) * h, xs, k3);
+    solution_state(n, x0, (2.0 / 9.0) * h, k1, (1.0 / 3.0) * h, k2, (4.0 / 9.0) * h, k3, xs);
+    rhs(t + 1.0 * h, xs, k4);
+    double* xe = x_err.data();
+    error_estimate(n, (2.0 / 9.0 - 7.0 / 24.0) * h, k1, (1.0 / 3.0 - 1.0 / 4.0) * h, k2,
+                   (4.0 / 9.0 - 1.0 / 3.0) * h, k3, (-1.0 / 8.0) * h, k4, xe);
+    double err = 0.0;
+    for (int i = 0; i < n; ++i) {
+      err = std::max(err, std::abs(xe[i]) / (options.atol + options.rtol * std::abs(x0[i])));
+    }
+    return err;
   }
   double capped(double h) const {
     return options.max_step > 0.0 ? std::min(h, options.max_step) : h;
@@ -485,17 +515,18 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
     const bool last = m.dt * 1.01 >= remaining;
     const double h = last ? remaining : m.dt;
     const double t_next = last ? t_out : m.t + h;
+    double err = 0.0;
     if (m.is_bs32) {
-      m.bs32.do_step(system, *m.x, *m.dxdt, m.t, *m.x_new, h, m.x_err);
+      err = m.bs32_step(rhs, h);
       m.work.rhs_evals += 3;
     } else {
       m.dopri5.do_step(system, *m.x, *m.dxdt, m.t, *m.x_new, *m.dxdt_new, h, m.x_err);
       m.work.rhs_evals += 6;
+      err = m.checker.error(m.dopri5.algebra(), *m.x, *m.dxdt, m.x_err, h);
     }
     // A non-finite stage makes the error estimate NaN or infinite: rejected like a large one.
     // (Odeint's maximum norm drops a NaN — max(0, NaN) is 0 — so the estimate itself, which
     // every stage enters for both pairs, is checked.)
-    double err = m.checker.error(m.dopri5.algebra(), *m.x, *m.dxdt, m.x_err, h);
     if (!all_finite(m.x_err)) err = std::numeric_limits<double>::infinity();
     if (!(err <= 1.0)) {
       ++m.work.error_test_failures;
@@ -551,8 +582,9 @@ OdeResult Core<State>::advance(RhsFunction rhs, RootFunction roots, double t_out
     m.dense_end = t_next;
     m.t = t_next;
     m.have_step = true;
-    if (m.is_bs32) {
-      // Odeint's generic stepper keeps its last stage (f at the end) to itself: evaluate it
+    if (m.is_bs32 && m.t_begin + h != t_next) {
+      // The last stage k4 = f(t + h, x_new) is f at the step's end unless t + h rounds
+      // differently from t_out (a step stretched to land on it): then evaluate f at t_out
       // when a next step, the observer, the event functions or the dense output need it.
       if (m.t < t_out || observer || nr > 0) {
         rhs(m.t, m.x->data(), m.dxdt->data());

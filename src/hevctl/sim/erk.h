@@ -9,9 +9,10 @@
 //   6(1), 1980), with its fourth-order continuous extension (Hairer, Nørsett, Wanner, "Solving
 //   Ordinary Differential Equations I", 2nd ed., Section II.6).
 // - Bogacki–Shampine 3(2), 4 stages, first same as last ("A 3(2) pair of Runge–Kutta
-//   formulas", Appl. Math. Lett. 2(4), 1989; MATLAB's ode23): Odeint's
-//   `explicit_error_generic_rk` with the pair's tableau, and the cubic Hermite interpolant of
-//   the step's end points and derivatives as its third-order dense output (HNW I, II.6). Four
+//   formulas", Appl. Math. Lett. 2(4), 1989; MATLAB's ode23): hevctl's loops, the arithmetic of
+//   Odeint's `explicit_error_generic_rk` with the pair's tableau to the bit, keeping the last
+//   stage (f at the step's end) that Odeint discards; the cubic Hermite interpolant of the
+//   step's end points and derivatives as its third-order dense output (HNW I, II.6). Four
 //   evaluations a step against seven: the cheaper pair where the step is bounded by something
 //   else than accuracy — a sampled-data loop's sample period.
 // The error norm and the step-size adjustment are Odeint's `default_error_checker` and
@@ -62,8 +63,7 @@ struct ErkOptions {
 /// An embedded explicit Runge–Kutta pair with error control. Each advance_to() call evaluates
 /// f at its start (the caller may pass a different right-hand side on every call: a new held
 /// input) and reuses f at a step's end as the next step's first stage within the call (first
-/// same as last; Bogacki–Shampine evaluates it only when a next step, an observer, an event
-/// function or dense() needs it). The step size carries over between calls and across
+/// same as last). The step size carries over between calls and across
 /// restart(). Nothing allocates after construction on the success path
 /// (test/ode_alloc_test.cc). Movable, not copyable.
 /// Throws std::invalid_argument for n outside 1..kMaxSize, x0 of the wrong size or not finite,

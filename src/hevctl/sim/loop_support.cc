@@ -104,9 +104,11 @@ void infeasible_law_start(const std::exception& why, ClosedLoopResult& result) {
 }
 
 bool diverged(std::span<const double> x, double t, double speed_limit, ClosedLoopResult& result) {
-  bool finite = true;
-  for (const double value : x) finite &= std::isfinite(value);  // no branch per entry
-  if (finite && std::abs(x[HevModel::kSpeed]) <= speed_limit) return false;
+  // v − v is 0 for a finite v and NaN otherwise: one test for the whole state, no branch per
+  // entry.
+  double zero = 0.0;
+  for (const double value : x) zero += value - value;
+  if (zero == 0.0 && std::abs(x[HevModel::kSpeed]) <= speed_limit) return false;
   result.status = RunStatus::kDiverged;
   std::ostringstream msg;
   msg << "the state diverged at t = " << t << " s: " << state_text(x);

@@ -43,17 +43,6 @@ double weighted_abs(double a, double b, double p, double q, double t0) {
 
 }  // namespace
 
-void MetricQuadrature::derivatives(double t_since_start, double speed_error, double e_a,
-                                   double theta_rate, double* dq) noexcept {
-  const double abs_e = std::abs(speed_error);
-  dq[kIae] = abs_e;
-  dq[kIse] = speed_error * speed_error;
-  dq[kItae] = t_since_start * abs_e;
-  dq[kEffortAbs] = std::abs(e_a);
-  dq[kEffortSq] = e_a * e_a;
-  dq[kThrottleTravel] = std::abs(theta_rate);
-}
-
 IntegralMetrics MetricQuadrature::metrics(const double* q) noexcept {
   return {q[kIae], q[kIse], q[kItae], q[kEffortAbs], q[kEffortSq], q[kThrottleTravel]};
 }

@@ -6,6 +6,7 @@
 // characteristics of Table 5 (overshoot OS, rise time RT, settling time ST) plus the
 // steady-state error E_ss, for the speed error e = v_ref − v.
 
+#include <cmath>
 #include <limits>
 #include <span>
 #include <string>
@@ -43,7 +44,15 @@ struct MetricQuadrature {
   /// dq/dt into dq[0..kSize): t_since_start = t − t0 (s), speed_error e = v_ref − v (m/s),
   /// armature voltage e_a (V), throttle rate dθ/dt (rad/s). Allocates nothing.
   static void derivatives(double t_since_start, double speed_error, double e_a, double theta_rate,
-                          double* dq) noexcept;
+                          double* dq) noexcept {
+    const double abs_e = std::abs(speed_error);
+    dq[kIae] = abs_e;
+    dq[kIse] = speed_error * speed_error;
+    dq[kItae] = t_since_start * abs_e;
+    dq[kEffortAbs] = std::abs(e_a);
+    dq[kEffortSq] = e_a * e_a;
+    dq[kThrottleTravel] = std::abs(theta_rate);
+  }
   /// The integrals from the quadrature states q[0..kSize).
   static IntegralMetrics metrics(const double* q) noexcept;
 };

@@ -221,8 +221,7 @@ PiecewiseLinear::PiecewiseLinear(std::vector<double> x, std::vector<double> y)
 
 double PiecewiseLinear::derivative(double x) const {
   if (x_.size() == 1 || x < x_.front() || x >= x_.back()) return 0.0;
-  const std::size_t i = segment(x);
-  return (y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]);
+  return slope(segment(x));
 }
 
 std::vector<double> PiecewiseLinear::kinks() const {

@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -46,6 +48,12 @@ class PiecewiseLinear {
   double operator()(double x) const;
   /// The slope of the segment containing x (the right derivative at a knot); 0 outside.
   double derivative(double x) const;
+  /// The same two with a search hint, for arguments that mostly increase (a simulation's
+  /// sample instants): `hint` is the segment the previous call found (start with 0) and is
+  /// updated; O(1) when x lies in that segment or the next, a search otherwise. The values are
+  /// those of the calls without a hint, to the bit.
+  double operator()(double x, std::size_t& hint) const;
+  double derivative(double x, std::size_t& hint) const;
   const std::vector<double>& x() const { return x_; }
   const std::vector<double>& y() const { return y_; }
   /// The knots where the function is not smooth: where the slope changes (the two end
@@ -54,6 +62,9 @@ class PiecewiseLinear {
 
  private:
   std::size_t segment(double x) const;  // i with x_i <= x < x_{i+1}, clamped to [0, n-2]
+  std::size_t segment(double x, std::size_t& hint) const;  // the same, trying hint first
+  double interpolate(double x, std::size_t i) const;       // on segment i
+  double slope(std::size_t i) const;
   std::vector<double> x_;
   std::vector<double> y_;
 };
@@ -76,6 +87,12 @@ class ReferenceProfile {
   double value(double t) const;
   /// dr/dt (the right derivative at a breakpoint).
   double derivative(double t) const;
+  /// value(), derivative() and next_breakpoint() with a search hint for times that mostly
+  /// increase (PiecewiseLinear's hinted calls; one hint per sequence of times, start with 0):
+  /// the same values to the bit, O(1) from one sample instant to the next.
+  double value(double t, std::size_t& hint) const;
+  double derivative(double t, std::size_t& hint) const;
+  double next_breakpoint(double t, std::size_t& hint) const;
   /// Whether r is piecewise linear (linear between breakpoints()); false for the sine.
   bool piecewise_linear() const { return std::holds_alternative<PiecewiseLinear>(shape_); }
   /// Sorted times where value() is not smooth (jumps of dr/dt); empty for the sine.
@@ -243,12 +260,43 @@ inline std::size_t PiecewiseLinear::segment(double x) const {
   return std::min(i, x_.size() - 2);
 }
 
+inline std::size_t PiecewiseLinear::segment(double x, std::size_t& hint) const {
+  // Segment i holds x when (i = 0 or x_i <= x) and (i = n − 2 or x < x_{i+1}): the clamped
+  // answer of segment(x).
+  const std::size_t last = x_.size() - 2;
+  const auto holds = [&](std::size_t i) {
+    return (i == 0 || x_[i] <= x) && (i == last || x < x_[i + 1]);
+  };
+  if (hint <= last && holds(hint)) return hint;
+  if (hint < last && holds(hint + 1)) return ++hint;
+  hint = segment(x);
+  return hint;
+}
+
+inline double PiecewiseLinear::interpolate(double x, std::size_t i) const {
+  const double w = (x - x_[i]) / (x_[i + 1] - x_[i]);
+  return y_[i] + w * (y_[i + 1] - y_[i]);
+}
+
+inline double PiecewiseLinear::slope(std::size_t i) const {
+  return (y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]);
+}
+
 inline double PiecewiseLinear::operator()(double x) const {
   if (x_.size() == 1 || x <= x_.front()) return y_.front();
   if (x >= x_.back()) return y_.back();
-  const std::size_t i = segment(x);
-  const double w = (x - x_[i]) / (x_[i + 1] - x_[i]);
-  return y_[i] + w * (y_[i + 1] - y_[i]);
+  return interpolate(x, segment(x));
+}
+
+inline double PiecewiseLinear::operator()(double x, std::size_t& hint) const {
+  if (x_.size() == 1 || x <= x_.front()) return y_.front();
+  if (x >= x_.back()) return y_.back();
+  return interpolate(x, segment(x, hint));
+}
+
+inline double PiecewiseLinear::derivative(double x, std::size_t& hint) const {
+  if (x_.size() == 1 || x < x_.front() || x >= x_.back()) return 0.0;
+  return slope(segment(x, hint));
 }
 
 inline double ReferenceProfile::value(double t) const {
@@ -256,6 +304,33 @@ inline double ReferenceProfile::value(double t) const {
   const auto& s = std::get<SineReference>(shape_);
   return s.offset +
          s.amplitude * std::sin(2.0 * std::numbers::pi * s.frequency_hz * t + s.phase_rad);
+}
+
+inline double ReferenceProfile::value(double t, std::size_t& hint) const {
+  if (const auto* p = std::get_if<PiecewiseLinear>(&shape_)) return (*p)(t, hint);
+  return value(t);
+}
+
+inline double ReferenceProfile::derivative(double t, std::size_t& hint) const {
+  if (const auto* p = std::get_if<PiecewiseLinear>(&shape_)) return p->derivative(t, hint);
+  return derivative(t);
+}
+
+inline double ReferenceProfile::next_breakpoint(double t, std::size_t& hint) const {
+  // hint: the index of the first breakpoint > t (breakpoints_.size() when there is none).
+  const std::size_t n = breakpoints_.size();
+  const auto holds = [&](std::size_t j) {
+    return j <= n && (j == 0 || breakpoints_[j - 1] <= t) && (j == n || t < breakpoints_[j]);
+  };
+  if (!holds(hint)) {
+    if (holds(hint + 1)) {
+      ++hint;
+    } else {
+      hint = static_cast<std::size_t>(
+          std::upper_bound(breakpoints_.begin(), breakpoints_.end(), t) - breakpoints_.begin());
+    }
+  }
+  return hint == n ? std::numeric_limits<double>::infinity() : breakpoints_[hint];
 }
 
 inline double GradeProfile::beta(double t, double x) const {

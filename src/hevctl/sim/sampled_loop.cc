@@ -4,6 +4,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -85,14 +87,40 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
   double slope_k = 0.0;
   double t_k = 0.0;
   bool linear_k = false;
+  // Search hints of the reference's segment and next breakpoint (the sample instants increase):
+  // the sample loop's lookups, the right-hand side's, and the breakpoint half a sample back.
+  std::size_t sample_hint = 0;
+  std::size_t rhs_hint = 0;
+  std::size_t breakpoint_hint = 0;
+  std::size_t breakpoint_hint_back = 0;
+  // The plant's derivative at the last state the right-hand side saw, and under which e_a and
+  // grade. A sample's first evaluation is at the state of the previous step's last stage,
+  // under a new held e_a: the terms e_a does not enter are taken from there (copied to the
+  // bit) and di_a/dt is recomputed.
+  std::array<double, HevModel::kStateSize> memo_x{};
+  std::array<double, HevModel::kStateSize> memo_dx{};
+  double memo_e_a = 0.0;
+  double memo_beta = std::numeric_limits<double>::quiet_NaN();  // no evaluation yet
+  constexpr std::size_t kPlantBytes = sizeof(double) * HevModel::kStateSize;
   auto rhs = [&](double t, const double* x, double* dx) {
     if (!constant_grade) trig.set(grade.beta(t, x[kPosition]));
-    model.derivatives(x, held_voltage, trig, dx);
+    if (trig.beta() == memo_beta && std::memcmp(x, memo_x.data(), kPlantBytes) == 0) {
+      std::memcpy(dx, memo_dx.data(), kPlantBytes);
+      if (held_voltage != memo_e_a) {
+        dx[HevModel::kCurrent] = model.throttle().current_rate(x, held_voltage);
+      }
+    } else {
+      model.derivatives(x, held_voltage, trig, dx);
+      std::memcpy(memo_x.data(), x, kPlantBytes);
+      std::memcpy(memo_dx.data(), dx, kPlantBytes);
+      memo_e_a = held_voltage;
+      memo_beta = trig.beta();
+    }
     if (held_brake > 0.0) {
       dx[HevModel::kSpeed] -= brake_deceleration(dx[HevModel::kSpeed], x[HevModel::kSpeed],
                                                  held_brake, brake.stiction_time);
     }
-    const double r = linear_k ? r_k + slope_k * (t - t_k) : reference.value(t);
+    const double r = linear_k ? r_k + slope_k * (t - t_k) : reference.value(t, rhs_hint);
     const double e = r - x[output_index];
     MetricQuadrature::derivatives(t, e, held_voltage, x[HevModel::kRate], dx + kQuadrature);
     dx[kPosition] = x[HevModel::kSpeed];
@@ -104,7 +132,7 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
     const std::span<const double> x = integrator.state();
     const double v = x[HevModel::kSpeed];
     const double theta = x[HevModel::kAngle];
-    const double r = reference.value(tk);
+    const double r = reference.value(tk, sample_hint);
     double theta_ref = std::numeric_limits<double>::quiet_NaN();
     double e_a = 0.0;
     double brake_use = 0.0;  // u_b
@@ -121,7 +149,7 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
           theta_ref = -brake.demand_span;
           e_a = laws.throttle->update({tk, 0.0, theta});
         } else {
-          theta_ref = laws.speed->update({tk, r, v, reference.derivative(tk)});
+          theta_ref = laws.speed->update({tk, r, v, reference.derivative(tk, sample_hint)});
           e_a = laws.throttle->update(
               {tk, brake_model ? std::max(theta_ref, 0.0) : theta_ref, theta});
         }
@@ -131,7 +159,7 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
         if (holding) {
           brake_use = 1.0;  // e_a = 0: the return spring holds the throttle on its closed stop
         } else {
-          e_a = laws.speed->update({tk, r, v, reference.derivative(tk)});
+          e_a = laws.speed->update({tk, r, v, reference.derivative(tk, sample_hint)});
         }
         break;
       case LoopTopology::kThrottleOnly:
@@ -153,14 +181,16 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
     const bool changed = hold.update(held);
     held_voltage = e_a;
     const double t_next = static_cast<double>(k + 1) * h;
-    linear_k = reference.piecewise_linear() && reference.next_breakpoint(tk) >= t_next;
+    linear_k =
+        reference.piecewise_linear() && reference.next_breakpoint(tk, breakpoint_hint) >= t_next;
     if (linear_k) {
       t_k = tk;
       r_k = r;
-      slope_k = reference.derivative(tk);
+      slope_k = reference.derivative(tk, sample_hint);
     }
     // A kink of the reference at t_k (within half a sample): restart so no step spans it.
-    const bool at_breakpoint = reference.next_breakpoint(tk - 0.5 * h) <= tk + 0.5 * h;
+    const bool at_breakpoint =
+        reference.next_breakpoint(tk - 0.5 * h, breakpoint_hint_back) <= tk + 0.5 * h;
     if (k > 0 && (InputHold::needs_restart(options.restart, changed) || at_breakpoint)) {
       integrator.restart();
     }

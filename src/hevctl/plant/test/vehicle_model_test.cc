@@ -80,6 +80,14 @@ TEST(VehicleModel, LowSpeedFade) {
   EXPECT_EQ(model.fade(20.0), 1.0);
   EXPECT_EQ(model.fade(-0.3), -model.fade(0.3));
   EXPECT_GT(model.fade(2.3), 1.0 - 1e-7);
+  // Beyond |V/v_eps| = 22 fade() returns ±1 without tanh: the value tanh gives there.
+  const double v_eps = VehicleOptions{}.v_eps;
+  for (const double u : {19.0, 21.999999, 22.0, 22.000001, 30.0, 1e6}) {
+    for (const double sign : {1.0, -1.0}) {
+      const double t = std::tanh(sign * u);
+      EXPECT_EQ(model.fade(sign * u * v_eps), t * t * t) << "u = " << sign * u;
+    }
+  }
   // Slope against central differences (h = 1e-6: truncation ~ h² s''' ~ 1e-11).
   for (double v : {0.05, 0.25, 0.6}) {
     const double h = 1e-6;

@@ -12,6 +12,9 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <boost/array.hpp>
+#include <boost/fusion/include/make_vector.hpp>
+#include <boost/numeric/odeint/stepper/explicit_error_generic_rk.hpp>
 #include <gtest/gtest.h>
 
 #include "hevctl/lti/state_space.h"
@@ -150,6 +153,41 @@ TEST(Erk, SampledDataLoopMatchesTheExactZeroOrderHold) {
         EXPECT_LE(c.rhs_evals, 4 * c.steps + c.error_test_failures * 3 + 1);
       }
     }
+  }
+}
+
+TEST(Erk, Bs32StepIsOdeintsGenericStepperToTheBit) {
+  // One Bogacki–Shampine step of ErkIntegrator (the initial and maximum step h and a tolerance
+  // that accepts it: one step to h) against Odeint's explicit_error_generic_rk with the pair's
+  // tableau (Bogacki & Shampine 1989) from the same state: the same arithmetic, so the same
+  // doubles.
+  using State = std::array<double, 5>;
+  using Generic = boost::numeric::odeint::explicit_error_generic_rk<4, 3, 3, 2, State>;
+  const boost::array<double, 1> a1 = {{1.0 / 2.0}};
+  const boost::array<double, 2> a2 = {{0.0, 3.0 / 4.0}};
+  const boost::array<double, 3> a3 = {{2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0}};
+  const Generic::coef_b_type b = {{2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0, 0.0}};
+  const Generic::coef_b_type db = {
+      {2.0 / 9.0 - 7.0 / 24.0, 1.0 / 3.0 - 1.0 / 4.0, 4.0 / 9.0 - 1.0 / 3.0, -1.0 / 8.0}};
+  const Generic::coef_c_type c = {{0.0, 1.0 / 2.0, 3.0 / 4.0, 1.0}};
+  Generic generic(boost::fusion::make_vector(a1, a2, a3), b, db, c);
+  const testing::StiffTestSystem sys;
+  const double u = 3.0;
+  const auto f = [&](double, const double* x, double* dx) { sys.rhs(u, x, dx); };
+  const State x0 = {0.3, -1.2, 0.05, 2.0, -0.7};
+  for (const double h : {1e-4, 1e-3, 2.5e-3}) {
+    ErkIntegrator erk(
+        5, 0.0, x0,
+        {.pair = ErkPair::kBs32, .rtol = 1.0, .atol = 1e3, .max_step = h, .initial_step = h});
+    ASSERT_TRUE(erk.advance_to(f, h).ok());
+    ASSERT_EQ(erk.counters().steps, 1) << "h = " << h;
+    State dxdt{};
+    sys.rhs(u, x0.data(), dxdt.data());
+    State out{};
+    State err{};
+    generic.do_step([&](const State& x, State& dx, double) { sys.rhs(u, x.data(), dx.data()); }, x0,
+                    dxdt, 0.0, out, h, err);
+    for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(erk.state()[i], out[i]) << "h = " << h;
   }
 }
 

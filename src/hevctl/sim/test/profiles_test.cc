@@ -64,6 +64,39 @@ TEST(PiecewiseLinear, KinksIncludeEndsOnlyWhenTheAdjacentSegmentMoves) {
   EXPECT_THROW(PiecewiseLinear({}, {}), std::invalid_argument);
 }
 
+TEST(PiecewiseLinear, HintedLookupsEqualTheSearchBitForBit) {
+  // A long table (searched by upper_bound) and a short one (scanned), walked forward in
+  // sample-sized steps, across knots, beyond both ends and backwards: the hinted value,
+  // slope and next breakpoint must be those of the calls without a hint, to the bit.
+  std::vector<double> xs;
+  std::vector<double> ys;
+  for (int i = 0; i < 40; ++i) {
+    xs.push_back(0.5 * i + (i % 3 == 0 ? 0.0 : 0.1));
+    ys.push_back(std::sin(0.7 * i) * 10.0);
+  }
+  const ReferenceProfile longer(PiecewiseLinear(xs, ys), "long");
+  const ReferenceProfile shorter(PiecewiseLinear({0.0, 1.0, 2.5, 3.0}, {0.0, 2.0, 2.0, 1.0}),
+                                 "short");
+  std::vector<double> ts;
+  for (double t = -1.0; t < 22.0; t += 0.0137) ts.push_back(t);
+  for (const double t : xs) ts.push_back(t);  // exactly at knots, after the walk
+  ts.push_back(3.0);
+  ts.push_back(-5.0);
+  ts.push_back(1e9);
+  for (const ReferenceProfile* r : {&longer, &shorter}) {
+    std::size_t value_hint = 0;
+    std::size_t breakpoint_hint = 0;
+    for (const double t : ts) {
+      const double v = r->value(t, value_hint);
+      const double d = r->derivative(t, value_hint);
+      const double b = r->next_breakpoint(t, breakpoint_hint);
+      EXPECT_EQ(v, r->value(t)) << r->name() << " t = " << t;
+      EXPECT_EQ(d, r->derivative(t)) << r->name() << " t = " << t;
+      EXPECT_EQ(b, r->next_breakpoint(t)) << r->name() << " t = " << t;
+    }
+  }
+}
+
 // ---- Throttle sine (Fig. 7) --------------------------------------------------------------
 
 TEST(ThrottleSine, DefaultsStayInsideTheValveTravelAndStartNearClosed) {
