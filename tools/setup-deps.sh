@@ -14,7 +14,7 @@ packages=(
   libeigen3-dev
   libslicot-dev liblapack-dev libblas-dev
   libsundials-dev
-  libboost-dev libboost-math-dev
+  libboost-dev libboost-math-dev librandom123-dev
   libfuzzylite-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev

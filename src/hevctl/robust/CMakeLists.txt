@@ -9,6 +9,10 @@ add_library(hevctl::robust ALIAS hevctl_robust)
 target_include_directories(hevctl_robust PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
 find_package(Threads REQUIRED)
+# Random123 (Debian librandom123-dev), header-only: Philox4x64-10 for the Monte Carlo samples
+# (sampling.cc; no public header includes it).
+find_path(HEVCTL_RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+target_include_directories(hevctl_robust SYSTEM PRIVATE ${HEVCTL_RANDOM123_INCLUDE_DIR})
 target_link_libraries(hevctl_robust PUBLIC hevctl::lti Threads::Threads
                       PRIVATE ${HEVCTL_SLICOT_LIBRARY} hevctl_warnings)
 

@@ -6,27 +6,66 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+
+#include <Random123/philox.h>
 
 namespace hevctl::robust {
 
-std::uint64_t mix64(std::uint64_t x) {
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
+std::array<std::uint64_t, 4> philox_block(const std::array<std::uint64_t, 4>& counter,
+                                          const std::array<std::uint64_t, 2>& key) {
+  const r123::Philox4x64 philox;  // 10 rounds
+  const r123::Philox4x64::ctr_type c = {{counter[0], counter[1], counter[2], counter[3]}};
+  const r123::Philox4x64::key_type k = {{key[0], key[1]}};
+  const r123::Philox4x64::ctr_type out = philox(c, k);
+  return {out[0], out[1], out[2], out[3]};
 }
 
-std::uint64_t SplitMix64::next() {
-  state_ += 0x9e3779b97f4a7c15ULL;
-  return mix64(state_);
+SampleStream::SampleStream(std::uint64_t seed, std::uint64_t index, std::uint64_t stream)
+    : key_{seed, stream}, index_(index) {}
+
+std::uint64_t SampleStream::next() {
+  if (used_ == 4) {
+    words_ = philox_block({index_, block_++, 0, 0}, key_);
+    used_ = 0;
+  }
+  return words_[static_cast<std::size_t>(used_++)];
 }
 
-double SplitMix64::uniform() {
+double SampleStream::uniform() {
   const std::uint64_t bits = next() >> 11;  // top 53 bits
   return (static_cast<double>(bits) + 0.5) / 9007199254740992.0;
 }
 
-SplitMix64 sample_generator(std::uint64_t seed, std::uint64_t index) {
-  return SplitMix64(mix64(mix64(seed) + index));
+SampleStream sample_generator(std::uint64_t seed, std::uint64_t index, std::uint64_t stream) {
+  return {seed, index, stream};
+}
+
+std::uint64_t keyed_permutation(std::uint64_t i, std::uint64_t n, std::uint64_t seed,
+                                std::uint64_t stream, std::uint64_t tag) {
+  if (i >= n) {
+    throw std::invalid_argument("keyed_permutation: index " + std::to_string(i) + " outside [0, " +
+                                std::to_string(n) + ")");
+  }
+  if (n == 1) return 0;
+  unsigned bits = 0;  // of n − 1
+  for (std::uint64_t m = n - 1; m != 0; m >>= 1) ++bits;
+  const unsigned half = (bits + 1) / 2;  // w: the domain is 2^(2w) >= n
+  const std::uint64_t mask = (std::uint64_t{1} << half) - 1;
+  const std::array<std::uint64_t, 2> key{seed, stream};
+  std::uint64_t x = i;
+  do {  // cycle walking: every x of [0, n) is reached again within the network's cycle
+    std::uint64_t left = x >> half;
+    std::uint64_t right = x & mask;
+    for (std::uint64_t round = 0; round < 6; ++round) {
+      const std::uint64_t f = philox_block({right, round, tag, 0}, key)[0] & mask;
+      const std::uint64_t next = left ^ f;
+      left = right;
+      right = next;
+    }
+    x = (left << half) | right;
+  } while (x >= n);
+  return x;
 }
 
 std::string_view to_string(SamplingScheme scheme) {
@@ -129,44 +168,43 @@ std::vector<double> sobol_point(std::size_t dimension, std::uint64_t index) {
   return x;
 }
 
-std::vector<std::vector<double>> sample_unit_cube(SamplingScheme scheme, std::size_t dimension,
-                                                  std::size_t n, std::uint64_t seed) {
+std::vector<double> sample_point(SamplingScheme scheme, std::size_t dimension, std::size_t n,
+                                 std::uint64_t seed, std::uint64_t index) {
   if (dimension == 0) throw std::invalid_argument("sample_unit_cube: dimension 0");
   if (n == 0) throw std::invalid_argument("sample_unit_cube: 0 samples requested");
-  std::vector<std::vector<double>> points(n, std::vector<double>(dimension));
+  if (index >= n) {
+    throw std::invalid_argument("sample_point: index " + std::to_string(index) + " of " +
+                                std::to_string(n) + " points");
+  }
+  std::vector<double> x(dimension);
   switch (scheme) {
-    case SamplingScheme::kUniform:
-      for (std::size_t i = 0; i < n; ++i) {
-        SplitMix64 g = sample_generator(seed, i);
-        for (double& u : points[i]) u = g.uniform();
-      }
+    case SamplingScheme::kUniform: {
+      SampleStream g = sample_generator(seed, index);
+      for (double& u : x) u = g.uniform();
       break;
+    }
     case SamplingScheme::kLatinHypercube: {
-      std::vector<std::size_t> perm(n);
-      for (std::size_t j = 0; j < dimension; ++j) {
-        for (std::size_t i = 0; i < n; ++i) perm[i] = i;
-        SplitMix64 g = sample_generator(seed ^ 0x4c4853ULL, j);
-        for (std::size_t i = n - 1; i > 0; --i) {  // Fisher–Yates, unbiased by rejection
-          const std::uint64_t range = static_cast<std::uint64_t>(i) + 1;
-          const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() -
-                                      std::numeric_limits<std::uint64_t>::max() % range;
-          std::uint64_t r = g.next();
-          while (r >= limit) r = g.next();
-          std::swap(perm[i], perm[static_cast<std::size_t>(r % range)]);
-        }
-        for (std::size_t i = 0; i < n; ++i) points[i][j] = static_cast<double>(perm[i]);
-      }
+      SampleStream g = sample_generator(seed, index);
       const double nn = static_cast<double>(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        SplitMix64 g = sample_generator(seed, i);
-        for (double& x : points[i]) x = (x + g.uniform()) / nn;
+      for (std::size_t j = 0; j < dimension; ++j) {
+        const std::uint64_t stratum = keyed_permutation(index, n, seed, kLatinHypercubeStream, j);
+        x[j] = (static_cast<double>(stratum) + g.uniform()) / nn;
       }
       break;
     }
     case SamplingScheme::kSobol:
-      for (std::size_t i = 0; i < n; ++i) points[i] = sobol_point(dimension, i);
+      x = sobol_point(dimension, index);
       break;
   }
+  return x;
+}
+
+std::vector<std::vector<double>> sample_unit_cube(SamplingScheme scheme, std::size_t dimension,
+                                                  std::size_t n, std::uint64_t seed) {
+  if (dimension == 0) throw std::invalid_argument("sample_unit_cube: dimension 0");
+  if (n == 0) throw std::invalid_argument("sample_unit_cube: 0 samples requested");
+  std::vector<std::vector<double>> points(n);
+  for (std::size_t i = 0; i < n; ++i) points[i] = sample_point(scheme, dimension, n, seed, i);
   return points;
 }
 

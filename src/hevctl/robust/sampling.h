@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -15,38 +16,61 @@
 
 namespace hevctl::robust {
 
-/// SplitMix64 (Steele, Lea & Flood, "Fast splittable pseudorandom number generators",
-/// OOPSLA 2014; the constants of Vigna's reference implementation, prng.di.unimi.it): a 64-bit
-/// generator whose whole state is one word, so a stream can be derived from (seed, index) and
-/// every sample of a Monte Carlo run draws from its own stream, independent of the thread that
-/// evaluates it.
-class SplitMix64 {
+/// One block of Random123's Philox4x64-10 (J. K. Salmon, M. A. Moraes, R. O. Dror and
+/// D. E. Shaw, "Parallel random numbers: as easy as 1, 2, 3", SC '11; Debian's
+/// librandom123-dev): four 64-bit words that depend only on the counter and the key.
+std::array<std::uint64_t, 4> philox_block(const std::array<std::uint64_t, 4>& counter,
+                                          const std::array<std::uint64_t, 2>& key);
+
+/// The random numbers of one sample: the words of Philox4x64-10 blocks with the key
+/// (seed, stream) and the counters (index, 0, 0, 0), (index, 1, 0, 0), ..., four words a block,
+/// in order. A counter-based generator: sample `index` draws the same numbers whatever thread,
+/// shard or machine computes it, and no sample's stream overlaps another's.
+class SampleStream {
  public:
-  explicit SplitMix64(std::uint64_t state) : state_(state) {}
+  SampleStream(std::uint64_t seed, std::uint64_t index, std::uint64_t stream = 0);
   std::uint64_t next();
   /// (k + 0.5) / 2^53 with k the top 53 bits of next(): uniform on (0, 1), never 0 or 1, the
   /// same on every platform (std::uniform_real_distribution is implementation-defined).
   double uniform();
 
  private:
-  std::uint64_t state_;
+  std::array<std::uint64_t, 2> key_;
+  std::uint64_t index_;
+  std::uint64_t block_ = 0;
+  std::array<std::uint64_t, 4> words_{};
+  int used_ = 4;  // words of words_ already returned
 };
 
-/// The finalizer of SplitMix64 applied to x (a bijective 64-bit mix).
-std::uint64_t mix64(std::uint64_t x);
+/// The streams of a Monte Carlo run: the parameters' uniform draws, the Latin hypercube's
+/// permutations and the random grades, each keyed (seed, stream).
+inline constexpr std::uint64_t kParameterStream = 0;
+inline constexpr std::uint64_t kLatinHypercubeStream = 0x4c4853;  // "LHS"
+inline constexpr std::uint64_t kGradeStream = 0x67726164;         // "grad"
 
-/// The generator of sample `index` of a run seeded with `seed`:
-/// SplitMix64(mix64(mix64(seed) + index)). Its numbers depend only on (seed, index).
-SplitMix64 sample_generator(std::uint64_t seed, std::uint64_t index);
+/// The generator of sample `index` of a run seeded with `seed`: SampleStream(seed, index,
+/// stream). Its numbers depend only on (seed, index, stream).
+SampleStream sample_generator(std::uint64_t seed, std::uint64_t index,
+                              std::uint64_t stream = kParameterStream);
+
+/// π(i) for a pseudo-random permutation π of 0..n−1 keyed by (seed, stream, tag), in O(1)
+/// memory: a balanced Feistel network of 6 rounds (Luby & Rackoff, SIAM J. Comput. 17, 1988)
+/// on the smallest domain of 2^(2w) >= n points, each round function a Philox block of (the
+/// half, the round, tag), and cycle walking (Black & Rogaway, CT-RSA 2002) back into [0, n):
+/// fewer than 4 network evaluations on average. A bijection of [0, n) for every key; throws
+/// std::invalid_argument for i >= n.
+std::uint64_t keyed_permutation(std::uint64_t i, std::uint64_t n, std::uint64_t seed,
+                                std::uint64_t stream, std::uint64_t tag);
 
 /// How points of the unit cube [0, 1)^d are drawn.
 enum class SamplingScheme {
   /// ["uniform"] independent uniform coordinates from sample_generator(seed, i).
   kUniform,
   /// ["lhs"] Latin hypercube (McKay, Beckman & Conover, Technometrics 21, 1979): for each
-  /// coordinate j a random permutation π_j of 0..n−1 (Fisher–Yates on
-  /// sample_generator(seed ^ 0x4c4853, j)) and x_ij = (π_j(i) + u_ij)/n with u_ij from
-  /// sample_generator(seed, i): exactly one sample in each of the n strata of every coordinate.
+  /// coordinate j a permutation π_j of 0..n−1 (keyed_permutation(·, n, seed,
+  /// kLatinHypercubeStream, j)) and x_ij = (π_j(i) + u_ij)/n with u_ij from
+  /// sample_generator(seed, i): exactly one sample in each of the n strata of every coordinate;
+  /// any point i is computed alone, in O(d) memory.
   kLatinHypercube,
   /// ["sobol"] the unscrambled Sobol' sequence (sobol_point); the seed is not used.
   kSobol,
@@ -70,8 +94,14 @@ SamplingScheme sampling_scheme_from_string(std::string_view text);
 std::vector<double> sobol_point(std::size_t dimension, std::uint64_t index);
 inline constexpr std::size_t kSobolMaxDimension = 32;
 
-/// n points of the unit cube by `scheme` (see SamplingScheme). Throws std::invalid_argument for
-/// d = 0 or n = 0 (and as sobol_point does).
+/// Point `index` of the n-point design of `scheme` in the unit cube of dimension d, computed
+/// alone (a shard computes only its points). Throws std::invalid_argument for d = 0, n = 0,
+/// index >= n (and as sobol_point does).
+std::vector<double> sample_point(SamplingScheme scheme, std::size_t dimension, std::size_t n,
+                                 std::uint64_t seed, std::uint64_t index);
+
+/// n points of the unit cube by `scheme` (see SamplingScheme): sample_point for index 0..n−1.
+/// Throws std::invalid_argument for d = 0 or n = 0 (and as sobol_point does).
 std::vector<std::vector<double>> sample_unit_cube(SamplingScheme scheme, std::size_t dimension,
                                                   std::size_t n, std::uint64_t seed);
 

@@ -111,7 +111,7 @@ std::vector<std::string> lti_assumptions(const robust::ParameterBox& box,
       "stepinfo (2 % settling, 10-90 % rise); statistics over the stable samples, numpy-linear "
       "percentiles (Hyndman-Fan type 7); GM = inf (no phase crossover) counted as non-finite");
   a.push_back("seed " + std::to_string(o.seed) +
-              ": sample i uses SplitMix64 stream mix64(mix64(seed) + i); "
+              ": sample i draws from Philox4x64-10 keyed (seed, stream) at counter (i, block); "
               "results do not depend on the thread count");
   return a;
 }
@@ -201,8 +201,6 @@ NonlinearSample run_nonlinear(const PreparedScenario& scenario, const plant::Par
   return s;
 }
 
-constexpr std::uint64_t kGradeStream = 0x67726164;  // "grad"
-
 }  // namespace
 
 namespace {
@@ -237,7 +235,7 @@ NonlinearMonteCarloResult nonlinear_monte_carlo(const PreparedScenario& scenario
     std::uint64_t grade_seed = 0;
     std::optional<sim::GradeProfile> grade;
     if (nonlinear.random_grade_per_sample) {
-      grade_seed = robust::sample_generator(options.seed ^ kGradeStream, i).next();
+      grade_seed = robust::sample_generator(options.seed, i, robust::kGradeStream).next();
       sim::RandomGradeOptions go;
       go.duration_s = scenario.scenario().t_final;
       grade = sim::GradeProfile::random(grade_seed, go);

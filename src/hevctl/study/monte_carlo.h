@@ -112,7 +112,8 @@ LtiMonteCarloResult lti_monte_carlo(const lti::TransferFunction& controller,
 struct NonlinearOptions {
   /// false: every sample runs the scenario's own grade; true: sample i runs a random grade
   /// (sim::GradeProfile::random, the paper's spectrum) seeded from
-  /// robust::sample_generator(seed ^ 0x67726164, i), the same sample in any run or thread count.
+  /// robust::sample_generator(seed, i, robust::kGradeStream), the same sample in any run, thread
+  /// count or shard.
   bool random_grade_per_sample = false;
 };
 

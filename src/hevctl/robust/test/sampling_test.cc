@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hevctl/robust/sampling.h"
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <stdexcept>
 
@@ -14,13 +16,59 @@ ParameterBox test_box() {
   return ParameterBox({"R_a", "L_a", "m"}, {1.5, 0.002, 750.0}, {2.5, 0.004, 1250.0});
 }
 
-// SplitMix64 reference outputs for state 0: Vigna's splitmix64.c (prng.di.unimi.it), the first
-// three outputs printed in many ports (e.g. Java's SplittableRandom test vectors).
-TEST(SplitMix64, ReferenceOutputs) {
-  SplitMix64 g(0);
-  EXPECT_EQ(g.next(), 0xe220a8397b1dcdafULL);
-  EXPECT_EQ(g.next(), 0x6e789e6aa1b965f4ULL);
-  EXPECT_EQ(g.next(), 0x06c45d188009454fULL);
+// Random123's known-answer vectors for philox4x64 with 10 rounds (its examples/kat_vectors:
+// counter, key -> output), reproduced by independent ports (numpy.random.Philox among them).
+TEST(Philox, Random123KnownAnswers) {
+  constexpr std::uint64_t kOnes = ~std::uint64_t{0};
+  EXPECT_EQ(philox_block({0, 0, 0, 0}, {0, 0}),
+            (std::array<std::uint64_t, 4>{0x16554d9eca36314cULL, 0xdb20fe9d672d0fdcULL,
+                                          0xd7e772cee186176bULL, 0x7e68b68aec7ba23bULL}));
+  EXPECT_EQ(philox_block({kOnes, kOnes, kOnes, kOnes}, {kOnes, kOnes}),
+            (std::array<std::uint64_t, 4>{0x87b092c3013fe90bULL, 0x438c3c67be8d0224ULL,
+                                          0x9cc7d7c69cd777b6ULL, 0xa09caebf594f0ba0ULL}));
+}
+
+TEST(Philox, SampleStreamWalksTheBlocksOfItsCounter) {
+  // The words of sample 5 of seed 9 are those of blocks (5, 0), (5, 1), ... under key (9, 0),
+  // four a block; another stream has another key.
+  SampleStream g = sample_generator(9, 5);
+  const auto b0 = philox_block({5, 0, 0, 0}, {9, 0});
+  const auto b1 = philox_block({5, 1, 0, 0}, {9, 0});
+  for (const std::uint64_t w : b0) EXPECT_EQ(g.next(), w);
+  for (const std::uint64_t w : b1) EXPECT_EQ(g.next(), w);
+  EXPECT_EQ(sample_generator(9, 5, kGradeStream).next(),
+            philox_block({5, 0, 0, 0}, {9, kGradeStream})[0]);
+  const double u = sample_generator(9, 5).uniform();
+  EXPECT_EQ(u, (static_cast<double>(b0[0] >> 11) + 0.5) / 9007199254740992.0);
+}
+
+TEST(Philox, KeyedPermutationIsABijectionForAnySize) {
+  for (const std::uint64_t n : {1ULL, 2ULL, 3ULL, 7ULL, 100ULL, 1000ULL, 4097ULL}) {
+    std::set<std::uint64_t> image;
+    for (std::uint64_t i = 0; i < n; ++i) {
+      const std::uint64_t p = keyed_permutation(i, n, 42, kLatinHypercubeStream, 3);
+      ASSERT_LT(p, n);
+      image.insert(p);
+    }
+    EXPECT_EQ(image.size(), n) << n;
+  }
+  // Another key, another permutation (of 1000 points, the chance that two agree is nil).
+  int same = 0;
+  for (std::uint64_t i = 0; i < 1000; ++i) {
+    same += keyed_permutation(i, 1000, 42, kLatinHypercubeStream, 3) ==
+            keyed_permutation(i, 1000, 43, kLatinHypercubeStream, 3);
+  }
+  EXPECT_LT(same, 20);  // about 1 expected
+  EXPECT_THROW(keyed_permutation(5, 5, 1, 0, 0), std::invalid_argument);
+}
+
+TEST(Sampling, EveryPointIsComputedAlone) {
+  for (const SamplingScheme scheme :
+       {SamplingScheme::kUniform, SamplingScheme::kLatinHypercube, SamplingScheme::kSobol}) {
+    const auto all = sample_unit_cube(scheme, 5, 37, 11);
+    for (std::uint64_t i = 0; i < 37; ++i) EXPECT_EQ(sample_point(scheme, 5, 37, 11, i), all[i]);
+  }
+  EXPECT_THROW(sample_point(SamplingScheme::kUniform, 5, 37, 11, 37), std::invalid_argument);
 }
 
 TEST(Sampling, UniformSamplesInsideTheBoxAndReproducible) {
