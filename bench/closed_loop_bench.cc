@@ -164,7 +164,9 @@ void BM_WltcPidCascade(benchmark::State& state) {
   o.brake.enabled = friction_brake;
   sim::OdeCounters counters;
   for (auto _ : state) {
-    control::PidController outer(control::paper_pid_parameters());
+    control::PidParameters speed = control::paper_pid_parameters();
+    if (o.brake.enabled) speed.u_min = -o.brake.demand_span;  // θ_ref below 0: the brake's demand
+    control::PidController outer(speed);
     control::PidController inner(control::pi_parameters(pi));
     const sim::ClosedLoopResult r = sim::simulate_cascade(model, &outer, inner, profile, grade, o);
     counters = r.counters;
@@ -173,6 +175,8 @@ void BM_WltcPidCascade(benchmark::State& state) {
   state.counters["rhs_evals"] = static_cast<double>(counters.rhs_evals);
   state.counters["steps"] = static_cast<double>(counters.steps);
 }
-// /0: no brake (the figure of docs/cycles.md); /1: the friction brake and standstill hold
-// that `hevctl simulate` runs on a drive cycle by default (BrakeOptions).
+// /0: no brake (the figure of docs/cycles.md so far); /1: the friction brake and standstill
+// hold that `hevctl simulate` runs on a drive cycle by default (BrakeOptions, θ_ref from −π/2):
+// the run of `hevctl simulate --profile cycle:wltc3b --grade none` (the same steps and rhs
+// evaluations, IAE 168.287 m).
 BENCHMARK(BM_WltcPidCascade)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

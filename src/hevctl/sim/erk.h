@@ -15,8 +15,9 @@
 //   step's end points and derivatives as its third-order dense output (HNW I, II.6). Four
 //   evaluations a step against seven: the cheaper pair where the step is bounded by something
 //   else than accuracy — a sampled-data loop's sample period.
-// The error norm and the step-size adjustment are Odeint's `default_error_checker` and
-// `default_step_adjuster`. What hevctl adds: the loop over steps that never crosses t_out, the
+// The error norm is Odeint's `default_error_checker` (for Bogacki–Shampine its arithmetic in
+// hevctl's loop), the step-size adjustment that of Odeint's `default_step_adjuster` (HNW I
+// eq 4.13, computed in erk.cc). What hevctl adds: the loop over steps that never crosses t_out, the
 // starting step size (HNW I, Section II.4), a rejected step on a non-finite derivative instead
 // of an accepted NaN, a state of fixed capacity (no allocation after construction) and root
 // finding of event functions on the dense output (Boost.Math's TOMS 748).
