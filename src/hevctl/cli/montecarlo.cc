@@ -14,6 +14,9 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/scenario_options.h"
@@ -21,6 +24,7 @@
 #include "hevctl/core/name_table.h"
 #include "hevctl/report/atomic_file.h"
 #include "hevctl/report/montecarlo_output.h"
+#include "hevctl/report/montecarlo_shard.h"
 #include "hevctl/sim/ode.h"
 #include "hevctl/study/controller_spec.h"
 #include "hevctl/study/kharitonov_cases.h"
@@ -53,7 +57,93 @@ struct MonteCarloCliOptions {
   bool progress = false;
   bool json = false;
   std::string out;
+  std::string shard;  // "I/N": run only shard I of N and write its shard file to --out
 };
+
+// The samples of a run that merge provides (from shard files) instead of computing them.
+struct ProvidedSamples {
+  std::vector<study::LtiSample> lti;
+  std::vector<study::NonlinearSample> nonlinear;
+  std::string coverage;  // "" when complete; else what --allow-missing merged
+};
+
+// The options that define a run's samples and results, as a shard header carries them.
+nlohmann::json run_options_json(const MonteCarloCliOptions& o) {
+  return {{"controller", o.controller},
+          {"mode", o.mode},
+          {"grade", o.grade},
+          {"samples", o.samples},
+          {"seed", o.seed},
+          {"sampling", o.sampling},
+          {"integrator", o.integrator},
+          {"scenario", study::scenario_toml(o.scenario)}};
+}
+
+MonteCarloCliOptions run_options_from_json(const nlohmann::json& j) {
+  MonteCarloCliOptions o;
+  o.controller = j.at("controller").get<std::string>();
+  o.mode = j.at("mode").get<std::string>();
+  o.grade = j.at("grade").get<std::string>();
+  o.samples = j.at("samples").get<std::string>();
+  o.seed = j.at("seed").get<std::string>();
+  o.sampling = j.at("sampling").get<std::string>();
+  o.integrator = j.at("integrator").get<std::string>();
+  study::apply_scenario_toml(o.scenario, j.at("scenario").get<std::string>(), "shard header", {});
+  return o;
+}
+
+std::string command_line(const MonteCarloCliOptions& o) {
+  std::string c = "hevctl montecarlo --controller '" + o.controller + "' --mode " + o.mode +
+                  " -n " + o.samples + " --seed " + o.seed + " --sampling " + o.sampling;
+  if (o.mode == "nonlinear") {
+    c += " --grade '" + o.grade + "'";
+    if (!o.integrator.empty()) c += " --integrator " + o.integrator;
+    c += " (scenario: " + std::to_string(study::scenario_keys().size()) + " keys in options)";
+  }
+  return c;
+}
+
+// --shard I/N as (I, N); throws std::invalid_argument naming the value.
+std::pair<std::size_t, std::size_t> parse_shard(const std::string& text, std::size_t samples) {
+  const std::size_t slash = text.find('/');
+  const std::optional<std::uint64_t> i =
+      slash == std::string::npos ? std::nullopt : study::unsigned_number(text.substr(0, slash));
+  const std::optional<std::uint64_t> n =
+      slash == std::string::npos ? std::nullopt : study::unsigned_number(text.substr(slash + 1));
+  if (!i || !n || *n == 0 || *i >= *n || *n > samples) {
+    throw std::invalid_argument("--shard '" + text +
+                                "': expected I/N with 0 <= I < N <= the number of samples (" +
+                                std::to_string(samples) + ")");
+  }
+  return {static_cast<std::size_t>(*i), static_cast<std::size_t>(*n)};
+}
+
+report::ShardHeader shard_header(const MonteCarloCliOptions& o, const study::MonteCarloOptions& mc,
+                                 std::size_t shard, std::size_t shards) {
+  report::ShardHeader h;
+  h.version = HEVCTL_VERSION;
+  h.options = run_options_json(o);
+  h.command = command_line(o);
+  h.mode = o.mode;
+  h.seed = mc.seed;
+  h.samples = mc.samples;
+  h.shards = shards;
+  h.shard = shard;
+  std::tie(h.first, h.last) = study::shard_range(mc.samples, shard, shards);
+  h.digest = report::fnv1a64_hex(h.options.dump());
+  return h;
+}
+
+void write_shard(const MonteCarloCliOptions& o, const report::ShardHeader& h,
+                 const std::string& text) {
+  report::FileBatch batch;  // atomic: a killed shard leaves no half-written file
+  const std::filesystem::path path =
+      std::filesystem::path(o.out) / report::shard_file_name(h.shard, h.shards);
+  batch.add(path, text);
+  batch.commit();
+  std::cout << "montecarlo: shard " << h.shard << "/" << h.shards << ", samples [" << h.first
+            << ", " << h.last << ") of " << h.samples << " -> " << path.string() << "\n";
+}
 
 std::size_t positive_count(const std::string& text, const char* what) {
   const std::optional<std::uint64_t> n = study::unsigned_number(text);
@@ -95,8 +185,18 @@ void print_stats(std::ostream& os, const char* name, const robust::Statistics& s
 }
 
 int run_lti(const MonteCarloCliOptions& o, const lti::TransferFunction& controller,
-            const study::MonteCarloOptions& mc) {
-  const study::LtiMonteCarloResult r = study::lti_monte_carlo(controller, mc);
+            const study::MonteCarloOptions& mc, const ProvidedSamples* provided) {
+  if (!o.shard.empty()) {
+    const auto [shard, shards] = parse_shard(o.shard, mc.samples);
+    const report::ShardHeader h = shard_header(o, mc, shard, shards);
+    write_shard(
+        o, h,
+        report::lti_shard_text(h, study::lti_monte_carlo_samples(controller, mc, h.first, h.last)));
+    return kExitOk;
+  }
+  const study::LtiMonteCarloResult r =
+      provided != nullptr ? study::lti_monte_carlo_summary(controller, mc, provided->lti)
+                          : study::lti_monte_carlo(controller, mc);
   if (!o.out.empty()) {
     report::FileBatch batch;
     batch.add(std::filesystem::path(o.out) / "samples.csv", report::lti_samples_csv(r));
@@ -104,8 +204,13 @@ int run_lti(const MonteCarloCliOptions& o, const lti::TransferFunction& controll
   }
   const study::LtiSample& worst = r.samples[r.worst_index];
   if (o.json) {
-    std::cout << report::lti_monte_carlo_json(o.controller, mc, r).dump(2) << "\n";
+    nlohmann::json j = report::lti_monte_carlo_json(o.controller, mc, r);
+    if (provided != nullptr && !provided->coverage.empty()) j["coverage"] = provided->coverage;
+    std::cout << j.dump(2) << "\n";
     return kExitOk;
+  }
+  if (provided != nullptr && !provided->coverage.empty()) {
+    std::cout << "coverage: " << provided->coverage << "\n";
   }
   std::cout << "montecarlo (lti): controller " << o.controller << ", " << r.samples.size()
             << " samples (" << robust::to_string(mc.scheme) << ", seed " << mc.seed << ")\n"
@@ -155,17 +260,33 @@ study::Scenario nonlinear_scenario(const MonteCarloCliOptions& o, bool& per_samp
 }
 
 int run_nonlinear(const MonteCarloCliOptions& o, const study::MonteCarloOptions& mc,
-                  const study::PreparedScenario& scenario, const study::NonlinearOptions& nl) {
-  const study::NonlinearMonteCarloResult r = study::nonlinear_monte_carlo(scenario, mc, nl);
+                  const study::PreparedScenario& scenario, const study::NonlinearOptions& nl,
+                  const ProvidedSamples* provided) {
+  if (!o.shard.empty()) {
+    const auto [shard, shards] = parse_shard(o.shard, mc.samples);
+    const report::ShardHeader h = shard_header(o, mc, shard, shards);
+    write_shard(o, h,
+                report::nonlinear_shard_text(
+                    h, study::nonlinear_monte_carlo_samples(scenario, mc, nl, h.first, h.last)));
+    return kExitOk;
+  }
+  const study::NonlinearMonteCarloResult r =
+      provided != nullptr
+          ? study::nonlinear_monte_carlo_summary(scenario, mc, nl, provided->nonlinear)
+          : study::nonlinear_monte_carlo(scenario, mc, nl);
   if (!o.out.empty()) {
     report::FileBatch batch;
     batch.add(std::filesystem::path(o.out) / "samples.csv", report::nonlinear_samples_csv(r));
     batch.commit();
   }
   if (o.json) {
-    std::cout << report::nonlinear_monte_carlo_json(o.controller, o.grade, mc, scenario, r).dump(2)
-              << "\n";
+    nlohmann::json j = report::nonlinear_monte_carlo_json(o.controller, o.grade, mc, scenario, r);
+    if (provided != nullptr && !provided->coverage.empty()) j["coverage"] = provided->coverage;
+    std::cout << j.dump(2) << "\n";
     return kExitOk;
+  }
+  if (provided != nullptr && !provided->coverage.empty()) {
+    std::cout << "coverage: " << provided->coverage << "\n";
   }
   std::cout << "montecarlo (nonlinear): " << r.samples.size() << " samples ("
             << robust::to_string(mc.scheme) << ", seed " << mc.seed << "), controller "
@@ -222,7 +343,13 @@ int run_worst_case(const MonteCarloCliOptions& o, const lti::TransferFunction& c
   return kExitOk;
 }
 
-int run_montecarlo(const MonteCarloCliOptions& o) {
+int run_montecarlo(const MonteCarloCliOptions& o, const ProvidedSamples* provided = nullptr) {
+  if (!o.shard.empty() && o.worst_case) {
+    throw std::invalid_argument("--shard: the --worst-case search is not sharded");
+  }
+  if (!o.shard.empty() && o.out.empty()) {
+    throw std::invalid_argument("--shard " + o.shard + ": needs --out DIR for the shard file");
+  }
   if (o.mode == "nonlinear" && !o.worst_case) {
     const std::optional<std::uint64_t> seed = study::unsigned_number(o.seed);
     if (!seed) {
@@ -244,7 +371,7 @@ int run_montecarlo(const MonteCarloCliOptions& o) {
     if (!o.out.empty()) report::prepare_output_directory(o.out);
     Progress progress(o.progress || ::isatty(STDERR_FILENO) == 1);
     mc.progress = progress.callback();
-    return run_nonlinear(o, mc, *scenario, nl);
+    return run_nonlinear(o, mc, *scenario, nl, provided);
   }
   const lti::TransferFunction controller = study::controller_transfer_function(
       study::parse_controller_spec(o.controller, "--controller"), "--controller");
@@ -265,7 +392,75 @@ int run_montecarlo(const MonteCarloCliOptions& o) {
   if (!o.out.empty()) report::prepare_output_directory(o.out);
   Progress progress(o.progress || ::isatty(STDERR_FILENO) == 1);
   mc.progress = progress.callback();
-  return run_lti(o, controller, mc);
+  return run_lti(o, controller, mc, provided);
+}
+
+struct MergeOptions {
+  std::vector<std::string> shards;
+  std::string out;
+  bool json = false;
+  bool allow_missing = false;
+};
+
+int run_merge(const MergeOptions& m) {
+  std::vector<report::ShardFile> files;
+  for (const std::string& path : m.shards) files.push_back(report::read_shard(path));
+  const report::ShardHeader& first = files.front().header;
+  // One campaign: the same options (digest), seed, N, shard count and hevctl version.
+  for (const report::ShardFile& f : files) {
+    const report::ShardHeader& h = f.header;
+    const char* what = h.digest != first.digest     ? "another command (options digest)"
+                       : h.seed != first.seed       ? "another seed"
+                       : h.samples != first.samples ? "another number of samples"
+                       : h.shards != first.shards   ? "another number of shards"
+                       : h.version != first.version ? "another hevctl version"
+                                                    : nullptr;
+    if (what != nullptr) {
+      throw std::invalid_argument("merge: " + f.path.string() + " belongs to " + what + " than " +
+                                  files.front().path.string());
+    }
+  }
+  std::vector<const report::ShardFile*> by_shard(first.shards, nullptr);
+  for (const report::ShardFile& f : files) {
+    if (by_shard[f.header.shard] != nullptr) {
+      throw std::invalid_argument("merge: shard " + std::to_string(f.header.shard) +
+                                  " given twice: " + by_shard[f.header.shard]->path.string() +
+                                  " and " + f.path.string());
+    }
+    by_shard[f.header.shard] = &f;
+  }
+  std::vector<std::string> missing;
+  std::size_t present_samples = 0;
+  for (std::size_t i = 0; i < by_shard.size(); ++i) {
+    if (by_shard[i] == nullptr) {
+      missing.push_back(std::to_string(i));
+    } else {
+      present_samples += by_shard[i]->header.last - by_shard[i]->header.first;
+    }
+  }
+  ProvidedSamples provided;
+  if (!missing.empty()) {
+    std::string list;
+    for (const std::string& s : missing) list += (list.empty() ? "" : ", ") + s;
+    if (!m.allow_missing) {
+      throw std::invalid_argument("merge: shard" + std::string(missing.size() > 1 ? "s " : " ") +
+                                  list + " of " + std::to_string(first.shards) +
+                                  " missing (--allow-missing merges the others)");
+    }
+    provided.coverage = std::to_string(present_samples) + "/" + std::to_string(first.samples) +
+                        " samples, " + std::to_string(first.shards - missing.size()) + "/" +
+                        std::to_string(first.shards) + " shards (missing: " + list + ")";
+  }
+  for (const report::ShardFile* f : by_shard) {
+    if (f == nullptr) continue;
+    provided.lti.insert(provided.lti.end(), f->lti.begin(), f->lti.end());
+    provided.nonlinear.insert(provided.nonlinear.end(), f->nonlinear.begin(), f->nonlinear.end());
+  }
+  MonteCarloCliOptions o = run_options_from_json(first.options);
+  o.out = m.out;
+  o.json = m.json;
+  if (!o.out.empty()) report::prepare_output_directory(o.out);
+  return run_montecarlo(o, &provided);
 }
 
 }  // namespace
@@ -308,7 +503,23 @@ void register_montecarlo(CLI::App& app, std::function<int()>& run) {
                 "progress lines on stderr (default: only when stderr is a terminal)");
   cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
   cmd->add_option("--out", options->out, "write samples.csv (or worst_case.csv) here");
+  cmd->add_option("--shard", options->shard,
+                  "I/N: compute only shard I (from 0) of N, a contiguous range of the samples, "
+                  "and write DIR/shard-I-of-N.json to --out (hevctl merge combines them)");
   cmd->callback([options, &run] { run = [options] { return run_montecarlo(*options); }; });
+}
+
+void register_merge(CLI::App& app, std::function<int()>& run) {
+  auto options = std::make_shared<MergeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "merge", "Combine the shard files of a sharded montecarlo into the unsharded run's output");
+  cmd->add_option("shards", options->shards, "shard files (montecarlo --shard I/N --out DIR)")
+      ->required();
+  cmd->add_option("--out", options->out, "write samples.csv here, as montecarlo --out does");
+  cmd->add_flag("--json", options->json, "machine-readable JSON on stdout (montecarlo --json's)");
+  cmd->add_flag("--allow-missing", options->allow_missing,
+                "merge the shards that are there and report the coverage");
+  cmd->callback([options, &run] { run = [options] { return run_merge(*options); }; });
 }
 
 }  // namespace hevctl::cli

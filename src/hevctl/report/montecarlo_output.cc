@@ -75,7 +75,7 @@ nlohmann::json lti_monte_carlo_json(const std::string& controller,
                 {"phase_margin_deg", statistics_json(result.phase_margin_deg)},
                 {"spectral_abscissa", statistics_json(result.spectral_abscissa)}};
   j["worst"] = {{"criterion", "largest closed-loop spectral abscissa"},
-                {"index", result.worst_index},
+                {"index", worst.index},
                 {"parameters", parameters_json(result.box, worst.x)},
                 {"figures", figures_json(worst.figures)}};
   j["nominal"] = figures_json(result.nominal);
@@ -114,7 +114,7 @@ nlohmann::json nonlinear_monte_carlo_json(const std::string& controller, const s
   if (result.ok_count > 0) {
     const study::NonlinearSample& w = result.samples[result.worst_index];
     j["worst"] = {{"criterion", "largest IAE"},
-                  {"index", result.worst_index},
+                  {"index", w.index},
                   {"parameters", parameters_json(result.box, w.x)},
                   {"iae", number(w.iae)},
                   {"ise", number(w.ise)}};
@@ -174,7 +174,7 @@ std::string lti_samples_csv(const study::LtiMonteCarloResult& r) {
         "phase_margin_deg\n";
   for (std::size_t i = 0; i < r.samples.size(); ++i) {
     const study::LtiSample& s = r.samples[i];
-    os << i;
+    os << s.index;
     for (double x : s.x) os << "," << x;
     const study::LoopFigures& f = s.figures;
     os << "," << (f.stable ? 1 : 0) << "," << f.spectral_abscissa << "," << f.overshoot_pct << ","
@@ -192,7 +192,7 @@ std::string nonlinear_samples_csv(const study::NonlinearMonteCarloResult& r) {
   os << ",status,iae,ise,rmsse_mps,dr_pct,ascr_pct,trace_violations\n";
   for (std::size_t i = 0; i < r.samples.size(); ++i) {
     const study::NonlinearSample& s = r.samples[i];
-    os << i;
+    os << s.index;
     for (double x : s.x) os << "," << x;
     os << "," << s.status << "," << s.iae << "," << s.ise << "," << s.rmsse_mps << "," << s.dr_pct
        << "," << s.ascr_pct << "," << s.trace_violations << "\n";

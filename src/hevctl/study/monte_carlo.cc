@@ -118,26 +118,78 @@ std::vector<std::string> lti_assumptions(const robust::ParameterBox& box,
 
 }  // namespace
 
-LtiMonteCarloResult lti_monte_carlo(const lti::TransferFunction& controller,
-                                    const MonteCarloOptions& options) {
+std::pair<std::size_t, std::size_t> shard_range(std::size_t samples, std::size_t shard,
+                                                std::size_t shards) {
+  if (shards == 0 || shard >= shards || shards > samples) {
+    throw std::invalid_argument("montecarlo: shard " + std::to_string(shard) + "/" +
+                                std::to_string(shards) + " of " + std::to_string(samples) +
+                                " samples: expected 0 <= I < N <= the number of samples");
+  }
+  const auto bound = [&](std::size_t k) {
+    return static_cast<std::size_t>(static_cast<unsigned __int128>(k) * samples / shards);
+  };
+  return {bound(shard), bound(shard + 1)};
+}
+
+namespace {
+
+void check_sample_range(const MonteCarloOptions& options, std::size_t first, std::size_t last) {
   if (options.samples == 0) {
     throw std::invalid_argument("montecarlo: the number of samples must be positive, got 0");
   }
+  if (!(first < last && last <= options.samples)) {
+    throw std::invalid_argument("montecarlo: samples [" + std::to_string(first) + ", " +
+                                std::to_string(last) + ") outside [0, " +
+                                std::to_string(options.samples) + ")");
+  }
+}
+
+void check_controller(const lti::TransferFunction& controller) {
   if (!controller.is_proper()) {
     throw std::invalid_argument("montecarlo: the controller " + controller.to_string() +
                                 " is improper");
   }
-  LtiMonteCarloResult r;
-  const std::vector<robust::ParameterVector> points =
-      robust::sample_box(r.box, options.scheme, options.samples, options.seed);
-  r.samples.resize(points.size());
+}
+
+robust::ParameterVector box_point(const robust::ParameterBox& box, const MonteCarloOptions& o,
+                                  std::size_t index) {
+  return box.from_unit(robust::sample_point(o.scheme, box.dimension(), o.samples, o.seed, index));
+}
+
+}  // namespace
+
+std::vector<LtiSample> lti_monte_carlo_samples(const lti::TransferFunction& controller,
+                                               const MonteCarloOptions& options, std::size_t first,
+                                               std::size_t last) {
+  check_sample_range(options, first, last);
+  check_controller(controller);
+  const robust::ParameterBox box = table1_box();
+  std::vector<LtiSample> samples(last - first);
   std::atomic<std::size_t> done{0};
-  robust::parallel_for(points.size(), options.threads, [&](std::size_t i) {
-    r.samples[i].x = points[i];
-    r.samples[i].figures = loop_figures(sampled_plant(parameters_at(r.box, points[i])), controller);
+  robust::parallel_for(samples.size(), options.threads, [&](std::size_t k) {
+    LtiSample& s = samples[k];
+    s.index = first + k;
+    s.x = box_point(box, options, s.index);
+    s.figures = loop_figures(sampled_plant(parameters_at(box, s.x)), controller);
     const std::size_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
-    if (options.progress) options.progress(d, points.size());
+    if (options.progress) options.progress(d, samples.size());
   });
+  return samples;
+}
+
+LtiMonteCarloResult lti_monte_carlo(const lti::TransferFunction& controller,
+                                    const MonteCarloOptions& options) {
+  return lti_monte_carlo_summary(controller, options,
+                                 lti_monte_carlo_samples(controller, options, 0, options.samples));
+}
+
+LtiMonteCarloResult lti_monte_carlo_summary(const lti::TransferFunction& controller,
+                                            const MonteCarloOptions& options,
+                                            std::vector<LtiSample> samples) {
+  check_controller(controller);
+  if (samples.empty()) throw std::invalid_argument("montecarlo: no samples to summarize");
+  LtiMonteCarloResult r;
+  r.samples = std::move(samples);
   std::vector<double> os, rt, st, gm, pm, sa;
   for (std::size_t i = 0; i < r.samples.size(); ++i) {
     const LoopFigures& f = r.samples[i].figures;
@@ -220,18 +272,16 @@ std::string integrator_text(const PreparedScenario& scenario) {
 }
 }  // namespace
 
-NonlinearMonteCarloResult nonlinear_monte_carlo(const PreparedScenario& scenario,
-                                                const MonteCarloOptions& options,
-                                                const NonlinearOptions& nonlinear) {
-  if (options.samples == 0) {
-    throw std::invalid_argument("montecarlo: the number of samples must be positive, got 0");
-  }
-  NonlinearMonteCarloResult r;
-  const std::vector<robust::ParameterVector> points =
-      robust::sample_box(r.box, options.scheme, options.samples, options.seed);
-  r.samples.resize(points.size());
+std::vector<NonlinearSample> nonlinear_monte_carlo_samples(const PreparedScenario& scenario,
+                                                           const MonteCarloOptions& options,
+                                                           const NonlinearOptions& nonlinear,
+                                                           std::size_t first, std::size_t last) {
+  check_sample_range(options, first, last);
+  const robust::ParameterBox box = table1_box();
+  std::vector<NonlinearSample> samples(last - first);
   std::atomic<std::size_t> done{0};
-  robust::parallel_for(points.size(), options.threads, [&](std::size_t i) {
+  robust::parallel_for(samples.size(), options.threads, [&](std::size_t k) {
+    const std::size_t i = first + k;
     std::uint64_t grade_seed = 0;
     std::optional<sim::GradeProfile> grade;
     if (nonlinear.random_grade_per_sample) {
@@ -240,13 +290,32 @@ NonlinearMonteCarloResult nonlinear_monte_carlo(const PreparedScenario& scenario
       go.duration_s = scenario.scenario().t_final;
       grade = sim::GradeProfile::random(grade_seed, go);
     }
-    r.samples[i] =
-        run_nonlinear(scenario, parameters_at(r.box, points[i]), grade ? &*grade : nullptr);
-    r.samples[i].x = points[i];
-    r.samples[i].grade_seed = grade_seed;
+    const robust::ParameterVector x = box_point(box, options, i);
+    samples[k] = run_nonlinear(scenario, parameters_at(box, x), grade ? &*grade : nullptr);
+    samples[k].index = i;
+    samples[k].x = x;
+    samples[k].grade_seed = grade_seed;
     const std::size_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
-    if (options.progress) options.progress(d, points.size());
+    if (options.progress) options.progress(d, samples.size());
   });
+  return samples;
+}
+
+NonlinearMonteCarloResult nonlinear_monte_carlo(const PreparedScenario& scenario,
+                                                const MonteCarloOptions& options,
+                                                const NonlinearOptions& nonlinear) {
+  return nonlinear_monte_carlo_summary(
+      scenario, options, nonlinear,
+      nonlinear_monte_carlo_samples(scenario, options, nonlinear, 0, options.samples));
+}
+
+NonlinearMonteCarloResult nonlinear_monte_carlo_summary(const PreparedScenario& scenario,
+                                                        const MonteCarloOptions& options,
+                                                        const NonlinearOptions& nonlinear,
+                                                        std::vector<NonlinearSample> samples) {
+  if (samples.empty()) throw std::invalid_argument("montecarlo: no samples to summarize");
+  NonlinearMonteCarloResult r;
+  r.samples = std::move(samples);
   std::vector<double> iae, ise, rmsse, dr, ascr, violations;
   bool have_worst = false;
   for (std::size_t i = 0; i < r.samples.size(); ++i) {

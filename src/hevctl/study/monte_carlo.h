@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hevctl/lti/step_info.h"
@@ -76,6 +77,7 @@ struct ColumnFigures {
 };
 
 struct LtiSample {
+  std::size_t index = 0;      ///< the sample's index in the run (its Philox counter)
   robust::ParameterVector x;  ///< in table1_box() order
   LoopFigures figures;
 };
@@ -108,6 +110,23 @@ struct LtiMonteCarloResult {
 LtiMonteCarloResult lti_monte_carlo(const lti::TransferFunction& controller,
                                     const MonteCarloOptions& options);
 
+/// The samples [first, last) of that run (a shard's share; 0 <= first < last <= samples), each
+/// the same as in the whole run.
+std::vector<LtiSample> lti_monte_carlo_samples(const lti::TransferFunction& controller,
+                                               const MonteCarloOptions& options, std::size_t first,
+                                               std::size_t last);
+/// The run's result from its samples (in index order; a merge of shards passes them all, or,
+/// with missing shards, those it has): lti_monte_carlo(c, o) is
+/// lti_monte_carlo_summary(c, o, lti_monte_carlo_samples(c, o, 0, o.samples)).
+LtiMonteCarloResult lti_monte_carlo_summary(const lti::TransferFunction& controller,
+                                            const MonteCarloOptions& options,
+                                            std::vector<LtiSample> samples);
+
+/// Shard `shard` of `shards` (0 <= shard < shards <= samples) of a run of `samples`: the
+/// contiguous index range [⌊shard·samples/shards⌋, ⌊(shard+1)·samples/shards⌋).
+std::pair<std::size_t, std::size_t> shard_range(std::size_t samples, std::size_t shard,
+                                                std::size_t shards);
+
 /// How the nonlinear Monte Carlo varies a sample beyond its parameters.
 struct NonlinearOptions {
   /// false: every sample runs the scenario's own grade; true: sample i runs a random grade
@@ -118,6 +137,7 @@ struct NonlinearOptions {
 };
 
 struct NonlinearSample {
+  std::size_t index = 0;  ///< the sample's index in the run (its Philox counter)
   robust::ParameterVector x;
   bool ok = false;
   std::string status;  ///< "ok", the sim::RunStatus name, or "pi-tuning-failed"
@@ -156,5 +176,16 @@ struct NonlinearMonteCarloResult {
 NonlinearMonteCarloResult nonlinear_monte_carlo(const PreparedScenario& scenario,
                                                 const MonteCarloOptions& options,
                                                 const NonlinearOptions& nonlinear = {});
+
+/// The samples [first, last) of that run, as lti_monte_carlo_samples.
+std::vector<NonlinearSample> nonlinear_monte_carlo_samples(const PreparedScenario& scenario,
+                                                           const MonteCarloOptions& options,
+                                                           const NonlinearOptions& nonlinear,
+                                                           std::size_t first, std::size_t last);
+/// The run's result from its samples, as lti_monte_carlo_summary (runs the nominal plant).
+NonlinearMonteCarloResult nonlinear_monte_carlo_summary(const PreparedScenario& scenario,
+                                                        const MonteCarloOptions& options,
+                                                        const NonlinearOptions& nonlinear,
+                                                        std::vector<NonlinearSample> samples);
 
 }  // namespace hevctl::study

@@ -222,6 +222,35 @@ std::vector<std::string> apply_scenario_toml(Scenario& s, std::string_view toml_
   return others;
 }
 
+std::string scenario_toml(const Scenario& s) {
+  toml::table t;
+  t.insert("controller", s.controller);
+  t.insert("loop", s.loop);
+  t.insert("reference-model", s.reference_model);
+  t.insert("switching", s.switching);
+  t.insert("boundary-layer", s.boundary_layer);
+  t.insert("fuzzy-rules", s.fuzzy_rules);
+  t.insert("discretization", s.discretization);
+  t.insert("prewarp", s.prewarp);
+  t.insert("anti-windup", s.anti_windup);
+  t.insert("params", s.params);
+  t.insert("grade", s.grade);
+  t.insert("profile", s.profile);
+  t.insert("start", s.start);
+  t.insert("engine-map", s.engine_map);
+  t.insert("brake", s.brake);
+  t.insert("brake-decel", s.brake_decel);
+  t.insert("solver", s.solver);
+  t.insert("realization", s.realization);
+  t.insert("rtol", s.rtol);
+  t.insert("sample-period", s.sample_period);
+  t.insert("t-final", s.t_final);
+  t.insert("rk4-step", s.rk4_step);
+  std::ostringstream os;
+  os << t;
+  return os.str();
+}
+
 sim::GradeProfile grade_from_spec(std::string_view spec, double duration) {
   if (spec == "none") return sim::GradeProfile::none();
   if (spec.starts_with("const:")) {

@@ -92,6 +92,11 @@ std::vector<std::string> apply_scenario_toml(Scenario& scenario, std::string_vie
                                              std::string_view source,
                                              const std::set<std::string>& given);
 
+/// `scenario` as a TOML document of every scenario_keys() key, which apply_scenario_toml reads
+/// back to the same Scenario (numbers in shortest round-trip form): how a campaign's shards
+/// carry their scenario to the merge.
+std::string scenario_toml(const Scenario& scenario);
+
 /// A note on how a run was set up, for the output's "assumptions".
 using AssumptionValue = std::variant<std::string, double>;
 using Assumptions = std::vector<std::pair<std::string, AssumptionValue>>;

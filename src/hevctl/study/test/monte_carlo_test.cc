@@ -2,6 +2,8 @@
 #include "hevctl/study/monte_carlo.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -153,6 +155,36 @@ TEST(NonlinearMonteCarlo, RunsTheScenariosController) {
   per_sample.random_grade_per_sample = true;
   const NonlinearMonteCarloResult graded = nonlinear_monte_carlo(hinf, o, per_sample);
   EXPECT_NE(graded.samples[0].grade_seed, graded.samples[1].grade_seed);
+}
+
+TEST(MonteCarlo, ShardsPartitionTheSamplesAndEachIsTheWholeRunsSlice) {
+  for (const std::size_t n : {1U, 7U, 40U, 1001U}) {
+    for (const std::size_t shards : {1U, 3U, 7U}) {
+      if (shards > n) continue;
+      std::size_t next = 0;
+      for (std::size_t k = 0; k < shards; ++k) {
+        const auto [first, last] = shard_range(n, k, shards);
+        EXPECT_EQ(first, next);
+        EXPECT_LT(first, last);
+        next = last;
+      }
+      EXPECT_EQ(next, n);
+    }
+  }
+  EXPECT_THROW(shard_range(5, 5, 5), std::invalid_argument);
+  EXPECT_THROW(shard_range(5, 0, 6), std::invalid_argument);
+  MonteCarloOptions o;
+  o.samples = 12;
+  o.scheme = robust::SamplingScheme::kLatinHypercube;
+  const lti::TransferFunction c(1e-4);
+  const LtiMonteCarloResult whole = lti_monte_carlo(c, o);
+  const std::vector<LtiSample> part = lti_monte_carlo_samples(c, o, 5, 9);
+  ASSERT_EQ(part.size(), 4U);
+  for (std::size_t k = 0; k < part.size(); ++k) {
+    EXPECT_EQ(part[k].index, 5 + k);
+    EXPECT_EQ(part[k].x, whole.samples[5 + k].x);
+    EXPECT_EQ(part[k].figures.spectral_abscissa, whole.samples[5 + k].figures.spectral_abscissa);
+  }
 }
 
 }  // namespace

@@ -123,5 +123,27 @@ TEST(Scenario, TomlKeysMatchTheFlags) {
                std::invalid_argument);
 }
 
+TEST(Scenario, TomlRoundTripsEveryField) {
+  // How a shard carries its scenario to the merge: every field back exactly, numbers included.
+  Scenario s;
+  s.controller = "paper:C_hinf";
+  s.profile = "cycle:wltc3b";
+  s.brake = "friction";
+  s.brake_decel = 0.1 + 0.2;  // not a short decimal
+  s.rtol = 1.0 / 3.0;
+  s.sample_period = 1e-3;
+  s.t_final = 123.456789012345678;
+  s.fuzzy_rules = "a 'quoted' \"name\"";
+  Scenario back;
+  back.controller = "pid";
+  EXPECT_TRUE(apply_scenario_toml(back, scenario_toml(s), "test", {}).empty());
+  EXPECT_EQ(scenario_toml(back), scenario_toml(s));
+  EXPECT_EQ(back.controller, s.controller);
+  EXPECT_EQ(back.fuzzy_rules, s.fuzzy_rules);
+  EXPECT_EQ(back.brake_decel, s.brake_decel);
+  EXPECT_EQ(back.rtol, s.rtol);
+  EXPECT_EQ(back.t_final, s.t_final);
+}
+
 }  // namespace
 }  // namespace hevctl::study

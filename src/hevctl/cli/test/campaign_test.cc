@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Sharded Monte Carlo end to end (issue 18): `montecarlo --shard I/N --out DIR` and `merge`
+// give the unsharded run's output byte for byte for N = 1, 3, 7 (LTI and nonlinear); a shard
+// re-run writes the same bytes and a killed one leaves no shard file; missing, duplicate and
+// foreign shards are bad input in one line, and --allow-missing reports the coverage.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "hevctl/cli/test/cli_runner.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using hevctl::cli::testing::CommandResult;
+using hevctl::cli::testing::lines;
+using hevctl::cli::testing::run;
+using ::testing::HasSubstr;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Campaign : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("hevctl_campaign_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs the N shards of `args` into DIR/name/ and returns the shard file paths, space-separated.
+  std::string shards(const std::string& args, int n, const std::string& name) {
+    std::string files;
+    for (int i = 0; i < n; ++i) {
+      const CommandResult r = run("montecarlo " + args + " --shard " + std::to_string(i) + "/" +
+                                  std::to_string(n) + " --out " + (dir_ / name).string());
+      EXPECT_EQ(r.status, 0) << r.err;
+      EXPECT_THAT(r.out, HasSubstr("shard " + std::to_string(i) + "/" + std::to_string(n)));
+      files += " " +
+               (dir_ / name / ("shard-" + std::to_string(i) + "-of-" + std::to_string(n) + ".json"))
+                   .string();
+    }
+    return files;
+  }
+
+  // The unsharded run's stdout (--json and human) and samples.csv against the merge's.
+  void expect_merge_equals_unsharded(const std::string& args, int n) {
+    const std::string full = (dir_ / "full").string();
+    const CommandResult json = run("montecarlo " + args + " --json --out " + full);
+    ASSERT_EQ(json.status, 0) << json.err;
+    const CommandResult human = run("montecarlo " + args);
+    ASSERT_EQ(human.status, 0) << human.err;
+    const std::string files = shards(args, n, "s" + std::to_string(n));
+    const std::string merged = (dir_ / ("m" + std::to_string(n))).string();
+    const CommandResult mj = run("merge" + files + " --json --out " + merged);
+    ASSERT_EQ(mj.status, 0) << mj.err;
+    EXPECT_TRUE(mj.out == json.out) << "N = " << n << ": merge --json differs";
+    EXPECT_TRUE(read(fs::path(merged) / "samples.csv") == read(fs::path(full) / "samples.csv"))
+        << "N = " << n;
+    const CommandResult mh = run("merge" + files);
+    EXPECT_EQ(mh.out, human.out) << "N = " << n;
+  }
+
+  fs::path dir_;
+};
+
+constexpr const char* kLti = "--controller gain:1e-4 -n 40 --seed 5";
+// Seven short nonlinear runs, Latin hypercube, a random grade per sample.
+constexpr const char* kNonlinear =
+    "--controller pid --mode nonlinear -n 7 --t-final 2 --grade random:per-sample --sampling lhs";
+
+TEST_F(Campaign, LtiMergeOfOneThreeAndSevenShardsIsTheUnshardedRun) {
+  for (const int n : {1, 3, 7}) expect_merge_equals_unsharded(kLti, n);
+}
+
+TEST_F(Campaign, NonlinearMergeIsTheUnshardedRun) { expect_merge_equals_unsharded(kNonlinear, 3); }
+
+TEST_F(Campaign, ARerunShardWritesTheSameBytesAndAKilledOneNoFile) {
+  const std::string files = shards(kLti, 3, "a");
+  const std::string first = read(dir_ / "a" / "shard-1-of-3.json");
+  shards(kLti, 3, "a");
+  EXPECT_EQ(read(dir_ / "a" / "shard-1-of-3.json"), first);
+  // Killed (SIGKILL, no cleanup possible) half way through a shard of 10,000 nonlinear samples:
+  // no shard file, and nothing a merge would take for one.
+  const fs::path killed = dir_ / "killed";
+  const std::string cmd = std::string("timeout -s KILL 1 ") + HEVCTL_BINARY +
+                          " montecarlo --controller pid --mode nonlinear -n 20000 --threads 1 "
+                          "--shard 0/2 --out " +
+                          killed.string() + " > /dev/null 2>&1";
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  EXPECT_FALSE(fs::exists(killed / "shard-0-of-2.json"));
+}
+
+TEST_F(Campaign, MissingDuplicateAndForeignShardsAreBadInput) {
+  const std::string s = (dir_ / "s").string();
+  shards(kLti, 3, "s");
+  shards("--controller gain:1e-4 -n 40 --seed 6", 3, "other");
+  const std::string s0 = s + "/shard-0-of-3.json";
+  const std::string s1 = s + "/shard-1-of-3.json";
+  const std::string s2 = s + "/shard-2-of-3.json";
+  const std::string o1 = (dir_ / "other" / "shard-1-of-3.json").string();
+  struct Case {
+    std::string args;
+    std::string message;
+  };
+  const Case cases[] = {
+      {"merge " + s0 + " " + s2, "shard 1 of 3 missing"},
+      {"merge " + s0 + " " + s0 + " " + s1 + " " + s2, "shard 0 given twice"},
+      {"merge " + s0 + " " + o1 + " " + s2, o1 + " belongs to another command"},
+      {"merge " + (dir_ / "nope.json").string(), "cannot read shard file"},
+      {"montecarlo " + std::string(kLti) + " --shard 3/3 --out " + s, "--shard '3/3'"},
+      {"montecarlo " + std::string(kLti) + " --shard 1/2", "needs --out"},
+  };
+  for (const Case& c : cases) {
+    const CommandResult r = run(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
+  }
+  const CommandResult partial = run("merge " + s0 + " " + s2 + " --allow-missing --json");
+  ASSERT_EQ(partial.status, 0) << partial.err;
+  EXPECT_THAT(partial.out, HasSubstr("\"coverage\": \"27/40 samples, 2/3 shards (missing: 1)\""));
+}
+
+}  // namespace
