@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs every build, test and report dependency of hevctl from Debian packages (chromium:
 # the test that loads report.html headless; ninja-build: the presets' generator; clang and its
-# sanitizer runtimes, libclang-rt-14-dev: the asan preset and the libFuzzer targets).
+# sanitizer runtimes, libclang-rt-14-dev: the asan preset and the libFuzzer targets; parallel,
+# slurm-wlm and munge: the campaign tests, which run GNU parallel and a private single-node
+# Slurm, tools/slurm-single-node.sh).
 # Idempotent; run as root (or through sudo). Nothing is downloaded from anywhere else.
 #   tools/setup-deps.sh            build + test + report dependencies
 #   tools/setup-deps.sh --reference  also GNU Octave + octave-control and Python 3 with scipy and
@@ -19,6 +21,7 @@ packages=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox chromium
+  parallel slurm-wlm munge
   clang-format clang-tidy
 )
 if [[ "${1:-}" == "--reference" ]]; then

@@ -34,6 +34,8 @@ void register_kharitonov(CLI::App& app, std::function<int()>& run);
 void register_montecarlo(CLI::App& app, std::function<int()>& run);
 /// `hevctl merge`: the shard files of `montecarlo --shard` combined into the unsharded output.
 void register_merge(CLI::App& app, std::function<int()>& run);
+/// `hevctl campaign slurm|parallel`: a bash script running a sharded montecarlo and its merge.
+void register_campaign(CLI::App& app, std::function<int()>& run);
 /// `hevctl reduce`: controller order reduction and closed-loop re-verification.
 void register_reduce(CLI::App& app, std::function<int()>& run);
 /// `hevctl hinf`: mixed-sensitivity H-inf synthesis (hinfopt emulation or gamma bisection).

@@ -25,6 +25,7 @@ static int run_main(int argc, char** argv) {
   register_kharitonov(app, run);
   register_montecarlo(app, run);
   register_merge(app, run);
+  register_campaign(app, run);
   register_reduce(app, run);
   register_hinf(app, run);
   register_discretize(app, run);

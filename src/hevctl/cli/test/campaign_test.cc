@@ -3,6 +3,7 @@
 // give the unsharded run's output byte for byte for N = 1, 3, 7 (LTI and nonlinear); a shard
 // re-run writes the same bytes and a killed one leaves no shard file; missing, duplicate and
 // foreign shards are bad input in one line, and --allow-missing reports the coverage.
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "hevctl/cli/test/cli_runner.h"
+#include "hevctl/test_support/source_tree.h"
 
 namespace {
 
@@ -132,6 +134,80 @@ TEST_F(Campaign, MissingDuplicateAndForeignShardsAreBadInput) {
   const CommandResult partial = run("merge " + s0 + " " + s2 + " --allow-missing --json");
   ASSERT_EQ(partial.status, 0) << partial.err;
   EXPECT_THAT(partial.out, HasSubstr("\"coverage\": \"27/40 samples, 2/3 shards (missing: 1)\""));
+}
+
+// `hevctl campaign ENGINE` prints a script; run with bash it leaves the unsharded run's files
+// in DIR/merged/ (here samples.csv, the only file montecarlo --out writes).
+class CampaignEngine : public Campaign {
+ protected:
+  void run_script(const std::string& engine, const std::string& script_args,
+                  const std::string& env) {
+    const fs::path out = dir_ / engine;
+    const CommandResult script =
+        run("campaign " + engine + " --shards 3 --out " + out.string() + " " + kLti);
+    ASSERT_EQ(script.status, 0) << script.err;
+    EXPECT_THAT(script.out, HasSubstr("--shard"));
+    const fs::path file = dir_ / (engine + ".sh");
+    std::ofstream(file) << script.out;
+    const std::string cmd = env + " timeout 300 bash " + file.string() + " " + script_args + " > " +
+                            (dir_ / (engine + ".log")).string() + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir_ / (engine + ".log"));
+    const CommandResult full =
+        run("montecarlo " + std::string(kLti) + " --out " + (dir_ / "full").string());
+    ASSERT_EQ(full.status, 0) << full.err;
+    EXPECT_TRUE(read(out / "merged" / "samples.csv") == read(dir_ / "full" / "samples.csv"));
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(fs::exists(out / "shards" / ("shard-" + std::to_string(i) + "-of-3.json")));
+    }
+    // Run again: every shard file exists, so it only merges, to the same bytes.
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir_ / (engine + ".log"));
+    EXPECT_TRUE(read(out / "merged" / "samples.csv") == read(dir_ / "full" / "samples.csv"));
+  }
+};
+
+TEST_F(CampaignEngine, GnuParallelOnThisMachine) {
+  ASSERT_EQ(std::system("command -v parallel > /dev/null"), 0)
+      << "GNU parallel is not installed (tools/setup-deps.sh installs it)";
+  run_script("parallel", "", "");
+}
+
+// A single-node Slurm started for the test (tools/slurm-single-node.sh: munged --force,
+// slurmctld and slurmd on localhost with a private slurm.conf; as root), the job array and the
+// dependent merge submitted by the script with sbatch, `--wait` for both; then the daemons are
+// stopped by their process ids.
+TEST_F(CampaignEngine, SlurmJobArrayAndDependentMerge) {
+  ASSERT_EQ(std::system("command -v sbatch > /dev/null && command -v munged > /dev/null"), 0)
+      << "slurm-wlm and munge are not installed (tools/setup-deps.sh installs them)";
+  const fs::path cluster = dir_ / "slurm";
+  const std::string tool = hevctl::test_support::source_path("tools/slurm-single-node.sh").string();
+  const std::string start =
+      tool + " start " + cluster.string() + " > " + (dir_ / "slurm-start.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(start.c_str()), 0) << read(dir_ / "slurm-start.log");
+  run_script("slurm", "--wait", "SLURM_CONF=" + (cluster / "slurm.conf").string());
+  const std::string stop = tool + " stop " + cluster.string();
+  EXPECT_EQ(std::system(stop.c_str()), 0);
+}
+
+TEST_F(Campaign, CampaignBadInputIsOneLine) {
+  const std::string out = (dir_ / "c").string();
+  struct Case {
+    std::string args;
+    std::string message;
+  };
+  const Case cases[] = {
+      {"campaign pbs --shards 3 --out " + out + " " + kLti, "expected slurm or parallel"},
+      {"campaign parallel --shards 0 --out " + out + " " + kLti, "--shards '0'"},
+      {"campaign parallel --shards 3 --out " + out + " " + kLti + " --json", "--json is the"},
+      {"campaign slurm --shards 3 --out " + out + " " + kLti + " --sshlogin h", "--sshlogin"},
+      {"campaign slurm --shards 3 --out " + out + " --controller gain:1e-4 --bogus 1",
+       "montecarlo options"},
+  };
+  for (const Case& c : cases) {
+    const CommandResult r = run(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
+  }
 }
 
 }  // namespace
