@@ -10,9 +10,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -25,6 +27,7 @@
 #include "hevctl/report/atomic_file.h"
 #include "hevctl/report/montecarlo_output.h"
 #include "hevctl/report/montecarlo_shard.h"
+#include "hevctl/robust/quantile_sketch.h"
 #include "hevctl/sim/ode.h"
 #include "hevctl/study/controller_spec.h"
 #include "hevctl/study/kharitonov_cases.h"
@@ -400,9 +403,115 @@ struct MergeOptions {
   std::string out;
   bool json = false;
   bool allow_missing = false;
+  bool streaming = false;
+  double alpha = 1e-3;
 };
 
+nlohmann::json sketch_json(const robust::QuantileSketch& s) {
+  const robust::Statistics st = s.statistics();
+  auto num = [](double x) {
+    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+  };
+  return {{"count", st.count},  {"non_finite", st.non_finite}, {"min", num(st.min)},
+          {"max", num(st.max)}, {"mean", num(st.mean)},        {"median", num(st.median)},
+          {"p05", num(st.p05)}, {"p95", num(st.p95)}};
+}
+
+// merge --streaming: the statistics without holding the samples, one shard file in memory at a
+// time and a QuantileSketch per figure: counts, min, max and means exact; the median, p05 and
+// p95 are order statistics (rank ⌊q (n − 1)⌋) within relative error alpha.
+int run_streaming_merge(const MergeOptions& m) {
+  if (!m.out.empty()) {
+    throw std::invalid_argument(
+        "merge --streaming: writes statistics only, no --out (the "
+        "samples are not kept)");
+  }
+  const std::vector<std::string> lti_names = {"overshoot_pct",    "rise_time_s",
+                                              "settling_time_s",  "gain_margin_db",
+                                              "phase_margin_deg", "spectral_abscissa"};
+  const std::vector<std::string> nonlinear_names = {"iae",    "ise",      "rmsse_mps",
+                                                    "dr_pct", "ascr_pct", "trace_violations"};
+  std::map<std::string, robust::QuantileSketch> sketches;
+  std::optional<report::ShardHeader> first;
+  std::string first_path;
+  std::set<std::size_t> seen;
+  std::size_t present = 0;
+  std::size_t good = 0;  // stable (lti) or ok (nonlinear) samples
+  for (const std::string& path : m.shards) {
+    const report::ShardFile f = report::read_shard(path);
+    const report::ShardHeader& h = f.header;
+    if (!first) {
+      first = h;
+      first_path = path;
+      for (const std::string& n : h.mode == "lti" ? lti_names : nonlinear_names)
+        sketches.emplace(n, robust::QuantileSketch(m.alpha));
+    } else if (h.digest != first->digest || h.seed != first->seed || h.samples != first->samples ||
+               h.shards != first->shards || h.version != first->version) {
+      throw std::invalid_argument("merge: " + path + " belongs to another campaign than " +
+                                  first_path);
+    }
+    if (!seen.insert(h.shard).second) {
+      throw std::invalid_argument("merge: shard " + std::to_string(h.shard) + " given twice");
+    }
+    present += h.last - h.first;
+    for (const study::LtiSample& s : f.lti) {
+      const study::LoopFigures& x = s.figures;
+      sketches.at("spectral_abscissa").add(x.spectral_abscissa);
+      if (!x.stable) continue;
+      ++good;
+      sketches.at("overshoot_pct").add(x.overshoot_pct);
+      sketches.at("rise_time_s").add(x.rise_time_s);
+      sketches.at("settling_time_s").add(x.settling_time_s);
+      sketches.at("gain_margin_db").add(x.gain_margin_db);
+      sketches.at("phase_margin_deg").add(x.phase_margin_deg);
+    }
+    for (const study::NonlinearSample& s : f.nonlinear) {
+      if (!s.ok) continue;
+      ++good;
+      sketches.at("iae").add(s.iae);
+      sketches.at("ise").add(s.ise);
+      if (!std::isnan(s.rmsse_mps)) {
+        sketches.at("rmsse_mps").add(s.rmsse_mps);
+        sketches.at("dr_pct").add(s.dr_pct);
+        sketches.at("ascr_pct").add(s.ascr_pct);
+        sketches.at("trace_violations").add(s.trace_violations);
+      }
+    }
+  }
+  if (seen.size() != first->shards && !m.allow_missing) {
+    throw std::invalid_argument("merge: " + std::to_string(first->shards - seen.size()) + " of " +
+                                std::to_string(first->shards) +
+                                " shards missing (--allow-missing merges the others)");
+  }
+  nlohmann::json j;
+  j["mode"] = first->mode;
+  j["samples"] = present;
+  j["of_samples"] = first->samples;
+  j["shards"] = seen.size();
+  j["of_shards"] = first->shards;
+  j[first->mode == "lti" ? "stable_count" : "ok_count"] = good;
+  j["streaming"] = {{"alpha", m.alpha},
+                    {"method",
+                     "DDSketch per figure: count, min, max and mean exact; median, p05, p95 the "
+                     "order statistic of rank floor(q (n - 1)) within relative error alpha"}};
+  nlohmann::json stats;
+  for (const auto& [name, sketch] : sketches) stats[name] = sketch_json(sketch);
+  j["stats"] = stats;
+  if (m.json) {
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << "merge --streaming (" << first->mode << "): " << present << "/" << first->samples
+            << " samples, " << seen.size() << "/" << first->shards << " shards; quantiles within "
+            << core::format_number(m.alpha) << " relative\n"
+            << "  figure                    min        p05     median        p95        max\n";
+  for (const auto& [name, sketch] : sketches)
+    print_stats(std::cout, name.c_str(), sketch.statistics());
+  return kExitOk;
+}
+
 int run_merge(const MergeOptions& m) {
+  if (m.streaming) return run_streaming_merge(m);
   std::vector<report::ShardFile> files;
   for (const std::string& path : m.shards) files.push_back(report::read_shard(path));
   const report::ShardHeader& first = files.front().header;
@@ -519,6 +628,12 @@ void register_merge(CLI::App& app, std::function<int()>& run) {
   cmd->add_flag("--json", options->json, "machine-readable JSON on stdout (montecarlo --json's)");
   cmd->add_flag("--allow-missing", options->allow_missing,
                 "merge the shards that are there and report the coverage");
+  cmd->add_flag("--streaming", options->streaming,
+                "statistics without holding the samples (past 10^7): exact counts, extremes and "
+                "means, quantiles within --alpha relative (DDSketch)");
+  cmd->add_option("--alpha", options->alpha, "--streaming: the quantiles' relative accuracy")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-6, 0.5));
   cmd->callback([options, &run] { run = [options] { return run_merge(*options); }; });
 }
 

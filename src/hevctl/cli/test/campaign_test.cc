@@ -3,14 +3,19 @@
 // give the unsharded run's output byte for byte for N = 1, 3, 7 (LTI and nonlinear); a shard
 // re-run writes the same bytes and a killed one leaves no shard file; missing, duplicate and
 // foreign shards are bad input in one line, and --allow-missing reports the coverage.
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "hevctl/cli/test/cli_runner.h"
 #include "hevctl/test_support/source_tree.h"
@@ -134,6 +139,47 @@ TEST_F(Campaign, MissingDuplicateAndForeignShardsAreBadInput) {
   const CommandResult partial = run("merge " + s0 + " " + s2 + " --allow-missing --json");
   ASSERT_EQ(partial.status, 0) << partial.err;
   EXPECT_THAT(partial.out, HasSubstr("\"coverage\": \"27/40 samples, 2/3 shards (missing: 1)\""));
+}
+
+// merge --streaming: counts and extremes equal the unsharded run's, and each quantile is
+// within its relative accuracy of the exact order statistic of rank floor(q (n - 1)), read from
+// the unsharded run's samples.csv.
+TEST_F(Campaign, StreamingMergeKeepsItsErrorBound) {
+  const std::string files = shards(kLti, 3, "s");
+  const CommandResult r = run("merge" + files + " --streaming --alpha 0.01 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const CommandResult full =
+      run("montecarlo " + std::string(kLti) + " --json --out " + (dir_ / "full").string());
+  ASSERT_EQ(full.status, 0) << full.err;
+  const nlohmann::json f = nlohmann::json::parse(full.out);
+  EXPECT_EQ(j.at("samples"), 40);
+  EXPECT_EQ(j.at("stable_count"), f.at("stable_count"));
+  // The settling times of the stable samples, sorted (column 28 of samples.csv: index, 20
+  // parameters, stable, spectral_abscissa, overshoot, rise, settling, ...).
+  std::istringstream csv(read(dir_ / "full" / "samples.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<double> settling;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    if (cells.at(21) == "1") settling.push_back(std::stod(cells.at(25)));
+  }
+  std::sort(settling.begin(), settling.end());
+  const nlohmann::json& st = j.at("stats").at("settling_time_s");
+  EXPECT_EQ(st.at("count").get<std::size_t>(), settling.size());
+  EXPECT_EQ(st.at("min").get<double>(),
+            f.at("stats").at("settling_time_s").at("min").get<double>());
+  EXPECT_EQ(st.at("max").get<double>(),
+            f.at("stats").at("settling_time_s").at("max").get<double>());
+  for (const auto& [key, q] :
+       {std::pair{"median", 0.5}, std::pair{"p05", 0.05}, std::pair{"p95", 0.95}}) {
+    const double exact = settling[static_cast<std::size_t>(
+        std::floor(q * static_cast<double>(settling.size() - 1)))];
+    EXPECT_LE(std::abs(st.at(key).get<double>() - exact), 0.01 * exact) << key;
+  }
 }
 
 // `hevctl campaign ENGINE` prints a script; run with bash it leaves the unsharded run's files
