@@ -125,7 +125,7 @@ report::ShardHeader shard_header(const MonteCarloCliOptions& o, const study::Mon
                                  std::size_t shard, std::size_t shards) {
   report::ShardHeader h;
   h.version = HEVCTL_VERSION;
-  h.options = run_options_json(o);
+  h.options = run_options_json(o).dump();
   h.command = command_line(o);
   h.mode = o.mode;
   h.seed = mc.seed;
@@ -133,7 +133,7 @@ report::ShardHeader shard_header(const MonteCarloCliOptions& o, const study::Mon
   h.shards = shards;
   h.shard = shard;
   std::tie(h.first, h.last) = study::shard_range(mc.samples, shard, shards);
-  h.digest = report::fnv1a64_hex(h.options.dump());
+  h.digest = report::fnv1a64_hex(h.options);
   return h;
 }
 
@@ -447,8 +447,11 @@ int run_streaming_merge(const MergeOptions& m) {
         sketches.emplace(n, robust::QuantileSketch(m.alpha));
     } else if (h.digest != first->digest || h.seed != first->seed || h.samples != first->samples ||
                h.shards != first->shards || h.version != first->version) {
-      throw std::invalid_argument("merge: " + path + " belongs to another campaign than " +
-                                  first_path);
+      std::string what = "merge: ";
+      what += path;
+      what += " belongs to another campaign than ";
+      what += first_path;
+      throw std::invalid_argument(what);
     }
     if (!seen.insert(h.shard).second) {
       throw std::invalid_argument("merge: shard " + std::to_string(h.shard) + " given twice");
@@ -565,7 +568,7 @@ int run_merge(const MergeOptions& m) {
     provided.lti.insert(provided.lti.end(), f->lti.begin(), f->lti.end());
     provided.nonlinear.insert(provided.nonlinear.end(), f->nonlinear.begin(), f->nonlinear.end());
   }
-  MonteCarloCliOptions o = run_options_from_json(first.options);
+  MonteCarloCliOptions o = run_options_from_json(nlohmann::json::parse(first.options));
   o.out = m.out;
   o.json = m.json;
   if (!o.out.empty()) report::prepare_output_directory(o.out);

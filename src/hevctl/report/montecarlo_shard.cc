@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "hevctl/core/name_table.h"
 #include "hevctl/lti/step_info.h"
 
@@ -47,7 +49,7 @@ nlohmann::json header_json(const ShardHeader& h) {
   return {{"format", "hevctl montecarlo shard 1"},
           {"version", h.version},
           {"command", h.command},
-          {"options", h.options},
+          {"options", nlohmann::json::parse(h.options)},
           {"mode", h.mode},
           {"seed", h.seed},
           {"samples", h.samples},
@@ -142,7 +144,7 @@ ShardFile read_shard(const std::filesystem::path& path) {
     ShardHeader& r = f.header;
     r.version = h.at("version").get<std::string>();
     r.command = h.at("command").get<std::string>();
-    r.options = h.at("options");
+    r.options = h.at("options").dump();
     r.mode = h.at("mode").get<std::string>();
     r.seed = h.at("seed").get<std::uint64_t>();
     r.samples = h.at("samples").get<std::size_t>();
@@ -151,7 +153,7 @@ ShardFile read_shard(const std::filesystem::path& path) {
     r.first = h.at("first").get<std::size_t>();
     r.last = h.at("last").get<std::size_t>();
     r.digest = h.at("digest").get<std::string>();
-    if (r.digest != fnv1a64_hex(r.options.dump())) {
+    if (r.digest != fnv1a64_hex(r.options)) {
       throw std::invalid_argument("its digest does not match its options (edited?)");
     }
     const nlohmann::json& samples = j.at("samples");

@@ -12,8 +12,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "hevctl/study/monte_carlo.h"
 
 namespace hevctl::report {
@@ -22,8 +20,8 @@ namespace hevctl::report {
 struct ShardHeader {
   std::string version;  ///< hevctl's
   /// The montecarlo options that define the run, as merge re-reads them (montecarlo's flags
-  /// without --shard, --out, --threads, --progress and --json).
-  nlohmann::json options;
+  /// without --shard, --out, --threads, --progress and --json): a compact JSON object's text.
+  std::string options;
   std::string command;  ///< the same as a command line, for people
   std::string mode;     ///< "lti" or "nonlinear"
   std::uint64_t seed = 0;

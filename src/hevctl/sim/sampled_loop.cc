@@ -2,9 +2,11 @@
 // The sampled-data realization of the loop: every law updated at t_k = k h, e_a held.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -22,6 +24,15 @@ using plant::HevModel;
 constexpr int kQuadrature = HevModel::kStateSize;                 // first quadrature index
 constexpr int kPosition = kQuadrature + MetricQuadrature::kSize;  // travelled distance, m
 constexpr int kStates = kPosition + 1;
+
+// Whether the plant part of two states has the same bits (-0.0 and NaN payloads included: the
+// right-hand side's memo must see the very state it was computed at).
+bool same_bits(const double* a, const double* b) {
+  for (int i = 0; i < HevModel::kStateSize; ++i) {
+    if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i])) return false;
+  }
+  return true;
+}
 
 void check_period(const control::Controller* law, double h) {
   if (law == nullptr) return;
@@ -104,7 +115,7 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
   constexpr std::size_t kPlantBytes = sizeof(double) * HevModel::kStateSize;
   auto rhs = [&](double t, const double* x, double* dx) {
     if (!constant_grade) trig.set(grade.beta(t, x[kPosition]));
-    if (trig.beta() == memo_beta && std::memcmp(x, memo_x.data(), kPlantBytes) == 0) {
+    if (trig.beta() == memo_beta && same_bits(x, memo_x.data())) {
       std::memcpy(dx, memo_dx.data(), kPlantBytes);
       if (held_voltage != memo_e_a) {
         dx[HevModel::kCurrent] = model.throttle().current_rate(x, held_voltage);
