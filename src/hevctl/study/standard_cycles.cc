@@ -16,9 +16,9 @@ namespace hevctl::study {
 
 namespace {
 
-constexpr const char* kColumns[] = {"nominal", "lower", "upper"};
-constexpr sim::DriveCycle kCycles[] = {sim::DriveCycle::kNedc, sim::DriveCycle::kWltc3b,
-                                       sim::DriveCycle::kFtp75};
+constexpr const char* kCycleColumns[] = {"nominal", "lower", "upper"};
+constexpr sim::DriveCycle kStandardCycles[] = {sim::DriveCycle::kNedc, sim::DriveCycle::kWltc3b,
+                                               sim::DriveCycle::kFtp75};
 
 // The trajectory at whole seconds (the figure's points): the logged rows whose time is within
 // half a log step of an integer.
@@ -69,7 +69,7 @@ StandardCyclesResult standard_cycles(const StandardCyclesOptions& options) {
   // The prepared scenarios, one per (cycle, controller); every (cycle, controller, column) run
   // is independent.
   std::vector<PreparedScenario> prepared;
-  for (const sim::DriveCycle cycle : kCycles) {
+  for (const sim::DriveCycle cycle : kStandardCycles) {
     StandardCycleStudy study;
     study.cycle = cycle;
     study.name = std::string(sim::to_string(cycle));
@@ -100,7 +100,7 @@ StandardCyclesResult standard_cycles(const StandardCyclesOptions& options) {
   std::vector<StandardCycleRun> runs(n_runs);
   robust::parallel_for(n_runs, options.threads, [&](std::size_t i) {
     const PreparedScenario& p = prepared[i / 3];
-    const char* column = kColumns[i % 3];
+    const char* column = kCycleColumns[i % 3];
     const plant::Parameters parameters = plant::parameters_from_spec(column);
     ScenarioRun run = p.run(parameters);
     StandardCycleRun& r = runs[i];
