@@ -81,7 +81,8 @@ TEST(VehicleModel, LowSpeedFade) {
   EXPECT_EQ(model.fade(-0.3), -model.fade(0.3));
   EXPECT_GT(model.fade(2.3), 1.0 - 1e-7);
   // Beyond |V/v_eps| = 22 fade() returns ±1 without tanh: the value tanh gives there.
-  const double v_eps = VehicleOptions{}.v_eps;
+  const VehicleOptions defaults;
+  const double v_eps = defaults.v_eps;
   for (const double u : {19.0, 21.999999, 22.0, 22.000001, 30.0, 1e6}) {
     for (const double sign : {1.0, -1.0}) {
       const double t = std::tanh(sign * u);
