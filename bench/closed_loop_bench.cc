@@ -151,7 +151,7 @@ BENCHMARK(BM_PaperScenarioRk4QuarterMs)->Unit(benchmark::kMillisecond);
 // a flat road, the default sampled-loop integrator (Bogacki–Shampine, rtol 1e-3, one step a
 // sample), nominal parameters.
 void BM_WltcPidCascade(benchmark::State& state) {
-  const bool friction_brake = state.range(0) != 0;
+  const bool friction_brake = (state.range(0) & 1) != 0;
   const plant::Parameters p = plant::nominal_parameters();
   const plant::HevModel model(p);
   const control::PiTuning pi = control::tune_throttle_pi(p);
@@ -162,6 +162,7 @@ void BM_WltcPidCascade(benchmark::State& state) {
   o.start = sim::StartMode::kStanding;
   o.t_final = 1800.0;
   o.brake.enabled = friction_brake;
+  o.exponential_plant = (state.range(0) & 2) != 0;
   sim::OdeCounters counters;
   for (auto _ : state) {
     control::PidParameters speed = control::paper_pid_parameters();
@@ -178,5 +179,5 @@ void BM_WltcPidCascade(benchmark::State& state) {
 // /0: no brake (the figure of docs/cycles.md so far); /1: the friction brake and standstill
 // hold that `hevctl simulate` runs on a drive cycle by default (BrakeOptions, θ_ref from −π/2):
 // the run of `hevctl simulate --profile cycle:wltc3b --grade none` (the same steps and rhs
-// evaluations, IAE 168.287 m).
-BENCHMARK(BM_WltcPidCascade)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+// evaluations, IAE 168.287 m). /2, /3: the same with ClosedLoopOptions::exponential_plant.
+BENCHMARK(BM_WltcPidCascade)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);

@@ -34,6 +34,7 @@ add_library(hevctl_sim
   rk4.cc
   ode_support.cc
   erk.cc
+  exponential_step.cc
   profiles.cc
   trajectory.cc
   metrics.cc
@@ -52,6 +53,7 @@ target_link_libraries(hevctl_sim
 
 hevctl_add_test(NAME sim_ode_test SOURCES test/ode_test.cc LIBS hevctl::sim hevctl::lti)
 hevctl_add_test(NAME sim_erk_test SOURCES test/erk_test.cc LIBS hevctl::sim hevctl::lti)
+hevctl_add_test(NAME sim_exponential_step_test SOURCES test/exponential_step_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_ode_alloc_test SOURCES test/ode_alloc_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_profiles_test SOURCES test/profiles_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_cycles_test SOURCES test/cycles_test.cc LIBS hevctl::sim)

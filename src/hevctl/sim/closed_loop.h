@@ -107,6 +107,14 @@ struct ClosedLoopOptions {
   /// The friction brake and standstill hold (disabled: the paper's plant). simulate_loop
   /// only; simulate_loop_continuous refuses it.
   BrakeOptions brake{};
+  /// simulate_loop (speed loops on a constant grade): step the plant over each sample with the
+  /// third-order exponential Adams step of sim/exponential_step.h (the linear throttle and
+  /// engine lag exact, the nonlinear rest from its values at the last three samples, one
+  /// evaluation a sample) wherever its error estimate passes the integrator's rtol and atol
+  /// (`integrator.erk`) and no stop contact begins or ends; the metric quadratures from the
+  /// samples' cubic Hermite interpolants with the zero crossings located. Every other sample
+  /// is integrated by `integrator` as before. Ignored elsewhere.
+  bool exponential_plant = false;
 };
 
 enum class RunStatus { kOk, kInfeasibleStart, kSolverFailure, kDiverged };
@@ -138,6 +146,9 @@ struct ClosedLoopResult {
   /// with the brake applied (u_b > 0, the holds included), s.
   long brake_holds = 0;
   double braking_time_s = 0.0;
+  /// With ClosedLoopOptions::exponential_plant: the samples taken by the exponential step (the
+  /// others by the integrator; counters has both).
+  long exponential_steps = 0;
 };
 
 /// The control laws of a closed loop, which also fix its topology (Fig. 3 and Table 7):

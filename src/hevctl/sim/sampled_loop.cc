@@ -9,10 +9,12 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "hevctl/sim/closed_loop.h"
+#include "hevctl/sim/exponential_step.h"
 #include "hevctl/sim/loop_support.h"
 
 namespace hevctl::sim {
@@ -41,6 +43,88 @@ void check_period(const control::Controller* law, double h) {
     throw std::invalid_argument("the " + law->name() + " controller was discretized at " +
                                 std::to_string(p) + " s but the loop samples every " +
                                 std::to_string(h) + " s");
+  }
+}
+
+// A cubic c0 + c1 s + c2 s² + c3 s³ on s ∈ [0, 1]: the Hermite interpolant of (y0, d0) and
+// (y1, d1), d the derivative times the sample period.
+struct Cubic {
+  double c0, c1, c2, c3;
+  static Cubic hermite(double y0, double d0, double y1, double d1) {
+    return {y0, d0, 3.0 * (y1 - y0) - 2.0 * d0 - d1, 2.0 * (y0 - y1) + d0 + d1};
+  }
+  double operator()(double s) const { return ((c3 * s + c2) * s + c1) * s + c0; }
+  double slope(double s) const { return (3.0 * c3 * s + 2.0 * c2) * s + c1; }
+};
+
+// Whether the cubic reaches `level` on [0, 1]: at an end or at an interior extremum on the
+// other side of it from c(0).
+bool reaches(const Cubic& c, double level) {
+  const double y0 = c.c0 - level;
+  // |c(s) − c(0)| <= |c1| + |c2| + |c3| on [0, 1]: most samples are far from both faces.
+  if (std::abs(y0) > std::abs(c.c1) + std::abs(c.c2) + std::abs(c.c3)) return false;
+  const auto other_side = [&](double y) { return y == 0.0 || (y < 0.0) != (y0 < 0.0); };
+  if (y0 == 0.0 || other_side(c(1.0) - level)) return true;
+  // c'(s) = c1 + 2 c2 s + 3 c3 s² = 0.
+  const double a = 3.0 * c.c3;
+  const double b = 2.0 * c.c2;
+  const double d = b * b - 4.0 * a * c.c1;
+  if (a == 0.0) {
+    if (b == 0.0) return false;
+    const double s = -c.c1 / b;
+    return s > 0.0 && s < 1.0 && other_side(c(s) - level);
+  }
+  if (d < 0.0) return false;
+  const double q = -0.5 * (b + std::copysign(std::sqrt(d), b));
+  for (const double s : {q / a, q != 0.0 ? c.c1 / q : -1.0}) {
+    if (s > 0.0 && s < 1.0 && other_side(c(s) - level)) return true;
+  }
+  return false;
+}
+
+// The root in (0, 1) of f, given f(0) f(1) < 0: bisection to the last bit (a zero crossing
+// inside a sample is rare enough).
+template <class F>
+double bracketed_root(const F& f, double f0) {
+  double lo = 0.0;
+  double hi = 1.0;
+  for (int i = 0; i < 60 && hi - lo > 1e-15; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const double fm = f(mid);
+    if ((fm < 0.0) == (f0 < 0.0)) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+// ∫|e|, ∫e², ∫t|e| over the sample [t_k, t_k + h] for e(s) a cubic: 3-point Gauss–Legendre on
+// each piece between zero crossings (exact for |e| and t|e|, O(h^7) for e²).
+void error_integrals(const Cubic& e, double t_k, double h, double* q) {
+  const auto piece = [&](double a, double b) {
+    constexpr double kNode = 0.77459666924148337704;  // √(3/5)
+    const double mid = 0.5 * (a + b);
+    const double half = 0.5 * (b - a);
+    const std::array<double, 3> s = {mid - half * kNode, mid, mid + half * kNode};
+    const std::array<double, 3> w = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double v = e(s[i]);
+      const double wh = w[i] * half * h;
+      q[MetricQuadrature::kIae] += wh * std::abs(v);
+      q[MetricQuadrature::kIse] += wh * v * v;
+      q[MetricQuadrature::kItae] += wh * (t_k + s[i] * h) * std::abs(v);
+    }
+  };
+  const double e0 = e.c0;
+  const double e1 = e(1.0);
+  if (e0 * e1 < 0.0) {
+    const double root = bracketed_root(e, e0);
+    piece(0.0, root);
+    piece(root, 1.0);
+  } else {
+    piece(0.0, 1.0);
   }
 }
 
@@ -137,10 +221,29 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
     dx[kPosition] = x[HevModel::kSpeed];
   };
 
+  // ClosedLoopOptions::exponential_plant: the state lives here; the integrator takes the
+  // samples the exponential step leaves to it (reinit at each).
+  const bool exp_path = options.exponential_plant && speed_loop && constant_grade;
+  std::optional<detail::ExponentialPlantStep> expo;
+  if (exp_path) expo.emplace(model, h);
+  std::array<double, kStates> xs = x0;
+  // The plant at the last three sample instants, newest at hist[head].
+  std::array<detail::ExponentialPlantStep::Sample, 3> hist{};
+  int head = 0;
+  int hist_count = 0;
+  const auto push_history = [&](const detail::ExponentialPlantStep::Sample& sample) {
+    head = head == 0 ? 2 : head - 1;
+    hist[static_cast<std::size_t>(head)] = sample;
+    hist_count = std::min(hist_count + 1, 3);
+  };
+  OdeCounters exp_work;
+  if (exp_path) push_history(expo->evaluate(xs.data(), trig));
+
   const auto clock_start = std::chrono::steady_clock::now();
   for (long k = 0; k <= samples; ++k) {
     const double tk = static_cast<double>(k) * h;
-    const std::span<const double> x = integrator.state();
+    const std::span<const double> x =
+        exp_path ? std::span<const double>(xs.data(), kStates) : integrator.state();
     const double v = x[HevModel::kSpeed];
     const double theta = x[HevModel::kAngle];
     const double r = reference.value(tk, sample_hint);
@@ -189,7 +292,8 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
     held_brake = brake_use * brake.max_deceleration;
     if (brake_use > 0.0) result.braking_time_s += h;
     const std::array<double, 2> held{e_a, held_brake};
-    const bool changed = hold.update(held);
+    // (The exponential path reinitializes the integrator for every sample it leaves to it.)
+    const bool changed = !exp_path && hold.update(held);
     held_voltage = e_a;
     const double t_next = static_cast<double>(k + 1) * h;
     linear_k =
@@ -202,21 +306,103 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
     // A kink of the reference at t_k (within half a sample): restart so no step spans it.
     const bool at_breakpoint =
         reference.next_breakpoint(tk - 0.5 * h, breakpoint_hint_back) <= tk + 0.5 * h;
-    if (k > 0 && (InputHold::needs_restart(options.restart, changed) || at_breakpoint)) {
-      integrator.restart();
+    bool stepped = false;
+    if (exp_path && hist_count == 3 && linear_k) {
+      using Step = detail::ExponentialPlantStep;
+      const int mode = static_cast<int>(
+          model.throttle().stop_contact(xs[HevModel::kAngle], xs[HevModel::kRate]));
+      const double st = brake.stiction_time;
+      const Step::Sample& s0 = hist[static_cast<std::size_t>(head)];
+      const Step::Sample& s1 = hist[static_cast<std::size_t>((head + 1) % 3)];
+      const Step::Sample& s2 = hist[static_cast<std::size_t>((head + 2) % 3)];
+      std::array<double, HevModel::kStateSize> xn{};
+      const bool within =
+          expo->step(s0, s1, s2, mode, e_a, held_brake, st, options.integrator.erk.rtol,
+                     options.integrator.erk.atol, xn.data());
+      // θ's cubic Hermite interpolant over the sample must not reach a stop's face (0, where
+      // also √θ has its kink, or π/2) unless it stays in the same contact: a contact that
+      // begins or ends inside the sample, or √θ's kink, is the integrator's.
+      const Cubic angle = Cubic::hermite(xs[HevModel::kAngle], h * xs[HevModel::kRate],
+                                         xn[HevModel::kAngle], h * xn[HevModel::kRate]);
+      bool accept = within &&
+                    static_cast<int>(model.throttle().stop_contact(xn[HevModel::kAngle],
+                                                                   xn[HevModel::kRate])) == mode &&
+                    !reaches(angle, plant::ThrottleModel::kClosedAngle) &&
+                    !reaches(angle, plant::ThrottleModel::kOpenAngle);
+      Step::Sample s_end;
+      if (accept) {
+        // The brake's clamp (a kink of N) on one side over the history and the step.
+        s_end = expo->evaluate(xn.data(), trig);
+        const int side = Step::brake_side(s0, held_brake, st);
+        accept = Step::brake_side(s1, held_brake, st) == side &&
+                 Step::brake_side(s2, held_brake, st) == side &&
+                 Step::brake_side(s_end, held_brake, st) == side;
+      }
+      if (accept) {
+        const double a0 = Step::speed_rate(s0, held_brake, st);
+        const double a1 = Step::speed_rate(s_end, held_brake, st);
+        push_history(s_end);
+        double* q = xs.data() + kQuadrature;
+        const Cubic speed =
+            Cubic::hermite(xs[HevModel::kSpeed], h * a0, xn[HevModel::kSpeed], h * a1);
+        // e = r − V with r linear over the sample.
+        const Cubic e{r - speed.c0, slope_k * h - speed.c1, -speed.c2, -speed.c3};
+        error_integrals(e, tk, h, q);
+        q[MetricQuadrature::kEffortAbs] += h * std::abs(e_a);
+        q[MetricQuadrature::kEffortSq] += h * e_a * e_a;
+        const double th0 = xs[HevModel::kAngle];
+        const double th1 = xn[HevModel::kAngle];
+        if (xs[HevModel::kRate] * xn[HevModel::kRate] < 0.0) {
+          const double s = bracketed_root([&](double u) { return angle.slope(u); }, angle.c1);
+          const double th_turn = angle(s);
+          q[MetricQuadrature::kThrottleTravel] += std::abs(th_turn - th0) + std::abs(th1 - th_turn);
+        } else {
+          q[MetricQuadrature::kThrottleTravel] += std::abs(th1 - th0);
+        }
+        xs[kPosition] +=
+            h * 0.5 * (xs[HevModel::kSpeed] + xn[HevModel::kSpeed]) + h * h * (a0 - a1) / 12.0;
+        std::copy(xn.begin(), xn.end(), xs.begin());
+        ++exp_work.steps;
+        ++exp_work.rhs_evals;
+        stepped = true;
+      }
     }
-    const OdeResult step = integrator.advance_to(rhs, t_next);
-    if (!step.ok()) {
-      detail::solver_failed(step, result);
+    if (!stepped) {
+      if (exp_path) {
+        integrator.reinit(tk, xs);
+      } else if (k > 0 && (InputHold::needs_restart(options.restart, changed) || at_breakpoint)) {
+        integrator.restart();
+      }
+      const OdeResult step = integrator.advance_to(rhs, t_next);
+      if (!step.ok()) {
+        detail::solver_failed(step, result);
+        break;
+      }
+      if (exp_path) {
+        const std::span<const double> xi = integrator.state();
+        std::copy(xi.begin(), xi.end(), xs.begin());
+        push_history(expo->evaluate(xs.data(), trig));
+        ++exp_work.rhs_evals;
+      }
+    }
+    // On the exponential path the plant's states decide: the quadratures and the distance
+    // are sums of their finite functions.
+    if (detail::diverged(exp_path ? std::span<const double>(xs.data(), HevModel::kStateSize)
+                                  : integrator.state(),
+                         t_next, options.divergence_speed, result)) {
       break;
     }
-    if (detail::diverged(integrator.state(), t_next, options.divergence_speed, result)) break;
   }
   result.elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-  detail::finish(result, integrator.state(),
-                 MetricQuadrature::metrics(integrator.state().data() + kQuadrature),
-                 integrator.counters(), reference, output_index, speed_loop, x0[HevModel::kSpeed]);
+  result.exponential_steps = exp_work.steps;
+  OdeCounters counters = integrator.counters();
+  counters.steps += exp_work.steps;
+  counters.rhs_evals += exp_work.rhs_evals;
+  const std::span<const double> x_end =
+      exp_path ? std::span<const double>(xs.data(), kStates) : integrator.state();
+  detail::finish(result, x_end, MetricQuadrature::metrics(x_end.data() + kQuadrature), counters,
+                 reference, output_index, speed_loop, x0[HevModel::kSpeed]);
   return result;
 }
 

@@ -22,6 +22,7 @@
 #include "hevctl/lti/discretize.h"
 #include "hevctl/plant/paper_models.h"
 #include "hevctl/sim/closed_loop.h"
+#include "hevctl/sim/cycles.h"
 #include "hevctl/sim/metrics.h"
 #include "hevctl/sim/ode.h"
 #include "hevctl/sim/profiles.h"
@@ -301,6 +302,44 @@ TEST(NoAllocation, ContinuousClosedLoopAllocatesOnlyInItsSetUp) {
     EXPECT_EQ(long_run, short_run) << to_string(integrator.method);
     EXPECT_GT(long_events, short_events + 40) << to_string(integrator.method);
   }
+}
+
+TEST(NoAllocation, ExponentialPlantLoopAllocatesOnlyInItsSetUp) {
+  // ClosedLoopOptions::exponential_plant on WLTC class 3b with the friction brake (the CLI's
+  // cycle run): a 30-s and a 60-s run make the same allocations (e^{hA} and the φ's, the
+  // trajectory's reserve, the step metrics), though the long one takes 30,000 more
+  // exponential steps and more of the integrator's samples.
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
+  const plant::Parameters p = plant::nominal_parameters();
+  const plant::HevModel model(p);
+  const control::PiTuning pi = control::tune_throttle_pi(p);
+  const ReferenceProfile profile = drive_cycle(DriveCycle::kWltc3b);
+  const GradeProfile grade = GradeProfile::none();
+  auto allocations = [&](double t_final, ClosedLoopResult& r) {
+    ClosedLoopOptions o;
+    o.integrator = sampled_loop_integrator();
+    o.exponential_plant = true;
+    o.start = StartMode::kStanding;
+    o.t_final = t_final;
+    o.brake.enabled = true;
+    control::PidParameters speed = control::paper_pid_parameters();
+    speed.u_min = -o.brake.demand_span;
+    control::PidController outer(speed);
+    control::PidController inner(control::pi_parameters(pi));
+    CountAllocations count;
+    r = simulate_cascade(model, &outer, inner, profile, grade, o);
+    return count.mallocs() + count.news();
+  };
+  ClosedLoopResult short_result;
+  ClosedLoopResult long_result;
+  const long short_run = allocations(30.0, short_result);
+  const long long_run = allocations(60.0, long_result);
+  ASSERT_EQ(short_result.status, RunStatus::kOk) << short_result.message;
+  ASSERT_EQ(long_result.status, RunStatus::kOk) << long_result.message;
+  EXPECT_EQ(long_run, short_run);
+  EXPECT_GT(long_result.exponential_steps, short_result.exponential_steps + 25'000);
+  EXPECT_GT(long_result.counters.steps - long_result.exponential_steps,
+            short_result.counters.steps - short_result.exponential_steps);
 }
 
 TEST(NoAllocation, LtiControllerLoopsAllocateOnlyInTheirSetUp) {
