@@ -193,8 +193,10 @@ bool ExponentialPlantStep::step(const Sample& s0, const Sample& s1, const Sample
     within = within && std::abs(est) <= atol + rtol * std::abs(x[k]);
   }
   // A non-finite step (its estimate may still pass) is the integrator's to reject.
-  for (int i = 0; i < kN; ++i) within = within && std::isfinite(x_new[i]);
-  return within;
+  // (v − v is 0 for a finite v, NaN otherwise.)
+  double zero = 0.0;
+  for (int i = 0; i < kN; ++i) zero += x_new[i] - x_new[i];
+  return within && zero == 0.0;
 }
 
 }  // namespace hevctl::sim::detail

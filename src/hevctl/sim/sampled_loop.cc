@@ -100,8 +100,10 @@ double bracketed_root(const F& f, double f0) {
   return 0.5 * (lo + hi);
 }
 
-// ∫|e|, ∫e², ∫t|e| over the sample [t_k, t_k + h] for e(s) a cubic: 3-point Gauss–Legendre on
-// each piece between zero crossings (exact for |e| and t|e|, O(h^7) for e²).
+// ∫|e|, ∫e², ∫t|e| over the sample [t_k, t_k + h] for e(s) a cubic: exact from its moments
+// when e keeps its sign at the ends, else 3-point Gauss–Legendre on each piece between the
+// zero crossing (exact for |e| and t|e|, O(h^7) for e²). (Two crossings inside one sample
+// are not seen.)
 void error_integrals(const Cubic& e, double t_k, double h, double* q) {
   const auto piece = [&](double a, double b) {
     constexpr double kNode = 0.77459666924148337704;  // √(3/5)
@@ -124,7 +126,15 @@ void error_integrals(const Cubic& e, double t_k, double h, double* q) {
     piece(0.0, root);
     piece(root, 1.0);
   } else {
-    piece(0.0, 1.0);
+    // One sign: the moments of the cubic in closed form, ∫|e| = |∫e|, ∫t|e| = |∫t e| (t >= 0).
+    const double m0 = e.c0 + e.c1 / 2.0 + e.c2 / 3.0 + e.c3 / 4.0;
+    const double m1 = e.c0 / 2.0 + e.c1 / 3.0 + e.c2 / 4.0 + e.c3 / 5.0;
+    const double sq = e.c0 * e.c0 + e.c0 * e.c1 + (2.0 * e.c0 * e.c2 + e.c1 * e.c1) / 3.0 +
+                      (e.c0 * e.c3 + e.c1 * e.c2) / 2.0 + (2.0 * e.c1 * e.c3 + e.c2 * e.c2) / 5.0 +
+                      e.c2 * e.c3 / 3.0 + e.c3 * e.c3 / 7.0;
+    q[MetricQuadrature::kIae] += h * std::abs(m0);
+    q[MetricQuadrature::kIse] += h * sq;
+    q[MetricQuadrature::kItae] += h * std::abs(t_k * m0 + h * m1);
   }
 }
 
@@ -292,7 +302,6 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
     held_brake = brake_use * brake.max_deceleration;
     if (brake_use > 0.0) result.braking_time_s += h;
     const std::array<double, 2> held{e_a, held_brake};
-    // (The exponential path reinitializes the integrator for every sample it leaves to it.)
     const bool changed = !exp_path && hold.update(held);
     held_voltage = e_a;
     const double t_next = static_cast<double>(k + 1) * h;
@@ -304,8 +313,9 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
       slope_k = reference.derivative(tk, sample_hint);
     }
     // A kink of the reference at t_k (within half a sample): restart so no step spans it.
+    // (The exponential path reinitializes the integrator for each sample it leaves to it.)
     const bool at_breakpoint =
-        reference.next_breakpoint(tk - 0.5 * h, breakpoint_hint_back) <= tk + 0.5 * h;
+        !exp_path && reference.next_breakpoint(tk - 0.5 * h, breakpoint_hint_back) <= tk + 0.5 * h;
     bool stepped = false;
     if (exp_path && hist_count == 3 && linear_k) {
       using Step = detail::ExponentialPlantStep;
@@ -385,8 +395,13 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
         ++exp_work.rhs_evals;
       }
     }
-    // On the exponential path the plant's states decide: the quadratures and the distance
-    // are sums of their finite functions.
+    // On the exponential path the plant's states decide (the quadratures and the distance
+    // are sums of their finite functions), tested inline first: v − v is 0 for a finite v.
+    if (exp_path) {
+      double zero = 0.0;
+      for (int i = 0; i < HevModel::kStateSize; ++i) zero += xs[i] - xs[i];
+      if (zero == 0.0 && std::abs(xs[HevModel::kSpeed]) <= options.divergence_speed) continue;
+    }
     if (detail::diverged(exp_path ? std::span<const double>(xs.data(), HevModel::kStateSize)
                                   : integrator.state(),
                          t_next, options.divergence_speed, result)) {
