@@ -19,11 +19,14 @@ using plant::HevModel;
 template <int n>
 void phi_functions(const Eigen::Matrix<double, n, n>& z,
                    std::array<Eigen::Matrix<double, n, n>, 4>& phi) {
-  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(4 * n, 4 * n);
-  m.block(0, 0, n, n) = z;
-  for (int k = 0; k < 3; ++k) m.block(k * n, (k + 1) * n, n, n).setIdentity();
+  constexpr Eigen::Index kN = n;
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(4 * kN, 4 * kN);
+  m.block(0, 0, kN, kN) = z;
+  for (Eigen::Index k = 0; k < 3; ++k) m.block(k * kN, (k + 1) * kN, kN, kN).setIdentity();
   const Eigen::MatrixXd em = m.exp();
-  for (int k = 0; k < 4; ++k) phi[static_cast<std::size_t>(k)] = em.block(0, k * n, n, n);
+  for (Eigen::Index k = 0; k < 4; ++k) {
+    phi[static_cast<std::size_t>(k)] = em.block(0, k * kN, kN, kN);
+  }
 }
 
 // The same by their series φ_k(Z) = Σ_j Z^j / (j + k)!, for a Z of small norm (the vehicle's
