@@ -89,10 +89,12 @@ function(hevctl_add_test)
     gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          TEST_FILTER "-${T_FILTER}"
                          PROPERTIES ENVIRONMENT "HEVCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    # COST: the labelled tests are the suite's longest; ctest -j starts the costliest first,
+    # so they do not run alone at the end.
     gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          TEST_FILTER "${T_FILTER}"
                          PROPERTIES ENVIRONMENT "HEVCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-                                    LABELS ${T_LABEL})
+                                    LABELS ${T_LABEL} COST 1000)
   else()
     gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          PROPERTIES ENVIRONMENT "HEVCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -22,9 +22,14 @@ foreach(test_source ${HEVCTL_CLI_TESTS})
   string(REGEX REPLACE "_test$" "" cli_test ${cli_test})
   # The full `hevctl reproduce`, run twice and rendered in headless Chromium, has the label
   # full_reproduce: the asan stage of .ci/run leaves it out (.ci/run says why).
+  # The campaign engines (GNU parallel, a single-node Slurm; 26 s, mostly the scheduler's
+  # waits) have the label engines, which the asan stage leaves out too: under ASan the same
+  # shard and merge code runs in the Campaign.* tests.
   set(label "")
   if(cli_test STREQUAL "reproduce")
     set(label LABEL full_reproduce FILTER "CliReproduce.FullRun*")
+  elseif(cli_test STREQUAL "campaign")
+    set(label LABEL engines FILTER "CampaignEngine.*")
   endif()
   hevctl_add_test(NAME cli_${cli_test}_test SOURCES test/${cli_test}_test.cc LIBS hevctl_cli_lib
                   ${label})
