@@ -407,6 +407,22 @@ struct MergeOptions {
   double alpha = 1e-3;
 };
 
+// Throws std::invalid_argument naming both files unless shard `h` (from `path`) belongs to the
+// campaign of `first` (from `first_path`): the same options (digest), seed, N, shard count and
+// hevctl version.
+void check_same_campaign(const report::ShardHeader& first, const std::string& first_path,
+                         const report::ShardHeader& h, const std::string& path) {
+  const char* what = h.digest != first.digest     ? "another command (options digest)"
+                     : h.seed != first.seed       ? "another seed"
+                     : h.samples != first.samples ? "another number of samples"
+                     : h.shards != first.shards   ? "another number of shards"
+                     : h.version != first.version ? "another hevctl version"
+                                                  : nullptr;
+  if (what != nullptr) {
+    throw std::invalid_argument("merge: " + path + " belongs to " + what + " than " + first_path);
+  }
+}
+
 nlohmann::json sketch_json(const robust::QuantileSketch& s) {
   const robust::Statistics st = s.statistics();
   auto num = [](double x) {
@@ -445,13 +461,8 @@ int run_streaming_merge(const MergeOptions& m) {
       first_path = path;
       for (const std::string& n : h.mode == "lti" ? lti_names : nonlinear_names)
         sketches.emplace(n, robust::QuantileSketch(m.alpha));
-    } else if (h.digest != first->digest || h.seed != first->seed || h.samples != first->samples ||
-               h.shards != first->shards || h.version != first->version) {
-      std::string what = "merge: ";
-      what += path;
-      what += " belongs to another campaign than ";
-      what += first_path;
-      throw std::invalid_argument(what);
+    } else {
+      check_same_campaign(*first, first_path, h, path);
     }
     if (!seen.insert(h.shard).second) {
       throw std::invalid_argument("merge: shard " + std::to_string(h.shard) + " given twice");
@@ -518,19 +529,8 @@ int run_merge(const MergeOptions& m) {
   std::vector<report::ShardFile> files;
   for (const std::string& path : m.shards) files.push_back(report::read_shard(path));
   const report::ShardHeader& first = files.front().header;
-  // One campaign: the same options (digest), seed, N, shard count and hevctl version.
   for (const report::ShardFile& f : files) {
-    const report::ShardHeader& h = f.header;
-    const char* what = h.digest != first.digest     ? "another command (options digest)"
-                       : h.seed != first.seed       ? "another seed"
-                       : h.samples != first.samples ? "another number of samples"
-                       : h.shards != first.shards   ? "another number of shards"
-                       : h.version != first.version ? "another hevctl version"
-                                                    : nullptr;
-    if (what != nullptr) {
-      throw std::invalid_argument("merge: " + f.path.string() + " belongs to " + what + " than " +
-                                  files.front().path.string());
-    }
+    check_same_campaign(first, files.front().path.string(), f.header, f.path.string());
   }
   std::vector<const report::ShardFile*> by_shard(first.shards, nullptr);
   for (const report::ShardFile& f : files) {
