@@ -46,8 +46,10 @@ void add_scenario_options(CLI::App& cmd, study::Scenario& s, const std::vector<s
        "standstill hold; sampled only); auto: friction for a drive cycle, none otherwise");
   number("--brake-decel", s.brake_decel, "the friction brake's full deceleration, m/s^2");
   text("--solver", s.solver,
-       "auto (bs32 sampled, dopri5 continuous) | dopri5 (Dormand-Prince 5(4)) | bs32 "
-       "(Bogacki-Shampine 3(2)) | cvode (BDF, for stiff cases) | rk4 (fixed step)");
+       "auto (exponential for a drive cycle where it applies, else bs32 sampled; dopri5 "
+       "continuous) | exponential (the plant's exponential Adams step a sample, sampled, a speed "
+       "loop on a constant grade; bs32 for the samples it declines) | dopri5 (Dormand-Prince "
+       "5(4)) | bs32 (Bogacki-Shampine 3(2)) | cvode (BDF, for stiff cases) | rk4 (fixed step)");
   text("--realization", s.realization,
        "sampled (controllers at the sample period, ZOH) | continuous (PID/LTI laws as ODE "
        "states)");

@@ -156,9 +156,14 @@ int run_simulate(const SimulateOptions& o) {
                 << core::format_number(b["braking_time_s"].get<double>(), 4) << " s, "
                 << b["holds"].get<long>() << " standstill holds\n";
     }
-    std::cout << "solver            " << sc.solver << ", " << r.counters.steps << " steps, "
-              << r.counters.rhs_evals << " rhs evaluations, " << core::format_number(r.elapsed_s)
-              << " s\n";
+    const nlohmann::json& solver = j["solver"];
+    std::cout << "solver            " << solver["name"].get<std::string>();
+    if (!solver["fallback"].is_null()) {
+      std::cout << " (" << r.exponential_steps << " samples; "
+                << solver["fallback"].get<std::string>() << " for the rest)";
+    }
+    std::cout << ", " << r.counters.steps << " steps, " << r.counters.rhs_evals
+              << " rhs evaluations, " << core::format_number(r.elapsed_s) << " s\n";
   }
   // The step metrics' status is reported, not failed on: the paper's own scenario does not
   // settle in the 2 % band within its first step's window (6-12 s) with any of the controllers.

@@ -166,6 +166,7 @@ void PidController::derive_time_constants() {
   tf_ = effective_filter_time_constant(parameters_);
   tt_ = effective_tracking_time_constant(parameters_);
   zoh_pole_ = tf_ > 0.0 ? std::exp(-parameters_.sample_period / tf_) : 0.0;
+  inverse_period_ = 1.0 / parameters_.sample_period;
   c_effective_ =
       parameters_.derivative_on == DerivativeOn::kMeasurement ? 0.0 : parameters_.setpoint_weight_c;
 }
@@ -218,7 +219,11 @@ double PidController::update(const ControllerInput& input) {
       filter_ = tf_ > 0.0 ? zoh_pole_ * filter_ + delta / tf_ : 0.0;
       break;
     default:  // backward Euler (validate() rejects forward Euler)
-      filter_ = (tf_ * filter_ + delta) / (tf_ + h);
+      // Tf = 0 only when Kd = 0 (validate()): the filter is then the backward difference
+      // delta/h, times Kd = 0 in the output, kept for a later set_gains() with Kd > 0 (the
+      // reciprocal spares a division each sample; the value may differ from delta/h in the
+      // last bit).
+      filter_ = tf_ > 0.0 ? (tf_ * filter_ + delta) / (tf_ + h) : delta * inverse_period_;
       break;
   }
   previous_ed_ = ed;
@@ -256,7 +261,8 @@ double PidController::update(const ControllerInput& input) {
     v = proportional + integral + derivative;
     u = saturate(v, p.u_min, p.u_max);
   }
-  if (tracking && std::isfinite(tt_)) integrator_ += (h / tt_) * (u - v);
+  // (u = v, unsaturated, adds (h/Tt) 0 = 0: skipped, with its division.)
+  if (tracking && u != v && std::isfinite(tt_)) integrator_ += (h / tt_) * (u - v);
   previous_e_ = e;
 
   diagnostics_.error = e;

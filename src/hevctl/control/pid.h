@@ -243,7 +243,8 @@ class PidController final : public Controller, public ContinuousLaw {
   // Derived from parameters_ (derive_time_constants()).
   double tf_ = 0.0;
   double tt_ = std::numeric_limits<double>::infinity();
-  double zoh_pole_ = 0.0;  // exp(−h/Tf)
+  double zoh_pole_ = 0.0;        // exp(−h/Tf)
+  double inverse_period_ = 0.0;  // 1/h
   double c_effective_ = 1.0;
   // State.
   double integrator_ = 0.0;

@@ -72,8 +72,13 @@ nlohmann::json simulation_json(const study::PreparedScenario& p, const study::Sc
   const sim::ClosedLoopOptions& loop = p.loop_options();
   const sim::IntegratorMethod method = loop.integrator.method;
   const bool rk4 = method == sim::IntegratorMethod::kRk4;
+  // The exponential step (Scenario::solver) with the integrator as its fallback.
+  const bool exponential = loop.exponential_plant;
   j["solver"] = {
-      {"name", std::string(sim::to_string(method))},
+      {"name", exponential ? std::string("exponential") : std::string(sim::to_string(method))},
+      {"fallback",
+       exponential ? nlohmann::json(std::string(sim::to_string(method))) : nlohmann::json(nullptr)},
+      {"exponential_steps", r.exponential_steps},
       {"rtol", rk4 ? nlohmann::json(nullptr)
                    : number(method == sim::IntegratorMethod::kCvodeBdf ? loop.integrator.cvode.rtol
                                                                        : loop.integrator.erk.rtol)},

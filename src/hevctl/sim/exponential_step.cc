@@ -49,8 +49,9 @@ void phi_series(const Eigen::Matrix2d& z, std::array<Eigen::Matrix2d, 4>& phi) {
 
 }  // namespace
 
-ExponentialPlantStep::ExponentialPlantStep(const plant::HevModel& model, double h)
-    : model_(&model) {
+ExponentialPlantStep::ExponentialPlantStep(const plant::HevModel& model, double h,
+                                           double stiction_time)
+    : stiction_time_(stiction_time), model_(&model) {
   const plant::Parameters& p = model.parameters();
   const plant::LumpedMechanics jb = model.throttle().lumped();
   a0_.setZero();
@@ -132,6 +133,7 @@ ExponentialPlantStep::Sample ExponentialPlantStep::evaluate(const double* x,
       d3[HevModel::kRate] - (a_omega_[0] * x[HevModel::kCurrent] +
                              a_omega_[1] * x[HevModel::kAngle] + a_omega_[2] * x[HevModel::kRate]);
   s.speed_rate = d2[plant::VehicleModel::kSpeed];
+  s.clamp_argument = s.speed_rate + x[HevModel::kSpeed] / stiction_time_;
   s.n_speed =
       s.speed_rate - (a_speed_[0] * x[HevModel::kSpeed] + a_speed_[1] * x[HevModel::kForce]);
   s.n_force = d2[plant::VehicleModel::kForce] - a_force_ * x[HevModel::kForce] -
@@ -140,8 +142,8 @@ ExponentialPlantStep::Sample ExponentialPlantStep::evaluate(const double* x,
 }
 
 bool ExponentialPlantStep::step(const Sample& s0, const Sample& s1, const Sample& s2, int mode,
-                                double e_a, double held_brake, double stiction_time, double rtol,
-                                double atol, double* x_new) const {
+                                double e_a, double held_brake, double rtol, double atol,
+                                double* x_new) const {
   const ThrottleBlock& t = throttle_[static_cast<std::size_t>(mode)];
   const double* x = s0.x.data();
   // The throttle: N enters through ω.
@@ -157,13 +159,9 @@ bool ExponentialPlantStep::step(const Sample& s0, const Sample& s1, const Sample
     within = within && std::abs(est) <= atol + rtol * std::abs(x[i]);
   }
   // The vehicle: N in both rows, the brake in the speed's (held over the sample).
-  const auto brake = [&](const Sample& s) {
-    return held_brake > 0.0
-               ? brake_deceleration(s.speed_rate, s.x[HevModel::kSpeed], held_brake, stiction_time)
-               : 0.0;
-  };
-  const std::array<double, 3> nv = {s0.n_speed - brake(s0), s1.n_speed - brake(s1),
-                                    s2.n_speed - brake(s2)};
+  const std::array<double, 3> nv = {s0.n_speed - brake(s0, held_brake),
+                                    s1.n_speed - brake(s1, held_brake),
+                                    s2.n_speed - brake(s2, held_brake)};
   const std::array<double, 2> v0 = {nv[0], s0.n_force};
   const std::array<double, 2> v1 = {nv[0] - nv[1], s0.n_force - s1.n_force};
   const std::array<double, 2> v2 = {(nv[0] - nv[1]) - (nv[1] - nv[2]),

@@ -40,8 +40,9 @@ class ExponentialPlantStep {
   static constexpr int kN = plant::HevModel::kStateSize;
   using Mat = Eigen::Matrix<double, kN, kN>;
 
-  /// e^{hA}, h φ1, h φ2 and h (φ3 + φ2/2) for each contact mode (none, closed, open).
-  ExponentialPlantStep(const plant::HevModel& model, double h);
+  /// e^{hA}, h φ1, h φ2 and h (φ3 + φ2/2) for each contact mode (none, closed, open);
+  /// `stiction_time` is BrakeOptions::stiction_time τ_s.
+  ExponentialPlantStep(const plant::HevModel& model, double h, double stiction_time);
 
   /// The plant at a sample instant: its state and N there without the brake (ω, V, F_e
   /// entries; the others are 0), and dV/dt without the brake (the brake's input).
@@ -51,22 +52,30 @@ class ExponentialPlantStep {
     double n_speed = 0.0;
     double n_force = 0.0;  ///< without the engine map's γ√θ⁺/τ_e (integrated on θ's interpolant)
     double speed_rate = 0.0;
+    /// dV/dt + V/τ_s, the argument of the brake's clamp (brake_deceleration(), to the bit):
+    /// computed once with the sample, where each step uses it up to three times.
+    double clamp_argument = 0.0;
   };
   /// One evaluation of the plant's right-hand side (the throttle without a stop) at x.
   Sample evaluate(const double* x, const plant::GradeTrig& grade) const;
+  /// The brake's deceleration a_f at s with its a_b u_b held (0: released), as
+  /// brake_deceleration() computes it.
+  static double brake(const Sample& s, double held_brake) {
+    if (!(held_brake > 0.0)) return 0.0;
+    const double a = s.clamp_argument;
+    return a > held_brake ? held_brake : (a < -held_brake ? -held_brake : a);
+  }
   /// dV/dt at s with the brake's a_b u_b held (0: released).
-  static double speed_rate(const Sample& s, double held_brake, double stiction_time) {
-    return held_brake > 0.0
-               ? s.speed_rate - brake_deceleration(s.speed_rate, s.x[3], held_brake, stiction_time)
-               : s.speed_rate;
+  static double speed_rate(const Sample& s, double held_brake) {
+    return held_brake > 0.0 ? s.speed_rate - brake(s, held_brake) : s.speed_rate;
   }
 
   /// The side of the brake's clamp at s (BrakeOptions; brake_deceleration()): +1 or −1 where
   /// the held a_b u_b saturates it, 0 between (and with the brake released), a kink of N
   /// between them.
-  static int brake_side(const Sample& s, double held_brake, double stiction_time) {
+  static int brake_side(const Sample& s, double held_brake) {
     if (!(held_brake > 0.0)) return 0;
-    const double a = s.speed_rate + s.x[3] / stiction_time;
+    const double a = s.clamp_argument;
     return a > held_brake ? 1 : (a < -held_brake ? -1 : 0);
   }
 
@@ -74,7 +83,7 @@ class ExponentialPlantStep {
   /// the held brake, N from s0, s1, s2 (t_n, t_{n−1}, t_{n−2}): the new state into x_new, and
   /// whether every |est_i| <= atol + rtol |x_i| (the error test of ErkIntegrator).
   bool step(const Sample& s0, const Sample& s1, const Sample& s2, int mode, double e_a,
-            double held_brake, double stiction_time, double rtol, double atol, double* x_new) const;
+            double held_brake, double rtol, double atol, double* x_new) const;
 
  private:
   // The throttle block (3×3, per mode) and the vehicle block (2×2) of e^{hA} and the φ's:
@@ -95,6 +104,7 @@ class ExponentialPlantStep {
   std::array<double, 2> v_trap_{};  // (h/2) e^{hA_v} e_F; the end's weight is (0, h/2)
   double sqrt_gain_ = 0.0;          // γ/τ_e
   double h_ = 0.0;
+  double stiction_time_ = 0.0;  // τ_s
   Mat a0_;
   std::array<double, 3> a_omega_{};  // A_0's dω/dt row (i_a, θ, ω)
   std::array<double, 2> a_speed_{};  // its dV/dt row (V, F_e)

@@ -217,6 +217,10 @@ PiecewiseLinear::PiecewiseLinear(std::vector<double> x, std::vector<double> y)
                                   "] = " + core::format_value(x_[i - 1]));
     }
   }
+  slopes_.reserve(x_.size() - 1);
+  for (std::size_t i = 0; i + 1 < x_.size(); ++i) {
+    slopes_.push_back((y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]));
+  }
 }
 
 double PiecewiseLinear::derivative(double x) const {
@@ -228,10 +232,9 @@ std::vector<double> PiecewiseLinear::kinks() const {
   std::vector<double> out;
   const std::size_t n = x_.size();
   if (n < 2) return out;
-  const auto slope = [&](std::size_t i) { return (y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]); };
   double left = 0.0;  // held before x_0
   for (std::size_t i = 0; i < n; ++i) {
-    const double right = i + 1 < n ? slope(i) : 0.0;  // held after x_{n-1}
+    const double right = i + 1 < n ? slopes_[i] : 0.0;  // held after x_{n-1}
     if (right != left) out.push_back(x_[i]);
     left = right;
   }

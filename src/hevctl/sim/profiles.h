@@ -64,9 +64,12 @@ class PiecewiseLinear {
   std::size_t segment(double x) const;  // i with x_i <= x < x_{i+1}, clamped to [0, n-2]
   std::size_t segment(double x, std::size_t& hint) const;  // the same, trying hint first
   double interpolate(double x, std::size_t i) const;       // on segment i
-  double slope(std::size_t i) const;
+  double slope(std::size_t i) const { return slopes_[i]; }
   std::vector<double> x_;
   std::vector<double> y_;
+  // (y_{i+1} − y_i) / (x_{i+1} − x_i) of each segment, computed once: a simulation asks for
+  // the slope at every sample (empty for a single knot).
+  std::vector<double> slopes_;
 };
 
 /// r(t) = offset + amplitude sin(2π frequency t + phase).
@@ -276,10 +279,6 @@ inline std::size_t PiecewiseLinear::segment(double x, std::size_t& hint) const {
 inline double PiecewiseLinear::interpolate(double x, std::size_t i) const {
   const double w = (x - x_[i]) / (x_[i + 1] - x_[i]);
   return y_[i] + w * (y_[i + 1] - y_[i]);
-}
-
-inline double PiecewiseLinear::slope(std::size_t i) const {
-  return (y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]);
 }
 
 inline double PiecewiseLinear::operator()(double x) const {

@@ -26,6 +26,7 @@ using plant::HevModel;
 constexpr int kQuadrature = HevModel::kStateSize;                 // first quadrature index
 constexpr int kPosition = kQuadrature + MetricQuadrature::kSize;  // travelled distance, m
 constexpr int kStates = kPosition + 1;
+constexpr double kTwelfth = 1.0 / 12.0;
 
 // Whether the plant part of two states has the same bits (-0.0 and NaN payloads included: the
 // right-hand side's memo must see the very state it was computed at).
@@ -127,11 +128,17 @@ void error_integrals(const Cubic& e, double t_k, double h, double* q) {
     piece(root, 1.0);
   } else {
     // One sign: the moments of the cubic in closed form, ∫|e| = |∫e|, ∫t|e| = |∫t e| (t >= 0).
-    const double m0 = e.c0 + e.c1 / 2.0 + e.c2 / 3.0 + e.c3 / 4.0;
-    const double m1 = e.c0 / 2.0 + e.c1 / 3.0 + e.c2 / 4.0 + e.c3 / 5.0;
-    const double sq = e.c0 * e.c0 + e.c0 * e.c1 + (2.0 * e.c0 * e.c2 + e.c1 * e.c1) / 3.0 +
-                      (e.c0 * e.c3 + e.c1 * e.c2) / 2.0 + (2.0 * e.c1 * e.c3 + e.c2 * e.c2) / 5.0 +
-                      e.c2 * e.c3 / 3.0 + e.c3 * e.c3 / 7.0;
+    // (Reciprocals as constants: a division costs several multiplications' time, and this runs
+    // at every sample.)
+    constexpr double kThird = 1.0 / 3.0;
+    constexpr double kFifth = 1.0 / 5.0;
+    constexpr double kSeventh = 1.0 / 7.0;
+    const double m0 = e.c0 + 0.5 * e.c1 + kThird * e.c2 + 0.25 * e.c3;
+    const double m1 = 0.5 * e.c0 + kThird * e.c1 + 0.25 * e.c2 + kFifth * e.c3;
+    const double sq = e.c0 * e.c0 + e.c0 * e.c1 + kThird * (2.0 * e.c0 * e.c2 + e.c1 * e.c1) +
+                      0.5 * (e.c0 * e.c3 + e.c1 * e.c2) +
+                      kFifth * (2.0 * e.c1 * e.c3 + e.c2 * e.c2) + kThird * (e.c2 * e.c3) +
+                      kSeventh * (e.c3 * e.c3);
     q[MetricQuadrature::kIae] += h * std::abs(m0);
     q[MetricQuadrature::kIse] += h * sq;
     q[MetricQuadrature::kItae] += h * std::abs(t_k * m0 + h * m1);
@@ -235,7 +242,7 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
   // samples the exponential step leaves to it (reinit at each).
   const bool exp_path = options.exponential_plant && speed_loop && constant_grade;
   std::optional<detail::ExponentialPlantStep> expo;
-  if (exp_path) expo.emplace(model, h);
+  if (exp_path) expo.emplace(model, h, brake.stiction_time);
   std::array<double, kStates> xs = x0;
   // The plant at the last three sample instants, newest at hist[head].
   std::array<detail::ExponentialPlantStep::Sample, 3> hist{};
@@ -249,6 +256,8 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
   OdeCounters exp_work;
   if (exp_path) push_history(expo->evaluate(xs.data(), trig));
 
+  // Samples to the next logged one: k % log_every == 0, without a division each sample.
+  int log_countdown = 1;
   const auto clock_start = std::chrono::steady_clock::now();
   for (long k = 0; k <= samples; ++k) {
     const double tk = static_cast<double>(k) * h;
@@ -257,6 +266,7 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
     const double v = x[HevModel::kSpeed];
     const double theta = x[HevModel::kAngle];
     const double r = reference.value(tk, sample_hint);
+    const double r_rate = reference.derivative(tk, sample_hint);
     double theta_ref = std::numeric_limits<double>::quiet_NaN();
     double e_a = 0.0;
     double brake_use = 0.0;  // u_b
@@ -273,7 +283,7 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
           theta_ref = -brake.demand_span;
           e_a = laws.throttle->update({tk, 0.0, theta});
         } else {
-          theta_ref = laws.speed->update({tk, r, v, reference.derivative(tk, sample_hint)});
+          theta_ref = laws.speed->update({tk, r, v, r_rate});
           e_a = laws.throttle->update(
               {tk, brake_model ? std::max(theta_ref, 0.0) : theta_ref, theta});
         }
@@ -283,7 +293,7 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
         if (holding) {
           brake_use = 1.0;  // e_a = 0: the return spring holds the throttle on its closed stop
         } else {
-          e_a = laws.speed->update({tk, r, v, reference.derivative(tk, sample_hint)});
+          e_a = laws.speed->update({tk, r, v, r_rate});
         }
         break;
       case LoopTopology::kThrottleOnly:
@@ -292,7 +302,8 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
         break;
     }
     if (options.on_sample) options.on_sample(tk, x, holding ? nullptr : laws.speed);
-    if (k % options.log_every == 0 || k == samples) {
+    if (--log_countdown == 0 || k == samples) {
+      log_countdown = options.log_every;
       result.trajectory.push_back({tk, speed_loop ? r : 0.0, v, theta_ref, theta,
                                    x[HevModel::kCurrent], e_a, x[HevModel::kForce],
                                    grade.beta(tk, x[kPosition])});
@@ -310,7 +321,7 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
     if (linear_k) {
       t_k = tk;
       r_k = r;
-      slope_k = reference.derivative(tk, sample_hint);
+      slope_k = r_rate;
     }
     // A kink of the reference at t_k (within half a sample): restart so no step spans it.
     // (The exponential path reinitializes the integrator for each sample it leaves to it.)
@@ -321,36 +332,39 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
       using Step = detail::ExponentialPlantStep;
       const int mode = static_cast<int>(
           model.throttle().stop_contact(xs[HevModel::kAngle], xs[HevModel::kRate]));
-      const double st = brake.stiction_time;
+      const auto older = [](int i) { return i == 2 ? 0 : i + 1; };
       const Step::Sample& s0 = hist[static_cast<std::size_t>(head)];
-      const Step::Sample& s1 = hist[static_cast<std::size_t>((head + 1) % 3)];
-      const Step::Sample& s2 = hist[static_cast<std::size_t>((head + 2) % 3)];
+      const Step::Sample& s1 = hist[static_cast<std::size_t>(older(head))];
+      const Step::Sample& s2 = hist[static_cast<std::size_t>(older(older(head)))];
       std::array<double, HevModel::kStateSize> xn{};
-      const bool within =
-          expo->step(s0, s1, s2, mode, e_a, held_brake, st, options.integrator.erk.rtol,
-                     options.integrator.erk.atol, xn.data());
+      const bool within = expo->step(s0, s1, s2, mode, e_a, held_brake, options.integrator.erk.rtol,
+                                     options.integrator.erk.atol, xn.data());
       // θ's cubic Hermite interpolant over the sample must not reach a stop's face (0, where
       // also √θ has its kink, or π/2) unless it stays in the same contact: a contact that
       // begins or ends inside the sample, or √θ's kink, is the integrator's.
       const Cubic angle = Cubic::hermite(xs[HevModel::kAngle], h * xs[HevModel::kRate],
                                          xn[HevModel::kAngle], h * xn[HevModel::kRate]);
+      // (reaches()'s own first test, for both faces at once: most samples are far from both.)
+      const double reach = std::abs(angle.c1) + std::abs(angle.c2) + std::abs(angle.c3);
+      const bool near_face = std::abs(angle.c0 - plant::ThrottleModel::kClosedAngle) <= reach ||
+                             std::abs(angle.c0 - plant::ThrottleModel::kOpenAngle) <= reach;
       bool accept = within &&
                     static_cast<int>(model.throttle().stop_contact(xn[HevModel::kAngle],
                                                                    xn[HevModel::kRate])) == mode &&
-                    !reaches(angle, plant::ThrottleModel::kClosedAngle) &&
-                    !reaches(angle, plant::ThrottleModel::kOpenAngle);
+                    !(near_face && (reaches(angle, plant::ThrottleModel::kClosedAngle) ||
+                                    reaches(angle, plant::ThrottleModel::kOpenAngle)));
       Step::Sample s_end;
       if (accept) {
         // The brake's clamp (a kink of N) on one side over the history and the step.
         s_end = expo->evaluate(xn.data(), trig);
-        const int side = Step::brake_side(s0, held_brake, st);
-        accept = Step::brake_side(s1, held_brake, st) == side &&
-                 Step::brake_side(s2, held_brake, st) == side &&
-                 Step::brake_side(s_end, held_brake, st) == side;
+        const int side = Step::brake_side(s0, held_brake);
+        accept = Step::brake_side(s1, held_brake) == side &&
+                 Step::brake_side(s2, held_brake) == side &&
+                 Step::brake_side(s_end, held_brake) == side;
       }
       if (accept) {
-        const double a0 = Step::speed_rate(s0, held_brake, st);
-        const double a1 = Step::speed_rate(s_end, held_brake, st);
+        const double a0 = Step::speed_rate(s0, held_brake);
+        const double a1 = Step::speed_rate(s_end, held_brake);
         push_history(s_end);
         double* q = xs.data() + kQuadrature;
         const Cubic speed =
@@ -370,7 +384,7 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
           q[MetricQuadrature::kThrottleTravel] += std::abs(th1 - th0);
         }
         xs[kPosition] +=
-            h * 0.5 * (xs[HevModel::kSpeed] + xn[HevModel::kSpeed]) + h * h * (a0 - a1) / 12.0;
+            h * 0.5 * (xs[HevModel::kSpeed] + xn[HevModel::kSpeed]) + h * h * (a0 - a1) * kTwelfth;
         std::copy(xn.begin(), xn.end(), xs.begin());
         ++exp_work.steps;
         ++exp_work.rhs_evals;
@@ -396,7 +410,9 @@ ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& law
       }
     }
     // On the exponential path the plant's states decide (the quadratures and the distance
-    // are sums of their finite functions), tested inline first: v − v is 0 for a finite v.
+    // are sums of their finite functions): a step it took has them finite (step() tests
+    // that); after the integrator's, they are tested inline first (v − v is 0 for a finite v).
+    if (stepped && std::abs(xs[HevModel::kSpeed]) <= options.divergence_speed) continue;
     if (exp_path) {
       double zero = 0.0;
       for (int i = 0; i < HevModel::kStateSize; ++i) zero += xs[i] - xs[i];

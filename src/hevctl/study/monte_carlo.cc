@@ -1,6 +1,4 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hevctl/study/monte_carlo.h"
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -18,6 +16,7 @@
 #include "hevctl/robust/parallel.h"
 #include "hevctl/sim/profiles.h"
 #include "hevctl/study/drive_metrics.h"
+#include "hevctl/study/monte_carlo.h"
 
 namespace hevctl::study {
 
@@ -257,8 +256,15 @@ NonlinearSample run_nonlinear(const PreparedScenario& scenario, const plant::Par
 
 namespace {
 // "bs32 rtol 0.001": the integrator with the scenario's "auto" resolved.
-std::string integrator_text(const PreparedScenario& scenario) {
+std::string integrator_text(const PreparedScenario& scenario, bool random_grade) {
   const sim::IntegratorOptions& o = scenario.loop_options().integrator;
+  if (scenario.loop_options().exponential_plant) {
+    // simulate_loop takes the exponential step on a constant grade only.
+    const std::string fallback =
+        std::string(sim::to_string(o.method)) + " rtol " + core::format_value(o.erk.rtol);
+    return random_grade ? fallback + " (the exponential step needs a constant grade)"
+                        : "exponential (" + fallback + " for the samples it declines)";
+  }
   switch (o.method) {
     case sim::IntegratorMethod::kRk4:
       return "rk4 step " + core::format_value(o.rk4.step) + " s";
@@ -354,7 +360,8 @@ NonlinearMonteCarloResult nonlinear_monte_carlo_summary(const PreparedScenario& 
           " loop (" + scenario.loop_description() + ")",
       "profile " + scenario.profile().name() + ", " + core::format_value(sc.t_final) + " s" +
           ", start " + sc.start + ", " + sc.realization + " realization, sample period " +
-          core::format_value(sc.sample_period) + " s" + ", solver " + integrator_text(scenario),
+          core::format_value(sc.sample_period) + " s" + ", solver " +
+          integrator_text(scenario, nonlinear.random_grade_per_sample),
       nonlinear.random_grade_per_sample
           ? "grade: a random grade per sample (the paper's spectrum), seeded from (seed, index)"
           : "grade: " + scenario.grade().description() + " for every sample",

@@ -66,9 +66,16 @@ void validate_names(const Scenario& s) {
     throw std::invalid_argument("--realization '" + s.realization +
                                 "': expected sampled or continuous");
   }
-  if (s.solver != "auto" && !core::is_name(sim::kIntegratorMethodNames, s.solver)) {
-    throw std::invalid_argument("--solver '" + s.solver + "': expected auto, " +
+  if (s.solver != "auto" && s.solver != "exponential" &&
+      !core::is_name(sim::kIntegratorMethodNames, s.solver)) {
+    throw std::invalid_argument("--solver '" + s.solver + "': expected auto, exponential, " +
                                 core::joined_names(sim::kIntegratorMethodNames));
+  }
+  if (s.solver == "exponential" && s.realization != "sampled") {
+    throw std::invalid_argument(
+        "--solver exponential: the exponential step runs in the sampled realization only "
+        "(--realization " +
+        s.realization + ")");
   }
   if (s.loop != "auto" && s.loop != "cascade" && s.loop != "single") {
     throw std::invalid_argument("--loop '" + s.loop + "': expected auto, cascade or single");
@@ -114,7 +121,8 @@ sim::IntegratorOptions scenario_integrator(const Scenario& s) {
   const bool continuous = s.realization == "continuous";
   sim::IntegratorOptions o =
       continuous ? sim::continuous_loop_integrator() : sim::sampled_loop_integrator();
-  if (s.solver != "auto") {
+  // exponential: its fallback is the sampled loop's own default (bs32 at rtol 1e-3).
+  if (s.solver != "auto" && s.solver != "exponential") {
     const sim::IntegratorMethod method = sim::integrator_method_from_string(s.solver);
     if (method != o.method) {
       o.method = method;
@@ -530,6 +538,20 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
   loop_.t_final = s.t_final;
   loop_.start = start;
   loop_.integrator = scenario_integrator(s);
+  // The exponential step (Scenario::solver): sampled, a speed loop and a constant grade, the
+  // conditions under which simulate_loop takes it.
+  const bool exponential_fits = s.realization == "sampled" &&
+                                topology_ != sim::LoopTopology::kThrottleOnly &&
+                                grade_.knots().size() == 1;
+  if (s.solver == "exponential" && !exponential_fits) {
+    throw std::invalid_argument(
+        "--solver exponential: the exponential step needs a speed loop on a constant grade (" +
+        std::string(topology_ == sim::LoopTopology::kThrottleOnly ? "the profile is " + s.profile
+                                                                  : "--grade " + s.grade) +
+        "); use --solver auto or bs32");
+  }
+  loop_.exponential_plant =
+      exponential_fits && (s.solver == "exponential" || (s.solver == "auto" && cycle));
   loop_.brake = brake_options;
   loop_.brake.enabled = brake;
   loop_.brake.max_deceleration = s.brake_decel;

@@ -63,8 +63,12 @@ struct Scenario {
   /// paper's plant has no brake). PreparedScenario resolves it to none or friction.
   std::string brake = "auto";
   double brake_decel = 8.0;  ///< the brake's full deceleration a_b, m/s², (0, 20]
-  /// auto | dopri5 | bs32 | cvode | rk4 (auto: bs32 sampled, dopri5 continuous;
-  /// sim::sampled_loop_integrator() and sim::continuous_loop_integrator())
+  /// auto | exponential | dopri5 | bs32 | cvode | rk4. exponential: the plant's exponential
+  /// Adams step over each sample (ClosedLoopOptions::exponential_plant; sampled, a speed loop,
+  /// a constant grade), bs32 at the same rtol for the samples it declines. auto: exponential
+  /// for a drive cycle where it applies, else bs32 sampled; dopri5 continuous
+  /// (sim::sampled_loop_integrator() and sim::continuous_loop_integrator()).
+  /// PreparedScenario::loop_options().exponential_plant says which was chosen.
   std::string solver = "auto";
   std::string realization = "sampled";  ///< sampled | continuous
   /// Relative tolerance of dopri5, bs32 and cvode, (0, 1); 0: the default of the solver

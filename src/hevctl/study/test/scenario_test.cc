@@ -109,6 +109,67 @@ TEST(Scenario, BadInputThrowsNamingTheFlag) {
   throws_with(s, "nosuch.json");
 }
 
+TEST(Scenario, SolverAutoTakesTheExponentialStepOnDriveCyclesOnly) {
+  // Scenario::solver: auto is the exponential step (bs32 its fallback) for a drive cycle in
+  // the sampled realization on a constant grade, and the sampled loop's bs32 otherwise, so the
+  // paper's runs keep their integrator.
+  const auto exponential = [](const Scenario& s) {
+    return PreparedScenario(s).loop_options().exponential_plant;
+  };
+  Scenario s = short_run("pid");
+  EXPECT_FALSE(exponential(s));  // the paper's profile
+  s.profile = "cycle:wltc3b";
+  s.t_final = 30.0;
+  EXPECT_TRUE(exponential(s));
+  EXPECT_EQ(PreparedScenario(s).loop_options().integrator.method, sim::IntegratorMethod::kBs32);
+  s.grade = "random:3";  // a grade that varies: not for the exponential step
+  EXPECT_FALSE(exponential(s));
+  s.grade = "none";
+  s.solver = "bs32";
+  EXPECT_FALSE(exponential(s));
+  s.solver = "auto";
+  s.realization = "continuous";
+  s.brake = "none";
+  EXPECT_FALSE(exponential(s));
+  Scenario paper = short_run("gain:1e-4");  // the single loop too, when asked for
+  paper.solver = "exponential";
+  EXPECT_TRUE(exponential(paper));
+
+  // ... and the exponential step runs: most samples are its own.
+  s = short_run("pid");
+  s.profile = "cycle:nedc";
+  s.t_final = 60.0;
+  const sim::ClosedLoopResult r = PreparedScenario(s).run().result;
+  ASSERT_EQ(r.status, sim::RunStatus::kOk) << r.message;
+  EXPECT_GT(r.exponential_steps, 55000);
+}
+
+TEST(Scenario, ExponentialSolverRefusesWhatItCannotRun) {
+  auto throws_with = [](Scenario s, const std::string& needle) {
+    try {
+      const PreparedScenario p(std::move(s));
+      ADD_FAILURE() << "no exception for " << needle;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  Scenario s = short_run("pid");
+  s.solver = "exponential";
+  s.realization = "continuous";
+  throws_with(s, "--solver exponential: the exponential step runs in the sampled realization");
+  s = short_run("pid");
+  s.solver = "exponential";
+  s.grade = "random:7";
+  throws_with(s, "--grade random:7");
+  s = short_run("pid");
+  s.solver = "exponential";
+  s.profile = "throttle-sine";
+  throws_with(s, "the profile is throttle-sine");
+  s = short_run("pid");
+  s.solver = "exp";
+  throws_with(s, "--solver 'exp': expected auto, exponential,");
+}
+
 TEST(Scenario, TomlKeysMatchTheFlags) {
   Scenario s;
   const std::vector<std::string> others = apply_scenario_toml(
