@@ -35,7 +35,9 @@ std::size_t grid_points(double start, double end, double step) {
 
 std::vector<double> sample(const PiecewiseLinear& f, double start, double step, std::size_t n) {
   std::vector<double> out(n);
-  for (std::size_t k = 0; k < n; ++k) out[k] = f(start + static_cast<double>(k) * step);
+  // Increasing arguments: the hinted evaluation, O(1) a point, the same values to the bit.
+  std::size_t hint = 0;
+  for (std::size_t k = 0; k < n; ++k) out[k] = f(start + static_cast<double>(k) * step, hint);
   return out;
 }
 
@@ -234,9 +236,10 @@ TraceTolerance trace_tolerance(const SpeedTrace& target, const SpeedTrace& drive
     }
     run = 0;
   };
+  std::size_t driven_hint = 0;
   for (std::size_t j = 0; j < m; ++j) {
     const std::size_t i = std::min(j + offset, target_points - 1);
-    const double v = driven_f(span.start + static_cast<double>(j) * h);
+    const double v = driven_f(span.start + static_cast<double>(j) * h, driven_hint);
     const bool outside = v > hi[i] + o.tolerance_mps || v < lo[i] - o.tolerance_mps;
     if (outside) {
       ++run;

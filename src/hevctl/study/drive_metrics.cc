@@ -29,11 +29,12 @@ std::optional<DriveMetrics> drive_metrics(const PreparedScenario& scenario, cons
   const plant::VehicleModel model(parameters, vehicle);
   const sim::ReferenceProfile& reference = scenario.profile();
   bool inside = false;
+  std::size_t hint = 0;  // the rows' times increase: the hinted lookup, the same values
   for (std::size_t k = 0; k + 1 < tr.size(); ++k) {
     const double v = tr.v_ref[k];
     const double a_min =
         (model.min_engine_force(v) - model.resistance(v, tr.beta[k])) / parameters.m;
-    const double a = reference.derivative(tr.t[k]);
+    const double a = reference.derivative(tr.t[k], hint);
     const bool beyond = a < a_min;
     if (beyond) {
       m.closed_throttle.unreachable_time_s += tr.t[k + 1] - tr.t[k];
