@@ -32,81 +32,10 @@ namespace hevctl::cli {
 namespace {
 
 struct HinfCliOptions {
-  std::string plant = "paper:G_N";
-  std::string w1 = "paper:W1";
-  std::string w2 = "paper:W2";
-  std::string w3 = "paper:W3";
-  std::string method = "hinfopt";
-  std::string tol;  // empty: the method's default
-  std::string gamma_min;
-  std::string gamma_max;
+  study::HinfQuery query;
   bool json = false;
   std::string out;
 };
-
-std::optional<double> optional_number(const std::string& text, const char* flag) {
-  if (text.empty()) return std::nullopt;
-  const std::optional<double> x = study::finite_number(text);
-  if (!x) throw std::invalid_argument(std::string(flag) + " '" + text + "': not a finite number");
-  return x;
-}
-
-std::optional<lti::TransferFunction> resolve_weight(const std::string& spec, const char* flag) {
-  if (spec == "none") return std::nullopt;
-  return study::resolve_system(spec, flag);
-}
-
-study::HinfProblem parse_problem(const HinfCliOptions& o) {
-  study::HinfProblem p;
-  p.method = study::hinf_method_from_string(o.method);
-  p.plant_spec = o.plant;
-  p.w1_spec = o.w1;
-  p.w2_spec = o.w2;
-  p.w3_spec = o.w3;
-  p.g = study::resolve_system(o.plant, "--plant");
-  p.weights.w1 = resolve_weight(o.w1, "--w1");
-  p.weights.w2 = resolve_weight(o.w2, "--w2");
-  p.weights.w3 = resolve_weight(o.w3, "--w3");
-  const std::optional<double> tol = optional_number(o.tol, "--tol");
-  const std::optional<double> gmin = optional_number(o.gamma_min, "--gamma-min");
-  const std::optional<double> gmax = optional_number(o.gamma_max, "--gamma-max");
-  if (tol && !(*tol > 0.0)) throw std::invalid_argument("--tol " + o.tol + ": must be > 0");
-  if (gmin && *gmin < 0.0) {
-    throw std::invalid_argument("--gamma-min " + o.gamma_min + ": must be >= 0");
-  }
-  if (gmax && !(*gmax > 0.0)) {
-    throw std::invalid_argument("--gamma-max " + o.gamma_max + ": must be > 0");
-  }
-  if (gmin && gmax && !(*gmin < *gmax)) {
-    throw std::invalid_argument("--gamma-min " + o.gamma_min + " must be below --gamma-max " +
-                                o.gamma_max);
-  }
-  if (p.method == study::HinfMethod::kBisection) {
-    p.tol = tol.value_or(study::default_hinf_tolerance(p.method));
-    p.bisection.tol = p.tol;
-    if (gmin) p.bisection.gamma_min = *gmin;
-    if (gmax) p.bisection.gamma_max = *gmax;
-  } else {
-    // hinfopt bisects vartheta = 1/gamma on [1/gamma_max, 1/gamma_min], default [0, 1].
-    p.tol = tol.value_or(study::default_hinf_tolerance(p.method));
-    p.hinfopt.tol = p.tol;
-    if (gmin) {
-      if (*gmin == 0.0) {
-        throw std::invalid_argument(
-            "--gamma-min 0 with --method hinfopt: the largest scaling vartheta = 1/gamma_min "
-            "would be infinite; give gamma_min > 0 (default 1, i.e. vartheta <= 1)");
-      }
-      p.hinfopt.vartheta_max = 1.0 / *gmin;
-    }
-    if (gmax) p.hinfopt.vartheta_min = 1.0 / *gmax;
-    if (!(p.hinfopt.vartheta_min < p.hinfopt.vartheta_max)) {
-      throw std::invalid_argument("--gamma-max " + o.gamma_max +
-                                  " must be above gamma_min = 1/vartheta_max = " +
-                                  core::format_number(1.0 / p.hinfopt.vartheta_max));
-    }
-  }
-  return p;
-}
 
 void print_summary(std::ostream& os, const study::HinfProblem& p, const study::HinfDesign& r,
                    const std::vector<std::string>& z_names, const study::PaperHinfCheck& paper) {
@@ -175,7 +104,7 @@ void print_summary(std::ostream& os, const study::HinfProblem& p, const study::H
 }
 
 int run_hinf(const HinfCliOptions& o) {
-  const study::HinfProblem p = parse_problem(o);
+  const study::HinfProblem p = study::hinf_problem(o.query);
   // augw validates the weights (all none, improper W3 G) before any output is prepared.
   const std::vector<std::string> z_names = robust::augw(p.g, p.weights).z_names;
   if (!o.out.empty()) report::prepare_output_directory(o.out);
@@ -211,25 +140,26 @@ void register_hinf(CLI::App& app, std::function<int()>& run) {
       "Mixed-sensitivity H-inf synthesis min ||[W1 S; W2 K S; W3 T]||inf (Section 5.1): legacy "
       "hinfopt emulation or gamma bisection, with an independent certificate; exit 1 when an "
       "assumption fails or no controller is found");
-  cmd->add_option("--plant", options->plant,
+  cmd->add_option("--plant", options->query.plant,
                   "plant: paper:G_N|G_L|G_U, gain:K, or a transfer function string")
       ->capture_default_str();
-  cmd->add_option("--w1", options->w1, "weight on S (tracking error); 'none' drops the channel")
+  cmd->add_option("--w1", options->query.w1,
+                  "weight on S (tracking error); 'none' drops the channel")
       ->capture_default_str();
-  cmd->add_option("--w2", options->w2, "weight on K S (control effort); 'none' drops it")
+  cmd->add_option("--w2", options->query.w2, "weight on K S (control effort); 'none' drops it")
       ->capture_default_str();
-  cmd->add_option("--w3", options->w3, "weight on T (robustness); 'none' drops it")
+  cmd->add_option("--w3", options->query.w3, "weight on T (robustness); 'none' drops it")
       ->capture_default_str();
-  cmd->add_option("--method", options->method,
+  cmd->add_option("--method", options->query.method,
                   "hinfopt (bisection on vartheta = 1/gamma, as the paper) | bisection (on gamma)")
       ->capture_default_str();
-  cmd->add_option("--tol", options->tol,
+  cmd->add_option("--tol", options->query.tol,
                   "relative tolerance of the bisection (default 0.01 for hinfopt, the paper's; "
                   "1e-3 for bisection)");
-  cmd->add_option("--gamma-min", options->gamma_min,
+  cmd->add_option("--gamma-min", options->query.gamma_min,
                   "lower end of the gamma range (bisection: default 0; hinfopt: vartheta <= "
                   "1/gamma_min, default 1)");
-  cmd->add_option("--gamma-max", options->gamma_max,
+  cmd->add_option("--gamma-max", options->query.gamma_max,
                   "upper end of the gamma range (bisection: default doubled from 1 until "
                   "feasible; hinfopt: vartheta >= 1/gamma_max, default 0)");
   cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");

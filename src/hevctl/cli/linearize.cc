@@ -5,12 +5,13 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
-#include <numbers>
 #include <string>
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/plant/parameter_sets.h"
 #include "hevctl/report/json_util.h"
+#include "hevctl/study/operating_point.h"
+#include "hevctl/study/scenario.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
@@ -39,47 +40,6 @@ nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
   return rows;
 }
 
-// "trim:speed=20,grade=10" (grade in degrees).
-plant::OperatingPoint point_from_spec(const plant::HevModel& model, std::string_view spec) {
-  if (spec == "origin") return plant::origin_point();
-  if (!spec.starts_with("trim:")) {
-    throw std::invalid_argument("--at '" + std::string(spec) +
-                                "': expected origin or trim:speed=V,grade=DEG");
-  }
-  double speed = NAN;
-  double grade_deg = 0.0;
-  std::string_view rest = spec.substr(5);
-  while (!rest.empty()) {
-    const auto comma = rest.find(',');
-    const std::string_view item = rest.substr(0, comma);
-    rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
-    const auto eq = item.find('=');
-    const std::string_view key = item.substr(0, eq);
-    const std::string_view text =
-        eq == std::string_view::npos ? std::string_view{} : item.substr(eq + 1);
-    const std::optional<double> parsed = study::finite_number(text);
-    if (eq == std::string_view::npos || !parsed) {
-      throw std::invalid_argument("--at '" + std::string(spec) + "': '" + std::string(item) +
-                                  "' is not key=number");
-    }
-    const double value = *parsed;
-    if (key == "speed") {
-      speed = value;
-    } else if (key == "grade") {
-      grade_deg = value;
-    } else {
-      throw std::invalid_argument("--at '" + std::string(spec) + "': unknown key '" +
-                                  std::string(key) + "' (expected speed, grade)");
-    }
-  }
-  if (std::isnan(speed)) {
-    throw std::invalid_argument("--at '" + std::string(spec) + "': speed=V is required");
-  }
-  const plant::TrimResult t = plant::trim(model, speed, grade_deg * std::numbers::pi / 180.0);
-  if (!t.feasible()) throw NumericalFailure("no trim point: " + t.message);
-  return plant::trim_point(t);
-}
-
 int run_linearize(const LinearizeOptions& o) {
   const plant::Subsystem subsystem = plant::subsystem_from_string(o.subsystem);
   const plant::LinearizationMethod method = plant::linearization_method_from_string(o.method);
@@ -87,7 +47,12 @@ int run_linearize(const LinearizeOptions& o) {
   plant::HevOptions options;
   options.vehicle.engine_map = plant::engine_map_from_string(o.engine_map);
   const plant::HevModel model(params, options);
-  const plant::OperatingPoint point = point_from_spec(model, o.at);
+  plant::OperatingPoint point;
+  try {
+    point = study::operating_point_from_spec(model, o.at);
+  } catch (const study::NumericalSetupError& e) {
+    throw NumericalFailure(e.what());
+  }
   const plant::Linearization lin = plant::linearize(model, subsystem, point, method);
   nlohmann::json j;
   j["tf"] = {{"num", lin.tf.num().coefficients()}, {"den", lin.tf.den().coefficients()}};

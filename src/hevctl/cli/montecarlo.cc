@@ -32,6 +32,7 @@
 #include "hevctl/study/controller_spec.h"
 #include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/monte_carlo.h"
+#include "hevctl/study/monte_carlo_scenario.h"
 #include "hevctl/study/physical_box.h"
 #include "hevctl/study/scenario.h"
 #include "hevctl/study/system_spec.h"
@@ -236,22 +237,11 @@ int run_lti(const MonteCarloCliOptions& o, const lti::TransferFunction& controll
 }
 
 // The nonlinear mode's scenario: every simulate option, --grade also as a plain number of
-// degrees (the older spelling) or random:per-sample (a random grade per sample).
+// degrees (the older spelling) or random:per-sample (study::nonlinear_monte_carlo_scenario),
+// and --integrator, the legacy spelling of --solver.
 study::Scenario nonlinear_scenario(const MonteCarloCliOptions& o, bool& per_sample_grade) {
-  study::Scenario s = o.scenario;
-  s.controller = o.controller;
-  per_sample_grade = o.grade == "random:per-sample";
-  if (per_sample_grade) {
-    s.grade = "none";  // replaced sample by sample
-  } else if (const std::optional<double> deg = study::finite_number(o.grade)) {
-    s.grade = "const:" + o.grade;
-    if (!(std::abs(*deg) < 90.0)) {
-      throw std::invalid_argument("--grade " + o.grade +
-                                  ": a grade must lie strictly between -90 and 90 degrees");
-    }
-  } else {
-    s.grade = o.grade;
-  }
+  study::Scenario s =
+      study::nonlinear_monte_carlo_scenario(o.scenario, o.controller, o.grade, per_sample_grade);
   if (!o.integrator.empty()) {
     if (!core::is_name(sim::kIntegratorMethodNames, o.integrator)) {
       throw std::invalid_argument("--integrator '" + o.integrator + "': expected " +

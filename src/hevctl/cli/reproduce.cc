@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `hevctl reproduce`: every number of the paper that hevctl computes, the paper's value beside
 // ours with a status (study::reproduce), as a summary table on stdout and, under --out,
-// results.json, report.html, report.md, tables/*.csv and figures/ written atomically.
+// results.json, report.html, report.md, tables/*.csv and figures/ written atomically
+// (report::write_reproduce_output).
 #include "hevctl/study/reproduce.h"
 
 #include <chrono>
@@ -18,9 +19,7 @@
 #include <vector>
 
 #include "hevctl/cli/commands.h"
-#include "hevctl/report/atomic_file.h"
-#include "hevctl/report/figures.h"
-#include "hevctl/report/json_util.h"
+#include "hevctl/report/reproduce_output.h"
 #include "hevctl/report/reproduce_report.h"
 
 // The version is defined for the hevctl target only (src/hevctl/cli/CMakeLists.txt).
@@ -61,15 +60,7 @@ void print_summary(std::ostream& os, const study::ReproduceResult& r) {
 }
 
 int run_reproduce(const ReproduceCliOptions& o) {
-  try {
-    study::check_reproduce_selection(o.only);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("--only: ") + e.what());
-  }
   const std::filesystem::path dir(o.out);
-  report::prepare_output_directory(dir);
-  report::prepare_output_directory(dir / "tables");
-  if (!o.no_figures) report::prepare_output_directory(dir / "figures");
   study::ReproduceOptions options;
   options.only = o.only;
   options.threads = o.threads;
@@ -78,25 +69,16 @@ int run_reproduce(const ReproduceCliOptions& o) {
     options.large_monte_carlo_samples = 10000;
     options.nonlinear_monte_carlo_samples = 1000;
   }
-  study::ReproduceResult r;
+  report::ReproduceOutput out;
   try {
-    r = study::reproduce(options, [](std::size_t i, std::size_t n, std::string_view name) {
-      std::cerr << "reproduce: [" << i << "/" << n << "] " << name << " ...\n";
-    });
-  } catch (const std::exception& e) {
+    out = report::write_reproduce_output(
+        dir, options, HEVCTL_VERSION_TEXT, [](std::size_t i, std::size_t n, std::string_view name) {
+          std::cerr << "reproduce: [" << i << "/" << n << "] " << name << " ...\n";
+        });
+  } catch (const report::ReproduceFailure& e) {
     throw NumericalFailure(e.what());
   }
-  double figures_s = 0.0;
-  if (!o.no_figures && !r.figures.empty()) {
-    std::cerr << "reproduce: rendering " << r.figures.size() << " figures (gnuplot) ...\n";
-    const auto start = std::chrono::steady_clock::now();
-    try {
-      report::render_figures(r.figures, dir / "figures");
-    } catch (const report::RenderError& e) {
-      throw NumericalFailure(std::string("figures: ") + e.what());
-    }
-    figures_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
+  const study::ReproduceResult& r = out.result;
   for (const study::StageTiming& t : r.timings) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "reproduce: %-40s %8.3f s\n", t.name.c_str(), t.elapsed_s);
@@ -104,28 +86,16 @@ int run_reproduce(const ReproduceCliOptions& o) {
   }
   if (!o.no_figures) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "reproduce: %-40s %8.3f s\n", "figures (gnuplot)", figures_s);
+    std::snprintf(buf, sizeof buf, "reproduce: %-40s %8.3f s\n", "figures (gnuplot)",
+                  out.figures_s);
     std::cerr << buf;
   }
-  const nlohmann::json j = report::reproduce_results_json(r, HEVCTL_VERSION_TEXT);
-  std::vector<report::StageTime> timings;
-  for (const study::StageTiming& t : r.timings) timings.push_back({t.name, t.elapsed_s});
-  if (!o.no_figures) timings.push_back({"figures (gnuplot)", figures_s});
-  const bool with_figures = !o.no_figures;
-  report::FileBatch batch;
-  batch.add(dir / "results.json", j.dump(2) + "\n");
-  batch.add(dir / "timings.json", report::timings_json(timings));
-  batch.add(dir / "report.md", report::reproduce_markdown(r, HEVCTL_VERSION_TEXT, with_figures));
-  batch.add(dir / "report.html", report::reproduce_html(r, HEVCTL_VERSION_TEXT, with_figures));
-  for (const auto& [name, entries] : report::reproduce_sections(r))
-    batch.add(dir / "tables" / (name + ".csv"), report::reproduce_section_csv(entries));
-  batch.commit();
   if (o.json) {
-    std::cout << j.dump(2) << "\n";
+    std::cout << report::reproduce_results_json(r, HEVCTL_VERSION_TEXT).dump(2) << "\n";
   } else {
     print_summary(std::cout, r);
     std::cout << "report: " << (dir / "report.html").string() << " (and report.md, results.json";
-    if (with_figures) std::cout << ", " << r.figures.size() << " figures in figures/";
+    if (!o.no_figures) std::cout << ", " << r.figures.size() << " figures in figures/";
     std::cout << ")\n";
   }
   return kExitOk;

@@ -3,7 +3,7 @@
 # command's results as JSON/CSV documents (*_output.h), for the CLI and library users alike.
 add_library(hevctl_report atomic_file.cc figures.cc reproduce_report.cc loop_analysis_output.cc
   simulation_output.cc hinf_output.cc montecarlo_output.cc kharitonov_output.cc
-  drive_quality_output.cc montecarlo_shard.cc)
+  drive_quality_output.cc montecarlo_shard.cc reproduce_output.cc)
 add_library(hevctl::report ALIAS hevctl_report)
 target_include_directories(hevctl_report PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)

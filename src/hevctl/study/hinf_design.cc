@@ -2,10 +2,13 @@
 #include "hevctl/study/hinf_design.h"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
+#include "hevctl/core/format.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
+#include "hevctl/study/system_spec.h"
 
 namespace hevctl::study {
 
@@ -17,6 +20,74 @@ HinfMethod hinf_method_from_string(std::string_view text) {
 
 double default_hinf_tolerance(HinfMethod method) {
   return method == HinfMethod::kHinfopt ? plant::paper_value("hinf.tolerance") : 1e-3;
+}
+
+namespace {
+
+std::optional<double> optional_number(const std::string& text, const char* flag) {
+  if (text.empty()) return std::nullopt;
+  const std::optional<double> x = finite_number(text);
+  if (!x) throw std::invalid_argument(std::string(flag) + " '" + text + "': not a finite number");
+  return x;
+}
+
+std::optional<lti::TransferFunction> resolve_weight(const std::string& spec, const char* flag) {
+  if (spec == "none") return std::nullopt;
+  return resolve_system(spec, flag);
+}
+
+}  // namespace
+
+HinfProblem hinf_problem(const HinfQuery& o) {
+  HinfProblem p;
+  p.method = hinf_method_from_string(o.method);
+  p.plant_spec = o.plant;
+  p.w1_spec = o.w1;
+  p.w2_spec = o.w2;
+  p.w3_spec = o.w3;
+  p.g = resolve_system(o.plant, "--plant");
+  p.weights.w1 = resolve_weight(o.w1, "--w1");
+  p.weights.w2 = resolve_weight(o.w2, "--w2");
+  p.weights.w3 = resolve_weight(o.w3, "--w3");
+  const std::optional<double> tol = optional_number(o.tol, "--tol");
+  const std::optional<double> gmin = optional_number(o.gamma_min, "--gamma-min");
+  const std::optional<double> gmax = optional_number(o.gamma_max, "--gamma-max");
+  if (tol && !(*tol > 0.0)) throw std::invalid_argument("--tol " + o.tol + ": must be > 0");
+  if (gmin && *gmin < 0.0) {
+    throw std::invalid_argument("--gamma-min " + o.gamma_min + ": must be >= 0");
+  }
+  if (gmax && !(*gmax > 0.0)) {
+    throw std::invalid_argument("--gamma-max " + o.gamma_max + ": must be > 0");
+  }
+  if (gmin && gmax && !(*gmin < *gmax)) {
+    throw std::invalid_argument("--gamma-min " + o.gamma_min + " must be below --gamma-max " +
+                                o.gamma_max);
+  }
+  if (p.method == HinfMethod::kBisection) {
+    p.tol = tol.value_or(default_hinf_tolerance(p.method));
+    p.bisection.tol = p.tol;
+    if (gmin) p.bisection.gamma_min = *gmin;
+    if (gmax) p.bisection.gamma_max = *gmax;
+  } else {
+    // hinfopt bisects vartheta = 1/gamma on [1/gamma_max, 1/gamma_min], default [0, 1].
+    p.tol = tol.value_or(default_hinf_tolerance(p.method));
+    p.hinfopt.tol = p.tol;
+    if (gmin) {
+      if (*gmin == 0.0) {
+        throw std::invalid_argument(
+            "--gamma-min 0 with --method hinfopt: the largest scaling vartheta = 1/gamma_min "
+            "would be infinite; give gamma_min > 0 (default 1, i.e. vartheta <= 1)");
+      }
+      p.hinfopt.vartheta_max = 1.0 / *gmin;
+    }
+    if (gmax) p.hinfopt.vartheta_min = 1.0 / *gmax;
+    if (!(p.hinfopt.vartheta_min < p.hinfopt.vartheta_max)) {
+      throw std::invalid_argument("--gamma-max " + o.gamma_max +
+                                  " must be above gamma_min = 1/vartheta_max = " +
+                                  core::format_number(1.0 / p.hinfopt.vartheta_max));
+    }
+  }
+  return p;
 }
 
 bool HinfDesign::bound_holds() const {

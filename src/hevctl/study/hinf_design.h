@@ -56,6 +56,24 @@ struct HinfProblem {
   robust::HinfoptOptions hinfopt;
 };
 
+/// A mixed-sensitivity problem as `hevctl hinf` and the Python hevctl.robust.mixsyn spell it:
+/// systems as specs (study::resolve_system; "none" drops a weight) and numbers as text (""
+/// leaves the method's default).
+struct HinfQuery {
+  std::string plant = "paper:G_N";
+  std::string w1 = "paper:W1";
+  std::string w2 = "paper:W2";
+  std::string w3 = "paper:W3";
+  std::string method = "hinfopt";  ///< hinfopt | bisection
+  std::string tol;                 ///< relative tolerance ("" = default_hinf_tolerance)
+  std::string gamma_min;           ///< bisection: lower γ; hinfopt: ϑ ≤ 1/gamma_min
+  std::string gamma_max;           ///< bisection: upper γ; hinfopt: ϑ ≥ 1/gamma_max
+};
+
+/// The query resolved and validated. Throws std::invalid_argument naming the flag (--plant,
+/// --w1, --tol, --gamma-min, ...) and quoting the value.
+HinfProblem hinf_problem(const HinfQuery& query);
+
 /// One row of the iteration trace, whichever the method.
 struct HinfTraceRow {
   int iteration = 0;

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/study/monte_carlo_scenario.h"
+
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "hevctl/study/system_spec.h"
+
+namespace hevctl::study {
+
+Scenario nonlinear_monte_carlo_scenario(Scenario base, std::string_view controller,
+                                        std::string_view grade, bool& per_sample_grade) {
+  Scenario s = std::move(base);
+  s.controller = std::string(controller);
+  per_sample_grade = grade == "random:per-sample";
+  if (per_sample_grade) {
+    s.grade = "none";  // replaced sample by sample
+  } else if (const std::optional<double> deg = finite_number(grade)) {
+    s.grade = "const:" + std::string(grade);
+    if (!(std::abs(*deg) < 90.0)) {
+      throw std::invalid_argument("--grade " + std::string(grade) +
+                                  ": a grade must lie strictly between -90 and 90 degrees");
+    }
+  } else {
+    s.grade = std::string(grade);
+  }
+  return s;
+}
+
+}  // namespace hevctl::study
