@@ -176,8 +176,9 @@ void BM_WltcPidCascade(benchmark::State& state) {
   state.counters["rhs_evals"] = static_cast<double>(counters.rhs_evals);
   state.counters["steps"] = static_cast<double>(counters.steps);
 }
-// /0: no brake (the figure of docs/cycles.md so far); /1: the friction brake and standstill
-// hold that `hevctl simulate` runs on a drive cycle by default (BrakeOptions, θ_ref from −π/2):
-// the run of `hevctl simulate --profile cycle:wltc3b --grade none` (the same steps and rhs
-// evaluations, IAE 168.287 m). /2, /3: the same with ClosedLoopOptions::exponential_plant.
+// /0: no brake; /1: the friction brake and standstill hold that `hevctl simulate` runs on a
+// drive cycle by default (BrakeOptions, θ_ref from −π/2), with bs32 (`--solver bs32`: IAE
+// 168.287 m). /2, /3: the same with ClosedLoopOptions::exponential_plant; /3 is the run of
+// `hevctl simulate --profile cycle:wltc3b --grade none` (`--solver auto` takes the exponential
+// step on a drive cycle: the same steps and rhs evaluations, IAE 168.290 m), issue 17's figure.
 BENCHMARK(BM_WltcPidCascade)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
