@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-add_library(hevctl_cli_lib STATIC exit_codes.cc scenario_options.cc analyze.cc simulate.cc linearize.cc
+add_library(hevctl_cli_lib STATIC exit_codes.cc scenario_options.cc figure_options.cc analyze.cc
+  simulate.cc linearize.cc
   cycles.cc
   kharitonov.cc montecarlo.cc campaign.cc reduce.cc hinf.cc discretize.cc codegen.cc reproduce.cc
   drive_quality.cc)
@@ -30,6 +31,10 @@ foreach(test_source ${HEVCTL_CLI_TESTS})
     set(label LABEL full_reproduce FILTER "CliReproduce.FullRun*")
   elseif(cli_test STREQUAL "campaign")
     set(label LABEL engines FILTER "CampaignEngine.*")
+  elseif(cli_test STREQUAL "figures")
+    # Every drawing command's figures through gnuplot and headless Chromium (label figures):
+    # rendering, not memory; under ASan report_command_figures_test builds the same figures.
+    set(label LABEL figures FILTER "CliFigures.*")
   endif()
   hevctl_add_test(NAME cli_${cli_test}_test SOURCES test/${cli_test}_test.cc LIBS hevctl_cli_lib
                   ${label})

@@ -7,9 +7,11 @@
 #include <string>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/figure_options.h"
 #include "hevctl/core/format.h"
 #include "hevctl/lti/loop_analysis.h"
 #include "hevctl/report/atomic_file.h"
+#include "hevctl/report/command_figures.h"
 #include "hevctl/report/loop_analysis_output.h"
 #include "hevctl/study/controller_spec.h"
 #include "hevctl/study/system_spec.h"
@@ -24,6 +26,7 @@ struct AnalyzeOptions {
   std::string skew = "0";
   bool json = false;
   std::string out;
+  bool no_figures = false;
 };
 
 std::string poles_text(const std::vector<std::complex<double>>& poles) {
@@ -84,6 +87,7 @@ int run_analyze(const AnalyzeOptions& o) {
       study::parse_controller_spec(o.controller, "--controller"), "--controller");
   const std::optional<double> skew = study::finite_number(o.skew);
   if (!skew) throw std::invalid_argument("--skew '" + o.skew + "': not a finite number");
+  const bool draw = figures_wanted(o.out, o.no_figures);
   if (!o.out.empty()) report::prepare_output_directory(o.out);
   const lti::LoopAnalysis a = lti::analyze_loop(plant, controller, *skew);
   if (!o.out.empty()) {
@@ -91,6 +95,7 @@ int run_analyze(const AnalyzeOptions& o) {
     const std::filesystem::path dir(o.out);
     batch.add(dir / "step.csv", report::loop_step_csv(a));
     batch.add(dir / "bode.csv", report::loop_bode_csv(a));
+    if (draw) write_figures(report::loop_analysis_figures(a), o.out, "hevctl analyze");
     batch.commit();
   }
   if (o.json) {
@@ -135,7 +140,10 @@ void register_analyze(CLI::App& app, std::function<int()>& run) {
          "(1: alpha = 1/||S||inf), < 0 more gain decrease (-1: alpha = 1/||T||inf)")
       ->capture_default_str();
   cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
-  cmd->add_option("--out", options->out, "write step.csv and bode.csv under this directory");
+  cmd->add_option("--out", options->out,
+                  "write step.csv, bode.csv and the figures (fig-step, fig-bode, fig-nyquist, "
+                  "figures.html) under this directory");
+  add_no_figures_flag(*cmd, options->no_figures);
   cmd->callback([options, &run] { run = [options] { return run_analyze(*options); }; });
 }
 

@@ -19,9 +19,11 @@
 #include <vector>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/figure_options.h"
 #include "hevctl/core/format.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/report/atomic_file.h"
+#include "hevctl/report/command_figures.h"
 #include "hevctl/report/hinf_output.h"
 #include "hevctl/report/json_util.h"
 #include "hevctl/study/hinf_design.h"
@@ -35,6 +37,7 @@ struct HinfCliOptions {
   study::HinfQuery query;
   bool json = false;
   std::string out;
+  bool no_figures = false;
 };
 
 void print_summary(std::ostream& os, const study::HinfProblem& p, const study::HinfDesign& r,
@@ -107,6 +110,7 @@ int run_hinf(const HinfCliOptions& o) {
   const study::HinfProblem p = study::hinf_problem(o.query);
   // augw validates the weights (all none, improper W3 G) before any output is prepared.
   const std::vector<std::string> z_names = robust::augw(p.g, p.weights).z_names;
+  const bool draw = figures_wanted(o.out, o.no_figures);
   if (!o.out.empty()) report::prepare_output_directory(o.out);
   const study::HinfDesign r = study::synthesize(p);
   const study::PaperHinfCheck paper = study::paper_hinf_check();
@@ -118,6 +122,7 @@ int run_hinf(const HinfCliOptions& o) {
     batch.add(dir / "iterations.csv", report::hinf_iterations_csv(p, r));
     batch.add(dir / "timings.json", report::timings_json({{"synthesis", r.elapsed_s},
                                                           {"certificate", r.certify_elapsed_s}}));
+    if (draw) write_figures(report::hinf_figures(p, r), o.out, "hevctl hinf");
     batch.commit();
   }
   if (o.json) {
@@ -163,7 +168,10 @@ void register_hinf(CLI::App& app, std::function<int()>& run) {
                   "upper end of the gamma range (bisection: default doubled from 1 until "
                   "feasible; hinfopt: vartheta >= 1/gamma_max, default 0)");
   cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
-  cmd->add_option("--out", options->out, "write controller.json and iterations.csv here");
+  cmd->add_option("--out", options->out,
+                  "write controller.json, iterations.csv and the figures (fig-hinf-sigma, "
+                  "fig-hinf-iterations, figures.html) here");
+  add_no_figures_flag(*cmd, options->no_figures);
   cmd->callback([options, &run] { run = [options] { return run_hinf(*options); }; });
 }
 

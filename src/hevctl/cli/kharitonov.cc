@@ -2,12 +2,16 @@
 // `hevctl kharitonov`: interval-polynomial robust stability (Kharitonov, eq 58), the paper's
 // fifth-order λ-margin (eqs 59-60, printed and corrected), the largest robust proportional gain,
 // and the 16-plant / 32-segment generalized Kharitonov test for a dynamic controller.
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/figure_options.h"
+#include "hevctl/report/atomic_file.h"
+#include "hevctl/report/command_figures.h"
 #include "hevctl/report/kharitonov_output.h"
 #include "hevctl/study/kharitonov_study.h"
 
@@ -18,12 +22,23 @@ namespace {
 struct KharitonovOptions {
   study::KharitonovQuery query;
   bool json = false;
+  std::string out;
+  bool no_figures = false;
 };
 
-int run_kharitonov(const study::KharitonovQuery& o, bool json) {
-  const study::KharitonovStudy st = study::kharitonov_study(o);
+int run_kharitonov(const KharitonovOptions& o) {
+  const study::KharitonovStudy st = study::kharitonov_study(o.query);
   const report::KharitonovDocuments d = report::kharitonov_documents(st);
-  if (json) {
+  // Every input is valid by now (and gnuplot there when it draws): only then --out.
+  const bool draw = figures_wanted(o.out, o.no_figures);
+  if (!o.out.empty()) {
+    report::prepare_output_directory(o.out);
+    report::FileBatch batch;
+    batch.add(std::filesystem::path(o.out) / "kharitonov.json", d.json.dump(2) + "\n");
+    if (draw) write_figures(report::kharitonov_figures(st), o.out, "hevctl kharitonov");
+    batch.commit();
+  }
+  if (o.json) {
     std::cout << d.json.dump(2) << "\n";
   } else {
     std::cout << d.text;
@@ -60,9 +75,11 @@ void register_kharitonov(CLI::App& app, std::function<int()>& run) {
                   "lambda grid points of the segment cross-check (dynamic controller)")
       ->capture_default_str();
   cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
-  cmd->callback([options, &run] {
-    run = [options] { return run_kharitonov(options->query, options->json); };
-  });
+  cmd->add_option("--out", options->out,
+                  "write kharitonov.json (the --json document) and the figure (fig-value-sets, "
+                  "figures.html) here; written also when the family is not robustly stable");
+  add_no_figures_flag(*cmd, options->no_figures);
+  cmd->callback([options, &run] { run = [options] { return run_kharitonov(*options); }; });
 }
 
 }  // namespace hevctl::cli

@@ -21,10 +21,12 @@
 #include <vector>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/figure_options.h"
 #include "hevctl/cli/scenario_options.h"
 #include "hevctl/core/format.h"
 #include "hevctl/core/name_table.h"
 #include "hevctl/report/atomic_file.h"
+#include "hevctl/report/command_figures.h"
 #include "hevctl/report/montecarlo_output.h"
 #include "hevctl/report/montecarlo_shard.h"
 #include "hevctl/robust/quantile_sketch.h"
@@ -62,6 +64,7 @@ struct MonteCarloCliOptions {
   bool json = false;
   std::string out;
   std::string shard;  // "I/N": run only shard I of N and write its shard file to --out
+  bool no_figures = false;
 };
 
 // The samples of a run that merge provides (from shard files) instead of computing them.
@@ -188,8 +191,14 @@ void print_stats(std::ostream& os, const char* name, const robust::Statistics& s
   os << line;
 }
 
+// Whether this run draws: montecarlo --out without --no-figures; neither a shard nor a merge
+// (whose samples carry no speed traces). Checks gnuplot: call it before --out is created.
+bool run_draws(const MonteCarloCliOptions& o, const ProvidedSamples* provided) {
+  return provided == nullptr && o.shard.empty() && figures_wanted(o.out, o.no_figures);
+}
+
 int run_lti(const MonteCarloCliOptions& o, const lti::TransferFunction& controller,
-            const study::MonteCarloOptions& mc, const ProvidedSamples* provided) {
+            const study::MonteCarloOptions& mc, const ProvidedSamples* provided, bool draw) {
   if (!o.shard.empty()) {
     const auto [shard, shards] = parse_shard(o.shard, mc.samples);
     const report::ShardHeader h = shard_header(o, mc, shard, shards);
@@ -204,6 +213,9 @@ int run_lti(const MonteCarloCliOptions& o, const lti::TransferFunction& controll
   if (!o.out.empty()) {
     report::FileBatch batch;
     batch.add(std::filesystem::path(o.out) / "samples.csv", report::lti_samples_csv(r));
+    if (draw) {
+      write_figures(report::lti_monte_carlo_figures(r, o.controller), o.out, "hevctl montecarlo");
+    }
     batch.commit();
   }
   const study::LtiSample& worst = r.samples[r.worst_index];
@@ -254,7 +266,7 @@ study::Scenario nonlinear_scenario(const MonteCarloCliOptions& o, bool& per_samp
 
 int run_nonlinear(const MonteCarloCliOptions& o, const study::MonteCarloOptions& mc,
                   const study::PreparedScenario& scenario, const study::NonlinearOptions& nl,
-                  const ProvidedSamples* provided) {
+                  const ProvidedSamples* provided, bool draw) {
   if (!o.shard.empty()) {
     const auto [shard, shards] = parse_shard(o.shard, mc.samples);
     const report::ShardHeader h = shard_header(o, mc, shard, shards);
@@ -270,6 +282,10 @@ int run_nonlinear(const MonteCarloCliOptions& o, const study::MonteCarloOptions&
   if (!o.out.empty()) {
     report::FileBatch batch;
     batch.add(std::filesystem::path(o.out) / "samples.csv", report::nonlinear_samples_csv(r));
+    if (draw) {
+      write_figures(report::nonlinear_monte_carlo_figures(r, scenario, nl.speed_times), o.out,
+                    "hevctl montecarlo");
+    }
     batch.commit();
   }
   if (o.json) {
@@ -360,11 +376,14 @@ int run_montecarlo(const MonteCarloCliOptions& o, const ProvidedSamples* provide
     } catch (const study::NumericalSetupError& e) {
       throw NumericalFailure(e.what());
     }
-    // Every option is valid by now: only then does --out come into existence.
+    // Every option is valid by now (and gnuplot there when it draws): only then --out.
+    const bool draw = run_draws(o, provided);
+    if (draw && mc.samples <= report::kMaxEnvelopeSamples)
+      nl.speed_times = report::monte_carlo_speed_times(scenario->scenario());
     if (!o.out.empty()) report::prepare_output_directory(o.out);
     Progress progress(o.progress || ::isatty(STDERR_FILENO) == 1);
     mc.progress = progress.callback();
-    return run_nonlinear(o, mc, *scenario, nl, provided);
+    return run_nonlinear(o, mc, *scenario, nl, provided, draw);
   }
   const lti::TransferFunction controller = study::controller_transfer_function(
       study::parse_controller_spec(o.controller, "--controller"), "--controller");
@@ -381,11 +400,12 @@ int run_montecarlo(const MonteCarloCliOptions& o, const ProvidedSamples* provide
   mc.seed = *seed;
   mc.threads = o.threads;
   mc.scheme = robust::sampling_scheme_from_string(o.sampling);
-  // Every option is valid by now: only then does --out come into existence.
+  // Every option is valid by now (and gnuplot there when it draws): only then --out.
+  const bool draw = run_draws(o, provided);
   if (!o.out.empty()) report::prepare_output_directory(o.out);
   Progress progress(o.progress || ::isatty(STDERR_FILENO) == 1);
   mc.progress = progress.callback();
-  return run_lti(o, controller, mc, provided);
+  return run_lti(o, controller, mc, provided, draw);
 }
 
 struct MergeOptions {
@@ -604,7 +624,11 @@ void register_montecarlo(CLI::App& app, std::function<int()>& run) {
   cmd->add_flag("--progress", options->progress,
                 "progress lines on stderr (default: only when stderr is a terminal)");
   cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
-  cmd->add_option("--out", options->out, "write samples.csv (or worst_case.csv) here");
+  cmd->add_option("--out", options->out,
+                  "write samples.csv (or worst_case.csv) here, and the figures (fig-mc-histograms; "
+                  "nonlinear mode also fig-mc-speed-envelope; figures.html) but for --shard and "
+                  "--worst-case");
+  add_no_figures_flag(*cmd, options->no_figures);
   cmd->add_option("--shard", options->shard,
                   "I/N: compute only shard I (from 0) of N, a contiguous range of the samples, "
                   "and write DIR/shard-I-of-N.json to --out (hevctl merge combines them)");

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/figure_options.h"
 #include "hevctl/core/format.h"
 #include "hevctl/lti/discretize.h"
 #include "hevctl/lti/loop_analysis.h"
@@ -20,6 +21,7 @@
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
 #include "hevctl/report/atomic_file.h"
+#include "hevctl/report/command_figures.h"
 #include "hevctl/report/json_util.h"
 #include "hevctl/study/controller_spec.h"
 #include "hevctl/study/kharitonov_cases.h"
@@ -41,6 +43,7 @@ struct ReduceOptions {
   std::string order;
   bool json = false;
   std::string out;
+  bool no_figures = false;
 };
 
 enum class Method { kRouth, kHuttonFriedland, kBalanced };
@@ -213,6 +216,7 @@ int run_reduce(const ReduceOptions& o) {
   const lti::LoopAnalysis loop = lti::analyze_loop(plant, r.tf);
   const study::IntervalPlantVerdict kharitonov = study::verdict_on_paper_interval_plant(r.tf);
   // Every input is validated (an ill-posed loop throws above): only now the directory.
+  const bool draw = figures_wanted(o.out, o.no_figures);
   if (!o.out.empty()) report::prepare_output_directory(o.out);
   const bool paper_case = o.controller == "paper:C_hinf" && method == Method::kRouth;
 
@@ -270,6 +274,9 @@ int run_reduce(const ReduceOptions& o) {
     file["realization"] = realization_json(r.realization, r.form);
     report::FileBatch batch;
     batch.add(std::filesystem::path(o.out) / "controller.json", file.dump(2) + "\n");
+    if (draw) {
+      write_figures(report::reduce_figures(full, loop, o.method, order), o.out, "hevctl reduce");
+    }
     batch.commit();
   }
   return kExitOk;
@@ -295,7 +302,9 @@ void register_reduce(CLI::App& app, std::function<int()>& run) {
   cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
   cmd->add_option("--out", options->out,
                   "write controller.json (the --json document plus the reduced controller's "
-                  "state-space realization) here");
+                  "state-space realization) and the figures (fig-reduce-bode, fig-reduce-step, "
+                  "figures.html) here");
+  add_no_figures_flag(*cmd, options->no_figures);
   cmd->callback([options, &run] { run = [options] { return run_reduce(*options); }; });
 }
 

@@ -18,9 +18,11 @@
 #include <toml++/toml.h>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/figure_options.h"
 #include "hevctl/cli/scenario_options.h"
 #include "hevctl/core/format.h"
 #include "hevctl/report/atomic_file.h"
+#include "hevctl/report/command_figures.h"
 #include "hevctl/report/json_util.h"
 #include "hevctl/report/simulation_output.h"
 #include "hevctl/sim/closed_loop.h"
@@ -36,6 +38,7 @@ struct SimulateOptions {
   std::string out;
   std::string config;
   int repeat = 1;
+  bool no_figures = false;
 };
 
 // Applies a TOML config (the scenario's keys, plus out and json; '-' or '_'): values given on
@@ -86,7 +89,9 @@ int run_simulate(const SimulateOptions& o) {
     throw NumericalFailure(e.what());
   }
   const study::PreparedScenario& p = *prepared;
-  // Every option is valid by now: only then does --out come into existence.
+  // Every option is valid by now (and gnuplot there when it draws): only then does --out come
+  // into existence.
+  const bool draw = figures_wanted(o.out, o.no_figures);
   if (!o.out.empty()) report::prepare_output_directory(o.out);
   // --repeat: the same run again (identical results); the median of the integration times.
   std::vector<double> times;
@@ -106,6 +111,7 @@ int run_simulate(const SimulateOptions& o) {
     batch.add(dir / "metrics.json", j.dump(2) + "\n");
     // Wall time only in timings.json: every other file is a function of the inputs alone.
     batch.add(dir / "timings.json", report::timings_json({{"integration", r.elapsed_s}}));
+    if (draw) write_figures(report::simulation_figures(p, r), o.out, "hevctl simulate");
     batch.commit();
   }
   j["solver"]["elapsed_s"] = r.elapsed_s;
@@ -185,7 +191,10 @@ void register_simulate(CLI::App& app, std::function<int()>& run) {
                   "timing studies: run N times and report the median integration time as "
                   "solver.elapsed_s (the results are identical)")
       ->check(CLI::Range(1, 1000));
-  cmd->add_option("--out", o->out, "write trajectory.csv and metrics.json under this directory");
+  cmd->add_option("--out", o->out,
+                  "write trajectory.csv, metrics.json and the figures (fig-*, figures.html) "
+                  "under this directory");
+  add_no_figures_flag(*cmd, o->no_figures);
   cmd->callback([o, cmd, &run] {
     run = [o, cmd] {
       if (!o->config.empty()) apply_config(*o, *cmd);

@@ -124,6 +124,14 @@ std::string plot_commands(const study::Figure& f) {
     } else {
       os << "unset logscale x\nset format x \"% h\"\n";
     }
+    os << "set key " << (panel.key_position.empty() ? std::string("top right") : panel.key_position)
+       << "\n";
+    if (panel.x_range) {
+      os << "set xrange [" << shortest(panel.x_range->first) << ":"
+         << shortest(panel.x_range->second) << "]\n";
+    } else {
+      os << "set autoscale x\n";
+    }
     if (panel.y_range) {
       os << "set yrange [" << shortest(panel.y_range->first) << ":"
          << shortest(panel.y_range->second) << "]\n";
@@ -204,7 +212,101 @@ int run_program(const std::string& program, const fs::path& script, const fs::pa
   return status;
 }
 
+std::string html_text(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+bool is_executable_file(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+}
+
 }  // namespace
+
+void check_gnuplot(const RenderOptions& options) {
+  const std::string& program = options.gnuplot;
+  bool found = false;
+  if (program.find('/') != std::string::npos) {
+    found = is_executable_file(program);
+  } else if (!program.empty()) {
+    const char* path = std::getenv("PATH");
+    std::string dirs = path != nullptr ? path : "";
+    std::size_t start = 0;
+    while (!found && start <= dirs.size()) {
+      const std::size_t colon = std::min(dirs.find(':', start), dirs.size());
+      const std::string dir = dirs.substr(start, colon - start);
+      found = is_executable_file(fs::path(dir.empty() ? "." : dir) / program);
+      start = colon + 1;
+    }
+  }
+  if (!found) {
+    throw RenderError("cannot run '" + program +
+                      "' (not found on PATH): figures need gnuplot (Debian gnuplot-nox, installed "
+                      "by tools/setup-deps.sh); --no-figures skips them");
+  }
+}
+
+std::string render_check_script(const std::string& rerun) {
+  return R"(<script>
+window.addEventListener('load', function () {
+  var images = document.images, loaded = 0;
+  for (var i = 0; i < images.length; i++)
+    if (images[i].complete && images[i].naturalWidth > 0) loaded++;
+  var check = document.getElementById('render-check');
+  check.setAttribute('data-loaded', String(loaded));
+  check.setAttribute('data-total', String(images.length));
+  if (images.length > 0)
+    check.textContent = 'figures: ' + loaded + ' of ' + images.length + ' loaded' +
+        (loaded < images.length ? ' (some are missing: rerun )" +
+         rerun + R"()' : '');
+});
+</script>
+)";
+}
+
+std::string figures_html(const std::string& title, const std::vector<study::Figure>& figures,
+                         const std::string& rerun, const std::string& image_prefix) {
+  std::ostringstream os;
+  os << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
+     << html_text(title)
+     << "</title>\n<style>\nbody { font-family: sans-serif; max-width: 70rem; margin: 1rem auto; "
+        "padding: 0 1rem; color: #222; }\nfigure { margin: 1rem 0; } figure img { max-width: "
+        "100%; border: 1px solid #eee; }\nfigcaption { font-size: 0.85rem; color: #444; }\n"
+        "#render-check { font-size: 0.8rem; color: #666; }\n</style>\n</head>\n<body>\n<h1>"
+     << html_text(title)
+     << "</h1>\n<p id=\"render-check\" data-loaded=\"0\" data-total=\"0\">figures: checking "
+        "...</p>\n";
+  for (const study::Figure& f : figures) {
+    const std::string label =
+        f.paper_number.empty() ? f.title : "Fig. " + f.paper_number + ": " + f.title;
+    const std::string stem = html_text(image_prefix + f.id);
+    os << "<figure id=\"" << html_text(f.id) << "\"><img src=\"" << stem << ".svg\" alt=\""
+       << html_text(label) << "\"><figcaption><strong>" << html_text(label) << ".</strong> "
+       << html_text(f.caption) << " Data: <a href=\"" << stem << ".csv\">" << html_text(f.id)
+       << ".csv</a>, <a href=\"" << stem << ".png\">PNG</a>.</figcaption></figure>\n";
+  }
+  os << render_check_script(rerun) << "</body>\n</html>\n";
+  return os.str();
+}
 
 std::string figure_csv(const study::Figure& figure) {
   check(figure);

@@ -39,6 +39,22 @@ struct RenderOptions {
 std::string gnuplot_script(const study::Figure& figure, const std::filesystem::path& svg,
                            const std::filesystem::path& png, const RenderOptions& options = {});
 
+/// Throws RenderError naming `options.gnuplot` when it cannot be run: neither an executable
+/// file (a name with a '/') nor found as one in a directory of PATH. A command that draws
+/// calls this before it creates --out, so that a missing gnuplot leaves nothing behind.
+void check_gnuplot(const RenderOptions& options = {});
+
+/// The script of the render check: once the page has loaded, the element #render-check gets
+/// data-loaded (images that loaded) and data-total (images on the page), and a line of text
+/// that names `rerun` when some are missing. Headless Chromium reads it (the CLI tests).
+std::string render_check_script(const std::string& rerun);
+
+/// A self-contained HTML page showing `figures` (each as `image_prefix` + id + ".svg", with its
+/// title, caption and links to its CSV and PNG) under the heading `title`, with the render
+/// check; `rerun` is the command that regenerates them.
+std::string figures_html(const std::string& title, const std::vector<study::Figure>& figures,
+                         const std::string& rerun, const std::string& image_prefix = "");
+
 /// Writes DIR/<id>.svg, DIR/<id>.png (options.png) and DIR/<id>.csv for every figure. All
 /// images are first rendered by one gnuplot run into a private temporary directory inside DIR;
 /// only when every one of them exists are they renamed into place and the CSVs written (each

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <variant>
 
+#include "hevctl/report/figures.h"
 #include "hevctl/report/json_util.h"
 #include "hevctl/study/paper_issues.h"
 
@@ -325,22 +326,7 @@ electronic throttle. )"
   for (const auto& [key, text] : r.assumptions)
     os << "<li><strong>" << html(key) << "</strong>: " << html(text) << "</li>\n";
   os << "</ul>\n<p>hevctl " << html(version) << "</p>\n</section>\n";
-  os << R"(<script>
-window.addEventListener('load', function () {
-  var images = document.images, loaded = 0;
-  for (var i = 0; i < images.length; i++)
-    if (images[i].complete && images[i].naturalWidth > 0) loaded++;
-  var check = document.getElementById('render-check');
-  check.setAttribute('data-loaded', String(loaded));
-  check.setAttribute('data-total', String(images.length));
-  if (images.length > 0)
-    check.textContent = 'figures: ' + loaded + ' of ' + images.length + ' loaded' +
-        (loaded < images.length ? ' (some are missing: rerun hevctl reproduce)' : '');
-});
-</script>
-</body>
-</html>
-)";
+  os << render_check_script("hevctl reproduce") << "</body>\n</html>\n";
   return os.str();
 }
 

@@ -37,6 +37,9 @@ struct FigurePanel {
   std::string xlabel;  ///< with the unit, e.g. "time t (s)"
   std::string ylabel;  ///< e.g. "speed V (m/s)"
   bool log_x = false;
+  std::optional<std::pair<double, double>> x_range;  ///< autoscaled when empty
+  /// Where the legend goes, in gnuplot's words ("bottom left"); empty: top right.
+  std::string key_position;
   std::optional<std::pair<double, double>> y_range;  ///< autoscaled when empty
   std::vector<FigureSeries> series;
 };

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "hevctl/study/monte_carlo.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -16,7 +18,6 @@
 #include "hevctl/robust/parallel.h"
 #include "hevctl/sim/profiles.h"
 #include "hevctl/study/drive_metrics.h"
-#include "hevctl/study/monte_carlo.h"
 
 namespace hevctl::study {
 
@@ -227,8 +228,31 @@ LtiMonteCarloResult lti_monte_carlo_summary(const lti::TransferFunction& control
 
 namespace {
 
+// V at each of `times` (ascending), linear between the logged rows, held past the ends.
+std::vector<double> speed_at(const sim::Trajectory& tr, const std::vector<double>& times) {
+  std::vector<double> out;
+  if (tr.empty()) return out;
+  out.reserve(times.size());
+  for (double t : times) {
+    const auto it = std::upper_bound(tr.t.begin(), tr.t.end(), t);
+    if (it == tr.t.begin()) {
+      out.push_back(tr.v.front());
+      continue;
+    }
+    if (it == tr.t.end()) {
+      out.push_back(tr.v.back());
+      continue;
+    }
+    const auto k = static_cast<std::size_t>(it - tr.t.begin());
+    const double w = (t - tr.t[k - 1]) / (tr.t[k] - tr.t[k - 1]);
+    out.push_back(tr.v[k - 1] + w * (tr.v[k] - tr.v[k - 1]));
+  }
+  return out;
+}
+
 NonlinearSample run_nonlinear(const PreparedScenario& scenario, const plant::Parameters& p,
-                              const sim::GradeProfile* grade) {
+                              const sim::GradeProfile* grade,
+                              const std::vector<double>& speed_times) {
   NonlinearSample s;
   const ScenarioRun run = scenario.run(p, grade);
   const sim::ClosedLoopResult& r = run.result;
@@ -237,6 +261,7 @@ NonlinearSample run_nonlinear(const PreparedScenario& scenario, const plant::Par
   if (s.ok) {
     s.iae = r.integral.iae;
     s.ise = r.integral.ise;
+    if (!speed_times.empty()) s.speed = speed_at(r.trajectory, speed_times);
     if (const std::optional<DriveMetrics> d = drive_metrics(scenario, run, p)) {
       s.rmsse_mps = d->quality.ratings.rmsse_mps;
       s.dr_pct = d->quality.ratings.dr_pct;
@@ -297,7 +322,8 @@ std::vector<NonlinearSample> nonlinear_monte_carlo_samples(const PreparedScenari
       grade = sim::GradeProfile::random(grade_seed, go);
     }
     const robust::ParameterVector x = box_point(box, options, i);
-    samples[k] = run_nonlinear(scenario, parameters_at(box, x), grade ? &*grade : nullptr);
+    samples[k] = run_nonlinear(scenario, parameters_at(box, x), grade ? &*grade : nullptr,
+                               nonlinear.speed_times);
     samples[k].index = i;
     samples[k].x = x;
     samples[k].grade_seed = grade_seed;
@@ -348,7 +374,7 @@ NonlinearMonteCarloResult nonlinear_monte_carlo_summary(const PreparedScenario& 
   r.dr = robust::summarize(dr);
   r.ascr = robust::summarize(ascr);
   r.trace_violations = robust::summarize(violations);
-  r.nominal = run_nonlinear(scenario, plant::nominal_parameters(), nullptr);
+  r.nominal = run_nonlinear(scenario, plant::nominal_parameters(), nullptr, nonlinear.speed_times);
   const Scenario& sc = scenario.scenario();
   r.assumptions = {
       "per sample p (Table 1 box, " + std::string(robust::to_string(options.scheme)) + ", seed " +

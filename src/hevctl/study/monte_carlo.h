@@ -134,6 +134,10 @@ struct NonlinearOptions {
   /// robust::sample_generator(seed, i, robust::kGradeStream), the same sample in any run, thread
   /// count or shard.
   bool random_grade_per_sample = false;
+  /// Times (s, ascending) at which each run's speed V is kept in NonlinearSample::speed (the
+  /// logged trajectory interpolated linearly; held at its ends): the traces behind the
+  /// envelope figure. Empty (the default): no traces are kept.
+  std::vector<double> speed_times;
 };
 
 struct NonlinearSample {
@@ -154,6 +158,8 @@ struct NonlinearSample {
   double dr_pct = std::numeric_limits<double>::quiet_NaN();
   double ascr_pct = std::numeric_limits<double>::quiet_NaN();
   double trace_violations = std::numeric_limits<double>::quiet_NaN();
+  /// V (m/s) at NonlinearOptions::speed_times for a run that finished ok; empty otherwise.
+  std::vector<double> speed;
 };
 
 struct NonlinearMonteCarloResult {

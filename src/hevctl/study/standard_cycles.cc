@@ -117,23 +117,12 @@ StandardCyclesResult standard_cycles(const StandardCyclesOptions& options) {
   return out;
 }
 
-Figure standard_cycle_figure(const StandardCyclesResult& result, const StandardCycleStudy& cycle) {
-  const sim::CycleInfo info = sim::cycle_info(cycle.cycle);
+Figure cycle_tolerance_figure(sim::DriveCycle cycle, const sim::ReferenceProfile& target,
+                              double t_final_s, const std::vector<CycleTrace>& traces) {
+  const sim::CycleInfo info = sim::cycle_info(cycle);
   Figure f;
-  f.id = "cycles-" + cycle.name;
-  f.title = info.name + ": target, EPA's tolerance band and the controllers (nominal)";
-  f.caption =
-      "The " + info.name +
-      " cycle driven from standstill on a level road at Table 1's nominal parameters, sampled "
-      "at 1 ms, with the friction brake and standstill hold: the paper's PID, STF-PID and "
-      "SM-MRAS in the cascade, and the H-infinity design on the trim linearization in the single "
-      "loop. The band is EPA's: 2 mph (0.894 m/s) beyond the target's highest and lowest speed "
-      "within +/-1 s. (b) shows v - v_ref and the band's offsets from v_ref; the points outside "
-      "the band are marked (at the plotted 1-s points; the counted violations are checked on a "
-      "0.01-s grid, study/drive_metrics.h). Both panels are clipped to the cycle's range and "
-      "to +/-3 m/s: the SM-MRAS (sign switching, the paper's gains) saturates wide open within "
-      "the first minutes and runs away to the vehicle's top speed (137.6 m/s), with or "
-      "without the brake, and leaves through the top. Beyond the paper.";
+  f.id = "cycle-" + std::string(sim::to_string(cycle));
+  f.title = info.name + ": target and EPA's tolerance band";
   const sim::DriveQualityOptions o;
   std::vector<double> t;
   std::vector<double> v_ref;
@@ -141,10 +130,10 @@ Figure standard_cycle_figure(const StandardCyclesResult& result, const StandardC
   std::vector<double> hi;
   std::vector<double> lo_offset;
   std::vector<double> hi_offset;
-  const double t_end = cycle.t_final_s;
+  const double t_end = t_final_s;
   for (double s = 0.0; s <= t_end + 1e-9; s += 1.0) {
-    const double r = cycle.target.value(s);
-    const auto [l, h] = tolerance_band(cycle.target, s, t_end, o);
+    const double r = target.value(s);
+    const auto [l, h] = tolerance_band(target, s, t_end, o);
     t.push_back(s);
     v_ref.push_back(r);
     lo.push_back(l);
@@ -169,32 +158,56 @@ Figure standard_cycle_figure(const StandardCyclesResult& result, const StandardC
   error.series.push_back({"EPA band - v_ref", t, lo_offset, SeriesStyle::kDashed, 0});
   error.series.push_back({"", t, hi_offset, SeriesStyle::kDashed, 0});
   int color = 1;
-  for (const auto& [id, label] : result.controllers) {
-    for (const StandardCycleRun& run : cycle.runs) {
-      if (run.controller != id || run.column != "nominal") continue;
-      const sim::Trajectory& tr = run.result.trajectory;
-      std::vector<double> err(tr.size());
-      std::vector<double> out_t;
-      std::vector<double> out_err;
-      for (std::size_t i = 0; i < tr.size(); ++i) {
-        err[i] = tr.v[i] - tr.v_ref[i];
-        const auto [l, h] = tolerance_band(cycle.target, tr.t[i], t_end, o);
-        if (tr.v[i] < l || tr.v[i] > h) {
-          out_t.push_back(tr.t[i]);
-          out_err.push_back(err[i]);
-        }
+  for (const CycleTrace& trace : traces) {
+    const sim::Trajectory tr = whole_seconds(*trace.trajectory);
+    std::vector<double> err(tr.size());
+    std::vector<double> out_t;
+    std::vector<double> out_err;
+    for (std::size_t i = 0; i < tr.size(); ++i) {
+      err[i] = tr.v[i] - tr.v_ref[i];
+      const auto [l, h] = tolerance_band(target, tr.t[i], t_end, o);
+      if (tr.v[i] < l || tr.v[i] > h) {
+        out_t.push_back(tr.t[i]);
+        out_err.push_back(err[i]);
       }
-      speed.series.push_back({label, tr.t, tr.v, SeriesStyle::kLine, color});
-      error.series.push_back({label, tr.t, err, SeriesStyle::kLine, color});
-      if (!out_t.empty()) {
-        error.series.push_back(
-            {label + ": outside the band", out_t, out_err, SeriesStyle::kPoints, color});
-      }
-      ++color;
     }
+    speed.series.push_back({trace.label, tr.t, tr.v, SeriesStyle::kLine, color});
+    error.series.push_back({trace.label, tr.t, err, SeriesStyle::kLine, color});
+    if (!out_t.empty()) {
+      error.series.push_back(
+          {trace.label + ": outside the band", out_t, out_err, SeriesStyle::kPoints, color});
+    }
+    ++color;
   }
   f.panels.push_back(std::move(speed));
   f.panels.push_back(std::move(error));
+  return f;
+}
+
+Figure standard_cycle_figure(const StandardCyclesResult& result, const StandardCycleStudy& cycle) {
+  std::vector<CycleTrace> traces;
+  for (const auto& [id, label] : result.controllers) {
+    for (const StandardCycleRun& run : cycle.runs) {
+      if (run.controller != id || run.column != "nominal") continue;
+      traces.push_back({label, &run.result.trajectory});
+    }
+  }
+  Figure f = cycle_tolerance_figure(cycle.cycle, cycle.target, cycle.t_final_s, traces);
+  const sim::CycleInfo info = sim::cycle_info(cycle.cycle);
+  f.id = "cycles-" + cycle.name;
+  f.title = info.name + ": target, EPA's tolerance band and the controllers (nominal)";
+  f.caption =
+      "The " + info.name +
+      " cycle driven from standstill on a level road at Table 1's nominal parameters, sampled "
+      "at 1 ms, with the friction brake and standstill hold: the paper's PID, STF-PID and "
+      "SM-MRAS in the cascade, and the H-infinity design on the trim linearization in the single "
+      "loop. The band is EPA's: 2 mph (0.894 m/s) beyond the target's highest and lowest speed "
+      "within +/-1 s. (b) shows v - v_ref and the band's offsets from v_ref; the points outside "
+      "the band are marked (at the plotted 1-s points; the counted violations are checked on a "
+      "0.01-s grid, study/drive_metrics.h). Both panels are clipped to the cycle's range and "
+      "to +/-3 m/s: the SM-MRAS (sign switching, the paper's gains) saturates wide open within "
+      "the first minutes and runs away to the vehicle's top speed (137.6 m/s), with or "
+      "without the brake, and leaves through the top. Beyond the paper.";
   return f;
 }
 

@@ -54,6 +54,19 @@ struct StandardCyclesResult {
 /// the thread count. Throws std::runtime_error when the trim H∞ design fails.
 StandardCyclesResult standard_cycles(const StandardCyclesOptions& options = {});
 
+/// One speed trace on a drive cycle: its legend label and its logged trajectory.
+struct CycleTrace {
+  std::string label;
+  const sim::Trajectory* trajectory = nullptr;  ///< not owned; must outlive the call
+};
+
+/// The drive-cycle figure of any runs, id "cycle-NAME": (a) the target on [0, t_final_s],
+/// EPA's ±2 mph band around its highest and lowest speed within ±1 s, and each trace's speed;
+/// (b) each trace's v − v_ref with the band's offsets from v_ref, and the points outside the
+/// band marked. Drawn at the traces' rows at whole seconds (the cycles' own resolution).
+Figure cycle_tolerance_figure(sim::DriveCycle cycle, const sim::ReferenceProfile& target,
+                              double t_final_s, const std::vector<CycleTrace>& traces);
+
 /// One figure per cycle, id "cycles-NAME": (a) the target, EPA's ±2 mph band around its
 /// highest and lowest speed within ±1 s, and each controller's speed at nominal parameters;
 /// (b) each controller's v − v_ref with the band's offsets from v_ref, and the points outside

@@ -200,7 +200,7 @@ TEST(AnalyzeCli, OutWritesCsvFiles) {
       fs::temp_directory_path() / ("hevctl_analyze_out_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const CommandResult r =
-      run("analyze --plant paper:G_N --controller gain:1e-4 --out " + dir.string());
+      run("analyze --plant paper:G_N --controller gain:1e-4 --no-figures --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   ASSERT_TRUE(fs::exists(dir / "step.csv"));
   ASSERT_TRUE(fs::exists(dir / "bode.csv"));

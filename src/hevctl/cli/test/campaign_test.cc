@@ -65,7 +65,7 @@ class Campaign : public ::testing::Test {
   // The unsharded run's stdout (--json and human) and samples.csv against the merge's.
   void expect_merge_equals_unsharded(const std::string& args, int n) {
     const std::string full = (dir_ / "full").string();
-    const CommandResult json = run("montecarlo " + args + " --json --out " + full);
+    const CommandResult json = run("montecarlo " + args + " --json --no-figures --out " + full);
     ASSERT_EQ(json.status, 0) << json.err;
     const CommandResult human = run("montecarlo " + args);
     ASSERT_EQ(human.status, 0) << human.err;
@@ -149,8 +149,8 @@ TEST_F(Campaign, StreamingMergeKeepsItsErrorBound) {
   const CommandResult r = run("merge" + files + " --streaming --alpha 0.01 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  const CommandResult full =
-      run("montecarlo " + std::string(kLti) + " --json --out " + (dir_ / "full").string());
+  const CommandResult full = run("montecarlo " + std::string(kLti) + " --json --no-figures --out " +
+                                 (dir_ / "full").string());
   ASSERT_EQ(full.status, 0) << full.err;
   const nlohmann::json f = nlohmann::json::parse(full.out);
   EXPECT_EQ(j.at("samples"), 40);
@@ -199,7 +199,7 @@ class CampaignEngine : public Campaign {
                             (dir_ / (engine + ".log")).string() + " 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir_ / (engine + ".log"));
     const CommandResult full =
-        run("montecarlo " + std::string(kLti) + " --out " + (dir_ / "full").string());
+        run("montecarlo " + std::string(kLti) + " --no-figures --out " + (dir_ / "full").string());
     ASSERT_EQ(full.status, 0) << full.err;
     EXPECT_TRUE(read(out / "merged" / "samples.csv") == read(dir_ / "full" / "samples.csv"));
     for (int i = 0; i < 3; ++i) {

@@ -103,7 +103,7 @@ TEST(CodegenCli, CascadeInFloatCompilesWithConversionWarnings) {
 // README: the three-line path from a synthesis to a compiled controller.
 TEST(CodegenCli, FromHinfToACompiledController) {
   const fs::path dir = scratch("path");
-  ASSERT_EQ(run("hinf --out " + (dir / "design").string()).status, 0);
+  ASSERT_EQ(run("hinf --no-figures --out " + (dir / "design").string()).status, 0);
   const CommandResult r =
       run("codegen --controller " + (dir / "design" / "controller.json").string() +
           " --sample-period 1e-3 --out " + (dir / "ecu").string() + " --json");
@@ -126,7 +126,7 @@ TEST(CodegenCli, FromHinfToACompiledController) {
 
 TEST(CodegenCli, FromAReducedController) {
   const fs::path dir = scratch("reduce");
-  ASSERT_EQ(run("reduce --order 2 --out " + (dir / "reduced").string()).status, 0);
+  ASSERT_EQ(run("reduce --order 2 --no-figures --out " + (dir / "reduced").string()).status, 0);
   const CommandResult r =
       run("codegen --controller " + (dir / "reduced" / "controller.json").string() +
           " --sample-period 1e-3 --precision float --out " + (dir / "ecu").string());

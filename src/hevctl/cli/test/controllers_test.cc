@@ -53,10 +53,10 @@ TEST(ControllersCli, TableSevenControllersRunSampledAndContinuous) {
 
 TEST(ControllersCli, ControllerFilesOfHinfAndReduceRun) {
   const fs::path dir = temp_dir("hevctl_ctl_files");
-  const CommandResult hinf = run("hinf --out " + (dir / "hinf").string());
+  const CommandResult hinf = run("hinf --no-figures --out " + (dir / "hinf").string());
   ASSERT_EQ(hinf.status, 0) << hinf.err;
   const CommandResult reduce =
-      run("reduce --controller paper:C_hinf --method routh --order 2 --out " +
+      run("reduce --controller paper:C_hinf --method routh --order 2 --no-figures --out " +
           (dir / "reduce").string());
   ASSERT_EQ(reduce.status, 0) << reduce.err;
   for (const fs::path& file :

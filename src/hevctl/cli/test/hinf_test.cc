@@ -221,7 +221,7 @@ TEST(HinfCli, OutWritesControllerAndIterations) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("hevctl_hinf_out_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
-  const CommandResult r = run("hinf --json --out " + dir.string());
+  const CommandResult r = run("hinf --json --no-figures --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const json file = json::parse(read(dir / "controller.json"));
   const json printed = json::parse(r.out);

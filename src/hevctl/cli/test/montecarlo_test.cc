@@ -77,7 +77,7 @@ TEST(MonteCarloCli, OutWritesPerSampleCsv) {
   const fs::path dir = fs::temp_directory_path() / "hevctl_mc_out_test";
   fs::remove_all(dir);
   const CommandResult r =
-      run("montecarlo --controller gain:1e-4 -n 7 --seed 2 --out " + dir.string());
+      run("montecarlo --controller gain:1e-4 -n 7 --seed 2 --no-figures --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(dir / "samples.csv");
   ASSERT_TRUE(in.good());

@@ -338,7 +338,7 @@ TEST(ReduceCli, OutWritesControllerWithRealization) {
                                       ("hevctl_reduce_out_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     const CommandResult r = run(std::string("reduce --json --method ") + c.method + " --order " +
-                                std::to_string(c.order) + " --out " + dir.string());
+                                std::to_string(c.order) + " --no-figures --out " + dir.string());
     ASSERT_EQ(r.status, 0) << r.err;
     const json printed = json::parse(r.out);
     const json file = json::parse(read(dir / "controller.json"));

@@ -17,10 +17,12 @@
 #include "hevctl/test_support/source_tree.h"
 
 #include "cli_runner.h"
+#include "render_check.h"
 
 namespace hevctl::cli {
 namespace {
 
+using testing::images_loaded_in_chromium;
 using testing::lines;
 using testing::run;
 
@@ -164,28 +166,6 @@ void expect_standard_cycle_verdicts(const nlohmann::json& results) {
       EXPECT_LT(at(base + "hinf_trim." + col + ".j2951").at(1).get<double>(), -50.0) << base << col;
     }
   }
-}
-
-// Loads `html` in headless Chromium and returns the #render-check element's data-loaded and
-// data-total attributes (set by the page's script once every image has loaded or failed).
-std::pair<int, int> images_loaded_in_chromium(const std::filesystem::path& html,
-                                              const std::filesystem::path& profile) {
-  const std::filesystem::path dom = profile / "dom.html";
-  const std::string cmd =
-      "timeout 120 chromium --headless --no-sandbox --disable-gpu --no-first-run "
-      "--allow-file-access-from-files --virtual-time-budget=10000 --user-data-dir=" +
-      profile.string() + " --dump-dom file://" + std::filesystem::absolute(html).string() + " > " +
-      dom.string() + " 2>/dev/null";
-  const int rc = std::system(cmd.c_str());
-  EXPECT_EQ(rc, 0) << cmd;
-  const std::string text = read(dom);
-  std::smatch m;
-  const std::regex re("id=\"render-check\" data-loaded=\"([0-9]+)\" data-total=\"([0-9]+)\"");
-  if (!std::regex_search(text, m, re)) {
-    ADD_FAILURE() << "no #render-check in Chromium's DOM: " << text.substr(0, 400);
-    return {-1, -1};
-  }
-  return {std::stoi(m[1]), std::stoi(m[2])};
 }
 
 TEST(CliReproduce, FullRunIsByteIdenticalForAnyThreadCountAndRendersInChromium) {

@@ -87,6 +87,7 @@ INSTANTIATE_TEST_SUITE_P(
         WritingCommand{"montecarlo_worst_case",
                        "montecarlo --controller gain:1e-4 --worst-case --box-samples 64"},
         WritingCommand{"reduce", "reduce --order 2"},
+        WritingCommand{"kharitonov", "kharitonov --case paper:2"},
         WritingCommand{"codegen", "codegen --controller paper:C_hinf --sample-period 1e-3"},
         WritingCommand{"codegen_cascade",
                        "codegen --controller cascade --sample-period 1e-3 --precision float"},

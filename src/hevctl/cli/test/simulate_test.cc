@@ -32,8 +32,9 @@ using hevctl::cli::testing::run;
 TEST(SimulateCli, PaperScenarioJsonAndFiles) {
   const fs::path dir = fs::temp_directory_path() / ("hevctl_sim_out_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const CommandResult r = run(
-      "simulate --controller pid --params nominal --grade const:10 --json --out " + dir.string());
+  const CommandResult r =
+      run("simulate --controller pid --params nominal --grade const:10 --json --no-figures --out " +
+          dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_EQ(j.at("status"), "ok");
