@@ -15,6 +15,28 @@ set(HEVCTL_UNITY_BUILD_BATCH_SIZE 0 CACHE STRING
 option(HEVCTL_TEST_INSTALL
        "Add a test that installs hevctl into a temporary prefix and builds tests/consumer against it" ON)
 
+# The Python module `hevctl` (src/hevctl/python/, docs/python.md) needs pybind11 and the
+# interpreter it is for: Debian's /usr/bin/python3 by default (its python3-numpy and
+# python3-pytest), not whatever python3 comes first on PATH. HEVCTL_BUILD_PYTHON is ON by
+# default when both are found.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of the hevctl module")
+endif()
+find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
+if(Python_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(Python_FOUND AND pybind11_FOUND)
+  set(hevctl_python_default ON)
+else()
+  set(hevctl_python_default OFF)
+endif()
+option(HEVCTL_BUILD_PYTHON "Build the Python module hevctl (pybind11)" ${hevctl_python_default})
+if(HEVCTL_BUILD_PYTHON AND NOT (Python_FOUND AND pybind11_FOUND))
+  message(FATAL_ERROR "HEVCTL_BUILD_PYTHON is ON but Python 3 (Interpreter, Development.Module) "
+                      "or pybind11 was not found (Debian: python3-dev pybind11-dev)")
+endif()
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -116,6 +138,9 @@ add_subdirectory(src/hevctl/study)
 add_subdirectory(src/hevctl/codegen)
 add_subdirectory(src/hevctl/report)
 add_subdirectory(src/hevctl/cli)
+if(HEVCTL_BUILD_PYTHON)
+  add_subdirectory(src/hevctl/python)
+endif()
 
 if(HEVCTL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
@@ -212,6 +237,11 @@ foreach(target IN LISTS hevctl_unity_targets)
   get_target_property(target_type ${target} TYPE)
   if(target_type STREQUAL "INTERFACE_LIBRARY")
     continue()
+  endif()
+  # The Python extension (HEVCTL_BUILD_PYTHON) is a shared object: the static libraries it
+  # links are compiled position-independent (the executables keep the compiler's default).
+  if(HEVCTL_BUILD_PYTHON)
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   endif()
   set_target_properties(${target} PROPERTIES
     UNITY_BUILD ${HEVCTL_UNITY_BUILD}

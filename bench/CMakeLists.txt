@@ -90,3 +90,11 @@ if(TARGET hevctl_codegen)
   target_link_libraries(hevctl_codegen_bench
     PRIVATE hevctl::control hevctl::plant benchmark::benchmark_main hevctl_warnings)
 endif()
+
+# The C++ side of the Python module's cost: stability_margins on G_N * 1e-4 and an in-process
+# simulate of the paper's scenario, which tools/python_bench.py times through the binding.
+if(TARGET hevctl_report)
+  add_executable(hevctl_python_bench python_bench.cc)
+  target_link_libraries(hevctl_python_bench
+    PRIVATE hevctl::report hevctl::study benchmark::benchmark_main hevctl_warnings)
+endif()

@@ -40,8 +40,12 @@ batch_db="${unity_dir:-$build_dir}/compile_commands.json"
 # (files); batch_of maps a source to the unity batch that includes it.
 db_files() { grep -o '"file": *"[^"]*"' "$1" | sed 's/.*"file": *"\(.*\)"/\1/' | sort -u; }
 is_batch() { [[ "$1" =~ /Unity/unity_[0-9]+_cxx\.cxx$ ]]; }
+# The Python bindings (src/hevctl/python/) are left out of the default set: pybind11's headers
+# cost clang-tidy about 20 s of CPU per file (measured: lti_bindings.cc 24 s), some 100 s for
+# the five, which CI's budget does not have; name them as FILEs to check them.
 is_project_source() {
   [[ "$1" =~ ^"$root"/(src|bench)/.*\.cc$ ]] &&
+    ! [[ "$1" =~ ^"$root"/src/hevctl/python/ ]] &&
     ! { ((skip_tests == 1)) && [[ "$1" =~ ^"$root"/src/.*/test/ ]]; }
 }
 declare -A batch_of=()

@@ -3,7 +3,8 @@
 # the test that loads report.html headless; ninja-build: the presets' generator; clang and its
 # sanitizer runtimes, libclang-rt-14-dev: the asan preset and the libFuzzer targets; parallel,
 # slurm-wlm and munge: the campaign tests, which run GNU parallel and a private single-node
-# Slurm, tools/slurm-single-node.sh).
+# Slurm, tools/slurm-single-node.sh; pybind11-dev, python3-dev, python3-numpy: the Python module,
+# python3-pytest and python3-matplotlib: its tests and docs/python.md's example).
 # Idempotent; run as root (or through sudo). Nothing is downloaded from anywhere else.
 #   tools/setup-deps.sh            build + test + report dependencies
 #   tools/setup-deps.sh --reference  also GNU Octave + octave-control and Python 3 with scipy and
@@ -23,6 +24,7 @@ packages=(
   gnuplot-nox chromium
   parallel slurm-wlm munge
   clang-format clang-tidy
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 if [[ "${1:-}" == "--reference" ]]; then
   packages+=(octave octave-control python3-scipy python3-numpy)
