@@ -34,3 +34,14 @@ def test_every_binding_is_used_by_a_test():
     text += (here.parents[1] / "docs" / "python.md").read_text()
     unused = [q for q, name, _ in public_names() if name not in text]
     assert unused == []
+
+
+def test_submodules_import_as_a_package():
+    import hevctl.lti
+    from hevctl.robust import mixsyn
+    from hevctl.plant import trim
+
+    assert hevctl.lti.TransferFunction is hevctl.lti.TransferFunction
+    assert callable(mixsyn) and callable(trim)
+    assert hevctl.__version__
+    assert issubclass(hevctl.NumericalError, RuntimeError)
