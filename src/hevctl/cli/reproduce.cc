@@ -72,8 +72,12 @@ int run_reproduce(const ReproduceCliOptions& o) {
   report::ReproduceOutput out;
   try {
     out = report::write_reproduce_output(
-        dir, options, HEVCTL_VERSION_TEXT, [](std::size_t i, std::size_t n, std::string_view name) {
+        dir, options, HEVCTL_VERSION_TEXT,
+        [](std::size_t i, std::size_t n, std::string_view name) {
           std::cerr << "reproduce: [" << i << "/" << n << "] " << name << " ...\n";
+        },
+        [](std::size_t figures) {
+          std::cerr << "reproduce: rendering " << figures << " figures (gnuplot) ...\n";
         });
   } catch (const report::ReproduceFailure& e) {
     throw NumericalFailure(e.what());

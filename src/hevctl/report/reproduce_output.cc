@@ -17,7 +17,8 @@ namespace hevctl::report {
 ReproduceOutput write_reproduce_output(const std::filesystem::path& dir,
                                        const study::ReproduceOptions& options,
                                        const std::string& version,
-                                       const study::ReproduceProgress& progress) {
+                                       const study::ReproduceProgress& progress,
+                                       const std::function<void(std::size_t)>& rendering) {
   try {
     study::check_reproduce_selection(options.only);
   } catch (const std::invalid_argument& e) {
@@ -34,6 +35,7 @@ ReproduceOutput write_reproduce_output(const std::filesystem::path& dir,
   }
   const study::ReproduceResult& r = out.result;
   if (options.figures && !r.figures.empty()) {
+    if (rendering) rendering(r.figures.size());
     const auto start = std::chrono::steady_clock::now();
     try {
       render_figures(r.figures, dir / "figures");

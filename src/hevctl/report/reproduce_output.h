@@ -4,7 +4,9 @@
 // What `hevctl reproduce --out DIR` writes (and the Python hevctl.reproduce): results.json,
 // timings.json, report.md, report.html, tables/<section>.csv and, with figures, figures/.
 
+#include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -29,10 +31,12 @@ struct ReproduceOutput {
 /// Validates options.only (std::invalid_argument "--only: ..."), prepares `dir` (and tables/,
 /// figures/ when options.figures), runs study::reproduce, renders the figures, and writes
 /// every file atomically. Throws ReproduceFailure when a stage or the rendering fails.
-/// `version` is the hevctl version results.json records.
+/// `version` is the hevctl version results.json records; `rendering`, when given, is called
+/// with the number of figures before gnuplot renders them (the CLI's progress line).
 ReproduceOutput write_reproduce_output(const std::filesystem::path& dir,
                                        const study::ReproduceOptions& options,
                                        const std::string& version,
-                                       const study::ReproduceProgress& progress = {});
+                                       const study::ReproduceProgress& progress = {},
+                                       const std::function<void(std::size_t)>& rendering = {});
 
 }  // namespace hevctl::report
