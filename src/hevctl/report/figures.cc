@@ -212,29 +212,6 @@ int run_program(const std::string& program, const fs::path& script, const fs::pa
   return status;
 }
 
-std::string html_text(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 bool is_executable_file(const fs::path& p) {
   std::error_code ec;
   return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
@@ -265,6 +242,30 @@ void check_gnuplot(const RenderOptions& options) {
   }
 }
 
+std::string html_escape(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
 std::string render_check_script(const std::string& rerun) {
   return R"(<script>
 window.addEventListener('load', function () {
@@ -287,21 +288,21 @@ std::string figures_html(const std::string& title, const std::vector<study::Figu
                          const std::string& rerun, const std::string& image_prefix) {
   std::ostringstream os;
   os << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
-     << html_text(title)
+     << html_escape(title)
      << "</title>\n<style>\nbody { font-family: sans-serif; max-width: 70rem; margin: 1rem auto; "
         "padding: 0 1rem; color: #222; }\nfigure { margin: 1rem 0; } figure img { max-width: "
         "100%; border: 1px solid #eee; }\nfigcaption { font-size: 0.85rem; color: #444; }\n"
         "#render-check { font-size: 0.8rem; color: #666; }\n</style>\n</head>\n<body>\n<h1>"
-     << html_text(title)
+     << html_escape(title)
      << "</h1>\n<p id=\"render-check\" data-loaded=\"0\" data-total=\"0\">figures: checking "
         "...</p>\n";
   for (const study::Figure& f : figures) {
     const std::string label =
         f.paper_number.empty() ? f.title : "Fig. " + f.paper_number + ": " + f.title;
-    const std::string stem = html_text(image_prefix + f.id);
-    os << "<figure id=\"" << html_text(f.id) << "\"><img src=\"" << stem << ".svg\" alt=\""
-       << html_text(label) << "\"><figcaption><strong>" << html_text(label) << ".</strong> "
-       << html_text(f.caption) << " Data: <a href=\"" << stem << ".csv\">" << html_text(f.id)
+    const std::string stem = html_escape(image_prefix + f.id);
+    os << "<figure id=\"" << html_escape(f.id) << "\"><img src=\"" << stem << ".svg\" alt=\""
+       << html_escape(label) << "\"><figcaption><strong>" << html_escape(label) << ".</strong> "
+       << html_escape(f.caption) << " Data: <a href=\"" << stem << ".csv\">" << html_escape(f.id)
        << ".csv</a>, <a href=\"" << stem << ".png\">PNG</a>.</figcaption></figure>\n";
   }
   os << render_check_script(rerun) << "</body>\n</html>\n";

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hevctl/study/figure.h"
@@ -43,6 +44,9 @@ std::string gnuplot_script(const study::Figure& figure, const std::filesystem::p
 /// file (a name with a '/') nor found as one in a directory of PATH. A command that draws
 /// calls this before it creates --out, so that a missing gnuplot leaves nothing behind.
 void check_gnuplot(const RenderOptions& options = {});
+
+/// `s` with &, <, > and " escaped for HTML text and attribute values.
+std::string html_escape(std::string_view s);
 
 /// The script of the render check: once the page has loaded, the element #render-check gets
 /// data-loaded (images that loaded) and data-total (images on the page), and a line of text

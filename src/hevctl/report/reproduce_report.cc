@@ -43,29 +43,8 @@ std::string csv_cell(const std::string& s) {
   return out + "\"";
 }
 
-std::string html(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+// (report::html_escape, figures.h.)
+std::string html(std::string_view s) { return html_escape(s); }
 
 const std::map<std::string, std::string>& section_titles() {
   static const std::map<std::string, std::string> kTitles = {

@@ -19,6 +19,16 @@ Scenario short_run(const std::string& controller) {
   return s;
 }
 
+// Preparing s throws std::invalid_argument with `needle` in its message.
+void throws_with(Scenario s, const std::string& needle) {
+  try {
+    const PreparedScenario p(std::move(s));
+    ADD_FAILURE() << "no exception for " << needle;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
 TEST(Scenario, LoopTopologyFollowsTheController) {
   EXPECT_EQ(PreparedScenario(short_run("pid")).topology(), sim::LoopTopology::kCascade);
   EXPECT_EQ(PreparedScenario(short_run("gain:1e-4")).topology(), sim::LoopTopology::kSingle);
@@ -76,14 +86,6 @@ TEST(Scenario, AntiWindupChoiceIsRecorded) {
 }
 
 TEST(Scenario, BadInputThrowsNamingTheFlag) {
-  auto throws_with = [](Scenario s, const std::string& needle) {
-    try {
-      const PreparedScenario p(std::move(s));
-      ADD_FAILURE() << "no exception for " << needle;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
-  };
   Scenario s = short_run("stf-pid");
   s.realization = "continuous";
   throws_with(s, "--realization continuous");
@@ -145,14 +147,6 @@ TEST(Scenario, SolverAutoTakesTheExponentialStepOnDriveCyclesOnly) {
 }
 
 TEST(Scenario, ExponentialSolverRefusesWhatItCannotRun) {
-  auto throws_with = [](Scenario s, const std::string& needle) {
-    try {
-      const PreparedScenario p(std::move(s));
-      ADD_FAILURE() << "no exception for " << needle;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
-  };
   Scenario s = short_run("pid");
   s.solver = "exponential";
   s.realization = "continuous";
