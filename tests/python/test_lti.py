@@ -253,3 +253,30 @@ def test_numerical_failures_raise_numerical_error():
     assert isinstance(e.value, RuntimeError)
     # An unstable system's H-inf norm is infinite by definition, not a failure.
     assert lti.hinf_norm(unstable)[0] == math.inf
+
+
+def test_improper_transfer_function_has_poles_zeros_and_frequency_data():
+    # Issue 28: lti.poles refused an improper transfer function (it made a realization first)
+    # while g.poles(), zeros and dcgain accepted it. Poles and zeros are the roots of the
+    # denominator and numerator, defined for any transfer function; only what needs a
+    # realization may refuse it. (s^5 - 2s^4 - 2s^3 - 2s^2 - 3s)/(s^3 + s^2 - 16s - 16):
+    # den = (s + 1)(s - 4)(s + 4), num = s (s - 3)(s + 1)(s^2 + 1) (factored by hand).
+    g = lti.TransferFunction([1, -2, -2, -2, -3, 0], [1, 1, -16, -16])
+    assert not g.is_proper()
+    expected_poles = [-4, -1, 4]
+    for p in (lti.poles(g), g.poles()):
+        assert sorted(p.real) == pytest.approx(expected_poles)
+        assert np.abs(p.imag).max() < 1e-12
+    z = lti.zeros(g)
+    assert sorted(z.real) == pytest.approx([-1, 0, 0, 0, 3], abs=1e-9)
+    assert sorted(z.imag) == pytest.approx([-1, 0, 0, 0, 1], abs=1e-9)
+    assert lti.dcgain(g) == g.dcgain() == 0.0
+    # Frequency data need no realization either: G(j 2) from the coefficients.
+    s = 2j
+    exact = (s**5 - 2 * s**4 - 2 * s**3 - 2 * s**2 - 3 * s) / (s**3 + s**2 - 16 * s - 16)
+    h = lti.frequency_response(g, np.array([2.0]))
+    assert complex(np.ravel(h)[0]) == pytest.approx(exact, rel=1e-12)
+    # Every operation that needs a state-space realization says so, naming "improper".
+    for needs_realization in (lti.ss, lti.step_response, lti.impulse_response, lti.hinf_norm):
+        with pytest.raises(ValueError, match="improper"):
+            needs_realization(g)

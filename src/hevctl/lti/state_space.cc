@@ -98,6 +98,63 @@ double channel_dcgain(const TransferFunction& g) {
   return std::copysign(std::numeric_limits<double>::infinity(), ratio);
 }
 
+// The eigenvalues of a, with those at the origin exact. A defective eigenvalue 0 of
+// multiplicity m comes out of the QR algorithm as a cluster of radius about ‖A‖ eps^(1/m)
+// (1.7e-8 for a double integrator), and the characteristic polynomial built from it has
+// coefficients of 1e-16 where the exact ones are 0: their sign then decides a margin at
+// ω = 0 (issue 28). The m eigenvalues nearest to the origin are taken to be at it when both
+//  (a) each lies within r_m = ‖Ab‖ (n eps)^(1/m) of it, the radius to which a perturbation
+//      of A of size eps ‖Ab‖ can scatter an m-fold eigenvalue (Golub & Van Loan, Matrix
+//      Computations, 4th ed., §7.2.2; Ab is A balanced by TB01ID, ssbal, whose norm is the
+//      scale of LAPACK's backward error), and
+//  (b) (Ab/‖Ab‖)^m has at least m singular values at most max(n, 10) eps (the nullity of A^k
+//      reaches the algebraic multiplicity of the eigenvalue 0 once k is its index, §7.1.4),
+// for the largest such m. (a) alone would take a pair of genuine poles at ±1e-9 for a double
+// integrator; (b) alone is fooled by a badly scaled A (the raw companion form of eq 28, whose
+// smallest singular value is 1e-23 of its largest with no eigenvalue below 5e-4). Those
+// eigenvalues are set to exactly 0; the others keep LAPACK's order and values.
+std::vector<Complex> eigenvalues_with_exact_origin(const Eigen::MatrixXd& a,
+                                                   const Eigen::VectorXd& b,
+                                                   const Eigen::RowVectorXd& c) {
+  std::vector<Complex> lambda = slicot::eigenvalues(a);
+  const Eigen::Index n = a.rows();
+  if (n == 0) return lambda;
+  const Eigen::MatrixXd balanced = ssbal(StateSpace(a, b, c, Eigen::MatrixXd::Zero(1, 1))).a();
+  const double norm = Eigen::JacobiSVD<Eigen::MatrixXd>(balanced).singularValues()(0);
+  if (norm == 0.0) {
+    std::fill(lambda.begin(), lambda.end(), Complex(0.0, 0.0));
+    return lambda;
+  }
+  // The eigenvalues by distance from the origin.
+  std::vector<std::size_t> nearest(lambda.size());
+  for (std::size_t k = 0; k < nearest.size(); ++k) nearest[k] = k;
+  std::stable_sort(nearest.begin(), nearest.end(), [&](std::size_t x, std::size_t y) {
+    return std::abs(lambda[x]) < std::abs(lambda[y]);
+  });
+  const double n_eps = static_cast<double>(n) * std::numeric_limits<double>::epsilon();
+  const double tol =
+      static_cast<double>(std::max<Eigen::Index>(n, 10)) * std::numeric_limits<double>::epsilon();
+  const Eigen::MatrixXd scaled = balanced / norm;
+  Eigen::MatrixXd power = Eigen::MatrixXd::Identity(n, n);
+  int exact = 0;
+  // Clusters of up to kMaxOrigin eigenvalues (beyond, r_m exceeds a tenth of ‖Ab‖ and says
+  // nothing); only eigenvalues within the widest radius can be part of one.
+  constexpr Eigen::Index kMaxOrigin = 8;
+  const Eigen::Index widest_m = std::min(n, kMaxOrigin);
+  const double widest = norm * std::pow(n_eps, 1.0 / static_cast<double>(widest_m));
+  const auto candidates = static_cast<Eigen::Index>(std::count_if(
+      lambda.begin(), lambda.end(), [&](const Complex& z) { return std::abs(z) <= widest; }));
+  for (Eigen::Index m = 1; m <= std::min(candidates, widest_m); ++m) {
+    power = power * scaled;
+    const double radius = norm * std::pow(n_eps, 1.0 / static_cast<double>(m));
+    if (std::abs(lambda[nearest[static_cast<std::size_t>(m - 1)]]) > radius) continue;
+    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(power).singularValues();
+    if ((sv.array() <= tol).count() >= m) exact = static_cast<int>(m);
+  }
+  for (int k = 0; k < exact; ++k) lambda[nearest[static_cast<std::size_t>(k)]] = Complex(0.0, 0.0);
+  return lambda;
+}
+
 }  // namespace
 
 StateSpace::StateSpace(Eigen::MatrixXd a, Eigen::MatrixXd b, Eigen::MatrixXd c, Eigen::MatrixXd d)
@@ -199,7 +256,7 @@ TransferFunction tf(const StateSpace& sys, int output, int input) {
   const Eigen::MatrixXd& a = sys.a();
   const Eigen::VectorXd b = sys.b().col(input);
   const Eigen::RowVectorXd c = sys.c().row(output);
-  const Polynomial den = Polynomial::from_roots(slicot::eigenvalues(a));
+  const Polynomial den = Polynomial::from_roots(eigenvalues_with_exact_origin(a, b, c));
   Polynomial num = d * den;
   const double nb = b.norm();
   const double nc = c.norm();
@@ -209,7 +266,8 @@ TransferFunction tf(const StateSpace& sys, int output, int input) {
     // characteristic polynomials does not drown in their rounding.
     const double norm_a = a.norm();
     const double alpha = (norm_a > 0.0 ? norm_a : 1.0) / (nb * nc);
-    const Polynomial shifted = Polynomial::from_roots(slicot::eigenvalues(a - alpha * b * c));
+    const Polynomial shifted =
+        Polynomial::from_roots(eigenvalues_with_exact_origin(a - alpha * b * c, b, c));
     const std::vector<double>& ps = shifted.coefficients();
     const std::vector<double>& pd = den.coefficients();
     // Both are monic of degree n: the difference has degree n - 1 at most.
@@ -227,6 +285,15 @@ TransferFunction tf(const StateSpace& sys, int output, int input) {
            std::abs(q[first]) <= kRelativeZero * std::max({largest, std::abs(ps[first + 1]),
                                                            std::abs(pd[first + 1])})) {
       ++first;
+    }
+    // Likewise trailing coefficients at rounding level of the two they are the difference of
+    // (a zero at the origin: ps(0) = pd(0)); exact zeros where both characteristic polynomials
+    // have a root at the origin (see eigenvalues_with_exact_origin) are already 0.
+    std::size_t last = q.size();
+    while (last > first && std::abs(q[last - 1]) <=
+                               kRelativeZero * std::max(std::abs(ps[last]), std::abs(pd[last]))) {
+      q[last - 1] = 0.0;
+      --last;
     }
     std::vector<double> kept(q.begin() + static_cast<std::ptrdiff_t>(first), q.end());
     if (!kept.empty()) num += Polynomial(std::move(kept)) * (1.0 / alpha);

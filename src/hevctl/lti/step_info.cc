@@ -103,10 +103,9 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
     if ((maximum && da >= 0.0 && db <= 0.0) || (!maximum && da <= 0.0 && db >= 0.0)) {
       return root(dz_of, a, b, what);
     }
-    return accept(
-        internal::find_maximum([&](double t) { return maximum ? std::abs(z_of(t)) : -z_of(t); }, a,
-                               b, options.max_iterations),
-        what);
+    return accept(internal::find_maximum([&](double t) { return maximum ? z_of(t) : -z_of(t); }, a,
+                                         b, options.max_iterations),
+                  what);
   };
 
   Horizon h = default_horizon(sys);
@@ -163,37 +162,61 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
                               r.t(last_out), r.t(last_out + 1), "the settling time");
   }
 
-  // Peak of |y| (|z| scaled back).
-  Eigen::Index kmax = 0;
-  for (Eigen::Index k = 1; k < nt; ++k)
-    if (std::abs(z(k)) > std::abs(z(kmax))) kmax = k;
-  double zpeak = std::abs(z(kmax));
-  double tpeak = r.t(kmax);
-  if (kmax > 0 && kmax < nt - 1) {
-    tpeak = extremum_time(r.t(kmax - 1), r.t(kmax + 1), z(kmax) >= 0.0, "the peak time");
-    zpeak = std::abs(z_of(tpeak));
-  }
-  // A response that approaches the final value monotonically attains its supremum only as
-  // t → ∞: report the final value with peak time +inf instead of the horizon's end.
-  const bool attained = zpeak > 1.0 + 1e-9 && kmax < nt - 1;
-  if (!attained && zpeak <= 1.0 + 1e-9) {
-    zpeak = 1.0;
-    tpeak = kInf;
-  }
-  info.peak = zpeak * std::abs(yf);
-  info.peak_time = tpeak;
-  info.overshoot = 100.0 * std::max(0.0, zpeak - 1.0);
+  // MATLAB's stepinfo on the normalized response z = y / yfinal (so a negative yfinal is
+  // mirrored): Overshoot = 100 max(0, max z - 1), Undershoot = 100 max(0, -min z) and Peak =
+  // max |y|. The three extremes are found apart: a deep undershoot of a non-minimum-phase
+  // response is the peak of |y| without being an overshoot.
+  auto argmax = [&](auto&& key) {
+    Eigen::Index best = 0;
+    for (Eigen::Index k = 1; k < nt; ++k)
+      if (key(z(k)) > key(z(best))) best = k;
+    return best;
+  };
+  // The grid's extreme at index k, refined on the exact response when it is interior (an end
+  // of the grid is t = 0, where D makes the jump, or the horizon's end, where it is a limit).
+  struct Extreme {
+    double z;
+    double t;
+    Eigen::Index k;
+  };
+  auto refine = [&](Eigen::Index k, bool maximum, const char* what) {
+    Extreme e{z(k), r.t(k), k};
+    if (k > 0 && k < nt - 1) {
+      e.t = extremum_time(r.t(k - 1), r.t(k + 1), maximum, what);
+      const double zt = z_of(e.t);
+      // The refinement cannot be worse than the grid point it started from.
+      if (maximum ? zt >= e.z : zt <= e.z) {
+        e.z = zt;
+      } else {
+        e.t = r.t(k);
+      }
+    }
+    return e;
+  };
 
-  // Undershoot: the most negative excursion of z.
-  Eigen::Index kmin = 0;
-  for (Eigen::Index k = 1; k < nt; ++k)
-    if (z(k) < z(kmin)) kmin = k;
-  double zmin = z(kmin);
-  if (zmin < 0.0 && kmin > 0 && kmin < nt - 1) {
-    const double tm = extremum_time(r.t(kmin - 1), r.t(kmin + 1), false, "the undershoot");
-    zmin = std::min(zmin, z_of(tm));
+  // Overshoot: the largest z, attained before the horizon's end (a response that approaches 1
+  // from below attains its supremum only as t → ∞: no overshoot).
+  const Extreme zmax = refine(argmax([](double v) { return v; }), true, "the overshoot");
+  const bool overshoots = zmax.z > 1.0 + 1e-9 && zmax.k < nt - 1;
+  info.overshoot = overshoots ? 100.0 * (zmax.z - 1.0) : 0.0;
+
+  // Undershoot: the most negative z.
+  const Extreme zmin = refine(argmax([](double v) { return -v; }), false, "the undershoot");
+  info.undershoot = 100.0 * std::max(0.0, -zmin.z);
+
+  // Peak of |y|: the larger of the two excursions from zero (the maximum of |z| is the maximum
+  // of z or the minimum of z). When neither exceeds the final value, the supremum is the final
+  // value, approached as t → ∞: report it with peak time +inf instead of the horizon's end.
+  if (-zmin.z > 1.0 + 1e-9 && -zmin.z > zmax.z) {
+    info.peak = -zmin.z * std::abs(yf);
+    info.peak_time = zmin.t;
+  } else if (overshoots) {
+    info.peak = zmax.z * std::abs(yf);
+    info.peak_time = zmax.t;
+  } else {
+    info.peak = std::abs(yf);
+    info.peak_time = kInf;
   }
-  info.undershoot = 100.0 * std::max(0.0, -zmin);
 
   // Settling min/max: extremes of y after the rise (from the rise_high crossing on).
   double smin = kInf;
@@ -203,7 +226,7 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
     smin = std::min(smin, z(k));
     smax = std::max(smax, z(k));
   }
-  if (attained && tpeak >= t_high) smax = std::max(smax, zpeak);
+  if (overshoots && zmax.t >= t_high) smax = std::max(smax, zmax.z);
   if (yf > 0) {
     info.settling_min = smin * yf;
     info.settling_max = smax * yf;

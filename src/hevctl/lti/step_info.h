@@ -36,9 +36,12 @@ constexpr std::string_view to_string(StepStatus status) {
 /// - rise_time: time from 10 % to 90 % of yfinal (first crossings);
 /// - settling_time: first time after which |y(t) - yfinal| <= 2 % of |yfinal| for good;
 /// - settling_min / settling_max: min / max of y after the rise (from the 90 % crossing on);
-/// - overshoot: 100 (ymax - yfinal)/yfinal (>= 0); undershoot: 100 max(-y)/yfinal (>= 0)
-///   for yfinal > 0 (mirror for negative yfinal);
-/// - peak: max |y|, attained at peak_time.
+/// - overshoot: 100 max(0, max z - 1) and undershoot: 100 max(0, -min z), on the response
+///   normalized by its final value, z = y / yfinal (so the sign of yfinal is taken out: for
+///   yfinal > 0 overshoot is 100 (max y - yfinal)/yfinal). A non-minimum-phase dip below zero
+///   is undershoot, never overshoot, however deep;
+/// - peak: max |y|, attained at peak_time (+inf when the supremum is the final value,
+///   approached only as t → ∞).
 /// Unlike sample-based stepinfo, every crossing and the peak are refined on the exact
 /// response (step_value) — crossings by TOMS 748 (Boost.Math toms748_solve) to 1e-13 relative,
 /// an extremum by a root of dy/dt the same way, or by Brent's method (brent_find_minima, to

@@ -349,8 +349,16 @@ void register_functions(py::module_& m) {
       py::arg("sys"), py::arg("tol") = 1.4901161193847656e-08,
       "Common pole-zero pairs (within tol, relative) cancelled.");
   m.def(
-      "poles", [](const py::object& sys) { return complex_array(as_ss(sys).poles()); },
-      py::arg("sys"), "Poles, rad/s (complex128 array).");
+      "poles",
+      [](const py::object& sys) {
+        // A state space's poles are the eigenvalues of A; anything else is a transfer function,
+        // whose poles (the denominator's roots) are defined whether or not it is proper: no
+        // realization is needed, so none is made (an improper one has none).
+        if (py::isinstance<StateSpace>(sys))
+          return complex_array(sys.cast<const StateSpace&>().poles());
+        return complex_array(as_tf(sys).poles());
+      },
+      py::arg("sys"), "Poles, rad/s (complex128 array); of an improper transfer function too.");
   m.def(
       "zeros", [](const py::object& sys) { return complex_array(as_tf(sys).zeros()); },
       py::arg("sys"), "Zeros of a SISO system, rad/s (complex128 array).");

@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <functional>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -67,6 +69,102 @@ TEST(Margins, PhaseCrossoverAtZeroFrequency) {
   EXPECT_NEAR(m.gain_margin, 2.0, 1e-12);
   EXPECT_EQ(m.phase_crossover, 0.0);
   EXPECT_TRUE(m.closed_loop_stable);
+}
+
+// Margins of a loop with poles at the origin, given as a transfer function and as a state
+// space that is not in companion form (issue 28: the ss -> tf conversion left 1e-16
+// coefficients where the exact ones are 0, and their sign invented a phase crossover at
+// w = 0 with GM 2.9e-15). The state-space margins must equal the transfer function's, to
+// the digits the refinements determine.
+void expect_same_margins(const StabilityMargins& a, const StabilityMargins& b) {
+  auto same = [](double x, double y) {
+    if (std::isinf(x) || std::isinf(y) || std::isnan(x) || std::isnan(y)) {
+      EXPECT_EQ(std::isinf(x), std::isinf(y)) << x << " vs " << y;
+      EXPECT_EQ(std::isnan(x), std::isnan(y)) << x << " vs " << y;
+      return;
+    }
+    EXPECT_NEAR(x, y, 1e-8 * std::max(1.0, std::abs(y)));
+  };
+  same(a.gain_margin, b.gain_margin);
+  same(a.phase_crossover, b.phase_crossover);
+  same(a.phase_margin_deg, b.phase_margin_deg);
+  same(a.gain_crossover, b.gain_crossover);
+  same(a.stability_margin, b.stability_margin);
+  EXPECT_EQ(a.all_phase_crossovers.size(), b.all_phase_crossovers.size());
+  EXPECT_EQ(a.closed_loop_stable, b.closed_loop_stable);
+}
+
+// A fixed, well-conditioned similarity transform: T = I + 0.3 N with N a fixed full matrix.
+StateSpace transformed(const StateSpace& sys) {
+  const Eigen::Index n = sys.nstates();
+  Eigen::MatrixXd t = Eigen::MatrixXd::Identity(n, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j)
+      t(i, j) += 0.3 * std::sin(1.0 + 3.0 * static_cast<double>(i) + 7.0 * static_cast<double>(j));
+  const Eigen::MatrixXd ti = t.inverse();
+  return StateSpace(ti * sys.a() * t, ti * sys.b(), sys.c() * t, sys.d());
+}
+
+TEST(Margins, StateSpaceWithDoubleIntegratorHasNoPhaseCrossoverAtZero) {
+  // The issue's system: exactly (s + 0.1)/(s^2 (s + 1)) (by hand: det(sI - A) = s^3 + s^2,
+  // C adj(sI - A) B = s + 0.1). Its phase tends to -180 deg from above as w -> 0 and |L| to
+  // infinity: no finite phase crossover, GM = inf (as the transfer function gives).
+  const Eigen::MatrixXd a{{0, 1, -1}, {1, 0, -1}, {0, 1, -1}};
+  const Eigen::MatrixXd b{{-1}, {0}, {0}};
+  const Eigen::MatrixXd c{{0, -1, 0.9}};
+  const StateSpace sys(a, b, c, Eigen::MatrixXd::Zero(1, 1));
+  const TransferFunction g = tf(sys);
+  // The two lowest denominator coefficients are exactly 0, not 1e-16.
+  ASSERT_EQ(g.den().degree(), 3);
+  EXPECT_EQ(g.den().coefficient(0), 0.0);
+  EXPECT_EQ(g.den().coefficient(1), 0.0);
+  const TransferFunction exact(Polynomial{1.0, 0.1}, Polynomial{1.0, 1.0, 0.0, 0.0});
+  const StabilityMargins m = stability_margins(g);
+  EXPECT_TRUE(std::isinf(m.gain_margin)) << m.gain_margin << " at " << m.phase_crossover;
+  expect_same_margins(m, stability_margins(exact));
+}
+
+TEST(Margins, PolesAtTheOriginOfMultiplicityOneToThreeAsStateSpace) {
+  // Type-1, -2 and -3 loops (the type-3 loop is conditionally stable: two zeros bring the
+  // phase back above -180 deg). Each as the transfer function, as hevctl's companion
+  // realization and as a similarity transform of it: the same margins, and the denominator's
+  // m lowest coefficients exactly 0. Type 1: 2/(s (s+1)(s+2)), GM = 3 at sqrt(2) rad/s
+  // (Routh: K = 6 is marginal; analytic).
+  const std::vector<TransferFunction> loops = {
+      TransferFunction(Polynomial{2.0}, Polynomial{1.0, 3.0, 2.0, 0.0}),
+      TransferFunction(Polynomial{1.0, 0.1}, Polynomial{1.0, 1.0, 0.0, 0.0}),
+      TransferFunction(Polynomial{4.0, 4.0, 1.0}, Polynomial{1.0, 5.0, 0.0, 0.0, 0.0}),
+  };
+  for (std::size_t k = 0; k < loops.size(); ++k) {
+    SCOPED_TRACE("type " + std::to_string(k + 1));
+    const StabilityMargins reference = stability_margins(loops[k]);
+    for (const StateSpace& sys : {ss(loops[k]), transformed(ss(loops[k]))}) {
+      const TransferFunction g = tf(sys);
+      for (std::size_t j = 0; j <= k; ++j) EXPECT_EQ(g.den().coefficient(static_cast<int>(j)), 0.0);
+      EXPECT_NE(g.den().coefficient(static_cast<int>(k + 1)), 0.0);
+      expect_same_margins(stability_margins(g), reference);
+    }
+  }
+  const StabilityMargins type1 = stability_margins(loops[0]);
+  EXPECT_NEAR(type1.gain_margin, 3.0, 1e-9);
+  EXPECT_NEAR(type1.phase_crossover, std::sqrt(2.0), 1e-9);
+}
+
+TEST(Margins, SlowPoleNearTheOriginIsNotDeflated) {
+  // A pole at -1e-6 is small but not at the origin: the state-space conversion keeps it
+  // (rank test of eigenvalues_with_exact_origin), so dcgain stays finite: 1/(1e-6 * 1).
+  const TransferFunction g(Polynomial{1.0}, Polynomial{1.0, 1.0 + 1e-6, 1e-6});
+  const TransferFunction back = tf(transformed(ss(g)));
+  EXPECT_NEAR(back.den().coefficient(0) / back.den().leading(), 1e-6, 1e-14);
+}
+
+TEST(Margins, DifferentiatorZeroAtTheOriginIsExactFromStateSpace) {
+  // 10 s/((s+1)(s+2)): the numerator's constant term is the difference of two equal
+  // characteristic-polynomial coefficients (2 - 2), exactly 0 after the conversion.
+  const TransferFunction g(Polynomial{10.0, 0.0}, Polynomial{1.0, 3.0, 2.0});
+  const TransferFunction back = tf(transformed(ss(g)));
+  EXPECT_EQ(back.num().coefficient(0), 0.0);
+  EXPECT_NEAR(back.num().coefficient(1) / back.den().leading(), 10.0, 1e-9);
 }
 
 TEST(Margins, VectorMarginOfFirstOrderLoop) {

@@ -92,6 +92,89 @@ TEST(StepInfo, NegativeGainAndUndershoot) {
   EXPECT_NEAR(u.undershoot, -100.0 * (1.0 - std::exp(-0.5) - std::exp(-0.5)), 1e-7);
 }
 
+// MATLAB stepinfo's definitions on the normalized response z = y / yfinal: Overshoot
+// 100 max(0, max z - 1), Undershoot 100 max(0, -min z), Peak max |y|. Each case below has a
+// closed form; the three extremes are independent, so a deep undershoot must not be reported
+// as overshoot (issue 28: max |z| was taken as the overshoot).
+TEST(StepInfo, NonMinimumPhaseDipIsUndershootNotOvershoot) {
+  // (-5s + 1)/(s + 1)^2: Y = (-5s+1)/(s (s+1)^2) -> y = 1 - e^{-t} - 6 t e^{-t} (partial
+  // fractions), y' = e^{-t}(6t - 5): one minimum at t = 5/6, y = 1 - 6 e^{-5/6}, then a
+  // monotone rise to 1 from below: no overshoot, undershoot 100 (6 e^{-5/6} - 1) = 160.76 %.
+  const StepInfo i = step_info(TransferFunction(Polynomial{-5.0, 1.0}, Polynomial{1.0, 2.0, 1.0}));
+  ASSERT_EQ(i.status, StepStatus::kOk) << i.message;
+  EXPECT_EQ(i.overshoot, 0.0);
+  const double ymin = 1.0 - 6.0 * std::exp(-5.0 / 6.0);
+  EXPECT_NEAR(i.undershoot, -100.0 * ymin, 1e-7);
+  EXPECT_NEAR(i.peak, -ymin, 1e-9);
+  EXPECT_NEAR(i.peak_time, 5.0 / 6.0, 1e-6);
+  EXPECT_LE(i.settling_max, 1.0);
+}
+
+TEST(StepInfo, FeedthroughJumpBelowZeroIsUndershootAtTimeZero) {
+  // (-2s + 1)/(s + 1) = -2 + 3/(s + 1): y = 1 - 3 e^{-t}, y(0+) = -2 (the feedthrough), then
+  // monotone to 1: undershoot 200 %, overshoot 0, peak |y(0)| = 2 at t = 0.
+  const StepInfo i = step_info(TransferFunction(Polynomial{-2.0, 1.0}, Polynomial{1.0, 1.0}));
+  ASSERT_EQ(i.status, StepStatus::kOk) << i.message;
+  EXPECT_EQ(i.overshoot, 0.0);
+  EXPECT_NEAR(i.undershoot, 200.0, 1e-9);
+  EXPECT_NEAR(i.peak, 2.0, 1e-12);
+  EXPECT_EQ(i.peak_time, 0.0);
+  // Rise from 10 % to 90 %: 1 - 3 e^{-t} = level -> t = ln(3 / (1 - level)).
+  EXPECT_NEAR(i.rise_time, std::log(3.0 / 0.1) - std::log(3.0 / 0.9), 1e-9);
+}
+
+TEST(StepInfo, NonMinimumPhaseLoopUndershootsThenOvershoots) {
+  // The issue's loop: 0.1 (-5s+1)/(s+1)^2 under unity feedback, T = (-0.5 s + 0.1)/(s^2 +
+  // 1.5 s + 1.1): poles -a +- jw, a = 0.75, w = sqrt(1.1 - a^2); yfinal = 0.1/1.1. With
+  // y = yf + e^{-at}(c1 cos wt + c2 sin wt), y(0) = 0 and y'(0) = D-free impulse h(0) = -0.5:
+  // c1 = -yf, c2 = (-0.5 + a c1)/w. y' = 0 where tan(wt) = (w c1 ... ) solved by bisection
+  // on the closed form; the first extremum (the dip) is the undershoot, the second the
+  // overshoot (12.31 %, the issue's 0.102104 against 0.090909).
+  const TransferFunction t(Polynomial{-0.5, 0.1}, Polynomial{1.0, 1.5, 1.1});
+  const double a = 0.75;
+  const double w = std::sqrt(1.1 - a * a);
+  const double yf = 0.1 / 1.1;
+  const double c1 = -yf;
+  const double c2 = (-0.5 + a * c1) / w;
+  auto y = [&](double tt) {
+    return yf + std::exp(-a * tt) * (c1 * std::cos(w * tt) + c2 * std::sin(w * tt));
+  };
+  auto dy = [&](double tt) {
+    return std::exp(-a * tt) *
+           ((-a * c1 + w * c2) * std::cos(w * tt) + (-a * c2 - w * c1) * std::sin(w * tt));
+  };
+  const double half = M_PI / w;  // extrema of y are pi/w apart
+  const double t_dip = solve(dy, 1e-9, half);
+  const double t_top = solve(dy, t_dip + 1e-9, t_dip + half);
+  const StepInfo i = step_info(t);
+  ASSERT_EQ(i.status, StepStatus::kOk) << i.message;
+  EXPECT_NEAR(i.final_value, yf, 1e-15);
+  EXPECT_NEAR(i.overshoot, 100.0 * (y(t_top) / yf - 1.0), 1e-6);
+  EXPECT_NEAR(i.overshoot, 12.31, 0.005);  // the issue's 0.102104 / 0.090909
+  EXPECT_NEAR(i.undershoot, -100.0 * y(t_dip) / yf, 1e-6);
+  // The dip is deeper than the top is high: Peak = max |y| is the dip.
+  ASSERT_GT(-y(t_dip), y(t_top));
+  EXPECT_NEAR(i.peak, -y(t_dip), 1e-9);
+  EXPECT_NEAR(i.peak_time, t_dip, 1e-6);
+}
+
+TEST(StepInfo, NegativeFinalValueMirrorsOvershootAndUndershoot) {
+  // -1/(s^2 + s + 1) and (5s - 1)/(s + 1)^2 are the mirror images of 1/(s^2 + s + 1) and the
+  // non-minimum-phase case above: the percentages are those of the positive responses
+  // (zeta = 0.5: overshoot 100 exp(-pi zeta / sqrt(1 - zeta^2)) = 16.303 %).
+  const StepInfo n = step_info(TransferFunction(Polynomial{-1.0}, Polynomial{1.0, 1.0, 1.0}));
+  ASSERT_EQ(n.status, StepStatus::kOk) << n.message;
+  EXPECT_NEAR(n.overshoot, 100.0 * std::exp(-M_PI * 0.5 / std::sqrt(0.75)), 1e-7);
+  EXPECT_EQ(n.undershoot, 0.0);
+  EXPECT_NEAR(n.peak, 1.0 + std::exp(-M_PI * 0.5 / std::sqrt(0.75)), 1e-9);
+  EXPECT_LT(n.settling_min, n.settling_max);
+  EXPECT_NEAR(n.settling_min, -n.peak, 1e-9);  // the most negative y is the mirrored peak
+  const StepInfo m = step_info(TransferFunction(Polynomial{5.0, -1.0}, Polynomial{1.0, 2.0, 1.0}));
+  ASSERT_EQ(m.status, StepStatus::kOk) << m.message;
+  EXPECT_EQ(m.overshoot, 0.0);
+  EXPECT_NEAR(m.undershoot, 100.0 * (6.0 * std::exp(-5.0 / 6.0) - 1.0), 1e-7);
+}
+
 TEST(StepInfo, UnstableAndZeroFinalValueGiveStatuses) {
   const StepInfo i = step_info(TransferFunction(Polynomial{1.0}, Polynomial{1.0, -1.0}));
   EXPECT_EQ(i.status, StepStatus::kUnstable);
