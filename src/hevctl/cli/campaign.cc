@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/report/montecarlo_shard.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
@@ -30,11 +31,41 @@ struct CampaignOptions {
   std::vector<std::string> montecarlo;
 };
 
-// `s` as one bash word.
+bool has_control_character(const std::string& s) {
+  return std::any_of(s.begin(), s.end(),
+                     [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+}
+
+// `s` as one bash word: in single quotes, or, when it holds a control character (only the
+// binary's own path can: arguments with one are refused), as $'...' with every byte that is
+// not printable ASCII escaped, so that no newline ever reaches the script's text.
 std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  if (!has_control_character(s)) {
+    std::string q = "'";
+    for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  }
+  std::string q = "$'";
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u >= 0x7f || c == '\'' || c == '\\') {
+      constexpr const char* kHex = "0123456789abcdef";
+      q += std::string("\\x") + kHex[u >> 4] + kHex[u & 15];
+    } else {
+      q += c;
+    }
+  }
   return q + "'";
+}
+
+// Throws std::invalid_argument naming the option unless `value` is free of control
+// characters (a newline in a generated script's comment or command would run as a command).
+void check_printable(const std::string& what, const std::string& value) {
+  if (has_control_character(value)) {
+    throw std::invalid_argument("campaign: " + what + " " + quoted(report::clipped(value)) +
+                                " holds a control character (a newline, a tab, ...): refused, "
+                                "it would break out of the script's quoting");
+  }
 }
 
 std::string joined(const std::vector<std::string>& words) {
@@ -50,39 +81,39 @@ std::string this_binary() {
   return ec ? std::string("hevctl") : self.string();
 }
 
-// Validates the montecarlo options by parsing them as montecarlo does (bad input: exit 2 with
-// montecarlo's message), and refuses the ones the campaign sets itself.
-void check_montecarlo_options(const std::vector<std::string>& args) {
+// Refuses the montecarlo options the campaign sets itself, then checks the rest as montecarlo
+// checks them for every shard, before it starts (check_montecarlo_shards: the same code; bad
+// input is exit 2 with montecarlo's message).
+void check_montecarlo_options(const std::vector<std::string>& args, std::size_t shards,
+                              const std::string& out) {
   for (const std::string& a : args) {
-    for (const char* own : {"--shard", "--out", "--json", "--worst-case"}) {
+    check_printable("montecarlo option", a);
+    for (const char* own : {"--shard", "--out", "--json", "--worst-case", "--threads"}) {
       if (a == own || a.rfind(std::string(own) + "=", 0) == 0) {
-        throw std::invalid_argument("campaign: " + std::string(own) +
-                                    " is the campaign's own (each shard writes DIR/shards/, the "
-                                    "merge DIR/merged/); leave it out");
+        throw std::invalid_argument(
+            "campaign: " + std::string(own) +
+            " is the campaign's own (each shard writes DIR/shards/ with --threads 1 on GNU "
+            "parallel, SLURM_CPUS_PER_TASK on Slurm; the merge DIR/merged/); leave it out");
       }
     }
   }
-  CLI::App app;
-  std::function<int()> run;
-  register_montecarlo(app, run);
-  std::vector<std::string> argv = {"--shard", "0/1", "--out", "/nonexistent"};
-  argv.insert(argv.begin(), args.begin(), args.end());
-  argv.insert(argv.begin(), "montecarlo");
-  std::reverse(argv.begin(), argv.end());  // CLI11 parses a reversed vector
-  try {
-    app.parse(argv);
-  } catch (const CLI::ParseError& e) {
-    throw std::invalid_argument("campaign: montecarlo options: " + std::string(e.what()));
-  }
+  check_montecarlo_shards(args, shards, (std::filesystem::path(out) / "shards").string());
 }
 
 int run_campaign(const CampaignOptions& o) {
+  check_printable("--shards", o.shards);
+  check_printable("--out", o.out);
+  check_printable("--partition", o.partition);
+  for (const std::string& l : o.sshlogin) check_printable("--sshlogin", l);
   const std::optional<std::uint64_t> n = study::unsigned_number(o.shards);
-  if (!n || *n == 0 || *n > 1000000) {
-    throw std::invalid_argument("--shards '" + o.shards + "': expected 1 <= N <= 1000000");
+  if (!n || *n == 0 || *n > report::kMaxShards) {
+    throw std::invalid_argument("--shards '" + report::clipped(o.shards) +
+                                "': expected 1 <= N <= " + std::to_string(report::kMaxShards));
   }
+  if (o.out.empty()) throw std::invalid_argument("--out '': expected a campaign directory");
   if (o.engine != "slurm" && o.engine != "parallel") {
-    throw std::invalid_argument("campaign '" + o.engine + "': expected slurm or parallel");
+    throw std::invalid_argument("campaign '" + report::clipped(o.engine) +
+                                "': expected slurm or parallel");
   }
   if (o.engine == "slurm" && !o.sshlogin.empty()) {
     throw std::invalid_argument("--sshlogin: GNU parallel's; Slurm places the shards itself");
@@ -90,9 +121,9 @@ int run_campaign(const CampaignOptions& o) {
   if (o.engine == "parallel" && !o.partition.empty()) {
     throw std::invalid_argument("--partition: Slurm's; GNU parallel has none");
   }
-  check_montecarlo_options(o.montecarlo);
-  const std::string shards = std::to_string(*n);
   const std::string out = std::filesystem::absolute(o.out).lexically_normal().string();
+  check_montecarlo_options(o.montecarlo, static_cast<std::size_t>(*n), out);
+  const std::string shards = std::to_string(*n);
   std::ostream& s = std::cout;
   s << "#!/usr/bin/env bash\n"
     << "# hevctl campaign " << o.engine << ": the " << shards
@@ -102,15 +133,17 @@ int run_campaign(const CampaignOptions& o) {
        "not run\n"
     << "# again (shard files are written atomically, so an existing one is complete).\n"
     << "# Generated by: hevctl campaign " << o.engine << " --shards " << shards << " --out "
-    << quoted(o.out) << " " << joined(o.montecarlo) << "\n"
+    << quoted(o.out) << (o.montecarlo.empty() ? "" : " ") << joined(o.montecarlo) << "\n"
     << "set -euo pipefail\n"
     << "HEVCTL=${HEVCTL:-" << quoted(this_binary()) << "}\n"
     << "OUT=" << quoted(out) << "\n"
     << "N=" << shards << "\n"
     << "ARGS=(" << joined(o.montecarlo) << ")\n"
     << "mkdir -p \"$OUT/shards\" \"$OUT/logs\"\n"
-    << "FILES=()\n"
-    << "for ((i = 0; i < N; i++)); do FILES+=(\"$OUT/shards/shard-$i-of-$N.json\"); done\n";
+    << "# The merge reads the shard files from a list, not from its command line (which the\n"
+    << "# kernel limits to a few thousand shard paths).\n"
+    << "for ((i = 0; i < N; i++)); do printf '%s\\n' \"$OUT/shards/shard-$i-of-$N.json\"; done \\\n"
+    << "  > \"$OUT/shards.list\"\n";
   if (o.engine == "parallel") {
     std::vector<std::string> logins;
     for (const std::string& l : o.sshlogin) {
@@ -125,24 +158,32 @@ int run_campaign(const CampaignOptions& o) {
       << "  \"test -f ${OUT@Q}/shards/shard-{}-of-$N.json || ${HEVCTL@Q} montecarlo "
          "${ARGS[*]@Q} --threads 1 --shard {}/$N --out ${OUT@Q}/shards > "
          "${OUT@Q}/logs/shard-{}.out\"\n"
-      << "\"$HEVCTL\" merge \"${FILES[@]}\" --out \"$OUT/merged\"\n";
+      << "\"$HEVCTL\" merge --list \"$OUT/shards.list\" --out \"$OUT/merged\"\n";
   } else {
     s << "WAIT=()\n"
       << "if [[ \"${1:-}\" == --wait ]]; then WAIT=(--wait); fi\n"
       << "PARTITION=(" << (o.partition.empty() ? "" : joined({"--partition", o.partition})) << ")\n"
-      << "# The shards as a job array (SLURM_ARRAY_TASK_ID is the shard), the merge as a job "
-         "that\n"
-      << "# runs after every shard succeeded; with --wait the script returns when the merge "
-         "ends.\n"
-      << "shard_cmd=\"test -f ${OUT@Q}/shards/shard-\\${SLURM_ARRAY_TASK_ID}-of-$N.json || "
-         "${HEVCTL@Q} montecarlo ${ARGS[*]@Q} --threads \\${SLURM_CPUS_PER_TASK:-1} --shard "
-         "\\${SLURM_ARRAY_TASK_ID}/$N --out ${OUT@Q}/shards\"\n"
-      << "array=$(sbatch --parsable \"${PARTITION[@]}\" --job-name=hevctl-shards "
-         "--array=0-$((N - 1)) \\\n"
-      << "  --output=\"$OUT/logs/shard-%a.out\" --wrap=\"$shard_cmd\")\n"
-      << "merge_cmd=\"${HEVCTL@Q} merge ${FILES[*]@Q} --out ${OUT@Q}/merged\"\n"
+      << "# The shards as job arrays of at most the cluster's MaxArraySize tasks (the shard is\n"
+      << "# SLURM_ARRAY_TASK_ID + the array's offset), the merge as a job that runs after every\n"
+      << "# shard succeeded; with --wait the script returns when the merge ends.\n"
+      << "MAX_ARRAY=$(scontrol show config 2> /dev/null | awk '$1 == \"MaxArraySize\" "
+         "{ print $3 }' || true)\n"
+      << "[[ \"$MAX_ARRAY\" =~ ^[0-9]+$ && \"$MAX_ARRAY\" -gt 1 ]] || MAX_ARRAY=1001\n"
+      << "ARRAYS=()\n"
+      << "for ((off = 0; off < N; off += MAX_ARRAY)); do\n"
+      << "  size=$((N - off < MAX_ARRAY ? N - off : MAX_ARRAY))\n"
+      << "  shard_cmd=\"I=\\$((SLURM_ARRAY_TASK_ID + $off)); test -f "
+         "${OUT@Q}/shards/shard-\\$I-of-$N.json "
+         "|| ${HEVCTL@Q} montecarlo ${ARGS[*]@Q} --threads \\${SLURM_CPUS_PER_TASK:-1} --shard "
+         "\\$I/$N --out ${OUT@Q}/shards\"\n"
+      << "  array=$(sbatch --parsable \"${PARTITION[@]}\" --job-name=hevctl-shards "
+         "--array=0-$((size - 1)) \\\n"
+      << "    --output=\"$OUT/logs/shards-from-$off-task-%a.out\" --wrap=\"$shard_cmd\")\n"
+      << "  ARRAYS+=(\"${array%%;*}\")\n"
+      << "done\n"
+      << "merge_cmd=\"${HEVCTL@Q} merge --list ${OUT@Q}/shards.list --out ${OUT@Q}/merged\"\n"
       << "sbatch --parsable \"${WAIT[@]}\" \"${PARTITION[@]}\" --job-name=hevctl-merge "
-         "--dependency=afterok:\"${array%%;*}\" \\\n"
+         "--dependency=afterok:\"$(IFS=:; echo \"${ARRAYS[*]}\")\" \\\n"
       << "  --output=\"$OUT/logs/merge.out\" --wrap=\"$merge_cmd\"\n";
   }
   return kExitOk;

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -34,6 +36,12 @@ void register_kharitonov(CLI::App& app, std::function<int()>& run);
 void register_montecarlo(CLI::App& app, std::function<int()>& run);
 /// `hevctl merge`: the shard files of `montecarlo --shard` combined into the unsharded output.
 void register_merge(CLI::App& app, std::function<int()>& run);
+/// Checks `hevctl montecarlo ARGS --shard I/N --out OUT` for every shard I of `shards` as
+/// montecarlo checks its options before it starts (the same code): throws
+/// std::invalid_argument (or NumericalFailure) with montecarlo's message; runs nothing, writes
+/// nothing. campaign calls it before it prints a script.
+void check_montecarlo_shards(const std::vector<std::string>& args, std::size_t shards,
+                             const std::string& out);
 /// `hevctl campaign slurm|parallel`: a bash script running a sharded montecarlo and its merge.
 void register_campaign(CLI::App& app, std::function<int()>& run);
 /// `hevctl reduce`: controller order reduction and closed-loop re-verification.

@@ -5,10 +5,12 @@
 // study/monte_carlo.h and study/physical_box.h. See docs/montecarlo.md.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -16,6 +18,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <system_error>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -43,6 +46,9 @@ namespace hevctl::cli {
 
 namespace {
 
+// The samples one process holds by default (--max-mc-samples): about 2.4 GB (docs/campaigns.md).
+constexpr std::size_t kDefaultMaxSamples = 1000000;
+
 // The nonlinear mode's scenario defaults are simulate's: Dormand-Prince at rtol 1e-6
 // (docs/simulator.md has the work-precision study).
 study::Scenario montecarlo_scenario_defaults() { return study::Scenario{}; }
@@ -65,7 +71,22 @@ struct MonteCarloCliOptions {
   std::string out;
   std::string shard;  // "I/N": run only shard I of N and write its shard file to --out
   bool no_figures = false;
+  std::size_t max_samples = kDefaultMaxSamples;  // held by one process (--max-mc-samples)
 };
+
+// The files a run's options name (a controller file, a grade or profile CSV, a --params TOML,
+// fuzzy rules): every option value that names a regular file, with its contents' FNV-1a-64.
+std::map<std::string, std::string> input_files(const MonteCarloCliOptions& o) {
+  std::map<std::string, std::string> inputs;
+  const study::Scenario& s = o.scenario;
+  for (const std::string* value :
+       {&o.controller, &o.grade, &s.controller, &s.fuzzy_rules, &s.params, &s.grade, &s.profile}) {
+    std::error_code ec;
+    if (value->empty() || !std::filesystem::is_regular_file(*value, ec)) continue;
+    inputs.emplace(*value, report::fnv1a64_file(*value));
+  }
+  return inputs;
+}
 
 // The samples of a run that merge provides (from shard files) instead of computing them.
 struct ProvidedSamples {
@@ -117,10 +138,11 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& text, std::si
       slash == std::string::npos ? std::nullopt : study::unsigned_number(text.substr(0, slash));
   const std::optional<std::uint64_t> n =
       slash == std::string::npos ? std::nullopt : study::unsigned_number(text.substr(slash + 1));
-  if (!i || !n || *n == 0 || *i >= *n || *n > samples) {
-    throw std::invalid_argument("--shard '" + text +
+  if (!i || !n || *n == 0 || *i >= *n || *n > samples || *n > report::kMaxShards) {
+    throw std::invalid_argument("--shard '" + report::clipped(text) +
                                 "': expected I/N with 0 <= I < N <= the number of samples (" +
-                                std::to_string(samples) + ")");
+                                std::to_string(samples) +
+                                ") and N <= " + std::to_string(report::kMaxShards));
   }
   return {static_cast<std::size_t>(*i), static_cast<std::size_t>(*n)};
 }
@@ -137,7 +159,9 @@ report::ShardHeader shard_header(const MonteCarloCliOptions& o, const study::Mon
   h.shards = shards;
   h.shard = shard;
   std::tie(h.first, h.last) = study::shard_range(mc.samples, shard, shards);
-  h.digest = report::fnv1a64_hex(h.options);
+  h.inputs = input_files(o);
+  h.numerics = report::numerical_libraries();
+  h.digest = report::shard_digest(h);
   return h;
 }
 
@@ -155,10 +179,38 @@ void write_shard(const MonteCarloCliOptions& o, const report::ShardHeader& h,
 std::size_t positive_count(const std::string& text, const char* what) {
   const std::optional<std::uint64_t> n = study::unsigned_number(text);
   if (!n || *n == 0) {
-    throw std::invalid_argument(std::string(what) + " '" + text +
+    throw std::invalid_argument(std::string(what) + " '" + report::clipped(text) +
                                 "': expected a positive integer number of samples");
   }
   return static_cast<std::size_t>(*n);
+}
+
+// -n as montecarlo takes it: at most kMaxCampaignSamples, and at most --max-mc-samples of them in
+// this process (the whole run, or the shard's range); returns N and the shard (I, N) if any.
+std::pair<std::size_t, std::optional<std::pair<std::size_t, std::size_t>>> checked_samples(
+    const MonteCarloCliOptions& o, bool merged) {
+  const std::size_t samples = positive_count(o.samples, "--samples");
+  if (samples > report::kMaxCampaignSamples) {
+    throw std::invalid_argument("--samples " + o.samples + ": at most " +
+                                std::to_string(report::kMaxCampaignSamples) +
+                                " samples in a run, sharded or not");
+  }
+  std::optional<std::pair<std::size_t, std::size_t>> shard;
+  std::size_t held = samples;
+  if (!o.shard.empty()) {
+    shard = parse_shard(o.shard, samples);
+    const auto [first, last] = study::shard_range(samples, shard->first, shard->second);
+    held = last - first;
+  }
+  if (!merged && held > o.max_samples) {
+    throw std::invalid_argument(
+        "--samples " + o.samples + (o.shard.empty() ? "" : " --shard " + o.shard) + ": " +
+        std::to_string(held) + " samples in one process, more than --max-mc-samples " +
+        std::to_string(o.max_samples) +
+        " (about 2.4 kB each): shard the run (--shard I/N, hevctl campaign) or raise "
+        "--max-mc-samples");
+  }
+  return {samples, shard};
 }
 
 /// Progress on stderr, at most every 0.5 s, thread-safe (called from the workers).
@@ -191,16 +243,20 @@ void print_stats(std::ostream& os, const char* name, const robust::Statistics& s
   os << line;
 }
 
-// Whether this run draws: montecarlo --out without --no-figures; neither a shard nor a merge
-// (whose samples carry no speed traces). Checks gnuplot: call it before --out is created.
-bool run_draws(const MonteCarloCliOptions& o, const ProvidedSamples* provided) {
-  return provided == nullptr && o.shard.empty() && figures_wanted(o.out, o.no_figures);
+// Whether this run draws: montecarlo or merge --out without --no-figures, not a shard (a
+// nonlinear shard keeps the speed traces for the merge's envelope). Checks gnuplot: call it
+// before --out is created.
+bool run_draws(const MonteCarloCliOptions& o) {
+  return o.shard.empty() && figures_wanted(o.out, o.no_figures);
 }
 
+using ShardIndex = std::optional<std::pair<std::size_t, std::size_t>>;
+
 int run_lti(const MonteCarloCliOptions& o, const lti::TransferFunction& controller,
-            const study::MonteCarloOptions& mc, const ProvidedSamples* provided, bool draw) {
-  if (!o.shard.empty()) {
-    const auto [shard, shards] = parse_shard(o.shard, mc.samples);
+            const study::MonteCarloOptions& mc, const ShardIndex& shard_index,
+            const ProvidedSamples* provided, bool draw) {
+  if (shard_index) {
+    const auto [shard, shards] = *shard_index;
     const report::ShardHeader h = shard_header(o, mc, shard, shards);
     write_shard(
         o, h,
@@ -266,9 +322,9 @@ study::Scenario nonlinear_scenario(const MonteCarloCliOptions& o, bool& per_samp
 
 int run_nonlinear(const MonteCarloCliOptions& o, const study::MonteCarloOptions& mc,
                   const study::PreparedScenario& scenario, const study::NonlinearOptions& nl,
-                  const ProvidedSamples* provided, bool draw) {
-  if (!o.shard.empty()) {
-    const auto [shard, shards] = parse_shard(o.shard, mc.samples);
+                  const ShardIndex& shard_index, const ProvidedSamples* provided, bool draw) {
+  if (shard_index) {
+    const auto [shard, shards] = *shard_index;
     const report::ShardHeader h = shard_header(o, mc, shard, shards);
     write_shard(o, h,
                 report::nonlinear_shard_text(
@@ -352,20 +408,27 @@ int run_worst_case(const MonteCarloCliOptions& o, const lti::TransferFunction& c
   return kExitOk;
 }
 
-int run_montecarlo(const MonteCarloCliOptions& o, const ProvidedSamples* provided = nullptr) {
+// Runs montecarlo, or merge with the shards' samples `provided`. Every option is checked
+// before anything is computed or --out is created; `check_only` stops there (campaign's
+// validation of each shard's command: the same checks, nothing run, nothing written).
+int run_montecarlo(const MonteCarloCliOptions& o, const ProvidedSamples* provided = nullptr,
+                   bool check_only = false) {
   if (!o.shard.empty() && o.worst_case) {
     throw std::invalid_argument("--shard: the --worst-case search is not sharded");
   }
   if (!o.shard.empty() && o.out.empty()) {
-    throw std::invalid_argument("--shard " + o.shard + ": needs --out DIR for the shard file");
+    throw std::invalid_argument("--shard " + report::clipped(o.shard) +
+                                ": needs --out DIR for the shard file");
   }
   if (o.mode == "nonlinear" && !o.worst_case) {
     const std::optional<std::uint64_t> seed = study::unsigned_number(o.seed);
     if (!seed) {
-      throw std::invalid_argument("--seed '" + o.seed + "': expected a non-negative integer");
+      throw std::invalid_argument("--seed '" + report::clipped(o.seed) +
+                                  "': expected a non-negative integer");
     }
     study::MonteCarloOptions mc;
-    mc.samples = positive_count(o.samples, "--samples");
+    ShardIndex shard;
+    std::tie(mc.samples, shard) = checked_samples(o, provided != nullptr);
     mc.seed = *seed;
     mc.threads = o.threads;
     mc.scheme = robust::sampling_scheme_from_string(o.sampling);
@@ -377,51 +440,165 @@ int run_montecarlo(const MonteCarloCliOptions& o, const ProvidedSamples* provide
       throw NumericalFailure(e.what());
     }
     // Every option is valid by now (and gnuplot there when it draws): only then --out.
-    const bool draw = run_draws(o, provided);
-    if (draw && mc.samples <= report::kMaxEnvelopeSamples)
+    const bool draw = run_draws(o);
+    if (check_only) return kExitOk;
+    // A shard keeps the speed traces for the merge's envelope figure, as the unsharded run
+    // does when it draws.
+    if ((draw || shard) && mc.samples <= report::kMaxEnvelopeSamples)
       nl.speed_times = report::monte_carlo_speed_times(scenario->scenario());
     if (!o.out.empty()) report::prepare_output_directory(o.out);
     Progress progress(o.progress || ::isatty(STDERR_FILENO) == 1);
     mc.progress = progress.callback();
-    return run_nonlinear(o, mc, *scenario, nl, provided, draw);
+    return run_nonlinear(o, mc, *scenario, nl, shard, provided, draw);
   }
   const lti::TransferFunction controller = study::controller_transfer_function(
       study::parse_controller_spec(o.controller, "--controller"), "--controller");
   const std::optional<std::uint64_t> seed = study::unsigned_number(o.seed);
   if (!seed) {
-    throw std::invalid_argument("--seed '" + o.seed + "': expected a non-negative integer");
+    throw std::invalid_argument("--seed '" + report::clipped(o.seed) +
+                                "': expected a non-negative integer");
   }
-  if (o.worst_case) return run_worst_case(o, controller);
+  if (o.worst_case && !check_only) return run_worst_case(o, controller);
   if (o.mode != "lti" && o.mode != "nonlinear") {
-    throw std::invalid_argument("--mode '" + o.mode + "': expected lti or nonlinear");
+    throw std::invalid_argument("--mode '" + report::clipped(o.mode) +
+                                "': expected lti or nonlinear");
   }
   study::MonteCarloOptions mc;
-  mc.samples = positive_count(o.samples, "--samples");
+  ShardIndex shard;
+  std::tie(mc.samples, shard) = checked_samples(o, provided != nullptr);
   mc.seed = *seed;
   mc.threads = o.threads;
   mc.scheme = robust::sampling_scheme_from_string(o.sampling);
   // Every option is valid by now (and gnuplot there when it draws): only then --out.
-  const bool draw = run_draws(o, provided);
+  const bool draw = run_draws(o);
+  if (check_only) return kExitOk;
   if (!o.out.empty()) report::prepare_output_directory(o.out);
   Progress progress(o.progress || ::isatty(STDERR_FILENO) == 1);
   mc.progress = progress.callback();
-  return run_lti(o, controller, mc, provided, draw);
+  return run_lti(o, controller, mc, shard, provided, draw);
 }
 
 struct MergeOptions {
   std::vector<std::string> shards;
+  std::string from_dir;  // every shard-I-of-N.json in it
+  std::string list;      // a file of shard paths, one a line
   std::string out;
   bool json = false;
   bool allow_missing = false;
   bool streaming = false;
+  bool no_figures = false;
+  std::size_t max_samples = kDefaultMaxSamples;
   double alpha = 1e-3;
 };
+
+// The shard files a merge reads: its arguments, then the shard-I-of-N.json files of --from-dir
+// (by N, then I), then the lines of --list; at most kMaxShards of them (more cannot be one
+// campaign's), read without argv (a campaign of 100,000 shards exceeds the kernel's limit).
+std::vector<std::string> merge_inputs(const MergeOptions& m) {
+  std::vector<std::string> paths = m.shards;
+  const auto add = [&paths](std::string path) {
+    if (paths.size() >= report::kMaxShards) {
+      throw std::invalid_argument("merge: more than " + std::to_string(report::kMaxShards) +
+                                  " shard files (a campaign has at most that many shards)");
+    }
+    paths.push_back(std::move(path));
+  };
+  if (!m.from_dir.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(m.from_dir, ec)) {
+      throw std::invalid_argument("merge --from-dir '" + report::clipped(m.from_dir) +
+                                  "': not a directory");
+    }
+    std::vector<std::tuple<std::uint64_t, std::uint64_t, std::string>> found;
+    for (const auto& entry : std::filesystem::directory_iterator(m.from_dir)) {
+      const std::string name = entry.path().filename().string();
+      const std::size_t of = name.find("-of-");
+      if (!name.starts_with("shard-") || !name.ends_with(".json") || of == std::string::npos) {
+        continue;
+      }
+      const std::optional<std::uint64_t> i = study::unsigned_number(name.substr(6, of - 6));
+      const std::optional<std::uint64_t> n =
+          study::unsigned_number(name.substr(of + 4, name.size() - of - 4 - 5));
+      if (!i || !n) continue;
+      if (found.size() >= report::kMaxShards) add("");  // refuses
+      found.emplace_back(*n, *i, entry.path().string());
+    }
+    if (found.empty()) {
+      throw std::invalid_argument("merge --from-dir '" + report::clipped(m.from_dir) +
+                                  "': no shard-I-of-N.json files in it");
+    }
+    std::sort(found.begin(), found.end());
+    for (auto& f : found) add(std::move(std::get<2>(f)));
+  }
+  if (!m.list.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(m.list, ec)) {
+      throw std::invalid_argument("merge --list '" + report::clipped(m.list) +
+                                  "': not a readable file");
+    }
+    std::ifstream in(m.list);
+    std::string line;
+    std::size_t number = 0;
+    while (std::getline(in, line)) {
+      ++number;
+      if (line.size() > 4096) {
+        throw std::invalid_argument("merge --list " + report::clipped(m.list) + ": line " +
+                                    std::to_string(number) + " is longer than 4096 characters");
+      }
+      if (!line.empty()) add(line);
+    }
+  }
+  if (paths.empty()) {
+    throw std::invalid_argument("merge: no shard files (give them, --from-dir DIR or --list FILE)");
+  }
+  return paths;
+}
+
+// Throws std::invalid_argument naming the file unless every input file the shards' options
+// name (a controller file, a CSV, ...) is readable here and has the contents it had when the
+// shards ran: the merge re-reads them (the nominal run, the controller's figures).
+void check_inputs_unchanged(const report::ShardHeader& h, const std::string& path) {
+  for (const auto& [name, digest] : h.inputs) {
+    std::string now;
+    try {
+      now = report::fnv1a64_file(name);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("merge: the shards' input file '" + report::clipped(name) +
+                                  "' (" + report::clipped(path) + ") cannot be read here (" +
+                                  e.what() +
+                                  "): merge where the shards ran, or give them absolute paths");
+    }
+    if (now != digest) {
+      throw std::invalid_argument("merge: '" + report::clipped(name) +
+                                  "' has changed since the shards ran (FNV-1a-64 " + digest +
+                                  " in " + report::clipped(path) + ", " + now + " now)");
+    }
+  }
+}
 
 // Throws std::invalid_argument naming both files unless shard `h` (from `path`) belongs to the
 // campaign of `first` (from `first_path`): the same options (digest), seed, N, shard count and
 // hevctl version.
 void check_same_campaign(const report::ShardHeader& first, const std::string& first_path,
                          const report::ShardHeader& h, const std::string& path) {
+  if (h.numerics != first.numerics) {
+    throw std::invalid_argument(
+        "merge: " + path + " and " + first_path +
+        " were computed with different numerical libraries (their last digits differ): " +
+        report::clipped(h.numerics, 200) + " against " + report::clipped(first.numerics, 200));
+  }
+  if (h.inputs != first.inputs) {
+    std::string name;
+    for (const auto& [k, v] : h.inputs) {
+      const auto it = first.inputs.find(k);
+      if (it == first.inputs.end() || it->second != v) name = k;
+    }
+    for (const auto& [k, v] : first.inputs) {
+      if (h.inputs.find(k) == h.inputs.end()) name = k;
+    }
+    throw std::invalid_argument("merge: " + path + " belongs to another '" + report::clipped(name) +
+                                "' (the file's contents differ) than " + first_path);
+  }
   const char* what = h.digest != first.digest     ? "another command (options digest)"
                      : h.seed != first.seed       ? "another seed"
                      : h.samples != first.samples ? "another number of samples"
@@ -463,8 +640,9 @@ int run_streaming_merge(const MergeOptions& m) {
   std::set<std::size_t> seen;
   std::size_t present = 0;
   std::size_t good = 0;  // stable (lti) or ok (nonlinear) samples
-  for (const std::string& path : m.shards) {
-    const report::ShardFile f = report::read_shard(path);
+  const report::ShardLimits limits{study::table1_box().dimension(), m.max_samples};
+  for (const std::string& path : merge_inputs(m)) {
+    const report::ShardFile f = report::read_shard(path, limits);
     const report::ShardHeader& h = f.header;
     if (!first) {
       first = h;
@@ -536,14 +714,27 @@ int run_streaming_merge(const MergeOptions& m) {
 
 int run_merge(const MergeOptions& m) {
   if (m.streaming) return run_streaming_merge(m);
+  const report::ShardLimits limits{study::table1_box().dimension(), m.max_samples};
   std::vector<report::ShardFile> files;
-  for (const std::string& path : m.shards) files.push_back(report::read_shard(path));
-  const report::ShardHeader& first = files.front().header;
-  for (const report::ShardFile& f : files) {
-    check_same_campaign(first, files.front().path.string(), f.header, f.path.string());
+  std::size_t held = 0;
+  for (const std::string& path : merge_inputs(m)) {
+    files.push_back(report::read_shard(path, limits));
+    const report::ShardFile& f = files.back();
+    check_same_campaign(files.front().header, files.front().path.string(), f.header,
+                        f.path.string());
+    held += f.header.last - f.header.first;
+    if (held > m.max_samples) {
+      throw std::invalid_argument("merge: the shards hold more than --max-mc-samples " +
+                                  std::to_string(m.max_samples) +
+                                  " samples (about 2.4 kB each): merge --streaming holds one "
+                                  "shard at a time, or raise --max-mc-samples");
+    }
   }
-  std::vector<const report::ShardFile*> by_shard(first.shards, nullptr);
-  for (const report::ShardFile& f : files) {
+  const report::ShardHeader first = files.front().header;
+  const std::string first_path = files.front().path.string();
+  check_inputs_unchanged(first, first_path);
+  std::vector<report::ShardFile*> by_shard(first.shards, nullptr);
+  for (report::ShardFile& f : files) {
     if (by_shard[f.header.shard] != nullptr) {
       throw std::invalid_argument("merge: shard " + std::to_string(f.header.shard) +
                                   " given twice: " + by_shard[f.header.shard]->path.string() +
@@ -563,7 +754,10 @@ int run_merge(const MergeOptions& m) {
   ProvidedSamples provided;
   if (!missing.empty()) {
     std::string list;
-    for (const std::string& s : missing) list += (list.empty() ? "" : ", ") + s;
+    for (std::size_t i = 0; i < missing.size() && i < 20; ++i) {
+      list += (list.empty() ? "" : ", ") + missing[i];
+    }
+    if (missing.size() > 20) list += " and " + std::to_string(missing.size() - 20) + " more";
     if (!m.allow_missing) {
       throw std::invalid_argument("merge: shard" + std::string(missing.size() > 1 ? "s " : " ") +
                                   list + " of " + std::to_string(first.shards) +
@@ -573,22 +767,33 @@ int run_merge(const MergeOptions& m) {
                         " samples, " + std::to_string(first.shards - missing.size()) + "/" +
                         std::to_string(first.shards) + " shards (missing: " + list + ")";
   }
-  for (const report::ShardFile* f : by_shard) {
+  for (report::ShardFile* f : by_shard) {
     if (f == nullptr) continue;
-    provided.lti.insert(provided.lti.end(), f->lti.begin(), f->lti.end());
-    provided.nonlinear.insert(provided.nonlinear.end(), f->nonlinear.begin(), f->nonlinear.end());
+    provided.lti.insert(provided.lti.end(), std::make_move_iterator(f->lti.begin()),
+                        std::make_move_iterator(f->lti.end()));
+    provided.nonlinear.insert(provided.nonlinear.end(),
+                              std::make_move_iterator(f->nonlinear.begin()),
+                              std::make_move_iterator(f->nonlinear.end()));
+    *f = report::ShardFile{};
   }
-  MonteCarloCliOptions o = run_options_from_json(nlohmann::json::parse(first.options));
+  MonteCarloCliOptions o;
+  try {
+    o = run_options_from_json(nlohmann::json::parse(first.options));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument("merge: " + first_path + ": its options are not montecarlo's (" +
+                                report::clipped(e.what()) + ")");
+  }
   o.out = m.out;
   o.json = m.json;
-  if (!o.out.empty()) report::prepare_output_directory(o.out);
+  o.no_figures = m.no_figures;
+  // run_montecarlo checks every option (the controller, the scenario and gnuplot when it
+  // draws) before it creates --out.
   return run_montecarlo(o, &provided);
 }
 
-}  // namespace
-
-void register_montecarlo(CLI::App& app, std::function<int()>& run) {
-  auto options = std::make_shared<MonteCarloCliOptions>();
+// montecarlo's options and flags on `cmd`, into `options`.
+CLI::App* add_montecarlo_command(CLI::App& app,
+                                 const std::shared_ptr<MonteCarloCliOptions>& options) {
   CLI::App* cmd = app.add_subcommand(
       "montecarlo",
       "Uncertain-parameter sweeps over Table 1's box: Table 7's statistics, IAE/ISE, worst cases");
@@ -632,16 +837,56 @@ void register_montecarlo(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--shard", options->shard,
                   "I/N: compute only shard I (from 0) of N, a contiguous range of the samples, "
                   "and write DIR/shard-I-of-N.json to --out (hevctl merge combines them)");
+  cmd->add_option("--max-mc-samples", options->max_samples,
+                  "the most samples this process holds (the run, or its shard), about 2.4 kB "
+                  "each: a larger -n is refused before it starts")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  return cmd;
+}
+
+}  // namespace
+
+void register_montecarlo(CLI::App& app, std::function<int()>& run) {
+  auto options = std::make_shared<MonteCarloCliOptions>();
+  CLI::App* cmd = add_montecarlo_command(app, options);
   cmd->callback([options, &run] { run = [options] { return run_montecarlo(*options); }; });
+}
+
+void check_montecarlo_shards(const std::vector<std::string>& args, std::size_t shards,
+                             const std::string& out) {
+  CLI::App app;
+  auto options = std::make_shared<MonteCarloCliOptions>();
+  add_montecarlo_command(app, options);
+  std::vector<std::string> argv = {"montecarlo"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::reverse(argv.begin(), argv.end());  // CLI11 parses a reversed vector
+  try {
+    app.parse(argv);
+  } catch (const CLI::ParseError& e) {
+    throw std::invalid_argument("campaign: montecarlo options: " + report::clipped(e.what()));
+  }
+  // The last shard: N <= n and the largest range are checked as its montecarlo would.
+  options->shard = std::to_string(shards - 1) + "/" + std::to_string(shards);
+  options->out = out;
+  run_montecarlo(*options, nullptr, /*check_only=*/true);
 }
 
 void register_merge(CLI::App& app, std::function<int()>& run) {
   auto options = std::make_shared<MergeOptions>();
   CLI::App* cmd = app.add_subcommand(
       "merge", "Combine the shard files of a sharded montecarlo into the unsharded run's output");
-  cmd->add_option("shards", options->shards, "shard files (montecarlo --shard I/N --out DIR)")
-      ->required();
-  cmd->add_option("--out", options->out, "write samples.csv here, as montecarlo --out does");
+  cmd->add_option("shards", options->shards, "shard files (montecarlo --shard I/N --out DIR)");
+  cmd->add_option("--from-dir", options->from_dir,
+                  "also every shard-I-of-N.json in DIR (no argv limit: 100,000 shards and more)");
+  cmd->add_option("--list", options->list, "also the shard files listed in FILE, one a line");
+  cmd->add_option("--out", options->out,
+                  "write samples.csv and the figures here, as montecarlo --out does");
+  add_no_figures_flag(*cmd, options->no_figures);
+  cmd->add_option("--max-mc-samples", options->max_samples,
+                  "the most samples the exact merge holds (about 2.4 kB each)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", options->json, "machine-readable JSON on stdout (montecarlo --json's)");
   cmd->add_flag("--allow-missing", options->allow_missing,
                 "merge the shards that are there and report the coverage");

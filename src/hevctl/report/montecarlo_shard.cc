@@ -1,12 +1,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hevctl/report/montecarlo_shard.h"
 
+#include <dlfcn.h>
+
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
-#include <sstream>
+#include <optional>
 #include <stdexcept>
+#include <system_error>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -17,6 +22,10 @@ namespace hevctl::report {
 
 namespace {
 
+constexpr const char* kFormat = "hevctl montecarlo shard 2";
+// The longest string a shard file holds (the scenario's TOML is a few kB).
+constexpr std::size_t kMaxShardString = std::size_t{1} << 20;
+
 // A double exactly: nlohmann writes finite doubles in their shortest round-trip form.
 nlohmann::json exact(double x) {
   if (std::isnan(x)) return "nan";
@@ -24,13 +33,48 @@ nlohmann::json exact(double x) {
   return x;
 }
 
-double read_exact(const nlohmann::json& j) {
+std::invalid_argument bad(const std::string& what) { return std::invalid_argument(what); }
+
+double read_exact(const nlohmann::json& j, const char* key) {
   if (j.is_number()) return j.get<double>();
-  const std::string s = j.get<std::string>();
-  if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
-  if (s == "inf") return std::numeric_limits<double>::infinity();
-  if (s == "-inf") return -std::numeric_limits<double>::infinity();
-  throw std::invalid_argument("'" + s + "' is not a number");
+  if (j.is_string()) {
+    const auto& s = j.get_ref<const std::string&>();
+    if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
+    if (s == "inf") return std::numeric_limits<double>::infinity();
+    if (s == "-inf") return -std::numeric_limits<double>::infinity();
+  }
+  throw bad(std::string(key) + " " + clipped(j.dump()) + " is not a number");
+}
+
+const nlohmann::json& field(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw bad(std::string("no \"") + key + "\"");
+  return *it;
+}
+
+double number_field(const nlohmann::json& j, const char* key) {
+  return read_exact(field(j, key), key);
+}
+
+std::uint64_t unsigned_field(const nlohmann::json& j, const char* key) {
+  const nlohmann::json& v = field(j, key);
+  if (!v.is_number_unsigned()) {
+    throw bad(std::string(key) + " " + clipped(v.dump()) + ": expected a non-negative integer");
+  }
+  return v.get<std::uint64_t>();
+}
+
+std::string string_field(const nlohmann::json& j, const char* key) {
+  const nlohmann::json& v = field(j, key);
+  if (!v.is_string()) throw bad(std::string(key) + " " + clipped(v.dump()) + ": expected a string");
+  return v.get<std::string>();
+}
+
+bool bool_field(const nlohmann::json& j, const char* key) {
+  const nlohmann::json& v = field(j, key);
+  if (!v.is_boolean())
+    throw bad(std::string(key) + " " + clipped(v.dump()) + ": expected true or false");
+  return v.get<bool>();
 }
 
 nlohmann::json vector_json(const std::vector<double>& x) {
@@ -39,14 +83,17 @@ nlohmann::json vector_json(const std::vector<double>& x) {
   return a;
 }
 
-std::vector<double> read_vector(const nlohmann::json& j) {
+std::vector<double> read_vector(const nlohmann::json& j, const char* key) {
+  const nlohmann::json& a = field(j, key);
+  if (!a.is_array()) throw bad(std::string(key) + ": expected an array");
   std::vector<double> x;
-  for (const auto& v : j) x.push_back(read_exact(v));
+  x.reserve(a.size());
+  for (const auto& v : a) x.push_back(read_exact(v, key));
   return x;
 }
 
-nlohmann::json header_json(const ShardHeader& h) {
-  return {{"format", "hevctl montecarlo shard 1"},
+nlohmann::json header_json(const ShardHeader& h, const std::string& checksum) {
+  return {{"format", kFormat},
           {"version", h.version},
           {"command", h.command},
           {"options", nlohmann::json::parse(h.options)},
@@ -57,27 +104,143 @@ nlohmann::json header_json(const ShardHeader& h) {
           {"shard", h.shard},
           {"first", h.first},
           {"last", h.last},
-          {"digest", h.digest}};
+          {"inputs", h.inputs},
+          {"numerics", h.numerics},
+          {"digest", h.digest},
+          {"samples_checksum", checksum}};
 }
 
-std::string document(const ShardHeader& h, nlohmann::json samples) {
+// The samples' checksum: FNV-1a-64 over the header's digest, the shard's place and each
+// sample's compact JSON in order (what the reader re-dumps from the values it parsed).
+class SampleChecksum {
+ public:
+  explicit SampleChecksum(const ShardHeader& h) {
+    fnv_.update(h.digest + " " + std::to_string(h.shard) + " " + std::to_string(h.first) + " " +
+                std::to_string(h.last) + "\n");
+  }
+  void add(const nlohmann::json& sample) {
+    fnv_.update(sample.dump());
+    fnv_.update("\n");
+  }
+  std::string hex() const { return fnv_.hex(); }
+
+ private:
+  Fnv1a64 fnv_;
+};
+
+std::string document(const ShardHeader& h, nlohmann::json samples, const std::string& checksum) {
   nlohmann::json j;
-  j["header"] = header_json(h);
+  j["header"] = header_json(h, checksum);
   j["samples"] = std::move(samples);
   return j.dump(1) + "\n";
 }
 
+nlohmann::json lti_sample_json(const study::LtiSample& s) {
+  const study::LoopFigures& f = s.figures;
+  return {{"index", s.index},
+          {"x", vector_json(s.x)},
+          {"stable", f.stable},
+          {"spectral_abscissa", exact(f.spectral_abscissa)},
+          {"overshoot_pct", exact(f.overshoot_pct)},
+          {"rise_time_s", exact(f.rise_time_s)},
+          {"settling_time_s", exact(f.settling_time_s)},
+          {"gain_margin_db", exact(f.gain_margin_db)},
+          {"phase_crossover_rad_s", exact(f.phase_crossover_rad_s)},
+          {"phase_margin_deg", exact(f.phase_margin_deg)},
+          {"gain_crossover_rad_s", exact(f.gain_crossover_rad_s)},
+          {"step_status", std::string(lti::to_string(f.step_status))}};
+}
+
+nlohmann::json nonlinear_sample_json(const study::NonlinearSample& s) {
+  return {{"index", s.index},
+          {"x", vector_json(s.x)},
+          {"ok", s.ok},
+          {"status", s.status},
+          {"iae", exact(s.iae)},
+          {"ise", exact(s.ise)},
+          {"overshoot_pct", exact(s.overshoot_pct)},
+          {"rise_time_s", exact(s.rise_time_s)},
+          {"settling_time_s", exact(s.settling_time_s)},
+          {"grade_seed", s.grade_seed},
+          {"rmsse_mps", exact(s.rmsse_mps)},
+          {"dr_pct", exact(s.dr_pct)},
+          {"ascr_pct", exact(s.ascr_pct)},
+          {"trace_violations", exact(s.trace_violations)},
+          {"speed", vector_json(s.speed)}};
+}
+
+// The library that defines `symbol` in this process, by its real path.
+std::string library_of(const char* symbol) {
+  void* address = ::dlsym(RTLD_DEFAULT, symbol);
+  if (address == nullptr) return "(no " + std::string(symbol) + ")";
+  Dl_info info{};
+  if (::dladdr(address, &info) == 0 || info.dli_fname == nullptr) return "(unknown)";
+  std::error_code ec;
+  const std::filesystem::path real = std::filesystem::canonical(info.dli_fname, ec);
+  return ec ? std::string(info.dli_fname) : real.string();
+}
+
 }  // namespace
 
-std::string fnv1a64_hex(std::string_view text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
+void Fnv1a64::update(std::string_view text) {
   for (const char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
+    h_ ^= static_cast<unsigned char>(c);
+    h_ *= 0x100000001b3ULL;
   }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+}
+
+std::string Fnv1a64::hex() const {
+  std::array<char, 17> buf{};
+  std::snprintf(buf.data(), buf.size(), "%016llx", static_cast<unsigned long long>(h_));
+  return buf.data();
+}
+
+std::string fnv1a64_hex(std::string_view text) {
+  Fnv1a64 f;
+  f.update(text);
+  return f.hex();
+}
+
+std::string fnv1a64_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw std::invalid_argument("'" + clipped(path.string()) + "' is not a readable regular file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("cannot read '" + clipped(path.string()) + "'");
+  Fnv1a64 f;
+  std::array<char, 65536> block{};
+  while (in) {
+    in.read(block.data(), block.size());
+    f.update(std::string_view(block.data(), static_cast<std::size_t>(in.gcount())));
+  }
+  return f.hex();
+}
+
+std::string shard_digest(const ShardHeader& h) {
+  const nlohmann::json shared = {
+      {"version", h.version}, {"options", h.options}, {"command", h.command},
+      {"mode", h.mode},       {"seed", h.seed},       {"samples", h.samples},
+      {"shards", h.shards},   {"inputs", h.inputs},   {"numerics", h.numerics}};
+  return fnv1a64_hex(shared.dump());
+}
+
+std::string numerical_libraries() {
+  std::string s = "BLAS " + library_of("dgemm_") + "; LAPACK " + library_of("dgeev_");
+  using Config = char* (*)();
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-reinterpret-cast): dlsym's documented use
+  const auto config = reinterpret_cast<Config>(::dlsym(RTLD_DEFAULT, "openblas_get_config"));
+  if (config != nullptr) s += "; " + std::string(config());
+  return s;
+}
+
+std::string clipped(std::string_view text, std::size_t max) {
+  std::string s;
+  for (const char c : text.substr(0, max)) {
+    s += static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? '?' : c;
+  }
+  if (text.size() > max) s += "...";
+  return s;
 }
 
 std::string shard_file_name(std::size_t shard, std::size_t shards) {
@@ -87,128 +250,242 @@ std::string shard_file_name(std::size_t shard, std::size_t shards) {
 std::string lti_shard_text(const ShardHeader& header,
                            const std::vector<study::LtiSample>& samples) {
   nlohmann::json a = nlohmann::json::array();
+  SampleChecksum sum(header);
   for (const study::LtiSample& s : samples) {
-    const study::LoopFigures& f = s.figures;
-    a.push_back({{"index", s.index},
-                 {"x", vector_json(s.x)},
-                 {"stable", f.stable},
-                 {"spectral_abscissa", exact(f.spectral_abscissa)},
-                 {"overshoot_pct", exact(f.overshoot_pct)},
-                 {"rise_time_s", exact(f.rise_time_s)},
-                 {"settling_time_s", exact(f.settling_time_s)},
-                 {"gain_margin_db", exact(f.gain_margin_db)},
-                 {"phase_crossover_rad_s", exact(f.phase_crossover_rad_s)},
-                 {"phase_margin_deg", exact(f.phase_margin_deg)},
-                 {"gain_crossover_rad_s", exact(f.gain_crossover_rad_s)},
-                 {"step_status", std::string(lti::to_string(f.step_status))}});
+    a.push_back(lti_sample_json(s));
+    sum.add(a.back());
   }
-  return document(header, std::move(a));
+  return document(header, std::move(a), sum.hex());
 }
 
 std::string nonlinear_shard_text(const ShardHeader& header,
                                  const std::vector<study::NonlinearSample>& samples) {
   nlohmann::json a = nlohmann::json::array();
+  SampleChecksum sum(header);
   for (const study::NonlinearSample& s : samples) {
-    a.push_back({{"index", s.index},
-                 {"x", vector_json(s.x)},
-                 {"ok", s.ok},
-                 {"status", s.status},
-                 {"iae", exact(s.iae)},
-                 {"ise", exact(s.ise)},
-                 {"overshoot_pct", exact(s.overshoot_pct)},
-                 {"rise_time_s", exact(s.rise_time_s)},
-                 {"settling_time_s", exact(s.settling_time_s)},
-                 {"grade_seed", s.grade_seed},
-                 {"rmsse_mps", exact(s.rmsse_mps)},
-                 {"dr_pct", exact(s.dr_pct)},
-                 {"ascr_pct", exact(s.ascr_pct)},
-                 {"trace_violations", exact(s.trace_violations)}});
+    a.push_back(nonlinear_sample_json(s));
+    sum.add(a.back());
   }
-  return document(header, std::move(a));
+  return document(header, std::move(a), sum.hex());
 }
 
-ShardFile read_shard(const std::filesystem::path& path) {
-  const std::string where = path.string();
+namespace {
+
+ShardHeader parse_header(const nlohmann::json& h, const ShardLimits& limits) {
+  if (!h.is_object()) throw bad("its header is not an object");
+  const nlohmann::json& format = field(h, "format");
+  if (format != kFormat) {
+    throw bad("not a shard of this hevctl (format " + clipped(format.dump()) + ", expected \"" +
+              kFormat + "\": re-run the shard)");
+  }
+  ShardHeader r;
+  r.version = string_field(h, "version");
+  r.command = string_field(h, "command");
+  const nlohmann::json& options = field(h, "options");
+  if (!options.is_object()) throw bad("its options are not an object");
+  r.options = options.dump();
+  r.mode = string_field(h, "mode");
+  if (r.mode != "lti" && r.mode != "nonlinear") {
+    throw bad("mode '" + clipped(r.mode) + "': expected lti or nonlinear");
+  }
+  r.seed = unsigned_field(h, "seed");
+  r.samples = unsigned_field(h, "samples");
+  r.shards = unsigned_field(h, "shards");
+  r.shard = unsigned_field(h, "shard");
+  r.first = unsigned_field(h, "first");
+  r.last = unsigned_field(h, "last");
+  if (r.samples == 0 || r.samples > kMaxCampaignSamples) {
+    throw bad("samples " + std::to_string(r.samples) + ": expected 1 to " +
+              std::to_string(kMaxCampaignSamples));
+  }
+  if (r.shards == 0 || r.shards > kMaxShards || r.shards > r.samples) {
+    throw bad("shards " + std::to_string(r.shards) + ": expected 1 to min(samples, " +
+              std::to_string(kMaxShards) + ")");
+  }
+  if (r.shard >= r.shards) {
+    throw bad("shard " + std::to_string(r.shard) + " of " + std::to_string(r.shards) +
+              ": expected 0 <= shard < shards");
+  }
+  const auto [first, last] = study::shard_range(r.samples, r.shard, r.shards);
+  if (r.first != first || r.last != last) {
+    throw bad("range [" + std::to_string(r.first) + ", " + std::to_string(r.last) +
+              ") is not shard " + std::to_string(r.shard) + "/" + std::to_string(r.shards) +
+              "'s [" + std::to_string(first) + ", " + std::to_string(last) + ") of " +
+              std::to_string(r.samples) + " samples");
+  }
+  if (last - first > limits.max_samples) {
+    throw bad("its " + std::to_string(last - first) + " samples exceed the limit of " +
+              std::to_string(limits.max_samples) + " (--max-mc-samples)");
+  }
+  if (field(options, "mode") != r.mode || field(options, "seed") != std::to_string(r.seed) ||
+      field(options, "samples") != std::to_string(r.samples)) {
+    throw bad("its mode, seed or samples disagree with its options");
+  }
+  const nlohmann::json& inputs = field(h, "inputs");
+  if (!inputs.is_object()) throw bad("its inputs are not an object");
+  for (const auto& [name, digest] : inputs.items()) {
+    if (!digest.is_string()) throw bad("input '" + clipped(name) + "': expected a digest");
+    r.inputs.emplace(name, digest.get<std::string>());
+  }
+  r.numerics = string_field(h, "numerics");
+  r.digest = string_field(h, "digest");
+  if (r.digest != shard_digest(r)) {
+    throw bad("its digest does not match its header (edited?)");
+  }
+  return r;
+}
+
+study::LtiSample lti_sample(const nlohmann::json& s, std::size_t index, std::size_t dimension) {
+  study::LtiSample x;
+  x.index = index;
+  x.x = read_vector(s, "x");
+  if (x.x.size() != dimension) {
+    throw bad("sample " + std::to_string(index) + " has " + std::to_string(x.x.size()) +
+              " parameters, expected " + std::to_string(dimension));
+  }
+  study::LoopFigures& fig = x.figures;
+  fig.stable = bool_field(s, "stable");
+  fig.spectral_abscissa = number_field(s, "spectral_abscissa");
+  fig.overshoot_pct = number_field(s, "overshoot_pct");
+  fig.rise_time_s = number_field(s, "rise_time_s");
+  fig.settling_time_s = number_field(s, "settling_time_s");
+  fig.gain_margin_db = number_field(s, "gain_margin_db");
+  fig.phase_crossover_rad_s = number_field(s, "phase_crossover_rad_s");
+  fig.phase_margin_deg = number_field(s, "phase_margin_deg");
+  fig.gain_crossover_rad_s = number_field(s, "gain_crossover_rad_s");
+  const std::string status = string_field(s, "step_status");
+  if (!core::is_name(lti::kStepStatusNames, status)) {
+    throw bad("step_status '" + clipped(status) + "': expected " +
+              core::joined_names(lti::kStepStatusNames));
+  }
+  fig.step_status = core::parse_name(lti::kStepStatusNames, status, "step status");
+  return x;
+}
+
+study::NonlinearSample nonlinear_sample(const nlohmann::json& s, std::size_t index,
+                                        std::size_t dimension) {
+  study::NonlinearSample x;
+  x.index = index;
+  x.x = read_vector(s, "x");
+  if (x.x.size() != dimension) {
+    throw bad("sample " + std::to_string(index) + " has " + std::to_string(x.x.size()) +
+              " parameters, expected " + std::to_string(dimension));
+  }
+  x.ok = bool_field(s, "ok");
+  x.status = string_field(s, "status");
+  if (x.status.empty() || x.status.size() > 64 ||
+      x.status.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_") != std::string::npos) {
+    throw bad("status '" + clipped(x.status) + "': expected a status name");
+  }
+  x.iae = number_field(s, "iae");
+  x.ise = number_field(s, "ise");
+  x.overshoot_pct = number_field(s, "overshoot_pct");
+  x.rise_time_s = number_field(s, "rise_time_s");
+  x.settling_time_s = number_field(s, "settling_time_s");
+  x.grade_seed = unsigned_field(s, "grade_seed");
+  x.rmsse_mps = number_field(s, "rmsse_mps");
+  x.dr_pct = number_field(s, "dr_pct");
+  x.ascr_pct = number_field(s, "ascr_pct");
+  x.trace_violations = number_field(s, "trace_violations");
+  x.speed = read_vector(s, "speed");
+  return x;
+}
+
+}  // namespace
+
+ShardFile read_shard(const std::filesystem::path& path, const ShardLimits& limits) {
+  const std::string where = clipped(path.string(), 200);
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) {
+    throw std::invalid_argument("merge: cannot read shard file " + where);
+  }
+  if (!std::filesystem::is_regular_file(st)) {
+    throw std::invalid_argument("merge: " + where + " is not a regular file (a shard file is)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument("merge: cannot read shard file " + where);
-  std::stringstream ss;
-  ss << in.rdbuf();
   ShardFile f;
   f.path = path;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(ss.str());
-    const nlohmann::json& h = j.at("header");
-    if (h.at("format") != "hevctl montecarlo shard 1") {
-      throw std::invalid_argument("not a hevctl montecarlo shard");
+  using Event = nlohmann::json::parse_event_t;
+  bool have_header = false;
+  bool have_samples = false;
+  std::string top_key;
+  std::optional<SampleChecksum> sum;
+  std::string recorded;
+  std::size_t count = 0;
+  const auto callback = [&](int depth, Event e, nlohmann::json& parsed) -> bool {
+    if ((e == Event::object_start || e == Event::array_start) && depth > kMaxShardDepth) {
+      throw bad("nested deeper than " + std::to_string(kMaxShardDepth) + " levels");
     }
-    ShardHeader& r = f.header;
-    r.version = h.at("version").get<std::string>();
-    r.command = h.at("command").get<std::string>();
-    r.options = h.at("options").dump();
-    r.mode = h.at("mode").get<std::string>();
-    r.seed = h.at("seed").get<std::uint64_t>();
-    r.samples = h.at("samples").get<std::size_t>();
-    r.shards = h.at("shards").get<std::size_t>();
-    r.shard = h.at("shard").get<std::size_t>();
-    r.first = h.at("first").get<std::size_t>();
-    r.last = h.at("last").get<std::size_t>();
-    r.digest = h.at("digest").get<std::string>();
-    if (r.digest != fnv1a64_hex(r.options)) {
-      throw std::invalid_argument("its digest does not match its options (edited?)");
+    if (e == Event::value && parsed.is_string() &&
+        parsed.get_ref<const std::string&>().size() > kMaxShardString) {
+      throw bad("a string of " + std::to_string(parsed.get_ref<const std::string&>().size()) +
+                " bytes (at most " + std::to_string(kMaxShardString) + ")");
     }
-    const nlohmann::json& samples = j.at("samples");
-    if (samples.size() != r.last - r.first) {
-      throw std::invalid_argument("it holds " + std::to_string(samples.size()) +
-                                  " samples, its range [" + std::to_string(r.first) + ", " +
-                                  std::to_string(r.last) + ") " + std::to_string(r.last - r.first));
-    }
-    std::size_t expected = r.first;
-    for (const auto& s : samples) {
-      const std::size_t index = s.at("index").get<std::size_t>();
-      if (index != expected++) throw std::invalid_argument("sample indices out of order");
-      if (r.mode == "lti") {
-        study::LtiSample x;
-        x.index = index;
-        x.x = read_vector(s.at("x"));
-        study::LoopFigures& fig = x.figures;
-        fig.stable = s.at("stable").get<bool>();
-        fig.spectral_abscissa = read_exact(s.at("spectral_abscissa"));
-        fig.overshoot_pct = read_exact(s.at("overshoot_pct"));
-        fig.rise_time_s = read_exact(s.at("rise_time_s"));
-        fig.settling_time_s = read_exact(s.at("settling_time_s"));
-        fig.gain_margin_db = read_exact(s.at("gain_margin_db"));
-        fig.phase_crossover_rad_s = read_exact(s.at("phase_crossover_rad_s"));
-        fig.phase_margin_deg = read_exact(s.at("phase_margin_deg"));
-        fig.gain_crossover_rad_s = read_exact(s.at("gain_crossover_rad_s"));
-        fig.step_status = core::parse_name(lti::kStepStatusNames,
-                                           s.at("step_status").get<std::string>(), "step status");
-        f.lti.push_back(std::move(x));
-      } else if (r.mode == "nonlinear") {
-        study::NonlinearSample x;
-        x.index = index;
-        x.x = read_vector(s.at("x"));
-        x.ok = s.at("ok").get<bool>();
-        x.status = s.at("status").get<std::string>();
-        x.iae = read_exact(s.at("iae"));
-        x.ise = read_exact(s.at("ise"));
-        x.overshoot_pct = read_exact(s.at("overshoot_pct"));
-        x.rise_time_s = read_exact(s.at("rise_time_s"));
-        x.settling_time_s = read_exact(s.at("settling_time_s"));
-        x.grade_seed = s.at("grade_seed").get<std::uint64_t>();
-        x.rmsse_mps = read_exact(s.at("rmsse_mps"));
-        x.dr_pct = read_exact(s.at("dr_pct"));
-        x.ascr_pct = read_exact(s.at("ascr_pct"));
-        x.trace_violations = read_exact(s.at("trace_violations"));
-        f.nonlinear.push_back(std::move(x));
-      } else {
-        throw std::invalid_argument("unknown mode '" + r.mode + "'");
+    if (depth == 1 && e == Event::key) {
+      top_key = parsed.get<std::string>();
+      if (top_key == "header" && have_header) throw bad("two headers");
+      if (top_key == "samples") {
+        if (!have_header) throw bad("its samples come before its header");
+        if (have_samples) throw bad("two sample lists");
+        have_samples = true;
       }
+      return true;
+    }
+    if (top_key == "samples" && depth == 1 && (e == Event::object_start || e == Event::value)) {
+      throw bad("its samples are not a list");
+    }
+    if (depth == 1 && e == Event::object_end && top_key == "header") {
+      f.header = parse_header(parsed, limits);
+      recorded = string_field(parsed, "samples_checksum");
+      sum.emplace(f.header);
+      have_header = true;
+      return true;
+    }
+    if (top_key == "samples" && depth == 2) {
+      if (e == Event::value || e == Event::array_start) throw bad("a sample is not an object");
+      if (e == Event::object_end) {
+        const ShardHeader& h = f.header;
+        if (count >= h.last - h.first) {
+          throw bad("more samples than its range [" + std::to_string(h.first) + ", " +
+                    std::to_string(h.last) + ")");
+        }
+        const std::size_t index = h.first + count;
+        if (unsigned_field(parsed, "index") != index) {
+          throw bad("sample " + std::to_string(count) + " has index " +
+                    clipped(field(parsed, "index").dump()) + ", expected " + std::to_string(index));
+        }
+        if (h.mode == "lti") {
+          f.lti.push_back(lti_sample(parsed, index, limits.dimension));
+        } else {
+          f.nonlinear.push_back(nonlinear_sample(parsed, index, limits.dimension));
+        }
+        sum->add(parsed);
+        ++count;
+        return false;  // converted: not kept in the document
+      }
+    }
+    return true;
+  };
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in, callback);
+    if (!j.is_object() || !have_header) throw bad("not a hevctl montecarlo shard (no header)");
+    if (!have_samples) throw bad("no samples");
+    const ShardHeader& h = f.header;
+    if (count != h.last - h.first) {
+      throw bad("it holds " + std::to_string(count) + " samples, its range [" +
+                std::to_string(h.first) + ", " + std::to_string(h.last) + ") " +
+                std::to_string(h.last - h.first));
+    }
+    if (sum->hex() != recorded) {
+      throw bad("its samples do not match their checksum (edited or damaged)");
     }
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument("merge: " + where + " is not a readable shard file (" +
-                                std::string(e.what()) + ")");
+                                clipped(e.what(), 160) + ")");
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("merge: " + where + ": " + e.what());
+    throw std::invalid_argument("merge: " + where + ": " + clipped(e.what(), 200));
   }
   return f;
 }

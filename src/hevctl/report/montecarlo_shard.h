@@ -9,12 +9,23 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hevctl/study/monte_carlo.h"
 
 namespace hevctl::report {
+
+/// The largest shard count of a campaign (montecarlo --shard I/N, campaign --shards, a shard
+/// header's "shards").
+inline constexpr std::size_t kMaxShards = 1000000;
+/// The largest number of samples of a campaign (-n, a shard header's "samples"): shard ranges
+/// stay exact in 64 bits; one process holds at most --max-mc-samples of them.
+inline constexpr std::size_t kMaxCampaignSamples = 1000000000000ULL;
+/// The nesting a shard file may have (its samples' x is at depth 3).
+inline constexpr int kMaxShardDepth = 8;
 
 /// What every shard of one campaign shares, and which shard it is.
 struct ShardHeader {
@@ -30,12 +41,41 @@ struct ShardHeader {
   std::size_t shard = 0;
   std::size_t first = 0;  ///< the shard's samples are [first, last)
   std::size_t last = 0;
-  /// FNV-1a-64 (hex) of options: two shards of one campaign have the same digest.
+  /// The files the options name (a controller file, a grade or profile CSV, ...), as the
+  /// options spell them, each with the FNV-1a-64 (hex) of its contents when the shard ran.
+  std::map<std::string, std::string> inputs;
+  /// The BLAS and LAPACK the shard computed with (numerical_libraries()): shards of two
+  /// libraries differ in the last digits and must not be merged.
+  std::string numerics;
+  /// FNV-1a-64 (hex) of every field above but shard, first and last (shard_digest()): two
+  /// shards of one campaign have the same digest.
   std::string digest;
+};
+
+/// FNV-1a-64, fed in pieces.
+class Fnv1a64 {
+ public:
+  void update(std::string_view text);
+  std::string hex() const;  ///< 16 hex digits
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ULL;
 };
 
 /// FNV-1a-64 of `text`, 16 hex digits.
 std::string fnv1a64_hex(std::string_view text);
+/// FNV-1a-64 of a file's contents, read in blocks; throws std::invalid_argument naming the
+/// file when it is not a readable regular file.
+std::string fnv1a64_file(const std::filesystem::path& path);
+
+/// The header's digest (ShardHeader::digest) from its other fields.
+std::string shard_digest(const ShardHeader& header);
+
+/// The BLAS and LAPACK this process calls, as the dynamic loader resolved them: the real path
+/// of the library defining dgemm_ and dgeev_ (Debian's alternatives: .../blas/libblas.so.3.x
+/// is the reference BLAS, .../openblas-pthread/... OpenBLAS) and openblas_get_config() where
+/// the library has it (version and the CPU kernel chosen).
+std::string numerical_libraries();
 
 /// The shard file's text.
 std::string lti_shard_text(const ShardHeader& header, const std::vector<study::LtiSample>& samples);
@@ -49,11 +89,26 @@ struct ShardFile {
   std::vector<study::NonlinearSample> nonlinear;  ///< mode nonlinear
 };
 
-/// Reads a shard file; throws std::invalid_argument naming the file for an unreadable or
-/// malformed one (not a shard, a sample count that does not match its range).
-ShardFile read_shard(const std::filesystem::path& path);
+/// What read_shard accepts.
+struct ShardLimits {
+  std::size_t dimension = 20;         ///< the length of every sample's x (table1_box())
+  std::size_t max_samples = 1000000;  ///< at most this many samples in the file
+};
+
+/// Reads a shard file, streamed (the samples are converted one at a time, never the whole
+/// document in memory); throws std::invalid_argument naming the file, in one line quoting at
+/// most ~100 characters of the input, for anything but a shard `montecarlo --shard` wrote: not
+/// a regular file, malformed or nested deeper than kMaxShardDepth, a header whose fields
+/// disagree (shard >= shards, a range that is not shard_range(samples, shard, shards), counts
+/// past kMaxShards or kMaxCampaignSamples, a digest that is not the header's), more samples
+/// than `limits.max_samples`, a sample out of order or of another dimension, or samples whose
+/// checksum is not the one recorded (edited).
+ShardFile read_shard(const std::filesystem::path& path, const ShardLimits& limits = {});
 
 /// The file name of shard I of N: "shard-I-of-N.json".
 std::string shard_file_name(std::size_t shard, std::size_t shards);
+
+/// `text` for an error line: at most `max` characters (then "..."), control characters as '?'.
+std::string clipped(std::string_view text, std::size_t max = 100);
 
 }  // namespace hevctl::report
