@@ -13,6 +13,7 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/core/format.h"
+#include "hevctl/core/limits.h"
 #include "hevctl/report/atomic_file.h"
 #include "hevctl/report/json_util.h"
 #include "hevctl/study/scenario.h"
@@ -32,6 +33,7 @@ struct CodegenOptions {
   std::string anti_windup;
   std::string name = "hevctl_controller";
   std::string out;
+  double max_samples = core::kMaxCodegenVectorSamples;
   bool json = false;
 };
 
@@ -75,6 +77,7 @@ codegen::CodegenRequest request_of(const CodegenOptions& o) {
   if (!o.anti_windup.empty()) r.anti_windup = o.anti_windup;
   r.name = o.name;
   r.version = HEVCTL_VERSION;
+  r.max_vector_samples = o.max_samples;
   return r;
 }
 
@@ -210,6 +213,11 @@ void register_codegen(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--name", o->name, "C prefix of the files, the type and the functions")
       ->capture_default_str();
   cmd->add_option("--out", o->out, "directory for NAME.h, NAME.c and NAME_vectors.csv")->required();
+  cmd->add_option("--max-samples", o->max_samples,
+                  "the most test-vector samples (20 s / T + 1, about 50 bytes each; docs/cli.md, "
+                  "Limits)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", o->json, "machine-readable JSON on stdout");
   cmd->callback([o, &run] {
     run = [o] {

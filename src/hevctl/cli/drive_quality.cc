@@ -14,6 +14,7 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/core/format.h"
+#include "hevctl/core/limits.h"
 #include "hevctl/plant/parameters.h"
 #include "hevctl/report/drive_quality_output.h"
 #include "hevctl/report/json_util.h"
@@ -32,6 +33,7 @@ struct DriveQualityCliOptions {
   std::string f1;
   std::string f2;
   std::string test_mass;
+  double max_samples = core::kMaxDriveQualitySamples;
   bool json = false;
 };
 
@@ -56,7 +58,8 @@ Target resolve_cycle(const std::string& spec) {
   const std::filesystem::path path(spec);
   if (std::filesystem::exists(path) || spec.find('/') != std::string::npos ||
       path.extension() == ".csv") {
-    return {to_trace(sim::read_speed_profile_csv(path)), "file " + spec};
+    sim::SpeedKnots k = sim::read_speed_csv(path, "v_ref");  // streamed, moved, not copied
+    return {{std::move(k.t), std::move(k.v)}, "file " + spec};
   }
   sim::DriveCycle cycle{};
   try {
@@ -85,7 +88,9 @@ int run_drive_quality(const DriveQualityCliOptions& o) {
   sim::validate(road_load);
   const Target target = resolve_cycle(o.cycle);
   const sim::SpeedTrace driven = sim::read_speed_trace_csv(o.trace);
-  const sim::DriveQualityResult r = sim::drive_quality(target.trace, driven, road_load);
+  sim::DriveQualityOptions options;
+  options.max_samples = o.max_samples;
+  const sim::DriveQualityResult r = sim::drive_quality(target.trace, driven, road_load, options);
 
   if (o.json) {
     nlohmann::json j = report::drive_quality_result_json(r);
@@ -141,6 +146,11 @@ void register_drive_quality(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--f1", o->f1, "road load F1, N/(m/s) (default: b_w / r_tire)");
   cmd->add_option("--f2", o->f2, "road load F2, N/(m/s)^2 (default: alpha)");
   cmd->add_option("--test-mass", o->test_mass, "test mass, kg (default: m)");
+  cmd->add_option("--max-samples", o->max_samples,
+                  "the most grid points the evaluation may take (0.01 s over the traces' span, "
+                  "about 24 bytes each; docs/cli.md, Limits)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", o->json, "machine-readable JSON on stdout");
   cmd->callback([o, &run] { run = [o] { return run_drive_quality(*o); }; });
 }

@@ -54,7 +54,8 @@ void add_scenario_options(CLI::App& cmd, study::Scenario& s, const std::vector<s
        "sampled (controllers at the sample period, ZOH) | continuous (PID/LTI laws as ODE "
        "states)");
   number("--rtol", s.rtol,
-         "relative tolerance of dopri5, bs32 and cvode (default: 1e-3 for bs32 sampled, 1e-7 "
+         "relative tolerance of dopri5, bs32 and cvode, >= 1e-13 (default: 1e-3 for bs32 sampled, "
+         "1e-7 "
          "for dopri5 continuous, 1e-6 for any other solver and realization)");
   number("--sample-period", s.sample_period, "controller period, s");
   number("--t-final", s.t_final,
@@ -63,6 +64,9 @@ void add_scenario_options(CLI::App& cmd, study::Scenario& s, const std::vector<s
     cmd.add_option("--rk4-step", s.rk4_step,
                    "RK4 step, s (default: a quarter of the sample period)");
   }
+  number("--max-steps", s.max_steps,
+         "the most samples (t-final / sample-period) and RK4 steps a run may take; a longer run "
+         "is refused before it starts (docs/cli.md, Limits)");
 }
 
 }  // namespace hevctl::cli

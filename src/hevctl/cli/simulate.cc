@@ -21,6 +21,7 @@
 #include "hevctl/cli/figure_options.h"
 #include "hevctl/cli/scenario_options.h"
 #include "hevctl/core/format.h"
+#include "hevctl/core/limits.h"
 #include "hevctl/report/atomic_file.h"
 #include "hevctl/report/command_figures.h"
 #include "hevctl/report/json_util.h"
@@ -44,10 +45,7 @@ struct SimulateOptions {
 // Applies a TOML config (the scenario's keys, plus out and json; '-' or '_'): values given on
 // the command line win. Unknown keys, wrong types and unreadable files are bad input.
 void apply_config(SimulateOptions& o, const CLI::App& cmd) {
-  std::ifstream in(o.config);
-  if (!in) throw std::invalid_argument("--config '" + o.config + "': cannot read the file");
-  std::stringstream text;
-  text << in.rdbuf();
+  std::stringstream text(core::read_text_file(o.config, "--config"));
   std::set<std::string> given;
   for (const CLI::Option* flag : cmd.get_options()) {
     if (flag->count() > 0 && !flag->get_lnames().empty()) given.insert(flag->get_lnames()[0]);

@@ -253,6 +253,16 @@ CodegenResult generate(const CodegenRequest& req) {
   if (!(req.sample_period > 0.0) || !(req.sample_period <= 0.1)) {
     bad("--sample-period " + format_value(req.sample_period) + ": must be in (0, 0.1] s");
   }
+  // Bounded before anything runs (core/limits.h): the vectors hold one row a sample of the
+  // paper scenario, and each row is recorded in memory first.
+  const double vector_rows = std::floor(study::Scenario{}.t_final / req.sample_period + 0.5) + 1.0;
+  if (!(req.max_vector_samples >= 1.0) || vector_rows > req.max_vector_samples) {
+    bad("--sample-period " + format_value(req.sample_period) + ": " + format_value(vector_rows) +
+        " test-vector samples over the paper scenario's " +
+        format_value(study::Scenario{}.t_final) + " s, beyond the limit of " +
+        format_value(req.max_vector_samples) +
+        " (--max-samples N lifts it; core::kMaxCodegenVectorSamples, docs/cli.md)");
+  }
   if (!is_valid_c_name(req.name)) {
     bad("--name '" + req.name +
         "': must be a C identifier (a letter, then letters, digits or _; at most 48 characters) "

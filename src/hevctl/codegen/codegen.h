@@ -13,6 +13,7 @@
 #include "hevctl/codegen/c_writer.h"
 #include "hevctl/codegen/module.h"
 #include "hevctl/codegen/realization.h"
+#include "hevctl/core/limits.h"
 
 namespace hevctl::codegen {
 
@@ -38,6 +39,9 @@ struct CodegenRequest {
   std::optional<std::string> anti_windup;
   std::string name = "hevctl_controller";
   std::string version = "unknown";  ///< recorded in the header comment
+  /// The most test-vector rows (20 s / T + 1, one a sample of the paper scenario; about 50
+  /// bytes each): generate() refuses a smaller T before it runs (`--max-samples N`).
+  double max_vector_samples = core::kMaxCodegenVectorSamples;
 };
 
 enum class ModuleKind { kLti, kPid, kThrottlePi, kCascade };

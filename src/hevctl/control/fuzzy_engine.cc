@@ -11,6 +11,7 @@
 #include <fl/Headers.h>
 
 #include "hevctl/core/format.h"
+#include "hevctl/core/limits.h"
 
 namespace hevctl::control {
 
@@ -132,12 +133,13 @@ FuzzyInferenceSystem FuzzyInferenceSystem::from_file(const std::filesystem::path
     throw FuzzyRuleBaseError("fuzzy rule base '" + path.string() +
                              "': expected a .fll (fuzzylite) or .fis (MATLAB) file");
   }
-  std::ifstream in(path);
-  if (!in)
-    throw FuzzyRuleBaseError("fuzzy rule base '" + path.string() + "': cannot read the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return from_text(text.str(), format, path.string());
+  std::string text;
+  try {
+    text = core::read_text_file(path, "fuzzy rule base");
+  } catch (const std::invalid_argument& e) {
+    throw FuzzyRuleBaseError(e.what());
+  }
+  return from_text(text, format, path.string());
 }
 
 FuzzyInferenceSystem::FuzzyInferenceSystem(const FuzzyInferenceSystem& other)

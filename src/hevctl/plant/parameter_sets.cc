@@ -10,6 +10,8 @@
 
 #include <toml++/toml.h>
 
+#include "hevctl/core/limits.h"
+
 namespace hevctl::plant {
 
 Parameters sample_parameters(std::uint64_t seed) {
@@ -69,11 +71,7 @@ Parameters parameters_from_toml(std::string_view text, std::string_view source) 
 }
 
 Parameters read_parameters_toml(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read parameter file '" + path.string() + "'");
-  std::stringstream s;
-  s << in.rdbuf();
-  return parameters_from_toml(s.str(), path.string());
+  return parameters_from_toml(core::read_text_file(path, "parameter file"), path.string());
 }
 
 Parameters parameters_from_spec(std::string_view spec) {

@@ -81,6 +81,15 @@ CommonSpan common_span(const SpeedTrace& target, const SpeedTrace& driven,
           "drive quality: the traces do not cover the same time span: the target ends at " +
               value_text(t1) + " s, the driven trace at " + value_text(d1) + " s (more than " +
               value_text(0.5 / o.sample_rate_hz) + " s apart)");
+  // Bounded before anything is allocated: the tolerance grid covers the target's span, the
+  // 10 Hz grid the common one.
+  const double step = std::min(o.tolerance_grid_s, 1.0 / o.sample_rate_hz);
+  const double points = (std::max(t1, d1) - std::min(t0, d0)) / step + 1.0;
+  require(points <= o.max_samples,
+          "drive quality: the traces span " + value_text(std::min(t0, d0)) + " to " +
+              value_text(std::max(t1, d1)) + " s, " + value_text(std::ceil(points)) +
+              " grid points at " + value_text(step) + " s, beyond the limit of " +
+              value_text(o.max_samples) + " (core::kMaxDriveQualitySamples; --max-samples N)");
   const CommonSpan span{std::max(t0, d0), std::min(t1, d1)};
   require(span.end - span.start >= 1.0 / o.sample_rate_hz - 1e-9,
           "drive quality: the common span [" + value_text(span.start) + ", " +
@@ -142,6 +151,7 @@ void validate(const DriveQualityOptions& o) {
   positive("tolerance_window_s", o.tolerance_window_s);
   positive("short_excursion_s", o.short_excursion_s);
   positive("tolerance_grid_s", o.tolerance_grid_s);
+  positive("max_samples", o.max_samples);
   require(std::isfinite(o.standstill_speed_mps) && o.standstill_speed_mps >= 0.0,
           "drive quality options: standstill_speed_mps = " + value_text(o.standstill_speed_mps) +
               " must be finite and >= 0");
@@ -290,59 +300,13 @@ DriveQualityResult drive_quality(const SpeedTrace& target, const SpeedTrace& dri
 }
 
 SpeedTrace parse_speed_trace_csv(std::string_view text, std::string_view source) {
-  // The header must read `t,v`; the rows follow parse_speed_profile_csv's rules, applied to the
-  // text with its header renamed (line numbers unchanged), and its messages renamed back.
-  std::string body(text);
-  std::size_t pos = body.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
-  int line = 0;
-  while (pos <= body.size()) {
-    const std::size_t nl = body.find('\n', pos);
-    const std::size_t end = nl == std::string::npos ? body.size() : nl;
-    ++line;
-    std::string cells;
-    for (char c : body.substr(pos, end - pos)) {
-      if (c != ' ' && c != '\t' && c != '\r' && c != '\v' && c != '\f') cells += c;
-    }
-    if (!cells.empty()) {
-      if (cells != "t,v") {
-        std::string shown = body.substr(pos, end - pos);
-        while (!shown.empty() && (shown.back() == '\r' || shown.back() == ' ')) shown.pop_back();
-        throw CsvError(std::string(source), line, shown,
-                       "wrong or missing header: expected 't,v', got");
-      }
-      body.replace(pos, end - pos, "t,v_ref");
-      break;
-    }
-    pos = end + 1;
-  }
-  if (pos > body.size()) {
-    throw CsvError(std::string(source), 0, "", "empty file: expected the header 't,v'");
-  }
-  try {
-    const ReferenceProfile profile = parse_speed_profile_csv(body, source);
-    const auto& shape = std::get<PiecewiseLinear>(profile.shape());
-    return {shape.x(), shape.y()};
-  } catch (const CsvError& e) {
-    std::string reason = e.what();
-    const std::string prefix = e.file() + ":" + std::to_string(e.line()) + ": ";
-    if (reason.starts_with(prefix)) reason.erase(0, prefix.size());
-    const std::string suffix = e.value().empty() ? std::string() : " '" + e.value() + "'";
-    if (!suffix.empty() && reason.ends_with(suffix)) reason.erase(reason.size() - suffix.size());
-    for (std::size_t at = reason.find("v_ref"); at != std::string::npos;
-         at = reason.find("v_ref", at + 1)) {
-      reason.replace(at, 5, "v");
-    }
-    throw CsvError(e.file(), e.line(), e.value(), reason);
-  }
+  SpeedKnots k = parse_speed_csv(text, source, "v");
+  return {std::move(k.t), std::move(k.v)};
 }
 
 SpeedTrace read_speed_trace_csv(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CsvError(path.string(), 0, path.string(), "cannot open file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw CsvError(path.string(), 0, path.string(), "cannot read file");
-  return parse_speed_trace_csv(buffer.str(), path.string());
+  SpeedKnots k = read_speed_csv(path, "v");
+  return {std::move(k.t), std::move(k.v)};
 }
 
 }  // namespace hevctl::sim

@@ -44,6 +44,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hevctl/core/limits.h"
 #include "hevctl/plant/parameters.h"
 
 namespace hevctl::sim {
@@ -103,6 +104,11 @@ struct DriveQualityOptions {
   /// Step of the fine grid on which the tolerance is checked, s. The band is exact at the grid
   /// points when the target's knots lie on the grid (1 Hz and 10 Hz tables do).
   double tolerance_grid_s = 0.01;
+  /// The most grid points an evaluation may take (the finer of the 10 Hz and the tolerance
+  /// grid, over both traces' span): about 24 bytes each. drive_quality() and trace_tolerance()
+  /// refuse longer spans before allocating (std::invalid_argument naming the span and the
+  /// limit); `hevctl drive-quality --max-samples N` sets it.
+  double max_samples = core::kMaxDriveQualitySamples;
 };
 
 /// Throws std::invalid_argument naming the option unless the rate, cut-off, tolerance, window,

@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "hevctl/core/format.h"
+#include "hevctl/core/limits.h"
 #include "hevctl/plant/paper_data.h"
 
 namespace hevctl::sim {
@@ -74,26 +75,92 @@ double parse_cell(std::string_view cell, std::string_view source, int line,
   return value;
 }
 
+// The lines of a CSV input, from text in memory or streamed from a file in blocks, each at
+// most core::kMaxCsvLineBytes long and at most INT_MAX of them (a longer line is CsvError:
+// /dev/zero is one endless line, and it is refused after its first kilobyte).
+class CsvLines {
+ public:
+  CsvLines(std::string_view text, std::string_view source) : text_(text), source_(source) {}
+  CsvLines(std::istream& in, std::string_view source) : in_(&in), source_(source) {}
+
+  // The next line, without its '\n', in `line` (valid until the next call); false after the
+  // last. A final line without '\n' counts; the text after a final '\n' is an empty line.
+  bool next(std::string_view& line) {
+    if (done_) return false;
+    if (number_ == std::numeric_limits<int>::max()) {
+      throw CsvError(std::string(source_), number_, "",
+                     "more than " + std::to_string(number_) + " lines");
+    }
+    ++number_;
+    if (in_ == nullptr) {
+      const std::size_t nl = text_.find('\n', pos_);
+      const std::size_t end = nl == std::string_view::npos ? text_.size() : nl;
+      if (end - pos_ > core::kMaxCsvLineBytes) too_long(text_.substr(pos_, end - pos_));
+      line = text_.substr(pos_, end - pos_);
+      pos_ = end + 1;
+      done_ = nl == std::string_view::npos;
+      return true;
+    }
+    line_.clear();
+    while (true) {
+      if (block_pos_ == block_.size()) {
+        block_.resize(kBlockBytes);
+        in_->read(block_.data(), static_cast<std::streamsize>(block_.size()));
+        block_.resize(static_cast<std::size_t>(in_->gcount()));
+        block_pos_ = 0;
+        if (block_.empty()) {
+          if (in_->bad()) throw CsvError(std::string(source_), 0, "", "cannot read the file");
+          done_ = true;
+          line = line_;
+          return true;
+        }
+      }
+      const std::size_t nl = block_.find('\n', block_pos_);
+      const std::size_t end = nl == std::string::npos ? block_.size() : nl;
+      line_.append(block_, block_pos_, end - block_pos_);
+      if (line_.size() > core::kMaxCsvLineBytes) too_long(line_);
+      block_pos_ = nl == std::string::npos ? block_.size() : nl + 1;
+      if (nl != std::string::npos) {
+        line = line_;
+        return true;
+      }
+    }
+  }
+  int number() const { return number_; }
+
+ private:
+  static constexpr std::size_t kBlockBytes = 1 << 16;
+  [[noreturn]] void too_long(std::string_view line) const {
+    throw CsvError(std::string(source_), number_, std::string(line.substr(0, 40)),
+                   "line longer than " + std::to_string(core::kMaxCsvLineBytes) +
+                       " bytes (core::kMaxCsvLineBytes): not a two-column CSV; it begins");
+  }
+  std::string_view text_;
+  std::istream* in_ = nullptr;
+  std::string_view source_;
+  std::size_t pos_ = 0;
+  std::string block_;
+  std::size_t block_pos_ = 0;
+  std::string line_;
+  int number_ = 0;
+  bool done_ = false;
+};
+
 // Parses a two-column CSV whose header is one of `headers` ("a,b").
-CsvColumns parse_two_columns(std::string_view text, std::string_view source,
+CsvColumns parse_two_columns(CsvLines& lines, std::string_view source,
                              const std::vector<std::string_view>& headers) {
-  if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   CsvColumns out;
   bool have_header = false;
   int header_line = 0;
-  int line_number = 0;
-  std::size_t pos = 0;
   std::string expected;
   for (std::size_t i = 0; i < headers.size(); ++i) {
     expected += (i ? "' or '" : "'") + std::string(headers[i]);
   }
   expected += "'";
-  while (pos <= text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    const std::string_view raw =
-        text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
-    pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
-    ++line_number;
+  std::string_view raw;
+  while (lines.next(raw)) {
+    const int line_number = lines.number();
+    if (line_number == 1 && raw.starts_with("\xEF\xBB\xBF")) raw.remove_prefix(3);
     const std::string_view line = trim(raw);
     if (line.empty()) continue;
     const std::vector<std::string_view> cells = split_cells(line);
@@ -128,6 +195,11 @@ CsvColumns parse_two_columns(std::string_view text, std::string_view source,
                          core::format_value(out.first.back()) + " (line " +
                          std::to_string(out.lines.back()) + ");");
     }
+    if (out.first.size() == core::kMaxCsvRows) {
+      throw CsvError(
+          std::string(source), line_number, "",
+          "more than " + std::to_string(core::kMaxCsvRows) + " data rows (core::kMaxCsvRows)");
+    }
     out.first.push_back(a);
     out.second.push_back(b);
     out.lines.push_back(line_number);
@@ -141,13 +213,36 @@ CsvColumns parse_two_columns(std::string_view text, std::string_view source,
   return out;
 }
 
-std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CsvError(path.string(), 0, path.string(), "cannot open file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw CsvError(path.string(), 0, path.string(), "cannot read file");
-  return buffer.str();
+CsvColumns parse_two_columns(std::string_view text, std::string_view source,
+                             const std::vector<std::string_view>& headers) {
+  CsvLines lines(text, source);
+  return parse_two_columns(lines, source, headers);
+}
+
+// Streams `path` (core::open_input_file's checks: a missing file, a directory).
+CsvColumns read_two_columns(const std::filesystem::path& path,
+                            const std::vector<std::string_view>& headers) {
+  const std::string source = path.string();
+  std::ifstream in;
+  try {
+    in = core::open_input_file(path, "file");
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    throw CsvError(source, 0, "", what.substr(what.find("': ") + 3));
+  }
+  CsvLines lines(in, source);
+  return parse_two_columns(lines, source, headers);
+}
+
+// A speed column under the header t,NAME: non-negative.
+void check_speeds(const CsvColumns& c, std::string_view source) {
+  for (std::size_t i = 0; i < c.second.size(); ++i) {
+    if (c.second[i] < 0.0) {
+      throw CsvError(
+          std::string(source), c.lines[i], core::format_value(c.second[i]),
+          "negative speed in column " + c.second_name + " (m/s; the vehicle has no reverse)");
+    }
+  }
 }
 
 // A standard normal pair from two 64-bit words: Box–Muller on 53-bit uniforms.
@@ -189,8 +284,8 @@ std::string grade_range_warning(double deg, const std::string& where) {
 // ---- CsvError -----------------------------------------------------------------------------
 
 CsvError::CsvError(std::string file, int line, std::string value, const std::string& reason)
-    : std::invalid_argument(file + ":" + std::to_string(line) + ": " + reason +
-                            (value.empty() ? std::string() : " '" + value + "'")),
+    : std::invalid_argument(core::excerpt(file) + ":" + std::to_string(line) + ": " + reason +
+                            (value.empty() ? std::string() : " '" + core::excerpt(value) + "'")),
       file_(std::move(file)),
       line_(line),
       value_(std::move(value)) {}
@@ -303,19 +398,28 @@ ReferenceProfile throttle_sine_reference(const ThrottleSineOptions& o) {
 }
 
 ReferenceProfile parse_speed_profile_csv(std::string_view text, std::string_view source) {
-  CsvColumns c = parse_two_columns(text, source, {"t,v_ref"});
-  for (std::size_t i = 0; i < c.second.size(); ++i) {
-    if (c.second[i] < 0.0) {
-      throw CsvError(std::string(source), c.lines[i], core::format_value(c.second[i]),
-                     "negative speed in column v_ref (m/s; the vehicle has no reverse)");
-    }
-  }
-  return {PiecewiseLinear(std::move(c.first), std::move(c.second)),
-          "speed profile " + std::string(source)};
+  SpeedKnots k = parse_speed_csv(text, source, "v_ref");
+  return {PiecewiseLinear(std::move(k.t), std::move(k.v)), "speed profile " + std::string(source)};
 }
 
 ReferenceProfile read_speed_profile_csv(const std::filesystem::path& path) {
-  return parse_speed_profile_csv(read_file(path), path.string());
+  SpeedKnots k = read_speed_csv(path, "v_ref");
+  return {PiecewiseLinear(std::move(k.t), std::move(k.v)), "speed profile " + path.string()};
+}
+
+SpeedKnots parse_speed_csv(std::string_view text, std::string_view source,
+                           std::string_view speed_column) {
+  const std::string header = "t," + std::string(speed_column);
+  CsvColumns c = parse_two_columns(text, source, {header});
+  check_speeds(c, source);
+  return {std::move(c.first), std::move(c.second)};
+}
+
+SpeedKnots read_speed_csv(const std::filesystem::path& path, std::string_view speed_column) {
+  const std::string header = "t," + std::string(speed_column);
+  CsvColumns c = read_two_columns(path, {header});
+  check_speeds(c, path.string());
+  return {std::move(c.first), std::move(c.second)};
 }
 
 // ---- Random grade -------------------------------------------------------------------------
@@ -424,8 +528,21 @@ GradeProfile GradeProfile::piecewise_linear(GradeDomain domain, PiecewiseLinear 
   return g;
 }
 
+namespace {
+const std::vector<std::string_view> kGradeHeaders = {"t,beta_deg", "x,beta_deg", "x,altitude_m"};
+GradeProfile grade_from_columns(CsvColumns c, std::string_view source);
+}  // namespace
+
 GradeProfile parse_grade_csv(std::string_view text, std::string_view source) {
-  CsvColumns c = parse_two_columns(text, source, {"t,beta_deg", "x,beta_deg", "x,altitude_m"});
+  return grade_from_columns(parse_two_columns(text, source, kGradeHeaders), source);
+}
+
+GradeProfile read_grade_csv(const std::filesystem::path& path) {
+  return grade_from_columns(read_two_columns(path, kGradeHeaders), path.string());
+}
+
+namespace {
+GradeProfile grade_from_columns(CsvColumns c, std::string_view source) {
   const bool elevation = c.second_name == "altitude_m";
   if (elevation) {
     // A route's elevation: the grade at each knot is atan of the chord slope through its
@@ -482,8 +599,6 @@ GradeProfile parse_grade_csv(std::string_view text, std::string_view source) {
       std::move(warnings));
 }
 
-GradeProfile read_grade_csv(const std::filesystem::path& path) {
-  return parse_grade_csv(read_file(path), path.string());
-}
+}  // namespace
 
 }  // namespace hevctl::sim

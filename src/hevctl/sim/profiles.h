@@ -27,7 +27,8 @@ class CsvError : public std::invalid_argument {
   CsvError(std::string file, int line, std::string value, const std::string& reason);
   const std::string& file() const { return file_; }
   int line() const { return line_; }
-  /// The offending text (a cell, a header, a row), verbatim.
+  /// The offending text (a cell, a header, a row), verbatim; what() quotes at most
+  /// core::kMaxQuotedChars characters of it (core::excerpt).
   const std::string& value() const { return value_; }
 
  private:
@@ -140,8 +141,22 @@ ReferenceProfile throttle_sine_reference(const ThrottleSineOptions& options = {}
 /// ±inf (or a number out of double range), a time not strictly greater than the one before,
 /// and a negative speed (the vehicle model has no reverse gear).
 ReferenceProfile parse_speed_profile_csv(std::string_view text, std::string_view source);
-/// Reads `path` and parses it as above; CsvError with line 0 when the file cannot be read.
+/// Streams `path` and parses it as above: memory for the knots only (16 bytes a row), at most
+/// core::kMaxCsvRows rows of at most core::kMaxCsvLineBytes bytes (so /dev/zero is refused
+/// after a kilobyte). CsvError with line 0 when the file is missing, a directory or unreadable.
 ReferenceProfile read_speed_profile_csv(const std::filesystem::path& path);
+
+/// The knots of a speed CSV under the header `t,SPEED_COLUMN` (the rules of
+/// parse_speed_profile_csv, the speeds >= 0): the reference profile's `t,v_ref` and the
+/// driven trace's `t,v` (drive_quality.h).
+struct SpeedKnots {
+  std::vector<double> t;
+  std::vector<double> v;
+};
+SpeedKnots parse_speed_csv(std::string_view text, std::string_view source,
+                           std::string_view speed_column);
+/// As above, streamed from `path` (read_speed_profile_csv's bounds and errors).
+SpeedKnots read_speed_csv(const std::filesystem::path& path, std::string_view speed_column);
 
 /// What a grade profile is a function of.
 enum class GradeDomain {
@@ -245,6 +260,7 @@ class GradeProfile {
 /// strictly increasing), plus |β| > kMaxGradeDeg = 89°; values beyond ±30° are accepted and listed
 /// in warnings().
 GradeProfile parse_grade_csv(std::string_view text, std::string_view source);
+/// Streams `path` and parses it as above (read_speed_profile_csv's bounds and errors).
 GradeProfile read_grade_csv(const std::filesystem::path& path);
 
 // The evaluations a simulator's right-hand side makes, inline.

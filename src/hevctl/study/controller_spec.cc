@@ -11,6 +11,7 @@
 
 #include "hevctl/control/pid.h"
 #include "hevctl/control/tuning.h"
+#include "hevctl/core/limits.h"
 #include "hevctl/lti/discretize.h"
 #include "hevctl/study/system_spec.h"
 
@@ -53,6 +54,16 @@ Eigen::MatrixXd matrix_from_json(const nlohmann::json& j, const std::string& pat
   return m;
 }
 
+// nlohmann's message without its "[json.exception.NAME.ID] " prefix.
+std::string without_id(const char* what) {
+  std::string_view w(what);
+  if (w.starts_with("[json.exception.")) {
+    const std::size_t end = w.find("] ");
+    if (end != std::string_view::npos) w.remove_prefix(end + 2);
+  }
+  return std::string(w);
+}
+
 }  // namespace
 
 std::string_view to_string(ControllerFamily family) {
@@ -60,15 +71,43 @@ std::string_view to_string(ControllerFamily family) {
 }
 
 lti::StateSpace read_controller_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("controller file '" + path + "': cannot read the file");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string where = "controller file '" + core::excerpt(path) + "'";
+  const std::string text = core::read_text_file(path, "controller file");
   nlohmann::json doc;
+  // The parser's callback keeps the path of keys to the value being read (for a number out
+  // of double range, which nlohmann reports without it) and bounds the nesting depth.
+  std::vector<std::string> keys;
+  const auto track = [&](int d, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start || event == Event::array_start) {
+      if (d >= core::kMaxJsonDepth) {
+        throw std::invalid_argument(where + ": nested deeper than " +
+                                    std::to_string(core::kMaxJsonDepth) +
+                                    " levels (core::kMaxJsonDepth); a controller file has 4");
+      }
+      if (event == Event::object_start) keys.emplace_back();
+    } else if (event == Event::object_end) {
+      if (!keys.empty()) keys.pop_back();
+    } else if (event == Event::key && !keys.empty()) {
+      keys.back() = parsed.get<std::string>();
+    }
+    return true;
+  };
+  const auto key_path = [&] {
+    std::string p;
+    for (const std::string& k : keys) {
+      if (!k.empty()) p += (p.empty() ? "" : ".") + core::excerpt(k);
+    }
+    return p.empty() ? std::string("the document") : p;
+  };
   try {
-    doc = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument("controller file '" + path + "': not JSON (" + e.what() + ")");
+    doc = nlohmann::json::parse(text, track);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // 406: a number beyond double range (1e999), the only out_of_range the parser throws.
+    throw std::invalid_argument(where + ": " + key_path() + ": a number beyond double range (" +
+                                core::excerpt(without_id(e.what())) + ")");
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(where + ": not JSON (" + core::excerpt(without_id(e.what())) + ")");
   }
   if (!doc.is_object() || !doc.contains("realization") || !doc.at("realization").is_object()) {
     throw std::invalid_argument("controller file '" + path +

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -14,6 +15,7 @@
 #include "hevctl/control/lti_controller.h"
 #include "hevctl/control/sm_mras.h"
 #include "hevctl/core/format.h"
+#include "hevctl/core/limits.h"
 #include "hevctl/core/name_table.h"
 #include "hevctl/lti/discretize.h"
 #include "hevctl/plant/parameter_sets.h"
@@ -27,16 +29,19 @@ namespace {
 double parse_number(std::string_view text, std::string_view what) {
   const std::optional<double> x = finite_number(text);
   if (!x) {
-    throw std::invalid_argument(std::string(what) + ": '" + std::string(text) +
+    throw std::invalid_argument(std::string(what) + ": '" + core::excerpt(text) +
                                 "' is not a finite number");
   }
   return *x;
 }
 
 void validate_numbers(const Scenario& s) {
-  if (!(s.rtol >= 0.0 && s.rtol < 1.0)) {
-    throw std::invalid_argument("--rtol " + core::format_value(s.rtol) +
-                                ": expected 0 < rtol < 1 (or 0: the solver's default)");
+  if (!(s.rtol == 0.0 || (s.rtol >= core::kMinRtol && s.rtol < 1.0))) {
+    throw std::invalid_argument(
+        "--rtol " + core::format_value(s.rtol) + ": expected " +
+        core::format_value(core::kMinRtol) +
+        " <= rtol < 1 (or 0: the solver's default); below 1e-13, about 500 ulps of a double, "
+        "the integrators' error estimate is round-off and cannot be honoured");
   }
   if (!(s.sample_period > 0.0 && s.sample_period <= 0.1)) {
     throw std::invalid_argument("--sample-period " + core::format_value(s.sample_period) +
@@ -50,6 +55,27 @@ void validate_numbers(const Scenario& s) {
     throw std::invalid_argument("--rk4-step " + core::format_value(s.rk4_step) +
                                 ": expected 0 <= h <= the sample period " +
                                 core::format_value(s.sample_period) + " s (0: a quarter of it)");
+  }
+  // Bounded before it starts (core/limits.h): the samples and the RK4 steps of the run.
+  if (!(s.max_steps >= 1.0) || !std::isfinite(s.max_steps)) {
+    throw std::invalid_argument("--max-steps " + core::format_value(s.max_steps) +
+                                ": expected a finite number >= 1");
+  }
+  const double samples = s.t_final / s.sample_period;
+  if (samples > s.max_steps) {
+    throw std::invalid_argument("--sample-period " + core::format_value(s.sample_period) +
+                                " with --t-final " + core::format_value(s.t_final) + ": " +
+                                core::format_value(std::ceil(samples)) +
+                                " samples, beyond the limit of " + core::format_value(s.max_steps) +
+                                " (--max-steps N lifts it; core::kMaxRunSteps, docs/cli.md)");
+  }
+  if (s.solver == "rk4" && s.rk4_step > 0.0 && s.t_final / s.rk4_step > s.max_steps) {
+    throw std::invalid_argument("--rk4-step " + core::format_value(s.rk4_step) +
+                                " with --t-final " + core::format_value(s.t_final) + ": " +
+                                core::format_value(std::ceil(s.t_final / s.rk4_step)) +
+                                " RK4 steps, beyond the limit of " +
+                                core::format_value(s.max_steps) +
+                                " (--max-steps N lifts it; core::kMaxRunSteps, docs/cli.md)");
   }
   if (!(s.brake_decel > 0.0 && s.brake_decel <= 20.0)) {
     throw std::invalid_argument("--brake-decel " + core::format_value(s.brake_decel) +
@@ -140,7 +166,7 @@ const std::vector<std::string_view>& scenario_keys() {
       "fuzzy-rules", "discretization", "prewarp",         "anti-windup", "params",
       "grade",       "profile",        "start",           "engine-map",  "brake",
       "brake-decel", "solver",         "realization",     "rtol",        "sample-period",
-      "t-final",     "rk4-step"};
+      "t-final",     "rk4-step",       "max-steps"};
   return kKeys;
 }
 
@@ -158,10 +184,15 @@ std::vector<std::string> apply_scenario_toml(Scenario& s, std::string_view toml_
   }
   std::vector<std::string> others;
   const std::string where = "--config " + std::string(source);
+  std::map<std::string, std::string> spelled;  // each key as the document spells it
   for (const auto& entry : doc) {
     const std::string raw(entry.first.str());
     std::string key = raw;
     for (char& c : key) c = c == '_' ? '-' : c;
+    if (const auto [at, inserted] = spelled.emplace(key, raw); !inserted) {
+      throw std::invalid_argument(where + ": '" + core::excerpt(at->second) + "' and '" +
+                                  core::excerpt(raw) + "' are the same key; give it once");
+    }
     const toml::node& node = entry.second;
     bool known = false;
     for (std::string_view k : scenario_keys()) known = known || k == key;
@@ -226,6 +257,8 @@ std::vector<std::string> apply_scenario_toml(Scenario& s, std::string_view toml_
       s.t_final = number();
     else if (key == "rk4-step")
       s.rk4_step = number();
+    else if (key == "max-steps")
+      s.max_steps = number();
   }
   return others;
 }
@@ -254,6 +287,7 @@ std::string scenario_toml(const Scenario& s) {
   t.insert("sample-period", s.sample_period);
   t.insert("t-final", s.t_final);
   t.insert("rk4-step", s.rk4_step);
+  t.insert("max-steps", s.max_steps);
   std::ostringstream os;
   os << t;
   return os.str();
@@ -264,7 +298,7 @@ sim::GradeProfile grade_from_spec(std::string_view spec, double duration) {
   if (spec.starts_with("const:")) {
     const double deg = parse_number(spec.substr(6), "--grade const:DEG");
     if (!(std::abs(deg) < 90.0)) {
-      throw std::invalid_argument("--grade '" + std::string(spec) +
+      throw std::invalid_argument("--grade '" + core::excerpt(spec) +
                                   "': a grade must lie strictly between -90 and 90 degrees");
     }
     return sim::GradeProfile::constant_deg(deg);
@@ -272,7 +306,7 @@ sim::GradeProfile grade_from_spec(std::string_view spec, double duration) {
   if (spec.starts_with("random:")) {
     const std::optional<std::uint64_t> seed = unsigned_number(spec.substr(7));
     if (!seed) {
-      throw std::invalid_argument("--grade '" + std::string(spec) +
+      throw std::invalid_argument("--grade '" + core::excerpt(spec) +
                                   "': expected random:SEED with SEED a non-negative integer");
     }
     sim::RandomGradeOptions o;
@@ -280,7 +314,7 @@ sim::GradeProfile grade_from_spec(std::string_view spec, double duration) {
     return sim::GradeProfile::random(*seed, o);
   }
   if (!std::filesystem::exists(std::string(spec))) {
-    throw std::invalid_argument("--grade '" + std::string(spec) +
+    throw std::invalid_argument("--grade '" + core::excerpt(spec) +
                                 "': expected none, const:DEG, random:SEED or a CSV file");
   }
   return sim::read_grade_csv(std::string(spec));
@@ -292,7 +326,7 @@ std::optional<sim::DriveCycle> drive_cycle_of_profile(std::string_view spec) {
   try {
     return sim::parse_drive_cycle(spec.substr(kPrefix.size()));
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("--profile '" + std::string(spec) + "': " + e.what());
+    throw std::invalid_argument("--profile '" + core::excerpt(spec) + "': " + e.what());
   }
 }
 
@@ -304,7 +338,7 @@ sim::ReferenceProfile profile_from_spec(std::string_view spec) {
   }
   if (!std::filesystem::exists(std::string(spec))) {
     throw std::invalid_argument(
-        "--profile '" + std::string(spec) + "': expected paper, throttle-sine, cycle:NAME (" +
+        "--profile '" + core::excerpt(spec) + "': expected paper, throttle-sine, cycle:NAME (" +
         core::joined_names(sim::kDriveCycleNames) + ") or a CSV file (t,v_ref)");
   }
   return sim::read_speed_profile_csv(std::string(spec));

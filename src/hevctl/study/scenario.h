@@ -15,6 +15,7 @@
 #include "hevctl/control/controller.h"
 #include "hevctl/control/pid.h"
 #include "hevctl/control/tuning.h"
+#include "hevctl/core/limits.h"
 #include "hevctl/plant/hev_model.h"
 #include "hevctl/plant/parameters.h"
 #include "hevctl/sim/closed_loop.h"
@@ -71,8 +72,9 @@ struct Scenario {
   /// PreparedScenario::loop_options().exponential_plant says which was chosen.
   std::string solver = "auto";
   std::string realization = "sampled";  ///< sampled | continuous
-  /// Relative tolerance of dopri5, bs32 and cvode, (0, 1); 0: the default of the solver
-  /// chosen (1e-3 for bs32 sampled, 1e-7 for dopri5 continuous, 1e-6 otherwise).
+  /// Relative tolerance of dopri5, bs32 and cvode, [core::kMinRtol, 1) = [1e-13, 1); 0: the
+  /// default of the solver chosen (1e-3 for bs32 sampled, 1e-7 for dopri5 continuous, 1e-6
+  /// otherwise).
   double rtol = 0.0;
   double sample_period = 1e-3;  ///< h, s, (0, 0.1]
   /// s, (0, 1e5]. With a drive cycle as the profile, t_final left at this default (the
@@ -80,6 +82,10 @@ struct Scenario {
   /// a cycle's first 20 s are asked for as, e.g., 20.001).
   double t_final = 20.0;
   double rk4_step = 0.0;  ///< s, [0, h] (0: h/4)
+  /// The most controller samples (t_final / h) and RK4 steps (t_final / rk4_step) the run
+  /// may take, >= 1 (core::kMaxRunSteps, 1e8: about 45 s and 1.8 GB at the default h);
+  /// PreparedScenario refuses a longer run before it starts.
+  double max_steps = core::kMaxRunSteps;
 };
 
 /// The integrator a scenario runs with: its solver and rtol with "auto" and 0 resolved.
@@ -91,7 +97,8 @@ const std::vector<std::string_view>& scenario_keys();
 /// Applies a TOML document (keys of scenario_keys(), '-' or '_'; strings and numbers as in
 /// Scenario) to `scenario`, skipping the keys in `given` (set on the command line, which wins).
 /// Keys not in scenario_keys() are left to the caller: they are returned. Throws
-/// std::invalid_argument naming `source` and the key for a wrong type or unparsable TOML.
+/// std::invalid_argument naming `source` and the key for a wrong type or unparsable TOML, and
+/// naming both spellings when a key is given twice ('t-final' and 't_final').
 std::vector<std::string> apply_scenario_toml(Scenario& scenario, std::string_view toml_text,
                                              std::string_view source,
                                              const std::set<std::string>& given);

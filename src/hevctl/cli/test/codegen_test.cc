@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 
@@ -143,6 +144,8 @@ struct BadCodegen {
   const char* args;
   const char* needle;
 };
+// ctest names and gtest's failure lines show the arguments, not a byte dump of the struct.
+void PrintTo(const BadCodegen& c, std::ostream* os) { *os << c.args; }
 
 class CodegenBadInput : public testing::TestWithParam<BadCodegen> {};
 
@@ -169,7 +172,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadCodegen{"--controller paper:C_hinf --sample-period 1e-3 --method tustin2", "tustin2"},
         BadCodegen{"--controller paper:C_hinf --sample-period 1e-3 --realization jordan", "jordan"},
         BadCodegen{"--controller paper:C_hinf --sample-period 1e-3 --prewarp 5000", "--prewarp"},
-        BadCodegen{"--controller pid --sample-period 1e-3 --anti-windup hanus", "hanus"}),
+        BadCodegen{"--controller pid --sample-period 1e-3 --anti-windup hanus", "hanus"},
+        // Bounded before it runs (issue 28): 20 s / T + 1 vector rows against
+        // core::kMaxCodegenVectorSamples = 200,001; 1e-6 wrote a 1 GB file, 1e-8 grew past
+        // 2.3 GB. --max-samples moves the limit both ways.
+        BadCodegen{"--controller pid --sample-period 1e-6", "20000001 test-vector samples"},
+        BadCodegen{"--controller paper:C_hinf --sample-period 1e-8", "beyond the limit of 200001"},
+        BadCodegen{"--controller pid --sample-period 1e-3 --max-samples 1000",
+                   "20001 test-vector samples over the paper scenario's 20 s, beyond the limit "
+                   "of 1000"}),
     hevctl::test_support::ParamName<&BadCodegen::args>());
 
 }  // namespace

@@ -5,6 +5,7 @@
 // and 2 threads, different from the PID's); the one grammar in analyze and discretize.
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -16,6 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using hevctl::cli::testing::CommandResult;
+using hevctl::cli::testing::lines;
 using hevctl::cli::testing::run;
 using nlohmann::json;
 
@@ -81,6 +83,38 @@ TEST(ControllersCli, ControllerFilesOfHinfAndReduceRun) {
     const json dj = json::parse(d.out);
     EXPECT_NEAR(dj.at("dcgain").get<double>(), dj.at("continuous_dcgain").get<double>(),
                 1e-4 * std::abs(dj.at("continuous_dcgain").get<double>()));
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ControllersCli, BadControllerFilesAreExitTwoNamingFileAndKey) {
+  // Issue 28: a controller file holding 1e999 was exit 1 with nlohmann's raw
+  // "[json.exception.out_of_range.406]" and no file name; a directory read as "an empty file";
+  // a deeply nested document risks the stack. Each is now one line, exit 2, the file named.
+  const fs::path dir = temp_dir("hevctl_ctl_bad");
+  fs::create_directories(dir);
+  std::ofstream(dir / "huge.json")
+      << R"({"realization": {"a": [[1e999]], "b": [[1]], "c": [[1]], "d": [[0]]}})";
+  std::ofstream(dir / "deep.json") << std::string(100000, '[') << std::string(100000, ']');
+  fs::create_directories(dir / "folder.json");
+  struct Case {
+    std::string file;
+    std::string needle;
+  };
+  const Case cases[] = {
+      {(dir / "huge.json").string(), "huge.json': realization.a: a number beyond double range"},
+      {(dir / "deep.json").string(), "nested deeper than 16 levels"},
+      {(dir / "folder.json").string(), "folder.json': is a directory"},
+  };
+  for (const Case& c : cases) {
+    for (const std::string cmd :
+         {"analyze --plant paper:G_N --controller ", "simulate --t-final 1 --controller "}) {
+      const CommandResult r = run(cmd + c.file);
+      EXPECT_EQ(r.status, 2) << cmd << c.file << "\n" << r.err;
+      EXPECT_EQ(lines(r.err), 1) << r.err;
+      EXPECT_NE(r.err.find(c.needle), std::string::npos) << r.err;
+      EXPECT_EQ(r.err.find("json.exception"), std::string::npos) << r.err;
+    }
   }
   fs::remove_all(dir);
 }

@@ -134,6 +134,28 @@ TEST_F(DriveQualityCli, CycleFileAndAThreeSecondExcursion) {
   EXPECT_NE(human.out.find("test mass 1200 kg"), std::string::npos);
 }
 
+TEST_F(DriveQualityCli, HugeSpansAndHugeLinesAreRefusedCheaply) {
+  // Issue 28: two rows 0 and 1e9 s apart were exit 3 (out of memory; 1e7 s needed ~24 GB); a
+  // 100 MB header line printed 100 MB to stderr. Here: exit 2 naming the limit
+  // (core::kMaxDriveQualitySamples = 1e7 points at 0.01 s), and one short line for a 1 MB
+  // header (the line limit is 1024 bytes, and an error quotes at most 100 characters).
+  for (const double end : {1e7, 1e9}) {
+    const std::string cycle = write("far_cycle.csv", "t,v_ref", {{0.0, end}, {0.0, 0.0}});
+    const std::string trace = write("far.csv", "t,v", {{0.0, end}, {0.0, 0.0}});
+    const CommandResult r = run("drive-quality --cycle " + cycle + " --trace " + trace);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("beyond the limit of 1e+07 (core::kMaxDriveQualitySamples"),
+              std::string::npos)
+        << r.err;
+  }
+  const fs::path header = dir_ / "header.csv";
+  std::ofstream(header) << "t," << std::string(1 << 20, 'x') << "\n0,1\n";
+  const CommandResult r = run("drive-quality --cycle wltc3b --trace " + header.string());
+  EXPECT_EQ(r.status, 2) << r.err.substr(0, 300);
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_LT(r.err.size(), 300u) << r.err.substr(0, 300);
+}
+
 TEST_F(DriveQualityCli, BadInputIsOneLineAndExitTwo) {
   const std::string cycle = write("cycle.csv", "t,v_ref", {{0.0, 30.0}, {20.0, 20.0}});
   const std::string good = write("good.csv", "t,v", {{0.0, 30.0}, {20.0, 20.0}});
@@ -153,6 +175,11 @@ TEST_F(DriveQualityCli, BadInputIsOneLineAndExitTwo) {
       {base + good + " --test-mass 0", "test mass (kg) = 0"},
       {"drive-quality --cycle nosuch --trace " + good, "unknown drive cycle 'nosuch'"},
       {"drive-quality --trace " + good, "--cycle is required"},
+      // Issue 28: files are streamed with bounded lines, directories named, spans bounded.
+      {base + "/dev/zero", "/dev/zero:1: line longer than 1024 bytes"},
+      {base + dir_.string(), "is a directory"},
+      {"drive-quality --cycle " + dir_.string() + " --trace " + good, "is a directory"},
+      {base + good + " --max-samples 100", "3001 grid points at 0.01 s, beyond the limit of 100"},
   };
   for (const Case& c : cases) {
     const CommandResult r = run(c.args);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `hevctl simulate` and `hevctl linearize` end to end: JSON contracts, files, exit codes.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -114,6 +115,26 @@ TEST(SimulateCli, TomlConfigSetsOptionsAndFlagsWin) {
   fs::remove(cfg);
 }
 
+TEST(SimulateCli, TomlBoundsAndDuplicateKeys) {
+  // Issue 28: the bound is the scenario's, so it holds from --config too; a key spelled both
+  // ways ('t-final', 't_final') is refused naming both instead of silently keeping one.
+  const fs::path dir =
+      fs::temp_directory_path() / ("hevctl_sim_toml_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "tiny.toml") << "sample_period = 1e-12\n";
+  std::ofstream(dir / "twice.toml") << "t-final = 10\nt_final = 20\n";
+  const CommandResult tiny = run("simulate --config " + (dir / "tiny.toml").string());
+  EXPECT_EQ(tiny.status, 2) << tiny.err;
+  EXPECT_NE(tiny.err.find("2e+13 samples, beyond the limit of 1e+08"), std::string::npos)
+      << tiny.err;
+  const CommandResult twice = run("simulate --config " + (dir / "twice.toml").string());
+  EXPECT_EQ(twice.status, 2) << twice.err;
+  EXPECT_EQ(lines(twice.err), 1) << twice.err;
+  EXPECT_NE(twice.err.find("'t-final' and 't_final' are the same key"), std::string::npos)
+      << twice.err;
+  fs::remove_all(dir);
+}
+
 TEST(LinearizeCli, LinmodAtTheOriginReproducesEq27) {
   const CommandResult r = run("linearize --subsystem vehicle --at origin --method linmod --json");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -212,7 +233,20 @@ INSTANTIATE_TEST_SUITE_P(
                                "/nonexistent.fll"},
                       BadInput{"simulate --controller stf-pid "
                                "--realization continuous",
-                               "continuous"}),
+                               "continuous"},
+                      // Issue 28: bounded before it starts (these ran for hours), and a floor
+                      // under --rtol (1e-300 was reported as used).
+                      BadInput{"simulate --sample-period 1e-12", "2e+13 samples, beyond the limit"},
+                      BadInput{"simulate --sample-period 1e-7 --t-final 1e5", "1e+12 samples"},
+                      BadInput{"simulate --t-final 20 --max-steps 19999", "limit of 19999"},
+                      BadInput{"simulate --rtol 1e-300", "--rtol 1e-300: expected 1e-13 <= rtol"},
+                      // Files: a directory, and /dev/zero (read whole, it never ended).
+                      BadInput{"simulate --profile /tmp", "is a directory"},
+                      BadInput{"simulate --grade /dev/zero", "line longer than 1024 bytes"},
+                      BadInput{"simulate --params /tmp", "is a directory"},
+                      BadInput{"simulate --params /dev/zero", "larger than 67108864 bytes"},
+                      BadInput{"simulate --config /tmp", "--config '/tmp': is a directory"},
+                      BadInput{"simulate --config /dev/zero", "larger than 67108864 bytes"}),
     hevctl::test_support::ParamName<&BadInput::args>());
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -124,6 +125,9 @@ struct Case {
   std::string label;
   CodegenRequest request;
 };
+// ctest's listing and gtest's failure lines name a case by its label, not as a byte dump of
+// the struct (issue 28: "GetParam() = 272-byte object <...>").
+void PrintTo(const Case& c, std::ostream* os) { *os << c.label; }
 
 CodegenRequest request(const std::string& controller, Precision precision,
                        std::optional<RealizationKind> realization = std::nullopt) {

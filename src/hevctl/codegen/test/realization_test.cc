@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <complex>
+#include <ostream>
 #include <random>
 #include <vector>
 
@@ -130,6 +131,8 @@ struct AntiWindupCase {
   control::LtiAntiWindup anti_windup;
   const char* name;
 };
+// ctest names show the case's name, not a byte dump of the struct.
+void PrintTo(const AntiWindupCase& c, std::ostream* os) { *os << c.name; }
 
 class LtiKernelTest : public testing::TestWithParam<AntiWindupCase> {};
 

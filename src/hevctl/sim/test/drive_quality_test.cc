@@ -280,6 +280,29 @@ TEST(DriveQuality, BadInputThrowsNamingTheValue) {
   EXPECT_NO_THROW(drive_quality(good, SpeedTrace{{0.04, 109.96}, {0, 0}}, rl));
 }
 
+TEST(DriveQuality, SpanIsBoundedBeforeAnythingIsAllocated) {
+  // Two rows 0 and 1e9 s apart (issue 28: exit 3, out of memory; 1e7 s needed ~24 GB): the
+  // tolerance grid of 0.01 s would hold 1e11 points, beyond core::kMaxDriveQualitySamples =
+  // 1e7; refused with the span and the limit named, as bad input.
+  const SpeedTrace far{{0.0, 1e9}, {0.0, 0.0}};
+  const RoadLoad rl = nominal_road_load();
+  const std::string m = thrown_message([&] { drive_quality(far, far, rl); });
+  EXPECT_NE(m.find("100000000001 grid points at 0.01 s, beyond the limit of 1e+07"),
+            std::string::npos)
+      << m;
+  EXPECT_NE(thrown_message([&] { trace_tolerance(far, far); }).find("beyond the limit"),
+            std::string::npos);
+  // The limit is an option (--max-samples): urban_cycle() spans 110 s, 11,001 points.
+  DriveQualityOptions small;
+  small.max_samples = 11000;
+  EXPECT_NE(thrown_message([&] {
+              drive_quality(urban_cycle(), urban_cycle(), rl, small);
+            }).find("11001 grid points"),
+            std::string::npos);
+  small.max_samples = 11001;
+  EXPECT_NO_THROW(drive_quality(urban_cycle(), urban_cycle(), rl, small));
+}
+
 TEST(DriveQuality, TraceCsvHasTheHeaderTV) {
   const SpeedTrace t = parse_speed_trace_csv("\xEF\xBB\xBF\nt, v\r\n0,1\n2,3\n", "mem");
   EXPECT_EQ(t.t, (std::vector<double>{0.0, 2.0}));

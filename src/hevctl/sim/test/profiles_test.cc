@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hevctl/sim/profiles.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <numbers>
@@ -216,6 +219,90 @@ TEST(SpeedProfileCsv, MissingFileIsACsvErrorAtLineZero) {
     EXPECT_EQ(e.line(), 0);
     EXPECT_NE(std::string(e.what()).find("cannot open file"), std::string::npos);
   }
+}
+
+// ---- Bounded reading (issue 28, item 13) ----------------------------------------------------
+// Files are streamed in blocks: a line is at most core::kMaxCsvLineBytes = 1024 bytes, so
+// /dev/zero (one endless line of NULs) is refused at line 1 instead of filling memory, and a
+// directory is refused by name instead of reading as "an empty file".
+
+std::filesystem::path scratch_file(const std::string& name, const std::string& text) {
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("hevctl_profiles_" + std::to_string(::getpid()) + "_" + name);
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+TEST(CsvFiles, DevZeroIsOneOverlongLine) {
+  for (int which = 0; which < 3; ++which) {
+    try {
+      if (which == 0) (void)read_speed_profile_csv("/dev/zero");
+      if (which == 1) (void)read_grade_csv("/dev/zero");
+      if (which == 2) (void)read_speed_csv("/dev/zero", "v");
+      ADD_FAILURE() << which << ": accepted";
+    } catch (const CsvError& e) {
+      EXPECT_EQ(e.line(), 1) << e.what();
+      EXPECT_THAT(e.what(), HasSubstr("line longer than 1024 bytes")) << which;
+    }
+  }
+}
+
+TEST(CsvFiles, ADirectoryIsNamedAsOne) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  EXPECT_THAT([&] { (void)read_speed_profile_csv(dir); },
+              ThrowsMessage<CsvError>(HasSubstr("is a directory")));
+  EXPECT_THAT([&] { (void)read_grade_csv(dir); },
+              ThrowsMessage<CsvError>(HasSubstr("is a directory")));
+}
+
+TEST(CsvFiles, StreamedFileParsesAsTheText) {
+  // Lines across the 64 KiB read blocks, CRLF, a byte-order mark, blank lines and no final
+  // newline: the streamed reader gives the knots the in-memory parser gives, bit for bit.
+  std::string text = "\xEF\xBB\xBFt,v_ref\r\n\n";
+  for (int i = 0; i < 20000; ++i) {
+    text += std::to_string(i) + ".25, " + std::to_string(i % 37) + ".5\r\n";
+  }
+  text += "20000.25,3";
+  const std::filesystem::path p = scratch_file("stream.csv", text);
+  const SpeedKnots streamed = read_speed_csv(p, "v_ref");
+  const SpeedKnots parsed = parse_speed_csv(text, p.string(), "v_ref");
+  EXPECT_EQ(streamed.t.size(), 20001u);
+  EXPECT_EQ(streamed.t, parsed.t);
+  EXPECT_EQ(streamed.v, parsed.v);
+  EXPECT_EQ(streamed.v.back(), 3.0);
+  std::filesystem::remove(p);
+}
+
+TEST(CsvFiles, ErrorsQuoteAtMostAHundredCharacters) {
+  // A 100 MB header line printed 100 MB to stderr (issue 28). A line within the 1024-byte
+  // limit is quoted to core::kMaxQuotedChars = 100 characters and its size; a longer one is
+  // refused as such, quoting its first 40; from text or from a file alike.
+  const std::string header = "t," + std::string(1000, 'x');
+  try {
+    (void)parse_speed_profile_csv(header + "\n0,1\n", "big.csv");
+    ADD_FAILURE() << "accepted";
+  } catch (const CsvError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 300u) << e.what();
+    EXPECT_THAT(e.what(), HasSubstr("wrong or missing header"));
+    EXPECT_THAT(e.what(), HasSubstr("xxx... (1002 bytes)'"));
+    EXPECT_EQ(e.value(), header);  // value() stays verbatim
+  }
+  const std::string huge = "t," + std::string(1000000, 'x');
+  const std::filesystem::path p = scratch_file("big.csv", huge + "\n0,1\n");
+  for (int from_file = 0; from_file < 2; ++from_file) {
+    try {
+      if (from_file == 1) {
+        (void)read_speed_profile_csv(p);
+      } else {
+        (void)parse_speed_profile_csv(huge + "\n0,1\n", "big.csv");
+      }
+      ADD_FAILURE() << "accepted";
+    } catch (const CsvError& e) {
+      EXPECT_LT(std::string(e.what()).size(), 300u + p.string().size()) << e.what();
+      EXPECT_THAT(e.what(), HasSubstr(":1: line longer than 1024 bytes"));
+    }
+  }
+  std::filesystem::remove(p);
 }
 
 // ---- Grade -------------------------------------------------------------------------------

@@ -164,6 +164,65 @@ TEST(Scenario, ExponentialSolverRefusesWhatItCannotRun) {
   throws_with(s, "--solver 'exp': expected auto, exponential,");
 }
 
+TEST(Scenario, RunIsBoundedBeforeItStarts) {
+  // Issue 28: --sample-period 1e-12 (2e13 samples over the default 20 s) and 1e-7 with
+  // t_final 1e5 (1e12) ran for hours. PreparedScenario refuses more than max_steps =
+  // core::kMaxRunSteps = 1e8 samples, and as many RK4 steps, naming the flags and the limit,
+  // before any design or integration (so simulate, montecarlo, reproduce and Python all get it).
+  Scenario s;
+  s.sample_period = 1e-12;
+  throws_with(s, "--sample-period 1e-12 with --t-final 20: 2e+13 samples, beyond the limit of");
+  s.sample_period = 1e-7;
+  s.t_final = 1e5;
+  throws_with(s, "1e+12 samples");
+  // From TOML, the same check: it is the scenario's.
+  Scenario from_toml;
+  (void)apply_scenario_toml(from_toml, "sample-period = 1e-12\n", "t.toml", {});
+  throws_with(from_toml, "--max-steps N");
+  Scenario rk4;
+  rk4.solver = "rk4";
+  rk4.rk4_step = 1e-9;
+  throws_with(rk4, "2e+10 RK4 steps");
+  // The limit moves both ways: 8 s at 1 ms is 8000 samples.
+  Scenario small = short_run("pid");
+  small.max_steps = 7999;
+  throws_with(small, "8000 samples, beyond the limit of 7999");
+  small.max_steps = 8000;
+  EXPECT_NO_THROW(PreparedScenario{small});
+  small.max_steps = 0.5;
+  throws_with(small, "--max-steps 0.5");
+}
+
+TEST(Scenario, RtolHasAFloor) {
+  // Issue 28: --rtol 1e-300 was accepted and reported as used. Below core::kMinRtol = 1e-13
+  // (about 500 ulps) it is refused; 1e-13 itself runs (bs32 at 1e-13: 3.2e5 steps over 20 s).
+  Scenario s;
+  s.rtol = 1e-300;
+  throws_with(s, "--rtol 1e-300: expected 1e-13 <= rtol < 1");
+  s.rtol = 9e-14;
+  throws_with(s, "--rtol 9e-14");
+  s.rtol = 1e-13;
+  EXPECT_NO_THROW(PreparedScenario{s});
+}
+
+TEST(Scenario, TomlKeyGivenTwiceIsRefusedNamingBoth) {
+  // Issue 28: 't-final' and 't_final' in one file silently kept one of them.
+  Scenario s;
+  try {
+    (void)apply_scenario_toml(s, "t-final = 10\nt_final = 20\n", "two.toml", {});
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'t-final' and 't_final' are the same key"),
+              std::string::npos)
+        << e.what();
+  }
+  // Keys the scenario does not know (the command's own) are checked too.
+  EXPECT_THROW((void)apply_scenario_toml(s, "out = 'a'\n'out' = 'b'\n", "t.toml", {}),
+               std::invalid_argument);  // a TOML error already: a key defined twice
+  EXPECT_THROW((void)apply_scenario_toml(s, "max_steps = 1\nmax-steps = 2\n", "t.toml", {}),
+               std::invalid_argument);
+}
+
 TEST(Scenario, TomlKeysMatchTheFlags) {
   Scenario s;
   const std::vector<std::string> others = apply_scenario_toml(
@@ -188,6 +247,7 @@ TEST(Scenario, TomlRoundTripsEveryField) {
   s.rtol = 1.0 / 3.0;
   s.sample_period = 1e-3;
   s.t_final = 123.456789012345678;
+  s.max_steps = 2.5e9;
   s.fuzzy_rules = "a 'quoted' \"name\"";
   Scenario back;
   back.controller = "pid";
@@ -198,6 +258,7 @@ TEST(Scenario, TomlRoundTripsEveryField) {
   EXPECT_EQ(back.brake_decel, s.brake_decel);
   EXPECT_EQ(back.rtol, s.rtol);
   EXPECT_EQ(back.t_final, s.t_final);
+  EXPECT_EQ(back.max_steps, s.max_steps);
 }
 
 }  // namespace
