@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -45,6 +46,51 @@ struct Request {
   lti::C2dOptions options;
 };
 
+// The limit within which a discretization is determined by its sample period (issue 28:
+// T = 1e-12 gave a DC gain 4 % off with exit 0, 1e-300 an infinite one). Bad input (exit 2),
+// refused before anything is computed; docs/discretize.md states it. (A transfer function
+// whose coefficients do not determine it, (s + 1)^150, is refused where it is parsed:
+// study::resolve_system.) Every nonzero pole λ of the realization must move by
+// |λ| T >= 2.2e-10 in a sample: the discrete pole 1 + λT is held to eps = 2.2e-16
+// absolutely, so what separates it from 1 keeps eps / (|λ| T) <= 1e-6 relative accuracy (the
+// DC gain, D + C (I - Ad)^-1 Bd, is computed from that separation).
+constexpr double kMinPoleStep = 1e6 * std::numeric_limits<double>::epsilon();
+
+void check_resolution(const DiscretizeOptions& o, const Request& r) {
+  double slowest = std::numeric_limits<double>::infinity();
+  for (const auto& p : r.law.poles())
+    if (std::abs(p) > 0.0) slowest = std::min(slowest, std::abs(p));
+  if (std::isfinite(slowest) && !(slowest * r.sample_period >= kMinPoleStep)) {
+    throw std::invalid_argument(
+        "--sample-period " + o.sample_period + ": too short for the controller's slowest pole (|" +
+        "p| = " + core::format_number(slowest, 6) +
+        " rad/s): |p| T = " + core::format_number(slowest * r.sample_period, 3) + " < " +
+        core::format_number(kMinPoleStep, 3) + ", the discrete pole would keep fewer than 6 " +
+        "digits of its distance from 1; use T >= " +
+        core::format_number(kMinPoleStep / slowest, 3) + " s");
+  }
+}
+
+// The discrete system must keep what every method keeps exactly: the DC gain (z = 1 is s = 0
+// in zoh, foh, tustin, matched and backward Euler) and, for a stable controller, stability
+// (each maps the open left half-plane into the unit disk). A result that does not is a
+// numerical failure (exit 1), never printed as if it were right.
+void verify_discretization(const lti::StateSpace& continuous, const lti::DiscreteStateSpace& d) {
+  const double dc_c = continuous.dcgain()(0, 0);
+  const double dc_d = d.dcgain()(0, 0);
+  if (std::isfinite(dc_c) && !(std::abs(dc_d - dc_c) <= 1e-6 * std::max(std::abs(dc_c), 1e-300))) {
+    throw NumericalFailure("the discrete DC gain " + core::format_number(dc_d) +
+                           " differs from the continuous " + core::format_number(dc_c) +
+                           " (every method keeps it): the discretization lost its accuracy");
+  }
+  if (continuous.is_stable() && !d.is_stable()) {
+    throw NumericalFailure(
+        "the controller is stable but its discretization has a pole on or outside the unit "
+        "circle (every method maps the left half-plane inside it): the discretization lost its "
+        "accuracy");
+  }
+}
+
 Request parse_request(const DiscretizeOptions& o) {
   Request r;
   r.options.method = lti::parse_c2d_method(o.method);
@@ -72,6 +118,7 @@ Request parse_request(const DiscretizeOptions& o) {
   const study::ControllerSpec spec = study::parse_controller_spec(o.controller, "--controller");
   r.controller = study::controller_transfer_function(spec, "--controller");
   r.law = *spec.law;
+  check_resolution(o, r);
   return r;
 }
 
@@ -79,6 +126,7 @@ int run_discretize(const DiscretizeOptions& o) {
   const Request req = parse_request(o);
   const lti::StateSpace& continuous = req.law;
   const lti::DiscreteStateSpace d = lti::c2d(continuous, req.sample_period, req.options);
+  verify_discretization(continuous, d);
   const double dcgain = d.dcgain()(0, 0);
   const double continuous_dcgain = continuous.dcgain()(0, 0);
   const auto poles = d.poles();

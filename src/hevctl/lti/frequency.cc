@@ -145,6 +145,33 @@ Eigen::VectorXd default_frequencies(const TransferFunction& g, int n) {
   return logspace(std::floor(std::log10(lo)) - 2.0, std::ceil(std::log10(hi)) + 2.0, n);
 }
 
+ResponseConditioning response_conditioning(const TransferFunction& g,
+                                           const Eigen::VectorXd& omega) {
+  ResponseConditioning worst;
+  auto condition = [](const Polynomial& p, double w) {
+    const std::complex<double> value = p(std::complex<double>(0.0, w));
+    double sum = 0.0;  // Σ |p_k| w^k, Horner
+    for (double c : p.coefficients()) sum = sum * w + std::abs(c);
+    const double size = std::abs(value);
+    return size > 0.0 ? sum / size : 1.0;
+  };
+  for (Eigen::Index k = 0; k < omega.size(); ++k) {
+    const double c = std::max(condition(g.num(), omega(k)), condition(g.den(), omega(k)));
+    if (c > worst.condition) {
+      worst.condition = c;
+      worst.frequency = omega(k);
+    }
+  }
+  return worst;
+}
+
+ResponseConditioning response_conditioning(const TransferFunction& g) {
+  const Eigen::VectorXd grid = default_frequencies(g, 200);
+  Eigen::VectorXd omega(grid.size() + 1);
+  omega << 0.0, grid;
+  return response_conditioning(g, omega);
+}
+
 Eigen::VectorXcd frequency_response(const TransferFunction& g, const Eigen::VectorXd& omega) {
   Eigen::VectorXcd h(omega.size());
   for (Eigen::Index k = 0; k < omega.size(); ++k) h(k) = g.freqresp(omega(k));

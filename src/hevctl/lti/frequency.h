@@ -19,6 +19,24 @@ Eigen::VectorXd logspace(double lo, double hi, int n);
 /// pole/zero magnitudes (MATLAB-like automatic range).
 Eigen::VectorXd default_frequencies(const TransferFunction& g, int n = 1000);
 
+/// How well a transfer function's coefficients determine its frequency response: the largest,
+/// over the frequencies, of the relative condition numbers of evaluating its numerator and
+/// denominator on the imaginary axis, κ_p(ω) = Σ_k |p_k| ω^k / |p(jω)| (Higham, Accuracy and
+/// Stability of Numerical Algorithms, 2nd ed., §5.1: a relative change ε of each coefficient
+/// changes p(jω) by at most κ_p ε relatively). Coefficients held in double precision are
+/// rounded by eps = 2.2e-16 already, so the response is determined to about
+/// -log10(κ eps) digits: (s + 1)^200 has κ = 2^100 = 1.3e30 at ω = 1 (its coefficients reach
+/// 9e58 and cancel to |1 + j|^200 = 1e30), and no computation from those coefficients, a
+/// realization, its poles or its discretization, is meaningful. A frequency where p(jω) is
+/// exactly 0 is passed over.
+struct ResponseConditioning {
+  double condition = 1.0;  ///< max over the grid of max(κ_num, κ_den), >= 1
+  double frequency = 0.0;  ///< where it is attained, rad/s
+};
+ResponseConditioning response_conditioning(const TransferFunction& g, const Eigen::VectorXd& omega);
+/// The same on default_frequencies(g, 200) and at ω = 0.
+ResponseConditioning response_conditioning(const TransferFunction& g);
+
 /// G(jω) at each frequency of omega (rad/s), python-control's frequency_response for a SISO
 /// transfer function.
 Eigen::VectorXcd frequency_response(const TransferFunction& g, const Eigen::VectorXd& omega);

@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hevctl/study/system_spec.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
+#include "hevctl/core/format.h"
+#include "hevctl/lti/frequency.h"
 #include "hevctl/plant/paper_models.h"
 
 namespace hevctl::study {
@@ -44,11 +48,28 @@ lti::TransferFunction resolve_system(std::string_view spec, std::string_view wha
     }
     return lti::TransferFunction(*k);
   }
+  lti::TransferFunction g;
   try {
-    return lti::TransferFunction::parse(spec);
+    g = lti::TransferFunction::parse(spec);
   } catch (const lti::TfParseError& e) {
     throw std::invalid_argument(where + ": " + e.what());
   }
+  // Coefficients that do not determine the response (issue 28: 1/(s+1)^150 discretized to an
+  // unstable system with a DC gain of -9163, exit 0; 1/(s+1)^200 was refused as "102 states",
+  // the size of its rounding-noise realization): no computation from them means anything.
+  const lti::ResponseConditioning rc = lti::response_conditioning(g);
+  if (!(rc.condition <= kMaxResponseCondition)) {
+    const std::string shown =
+        spec.size() > 100 ? std::string(spec.substr(0, 100)) + "..." : std::string(spec);
+    throw std::invalid_argument(
+        where + " '" + shown + "': order " +
+        std::to_string(std::max(g.num().degree(), g.den().degree())) +
+        ", and its coefficients do not determine its response in double precision (condition " +
+        core::format_number(rc.condition, 3) + " at " + core::format_number(rc.frequency, 4) +
+        " rad/s, above the limit " + core::format_number(kMaxResponseCondition, 3) +
+        "): give it in factors of lower order, or in state space");
+  }
+  return g;
 }
 
 }  // namespace hevctl::study

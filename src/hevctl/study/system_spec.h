@@ -16,8 +16,16 @@ namespace hevctl::study {
 /// - `gain:K` — the static gain K (a finite number, nothing after it);
 /// - anything else — a transfer-function string, e.g. "(100s+1)/(s+100)".
 /// Throws std::invalid_argument (TfParseError for strings) whose message names `what`
-/// ("--plant", "--controller") and the offending text.
+/// ("--plant", "--controller") and the offending text; also for a transfer-function string
+/// whose coefficients do not determine its frequency response to 8 digits
+/// (lti::response_conditioning above kMaxResponseCondition: (s + 1)^n from n of about 50 on),
+/// naming its order.
 lti::TransferFunction resolve_system(std::string_view spec, std::string_view what);
+
+/// The largest condition number of a transfer function's response in its coefficients
+/// (lti::response_conditioning) that a transfer-function string may have: 1e8, 8 of double
+/// precision's 16 digits.
+inline constexpr double kMaxResponseCondition = 1e8;
 
 /// The whole of `text` as a finite number (std::from_chars: locale-free), or nullopt for empty
 /// text, trailing characters, overflow, inf or NaN.

@@ -138,4 +138,42 @@ TEST(DiscretizeCli, BadInputIsOneLineExitTwo) {
   }
 }
 
+// Issue 28: high orders and tiny periods gave wrong results with exit 0 (1/(s+1)^150: "NOT
+// stable", DC gain -9163; T = 1e-300: 660x off; 1e-12: 4 % off); 1/(s+1)^200 was refused as
+// "102 states", the size of its realization. Each is now refused (exit 2, one line) with the
+// real order or the limit named, or computed and verified (every method keeps the DC gain and,
+// for a stable controller, stability).
+TEST(DiscretizeCli, HighOrderAndTinyPeriodAreRefusedOrRight) {
+  for (const int order : {60, 150, 200, 300}) {
+    const std::string spec = "1/(s+1)^" + std::to_string(order);
+    const CommandResult r = run("discretize --controller '" + spec + "' --sample-period 0.1");
+    EXPECT_EQ(r.status, 2) << spec << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("order " + std::to_string(order) + ","), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("limit 1e+08"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "");
+  }
+  // simulate names the order too (it said "the law has 102 states").
+  const CommandResult sim = run("simulate --controller '1/(s+1)^200'");
+  EXPECT_EQ(sim.status, 2) << sim.err;
+  EXPECT_NE(sim.err.find("order 200,"), std::string::npos) << sim.err;
+  for (const char* t : {"1e-300", "1e-12"}) {
+    const CommandResult r =
+        run(std::string("discretize --controller '1/(s+1)' --sample-period ") + t);
+    EXPECT_EQ(r.status, 2) << t << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("use T >= 2.22e-10 s"), std::string::npos) << r.err;
+  }
+  // Within the limits the result is right: 1/(s+1)^40 (condition 2^20 = 1e6 at 1 rad/s) keeps
+  // its DC gain 1 and stays stable; 1/(s+1) at T = 1e-9 keeps its DC gain to 1e-6.
+  for (const char* args : {"--controller '1/(s+1)^40' --sample-period 0.1",
+                           "--controller '1/(s+1)' --sample-period 1e-9 --method zoh"}) {
+    const CommandResult r = run(std::string("discretize ") + args + " --json");
+    ASSERT_EQ(r.status, 0) << args << ": " << r.err;
+    const json j = json::parse(r.out);
+    EXPECT_TRUE(j["stable"].get<bool>()) << args;
+    EXPECT_NEAR(j["dcgain"].get<double>(), 1.0, 1e-6) << args;
+  }
+}
+
 }  // namespace

@@ -225,6 +225,25 @@ TEST(StableGains, PaperRootLocusGainOnEq28) {
   EXPECT_FALSE(is_hurwitz(g.den() + 1.001 * r.max_stable_gain * g.num()));
 }
 
+TEST(ResponseConditioning, BinomialDenominatorAtOneRadian) {
+  // (s + 1)^n at w = 1: sum of |coefficients| = 2^n, |1 + j|^n = 2^(n/2), so
+  // kappa = 2^(n/2) exactly (binomial theorem); the numerator 1 has kappa 1.
+  for (const int n : {4, 10, 20}) {
+    Polynomial den{1.0};
+    for (int k = 0; k < n; ++k) den = den * Polynomial{1.0, 1.0};
+    const ResponseConditioning c =
+        response_conditioning(TransferFunction(Polynomial{1.0}, den), Eigen::VectorXd::Ones(1));
+    EXPECT_NEAR(c.condition, std::pow(2.0, n / 2.0), 1e-9 * std::pow(2.0, n / 2.0)) << n;
+    EXPECT_EQ(c.frequency, 1.0);
+  }
+  // A first-order lag is perfectly conditioned on its default grid: kappa = (1 + w)/|1 + jw|,
+  // at most sqrt(2) (at w = 1).
+  const ResponseConditioning lag =
+      response_conditioning(TransferFunction(Polynomial{1.0}, Polynomial{1.0, 1.0}));
+  EXPECT_LE(lag.condition, std::sqrt(2.0) + 1e-12);
+  EXPECT_GT(lag.condition, 1.4);
+}
+
 TEST(FrequencyResponse, TransferFunctionAndStateSpaceAgree) {
   // W3 of eq (55), (100 s + 1)/(s + 100): at w = 1, (1 + 100j)/(100 + j) (analytic).
   const TransferFunction w3(Polynomial{100.0, 1.0}, Polynomial{1.0, 100.0});
