@@ -869,7 +869,12 @@ void check_montecarlo_shards(const std::vector<std::string>& args, std::size_t s
   // The last shard: N <= n and the largest range are checked as its montecarlo would.
   options->shard = std::to_string(shards - 1) + "/" + std::to_string(shards);
   options->out = out;
-  run_montecarlo(*options, nullptr, /*check_only=*/true);
+  try {
+    run_montecarlo(*options, nullptr, /*check_only=*/true);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("campaign --shards " + std::to_string(shards) +
+                                ": its shards' montecarlo would refuse: " + e.what());
+  }
 }
 
 void register_merge(CLI::App& app, std::function<int()>& run) {

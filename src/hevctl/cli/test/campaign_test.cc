@@ -256,4 +256,412 @@ TEST_F(Campaign, CampaignBadInputIsOneLine) {
   }
 }
 
+// ---- Issue 28: shards that do not belong together, bounded input, scripts that stay scripts.
+
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read(p)); }
+void write_json(const fs::path& p, const nlohmann::json& j) { std::ofstream(p) << j.dump(1); }
+
+// `s` inside bash's double quotes.
+std::string escape_dq(const std::string& s) {
+  std::string q;
+  for (const char c : s) {
+    if (c == '"' || c == '\\' || c == '$' || c == '`') q += '\\';
+    q += c;
+  }
+  return q;
+}
+
+// Stand-ins for the engines and hevctl in DIR/bin, for running a generated script without a
+// cluster: each records its arguments (NUL-separated, one file a call, in $LOG) and, for
+// parallel, the number of lines on its stdin; sbatch prints a job id; scontrol reports
+// MaxArraySize = 1001 (Slurm's default).
+fs::path fake_engines(const fs::path& dir) {
+  const fs::path bin = dir / "bin";
+  fs::create_directories(bin);
+  const std::string record =
+      "#!/bin/bash\n"
+      "mkdir -p \"$LOG\"\n"
+      "n=$(find \"$LOG\" -mindepth 1 -name \"$(basename \"$0\")-*\" | wc -l)\n"
+      "f=\"$LOG/$(basename \"$0\")-$n\"\n"
+      "printf '%s\\0' \"$@\" > \"$f\"\n";
+  std::ofstream(bin / "sbatch") << record << "echo \"$((1000 + n))\"\n";
+  std::ofstream(bin / "parallel") << record << "wc -l > \"$f.stdin\"\n";
+  std::ofstream(bin / "hevctl") << record;
+  std::ofstream(bin / "scontrol") << "#!/bin/bash\necho 'MaxArraySize            = 1001'\n";
+  for (const char* f : {"sbatch", "parallel", "hevctl", "scontrol"}) {
+    fs::permissions(bin / f, fs::perms::owner_all);
+  }
+  return bin;
+}
+
+// The arguments one stand-in call recorded.
+std::vector<std::string> recorded_args(const fs::path& file) {
+  std::vector<std::string> args;
+  std::istringstream in(read(file));
+  for (std::string a; std::getline(in, a, '\0');) args.push_back(a);
+  return args;
+}
+
+// Every file of `a` is in `b` with the same bytes, and no other.
+void expect_same_files(const fs::path& a, const fs::path& b) {
+  std::vector<std::string> na;
+  std::vector<std::string> nb;
+  for (const auto& e : fs::directory_iterator(a)) na.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(b)) nb.push_back(e.path().filename().string());
+  std::sort(na.begin(), na.end());
+  std::sort(nb.begin(), nb.end());
+  EXPECT_EQ(na, nb) << a << " against " << b;
+  for (const std::string& n : na) EXPECT_TRUE(read(a / n) == read(b / n)) << n << " differs";
+}
+
+// Issue 28 item 6: merge --out writes the unsharded run's files, figures included
+// (fig-mc-histograms, and fig-mc-speed-envelope in nonlinear mode, from the speed traces the
+// nonlinear shards keep): the same file names and the same bytes (gnuplot's SVG and PNG are
+// deterministic for the same data and script).
+TEST_F(Campaign, MergeOutIsTheUnshardedRunsOutputFiguresIncluded) {
+  for (const std::string& args : {std::string(kLti), std::string(kNonlinear)}) {
+    fs::remove_all(dir_ / "full");
+    fs::remove_all(dir_ / "m");
+    fs::remove_all(dir_ / "s");
+    const CommandResult full = run("montecarlo " + args + " --out " + (dir_ / "full").string());
+    ASSERT_EQ(full.status, 0) << full.err;
+    ASSERT_TRUE(fs::exists(dir_ / "full" / "fig-mc-histograms.svg"));
+    shards(args, 3, "s");
+    const CommandResult m =
+        run("merge --from-dir " + (dir_ / "s").string() + " --out " + (dir_ / "m").string());
+    ASSERT_EQ(m.status, 0) << m.err;
+    expect_same_files(dir_ / "full", dir_ / "m");
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "m" / "fig-mc-speed-envelope.svg"));
+}
+
+// Issue 28 item 5: every shard edited or mixed the way the issue found merged is refused, exit
+// 2, one line naming what is wrong, and no --out directory.
+TEST_F(Campaign, ShardsThatDoNotBelongTogetherAreRefused) {
+  shards(kLti, 3, "s");
+  const fs::path s = dir_ / "s";
+  const fs::path e = dir_ / "edited";
+  fs::create_directories(e);
+  const nlohmann::json s0 = read_json(s / "shard-0-of-3.json");
+  const nlohmann::json s1 = read_json(s / "shard-1-of-3.json");
+  nlohmann::json j = s1;  // shard 1 with shard 0's range and samples
+  j["header"]["first"] = 0;
+  j["header"]["last"] = 13;
+  j["samples"] = s0["samples"];
+  write_json(e / "range0.json", j);
+  j = read_json(s / "shard-2-of-3.json");  // a range past n = 40
+  j["header"]["first"] = 35;
+  j["header"]["last"] = 45;
+  write_json(e / "past.json", j);
+  j = s1;  // one sample value edited
+  j["samples"][3]["overshoot_pct"] = 1.5;
+  write_json(e / "value.json", j);
+  j = s1;  // shard 7 of 3 (a segfault before)
+  j["header"]["shard"] = 7;
+  write_json(e / "shard7.json", j);
+  j = s1;  // 1e18 shards (exit 3, out of memory, before)
+  j["header"]["shards"] = 1e18;
+  write_json(e / "shards1e18.json", j);
+  j = s1;
+  j["header"]["shards"] = 1000000000000000000ULL;
+  write_json(e / "shards10e18.json", j);
+  // A header nested 100,000 deep (a stack overflow before).
+  std::ofstream(e / "nested.json") << "{\"header\":{\"options\":" << std::string(100000, '[')
+                                   << std::string(100000, ']') << "}}";
+  // 1 MB of one line: the error line quotes at most ~100 characters of it.
+  std::ofstream(e / "long.json") << "{\"header\":{\"mode\":\"" << std::string(1000000, 'x');
+  j = s1;
+  j["header"]["mode"] = std::string(100000, 'y');
+  write_json(e / "longmode.json", j);
+  const std::string a = (s / "shard-0-of-3.json").string() + " ";
+  const std::string c = " " + (s / "shard-2-of-3.json").string();
+  const struct {
+    std::string args;
+    std::string message;
+  } cases[] = {
+      {a + (e / "range0.json").string() + c, "range [0, 13) is not shard 1/3's [13, 26)"},
+      {a + (s / "shard-1-of-3.json").string() + " " + (e / "past.json").string(),
+       "range [35, 45) is not shard 2/3's [26, 40)"},
+      {a + (e / "value.json").string() + c, "do not match their checksum"},
+      {a + (e / "shard7.json").string() + c, "shard 7 of 3: expected 0 <= shard < shards"},
+      {a + (e / "shards1e18.json").string() + c, "shards 1e+18: expected a non-negative integer"},
+      {a + (e / "shards10e18.json").string() + c, "shards 1000000000000000000: expected 1 to"},
+      {a + (e / "nested.json").string(), "nested deeper than 8 levels"},
+      {a + (e / "long.json").string(), "not a readable shard file"},
+      {a + (e / "longmode.json").string(), "expected lti or nonlinear"},
+      {a + "/dev/zero", "/dev/zero is not a regular file"},
+  };
+  for (const auto& k : cases) {
+    const CommandResult r = run("merge " + k.args + " --out " + (dir_ / "o").string());
+    EXPECT_EQ(r.status, 2) << k.args << "\n" << r.err.substr(0, 300);
+    EXPECT_EQ(lines(r.err), 1) << r.err.substr(0, 300);
+    EXPECT_LT(r.err.size(), 700U) << "an error line quotes at most ~100 characters of input";
+    EXPECT_THAT(r.err, HasSubstr(k.message)) << k.args;
+    EXPECT_FALSE(fs::exists(dir_ / "o")) << k.args;
+  }
+}
+
+// Issue 28 item 5: the digest covers the contents of the files the options name: a controller
+// file edited between shard 0 and shard 1 is another campaign, and a merge whose controller
+// file changed since the shards ran, or cannot be found (a relative path, another directory;
+// item 12: no empty --out left), is refused.
+TEST_F(Campaign, TheInputFilesContentsBelongToTheCampaign) {
+  const fs::path work = dir_ / "work";
+  fs::create_directories(work);
+  const std::string cd = "cd " + work.string() + " && " + HEVCTL_BINARY + " ";
+  // A first-order controller file, K = c/(s + 10), as hinf/reduce --out write it (realization).
+  const auto controller = [&](const std::string& num) {
+    std::ofstream(work / "k.json")
+        << R"({"realization": {"a": [[-10]], "b": [[1]], "c": [[)" << num << R"(]], "d": [[0]]}})";
+  };
+  controller("1e-3");
+  const std::string args = " --controller k.json -n 30 --out s";
+  ASSERT_EQ(std::system((cd + "montecarlo" + args + " --shard 0/3 > /dev/null").c_str()), 0);
+  controller("2e-3");
+  ASSERT_EQ(std::system((cd + "montecarlo" + args + " --shard 1/3 > /dev/null").c_str()), 0);
+  ASSERT_EQ(std::system((cd + "montecarlo" + args + " --shard 2/3 > /dev/null").c_str()), 0);
+  const std::string s0 = (work / "s" / "shard-0-of-3.json").string();
+  const std::string s1 = (work / "s" / "shard-1-of-3.json").string();
+  const std::string s2 = (work / "s" / "shard-2-of-3.json").string();
+  const std::string err = (dir_ / "err").string();
+  const auto merge = [&](const std::string& where, const std::string& files) {
+    const int st = std::system(("cd " + where + " && " + HEVCTL_BINARY + " merge " + files +
+                                " --out o > /dev/null 2> " + err)
+                                   .c_str());
+    return std::pair{WEXITSTATUS(st), read(err)};
+  };
+  auto [status, message] = merge(work.string(), s0 + " " + s1 + " " + s2);
+  EXPECT_EQ(status, 2);
+  EXPECT_THAT(message, HasSubstr("belongs to another 'k.json' (the file's contents differ)"));
+  controller("3e-3");  // changed again since shards 1 and 2 ran
+  std::tie(status, message) = merge(work.string(), s1 + " " + s2 + " --allow-missing");
+  EXPECT_EQ(status, 2);
+  EXPECT_THAT(message, HasSubstr("'k.json' has changed since the shards ran"));
+  controller("2e-3");
+  std::tie(status, message) = merge(work.string(), s1 + " " + s2 + " --allow-missing");
+  EXPECT_EQ(status, 0) << message;
+  std::tie(status, message) = merge(dir_.string(), s1 + " " + s2 + " --allow-missing");
+  EXPECT_EQ(status, 2);
+  EXPECT_THAT(message, HasSubstr("input file 'k.json'"));
+  EXPECT_THAT(message, HasSubstr("cannot be read here"));
+  EXPECT_EQ(lines(message), 1) << message;
+  EXPECT_FALSE(fs::exists(dir_ / "o"));
+}
+
+// Issue 28 item 5: a shard computed with another BLAS (OpenBLAS through the dynamic loader's
+// search path, as Debian's alternatives would select it) is refused, both libraries named.
+TEST_F(Campaign, ShardsOfTwoBlasLibrariesAreRefused) {
+  const fs::path openblas = "/usr/lib/x86_64-linux-gnu/openblas-pthread";
+  if (!fs::exists(openblas / "libblas.so.3")) {
+    GTEST_SKIP() << "libopenblas0-pthread is not installed: no second BLAS to mix";
+  }
+  const std::string s = (dir_ / "s").string();
+  for (int i = 0; i < 2; ++i) {
+    const std::string env = i == 1 ? "LD_LIBRARY_PATH=" + openblas.string() + " " : "";
+    const std::string cmd = env + HEVCTL_BINARY + " montecarlo " + kLti + " --shard " +
+                            std::to_string(i) + "/2 --out " + s + " > /dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  const CommandResult r =
+      run("merge " + s + "/shard-0-of-2.json " + s + "/shard-1-of-2.json --out " + s + "/m");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("different numerical libraries"));
+  EXPECT_THAT(r.err, HasSubstr("openblas-pthread/libblas.so.3"));
+  EXPECT_THAT(r.err, HasSubstr("/blas/libblas.so.3"));
+  EXPECT_FALSE(fs::exists(dir_ / "s" / "m"));
+}
+
+// Issue 28 items 12 and 13: a bad --shard or sample count is refused (exit 2, one line naming
+// the value and the limit) before --out exists.
+TEST_F(Campaign, BadShardsAndSampleCountsLeaveNoOut) {
+  const std::string out = (dir_ / "o").string();
+  const struct {
+    std::string args;
+    std::string message;
+  } cases[] = {
+      {"-n 40 --shard 3/3", "--shard '3/3'"},
+      {"-n 40 --shard 0/0", "--shard '0/0'"},
+      {"-n 40 --shard -1/2", "--shard '-1/2'"},
+      {"-n 40 --shard 0/2/3", "--shard '0/2/3'"},
+      {"-n 40 --shard 0/41",
+       "--shard '0/41': expected I/N with 0 <= I < N <= the number of samples (40)"},
+      {"--shard 0/2000000 -n 1000000000000", "N <= 1000000"},
+      // 1e12 samples in one process: refused, naming the limit and its flag.
+      {"-n 1000000000000", "more than --max-mc-samples 1000000"},
+      {"-n 1000000000001 --shard 0/1000000", "at most 1000000000000 samples in a run"},
+  };
+  for (const auto& c : cases) {
+    const CommandResult r = run("montecarlo --controller gain:1e-4 " + c.args + " --out " + out);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  // --max-mc-samples lifts the limit: 41 samples with a limit of 40 are refused, then run.
+  EXPECT_EQ(run("montecarlo --controller gain:1e-4 -n 41 --max-mc-samples 40").status, 2);
+  EXPECT_EQ(run("montecarlo --controller gain:1e-4 -n 41 --max-mc-samples 41").status, 0);
+}
+
+// Issue 28 item 7: no argument can make a generated script run a command. Control characters
+// (the newline that broke out of "# Generated by:") are refused; quotes, spaces and $(...) are
+// quoted, here in --out, which the script must create as one directory of that name.
+TEST_F(Campaign, CampaignScriptsRunNoInjectedCommand) {
+  for (const std::string engine : {"slurm", "parallel"}) {
+    // The issue's reproducer (run() runs /bin/sh, so printf makes the newline).
+    const CommandResult nl = run("campaign " + engine +
+                                 " --shards 2 --out camp --controller \"$(printf 'gain:1e-4\\n"
+                                 "touch INJECTED #')\"");
+    EXPECT_EQ(nl.status, 2) << nl.err;
+    EXPECT_THAT(nl.err, HasSubstr("holds a control character"));
+    EXPECT_TRUE(nl.out.empty());
+    const CommandResult cr =
+        run("campaign " + engine + " --shards 2 --out \"$(printf 'c\\rtouch INJECTED')\" " + kLti);
+    EXPECT_EQ(cr.status, 2) << cr.err;
+    EXPECT_THAT(cr.err, HasSubstr("--out 'c?touch INJECTED' holds a control character"));
+  }
+  // A quote, $(...) and a backquote in --out, run with stand-in engines that record their
+  // arguments (fake_engines): the script creates that one directory and nothing else runs.
+  const fs::path bin = fake_engines(dir_);
+  const std::string out = (dir_ / "c a'm$(touch INJECTED)`touch INJECTED`").string();
+  for (const std::string engine : {"slurm", "parallel"}) {
+    const CommandResult script =
+        run("campaign " + engine + " --shards 2 --out \"" + escape_dq(out) + "\" " + kLti);
+    ASSERT_EQ(script.status, 0) << script.err;
+    std::ofstream(dir_ / "script.sh") << script.out;
+    const std::string cmd = "cd " + dir_.string() + " && PATH=" + bin.string() +
+                            ":$PATH HEVCTL=" + (bin / "hevctl").string() +
+                            " LOG=" + (dir_ / "log").string() + " bash script.sh > /dev/null 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << script.out;
+    EXPECT_TRUE(fs::is_directory(fs::path(out) / "shards")) << out;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "INJECTED"));
+  EXPECT_FALSE(fs::exists("INJECTED"));
+}
+
+// Issue 28 item 8: a campaign whose every shard would fail is refused before it prints a script
+// (exit 2, montecarlo's own message: the same checks, not a copy of them).
+TEST_F(Campaign, CampaignRefusesWhatEveryShardWouldRefuse) {
+  const std::string out = " --out " + (dir_ / "c").string();
+  const struct {
+    std::string args;
+    std::string message;
+  } cases[] = {
+      {"-n 10 --shards 100 --controller gain:1e-4", "--shard '99/100': expected I/N"},
+      {"--shards 3 --controller paper:nosuch", "--controller 'paper:nosuch'"},
+      {"--shards 3 --controller gain:1e-4 -n 0", "--samples '0'"},
+      {"--shards 3 --controller gain:1e-4 --mode bogus", "--mode 'bogus'"},
+      {"--shards 3 --controller gain:1e-4 --threads 4", "--threads is the campaign's own"},
+      {"--shards 3 --controller pid --mode nonlinear --profile nosuch", "--profile 'nosuch'"},
+      {"--shards 2 --controller gain:1e-4 -n 4000000", "more than --max-mc-samples"},
+  };
+  for (const auto& c : cases) {
+    for (const std::string engine : {"slurm", "parallel"}) {
+      const CommandResult r = run("campaign " + engine + out + " " + c.args);
+      EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+      EXPECT_EQ(lines(r.err), 1) << r.err;
+      EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
+      EXPECT_TRUE(r.out.empty()) << "no script for " << c.args;
+    }
+  }
+}
+
+// Issue 28 item 8: the scripts of a 100,000-shard campaign, run with stand-in engines
+// (fake_engines), pass no list of shards on any command line (the kernel refuses an argv past
+// ~2 MB: Slurm's merge --wrap failed above ~3,500 shards, GNU parallel's merge above ~40,000):
+// the merge reads DIR/shards.list, which names every shard once, and Slurm's shards go in
+// arrays of at most MaxArraySize tasks that together cover 0..N-1.
+TEST_F(Campaign, ScriptsOf100000ShardsKeepEveryCommandLineShort) {
+  constexpr std::size_t kShards = 100000;
+  const fs::path bin = fake_engines(dir_);
+  const auto argv_bytes = [](const std::vector<std::string>& args) {
+    std::size_t n = 0;
+    for (const std::string& a : args) n += a.size() + 1;
+    return n;
+  };
+  for (const std::string engine : {"parallel", "slurm"}) {
+    const fs::path out = dir_ / engine;
+    const fs::path log = dir_ / (engine + "-log");
+    const CommandResult script = run("campaign " + engine + " --shards 100000 --out " +
+                                     out.string() + " --controller gain:1e-4 -n 200000");
+    ASSERT_EQ(script.status, 0) << script.err;
+    std::ofstream(dir_ / "script.sh") << script.out;
+    const std::string cmd = "PATH=" + bin.string() + ":$PATH HEVCTL=" + (bin / "hevctl").string() +
+                            " LOG=" + log.string() + " bash " + (dir_ / "script.sh").string() +
+                            " > " + (dir_ / "run.log").string() + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir_ / "run.log");
+    // The list: every shard file once, in order.
+    std::istringstream list(read(out / "shards.list"));
+    std::size_t i = 0;
+    for (std::string line; std::getline(list, line); ++i) {
+      ASSERT_EQ(line, (out / "shards" /
+                       ("shard-" + std::to_string(i) + "-of-" + std::to_string(kShards) + ".json"))
+                          .string());
+    }
+    EXPECT_EQ(i, kShards);
+    std::vector<std::string> merge;
+    if (engine == "parallel") {
+      const std::vector<std::string> p = recorded_args(log / "parallel-0");
+      EXPECT_LT(argv_bytes(p), 4096U);
+      EXPECT_EQ(read(log / "parallel-0.stdin"), std::to_string(kShards) + "\n");  // a job a shard
+      merge = recorded_args(log / "hevctl-0");
+    } else {
+      // ceil(100,000 / 1,001) = 100 arrays, then the merge.
+      std::size_t covered = 0;
+      for (int k = 0; k < 100; ++k) {
+        const std::vector<std::string> a = recorded_args(log / ("sbatch-" + std::to_string(k)));
+        EXPECT_LT(argv_bytes(a), 4096U);
+        const auto it = std::find_if(
+            a.begin(), a.end(), [](const std::string& x) { return x.starts_with("--array="); });
+        ASSERT_NE(it, a.end());
+        EXPECT_EQ(
+            *it, "--array=0-" + std::to_string(std::min<std::size_t>(1001, kShards - covered) - 1));
+        const auto wrap = std::find_if(
+            a.begin(), a.end(), [](const std::string& x) { return x.starts_with("--wrap="); });
+        ASSERT_NE(wrap, a.end());
+        EXPECT_THAT(*wrap, HasSubstr("SLURM_ARRAY_TASK_ID + " + std::to_string(covered) + ")"));
+        covered += std::min<std::size_t>(1001, kShards - covered);
+      }
+      EXPECT_EQ(covered, kShards);
+      const std::vector<std::string> m = recorded_args(log / "sbatch-100");
+      EXPECT_LT(argv_bytes(m), 4096U);
+      EXPECT_FALSE(fs::exists(log / "sbatch-101"));
+      const auto wrap = std::find_if(m.begin(), m.end(),
+                                     [](const std::string& x) { return x.starts_with("--wrap="); });
+      ASSERT_NE(wrap, m.end());
+      EXPECT_THAT(*wrap, HasSubstr(" merge --list "));
+      const auto dep = std::find_if(m.begin(), m.end(), [](const std::string& x) {
+        return x.starts_with("--dependency=afterok:");
+      });
+      ASSERT_NE(dep, m.end());
+      EXPECT_EQ(std::count(dep->begin(), dep->end(), ':'), 100) << *dep;  // every array
+      merge = {"merge", "--list", (out / "shards.list").string(), "--out",
+               (out / "merged").string()};
+    }
+    EXPECT_EQ(merge, (std::vector<std::string>{"merge", "--list", (out / "shards.list").string(),
+                                               "--out", (out / "merged").string()}));
+  }
+}
+
+// Issue 28 item 8: merge reads its shards from --from-dir or --list, with the merge of their
+// arguments' bytes.
+TEST_F(Campaign, MergeReadsADirectoryOrAList) {
+  const std::string files = shards(kLti, 3, "s");
+  const CommandResult args = run("merge" + files + " --json");
+  ASSERT_EQ(args.status, 0) << args.err;
+  const CommandResult dir = run("merge --from-dir " + (dir_ / "s").string() + " --json");
+  EXPECT_EQ(dir.status, 0) << dir.err;
+  EXPECT_EQ(dir.out, args.out);
+  std::ofstream list(dir_ / "list");
+  std::istringstream in(files);
+  for (std::string f; in >> f;) list << f << "\n";
+  list.close();
+  const CommandResult l = run("merge --list " + (dir_ / "list").string() + " --json");
+  EXPECT_EQ(l.status, 0) << l.err;
+  EXPECT_EQ(l.out, args.out);
+  const CommandResult none = run("merge --from-dir " + dir_.string());
+  EXPECT_EQ(none.status, 2);
+  EXPECT_THAT(none.err, HasSubstr("no shard-I-of-N.json files"));
+}
+
 }  // namespace
