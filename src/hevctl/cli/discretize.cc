@@ -3,6 +3,7 @@
 // is realized by lti::balanced_realization and discretized by lti::c2d.
 #include "hevctl/lti/discretize.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -78,7 +79,13 @@ void check_resolution(const DiscretizeOptions& o, const Request& r) {
 void verify_discretization(const lti::StateSpace& continuous, const lti::DiscreteStateSpace& d) {
   const double dc_c = continuous.dcgain()(0, 0);
   const double dc_d = d.dcgain()(0, 0);
-  if (std::isfinite(dc_c) && !(std::abs(dc_d - dc_c) <= 1e-6 * std::max(std::abs(dc_c), 1e-300))) {
+  // Relative to the terms the DC gain is the difference of, D and C A^-1 B (the H-inf
+  // controller's 7.7e-5 is 0.23 - 0.2299...): their rounding is not the method's error.
+  const double d_c = continuous.d()(0, 0);
+  const double d_d = d.d()(0, 0);
+  const double scale = std::max({std::abs(dc_c), std::abs(d_c) + std::abs(d_c - dc_c),
+                                 std::abs(d_d) + std::abs(d_d - dc_d), 1e-300});
+  if (std::isfinite(dc_c) && !(std::abs(dc_d - dc_c) <= 1e-6 * scale)) {
     throw NumericalFailure("the discrete DC gain " + core::format_number(dc_d) +
                            " differs from the continuous " + core::format_number(dc_c) +
                            " (every method keeps it): the discretization lost its accuracy");
