@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <variant>
 
 #include "hevctl/cli/commands.h"
@@ -56,7 +57,8 @@ struct Target {
 };
 Target resolve_cycle(const std::string& spec) {
   const std::filesystem::path path(spec);
-  if (std::filesystem::exists(path) || spec.find('/') != std::string::npos ||
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) || spec.find('/') != std::string::npos ||
       path.extension() == ".csv") {
     sim::SpeedKnots k = sim::read_speed_csv(path, "v_ref");  // streamed, moved, not copied
     return {{std::move(k.t), std::move(k.v)}, "file " + spec};
@@ -65,7 +67,8 @@ Target resolve_cycle(const std::string& spec) {
   try {
     cycle = sim::parse_drive_cycle(spec);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("--cycle '" + spec + "': not a file, and " + e.what());
+    throw std::invalid_argument("--cycle '" + core::excerpt(spec) + "': not a file, and " +
+                                e.what());
   }
   return {to_trace(sim::drive_cycle(cycle)), "cycle " + spec};
 }

@@ -73,7 +73,8 @@ void apply_config(SimulateOptions& o, const CLI::App& cmd) {
       }
       o.json = *v;
     } else if (key != "out" && key != "json") {
-      throw std::invalid_argument("--config " + o.config + ": unknown key '" + key + "'");
+      throw std::invalid_argument("--config " + o.config + ": unknown key '" + core::excerpt(key) +
+                                  "'");
     }
   }
 }

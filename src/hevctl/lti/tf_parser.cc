@@ -46,6 +46,7 @@
 #include <utility>
 #include <vector>
 
+#include "hevctl/core/limits.h"
 #include "hevctl/lti/polynomial.h"
 #include "hevctl/lti/transfer_function.h"
 
@@ -150,24 +151,34 @@ class Parser {
   // ----- errors -----
 
   // The text with control characters blanked, so that the quote stays on one line and the
-  // caret line below it stays aligned.
-  std::string echo() const {
-    std::string out(text_);
+  // caret line below it stays aligned; a text longer than core::kMaxQuotedChars is quoted as
+  // the window of that many characters around `pos` ("..." marks what is left out), and
+  // `caret` is set to pos's place in the quote.
+  std::string echo(std::size_t pos, std::size_t& caret) const {
+    const std::size_t n = core::kMaxQuotedChars;
+    std::size_t begin = 0;
+    if (text_.size() > n && pos > n / 2) begin = std::min(pos - n / 2, text_.size() - n);
+    const std::size_t length = std::min(n, text_.size() - begin);
+    std::string out = begin > 0 ? "..." : "";
+    caret = pos - begin + out.size();
+    out += text_.substr(begin, length);
     for (char& c : out) {
       const auto u = static_cast<unsigned char>(c);
       if (u < 0x20 || u == 0x7F) c = ' ';
     }
+    if (begin + length < text_.size()) out += "...";
     return out;
   }
 
   [[noreturn]] void fail(std::size_t pos, const std::string& problem,
                          const std::string& hint = "") const {
     const std::size_t column = pos + 1;
-    const std::string quoted = echo();
+    std::size_t caret = pos;
+    const std::string quoted = echo(pos, caret);
     std::string msg =
         "transfer function \"" + quoted + "\": " + problem + " at column " + std::to_string(column);
     if (!hint.empty()) msg += " (" + hint + ")";
-    msg += "\n  " + quoted + "\n  " + std::string(pos, ' ') + "^";
+    msg += "\n  " + quoted + "\n  " + std::string(caret, ' ') + "^";
     throw TfParseError(msg, column);
   }
 
@@ -180,9 +191,9 @@ class Parser {
       case Kind::kEnd:
         return "the end of the input";
       case Kind::kNumber:
-        return "the number '" + slice(t.begin, t.end) + "'";
+        return "the number '" + core::excerpt(slice(t.begin, t.end)) + "'";
       default:
-        return "'" + slice(t.begin, t.end) + "'";
+        return "'" + core::excerpt(slice(t.begin, t.end)) + "'";
     }
   }
 
@@ -252,13 +263,14 @@ class Parser {
       }
     }
     if (!digits) {
-      fail(p, "malformed number '" + slice(p, q) + "'", "a number needs at least one digit");
+      fail(p, "malformed number '" + core::excerpt(slice(p, q)) + "'",
+           "a number needs at least one digit");
     }
     if (q < n && (text_[q] == 'e' || text_[q] == 'E')) {
       std::size_t e = q + 1;
       if (e < n && (text_[e] == '+' || text_[e] == '-')) ++e;
       if (e >= n || !is_digit(text_[e])) {
-        fail(q, "malformed number '" + slice(p, e) + "'",
+        fail(q, "malformed number '" + core::excerpt(slice(p, e)) + "'",
              "the exponent after 'e' needs digits, as in 5e7 or 1.13e-7");
       }
       while (e < n && is_digit(text_[e])) ++e;
@@ -267,7 +279,8 @@ class Parser {
     if (q < n && text_[q] == '.') {
       std::size_t r = q;
       while (r < n && (is_digit(text_[r]) || text_[r] == '.')) ++r;
-      fail(q, "malformed number '" + slice(p, r) + "'", "a number has at most one '.'");
+      fail(q, "malformed number '" + core::excerpt(slice(p, r)) + "'",
+           "a number has at most one '.'");
     }
     Token t;
     t.kind = Kind::kNumber;
@@ -278,7 +291,7 @@ class Parser {
     if (ec == std::errc::result_out_of_range) {
       t.in_range = false;
     } else if (ec != std::errc() || ptr != text_.data() + q) {
-      fail(p, "malformed number '" + slice(p, q) + "'");
+      fail(p, "malformed number '" + core::excerpt(slice(p, q)) + "'");
     }
     return t;
   }
@@ -296,8 +309,9 @@ class Parser {
     }
     if (name[0] == 's' && std::all_of(name.begin() + 1, name.end(), is_digit)) {
       const std::string k = name.substr(1);
-      fail(p + 1, "unexpected '" + k + "' right after 's'",
-           "write \"s^" + k + "\" for a power or \"" + k + "s\" for a product");
+      fail(p + 1, "unexpected '" + core::excerpt(k) + "' right after 's'",
+           "write \"s^" + core::excerpt(k) + "\" for a power or \"" + core::excerpt(k) +
+               "s\" for a product");
     }
     std::string lower = name;
     std::transform(lower.begin(), lower.end(), lower.begin(),
@@ -309,7 +323,7 @@ class Parser {
       fail(p, "unexpected character '" + name + "'",
            name == "S" ? "the variable is the lower-case 's'" : "the only variable is 's'");
     }
-    fail(p, "unknown name '" + name + "'",
+    fail(p, "unknown name '" + core::excerpt(name) + "'",
          "the only variable is 's'; functions and other names are not supported");
   }
 
@@ -395,7 +409,8 @@ class Parser {
                   std::size_t divisor_end, std::size_t pos) const {
     if (b.num.is_zero()) {
       fail(divisor_begin, "division by zero",
-           "the divisor '" + slice(divisor_begin, divisor_end) + "' is identically zero");
+           "the divisor '" + core::excerpt(slice(divisor_begin, divisor_end)) +
+               "' is identically zero");
     }
     Rational r{product(a.num, b.den, pos), product(a.den, b.num, pos)};
     check(r, pos);
@@ -448,7 +463,7 @@ class Parser {
         if (after_divisor) {
           fail(tok_.begin,
                "ambiguous implicit product after the divisor '" +
-                   slice(divisor_begin, divisor_end) + "'",
+                   core::excerpt(slice(divisor_begin, divisor_end)) + "'",
                "a/b c could mean (a/b)*c or a/(b c): put the whole divisor in parentheses, "
                "or write '*'");
         }

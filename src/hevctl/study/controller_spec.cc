@@ -3,9 +3,11 @@
 
 #include <filesystem>
 #include <stdexcept>
+#include <system_error>
 
 #include "hevctl/control/pid.h"
 #include "hevctl/control/tuning.h"
+#include "hevctl/core/limits.h"
 #include "hevctl/lti/discretize.h"
 #include "hevctl/study/system_spec.h"
 
@@ -35,8 +37,10 @@ ControllerSpec parse_controller_spec(std::string_view text, std::string_view wha
   spec.family = ControllerFamily::kLti;
   if (text.ends_with(".json")) {
     const std::string path(text);
-    if (!std::filesystem::exists(path)) {
-      throw std::invalid_argument(where + " '" + path + "': no such controller file");
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) {
+      throw std::invalid_argument(where + " '" + core::excerpt(path) +
+                                  "': no such controller file");
     }
     spec.law = read_controller_file(path);
     if (spec.law->ninputs() != 1 || spec.law->noutputs() != 1) {

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 
 #include <toml++/toml.h>
 
@@ -33,6 +34,13 @@ double parse_number(std::string_view text, std::string_view what) {
                                 "' is not a finite number");
   }
   return *x;
+}
+
+// Whether `spec` names an existing file system entry; false, not an exception, for a name
+// the file system refuses (ENAMETOOLONG was exit 1, "filesystem error").
+bool path_exists(std::string_view spec) {
+  std::error_code ec;
+  return std::filesystem::exists(std::filesystem::path(spec), ec);
 }
 
 void validate_numbers(const Scenario& s) {
@@ -313,7 +321,7 @@ sim::GradeProfile grade_from_spec(std::string_view spec, double duration) {
     o.duration_s = duration;
     return sim::GradeProfile::random(*seed, o);
   }
-  if (!std::filesystem::exists(std::string(spec))) {
+  if (!path_exists(spec)) {
     throw std::invalid_argument("--grade '" + core::excerpt(spec) +
                                 "': expected none, const:DEG, random:SEED or a CSV file");
   }
@@ -336,7 +344,7 @@ sim::ReferenceProfile profile_from_spec(std::string_view spec) {
   if (const std::optional<sim::DriveCycle> cycle = drive_cycle_of_profile(spec)) {
     return sim::drive_cycle(*cycle);
   }
-  if (!std::filesystem::exists(std::string(spec))) {
+  if (!path_exists(spec)) {
     throw std::invalid_argument(
         "--profile '" + core::excerpt(spec) + "': expected paper, throttle-sine, cycle:NAME (" +
         core::joined_names(sim::kDriveCycleNames) + ") or a CSV file (t,v_ref)");

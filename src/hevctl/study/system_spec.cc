@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hevctl/core/format.h"
+#include "hevctl/core/limits.h"
 #include "hevctl/lti/frequency.h"
 #include "hevctl/plant/paper_models.h"
 
@@ -37,13 +38,13 @@ lti::TransferFunction resolve_system(std::string_view spec, std::string_view wha
     try {
       return plant::paper_transfer_function(name);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(where + " '" + std::string(spec) + "': " + e.what());
+      throw std::invalid_argument(where + " '" + core::excerpt(spec) + "': " + e.what());
     }
   }
   if (spec.starts_with("gain:")) {
     const std::optional<double> k = finite_number(spec.substr(5));
     if (!k) {
-      throw std::invalid_argument(where + " '" + std::string(spec) +
+      throw std::invalid_argument(where + " '" + core::excerpt(spec) +
                                   "': expected gain:K with K a finite number, e.g. gain:1e-4");
     }
     return lti::TransferFunction(*k);

@@ -135,6 +135,22 @@ TEST(SimulateCli, TomlBoundsAndDuplicateKeys) {
   fs::remove_all(dir);
 }
 
+TEST(SimulateCli, LongValuesAreQuotedShortAndAreBadInput) {
+  // Issue 28: an error line quotes at most ~100 characters of the input. A 5000-character
+  // --profile was exit 1, "filesystem error: File name too long", quoting all of it; a long
+  // transfer function was quoted whole, twice.
+  const std::string name(5000, 'p');
+  const CommandResult profile = run("simulate --profile " + name);
+  EXPECT_EQ(profile.status, 2) << profile.err.substr(0, 300);
+  EXPECT_EQ(lines(profile.err), 1);
+  EXPECT_LT(profile.err.size(), 400u) << profile.err.substr(0, 300);
+  EXPECT_NE(profile.err.find("... (5000 bytes)"), std::string::npos) << profile.err.substr(0, 300);
+  const CommandResult tf = run("simulate --controller '1/(s+1)" + std::string(5000, 'x') + "'");
+  EXPECT_EQ(tf.status, 2) << tf.err.substr(0, 300);
+  EXPECT_EQ(lines(tf.err), 1);
+  EXPECT_LT(tf.err.size(), 500u) << tf.err.substr(0, 300);
+}
+
 TEST(LinearizeCli, LinmodAtTheOriginReproducesEq27) {
   const CommandResult r = run("linearize --subsystem vehicle --at origin --method linmod --json");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -266,6 +266,41 @@ TEST(TfParserTest, MessageHasCaretLine) {
   }
 }
 
+TEST(TfParserTest, LongTextIsQuotedAsAWindowAroundTheError) {
+  // Issue 28: a 1 MB controller string in a TOML config printed 2 MB on one error line. A text
+  // longer than core::kMaxQuotedChars = 100 is quoted as the 100 characters around the error
+  // ("..." for the rest), the caret under the error; names and numbers quoted at most 100.
+  const std::string text = std::string(300, '1') + "/(s+1)@" + std::string(300, '2');
+  try {
+    TransferFunction::parse(text);
+    FAIL() << "no error";
+  } catch (const TfParseError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.column(), 307u);
+    const std::string first = what.substr(0, what.find('\n'));
+    EXPECT_LT(first.size(), 200u) << first;
+    EXPECT_NE(first.find("\"...1111"), std::string::npos) << first;
+    EXPECT_NE(first.find("/(s+1)@2222"), std::string::npos) << first;
+    EXPECT_NE(first.find("2222...\": unexpected character '@' at column 307"), std::string::npos)
+        << first;
+    // The caret line points at the '@' of the quoted window.
+    const std::size_t quote_line = what.find('\n') + 3;
+    const std::size_t caret_line = what.find('\n', quote_line) + 3;
+    const std::size_t at = what.find('@', quote_line) - quote_line;
+    EXPECT_EQ(what.substr(caret_line), std::string(at, ' ') + "^");
+  }
+  EXPECT_THROW(
+      {
+        try {
+          TransferFunction::parse("1/(s+1)" + std::string(1000000, 'x'));
+        } catch (const TfParseError& e) {
+          EXPECT_LT(std::string(e.what()).size(), 600u);
+          throw;
+        }
+      },
+      TfParseError);
+}
+
 TEST(TfParserTest, ErrorIsInvalidArgument) {
   EXPECT_THROW(TransferFunction::parse("1/(s+"), std::invalid_argument);
   EXPECT_THROW(TransferFunction::parse("1/(s+"), TfParseError);
