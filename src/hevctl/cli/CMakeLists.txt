@@ -43,3 +43,15 @@ foreach(test_source ${HEVCTL_CLI_TESTS})
     add_dependencies(cli_${cli_test}_test hevctl)
   endif()
 endforeach()
+
+# A library for LD_PRELOAD whose constructor starts a thread before main with signals
+# unblocked, as OpenBLAS does: the interrupt tests run hevctl with it
+# (test/early_thread_preload.cc).
+if(HEVCTL_BUILD_TESTS)
+  find_package(Threads REQUIRED)
+  add_library(hevctl_early_thread_preload MODULE test/early_thread_preload.cc)
+  target_link_libraries(hevctl_early_thread_preload PRIVATE Threads::Threads)
+  target_compile_definitions(cli_interrupt_test PRIVATE
+    HEVCTL_EARLY_THREAD_PRELOAD="$<TARGET_FILE:hevctl_early_thread_preload>")
+  add_dependencies(cli_interrupt_test hevctl_early_thread_preload)
+endif()

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/report/atomic_file.h"
 
 namespace hevctl::cli {
 
@@ -19,6 +20,10 @@ int exit_code_for(const std::exception_ptr& error, std::ostream& err) {
     std::rethrow_exception(error);
   } catch (const NumericalFailure& e) {
     err << "hevctl: numerical failure: " << first_line(e.what()) << "\n";
+    return kExitNumericalFailure;
+  } catch (const report::OutputIoError& e) {
+    // A full disk or a failing device: the command's work is lost, but the input was fine.
+    err << "hevctl: I/O failure: " << first_line(e.what()) << "\n";
     return kExitNumericalFailure;
   } catch (const std::invalid_argument& e) {
     err << "hevctl: " << first_line(e.what()) << "\n";

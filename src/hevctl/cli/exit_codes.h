@@ -15,6 +15,8 @@ std::string first_line(const char* what);
 /// (../shared/DESIGN.md, "Command-line contract"; docs/cli.md):
 ///  - 1, "hevctl: numerical failure: ...": NumericalFailure, std::domain_error, and the other
 ///    std::exception kinds (runtime_error: a computation that could not be completed);
+///  - 1, "hevctl: I/O failure: cannot write 'FILE': ...": report::OutputIoError (a full disk,
+///    a quota, an I/O error: the output could not be stored);
 ///  - 2, "hevctl: ...": std::invalid_argument (bad input: a value, a file, --out);
 ///  - 3, "hevctl: internal error (please report it): ...": a bug in hevctl, i.e. any other
 ///    std::logic_error (out_of_range, length_error, ...), std::bad_alloc, or an exception that

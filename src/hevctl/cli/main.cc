@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // hevctl: one binary, subcommands (../shared/DESIGN.md, "Command-line contract").
-// Exit codes: 0 success, 1 numerical failure, 2 bad input, 3 internal error (a bug in hevctl:
-// std::logic_error other than bad input, std::out_of_range, std::bad_alloc, anything not a
-// std::exception), 130/143 interrupted by SIGINT/SIGTERM (incomplete outputs removed).
+// Exit codes: 0 success, 1 numerical (or I/O) failure, 2 bad input, 3 internal error (a bug in
+// hevctl: std::logic_error other than bad input, std::out_of_range, std::bad_alloc, anything not a
+// std::exception), 130/143 interrupted by SIGINT/SIGTERM (incomplete outputs removed). A
+// command that ends with an error leaves its outputs as an interrupted one does: a --out it
+// created is gone, one that existed has what it had (report::discard_incomplete_outputs).
 #include <exception>
 #include <functional>
 #include <iostream>
@@ -61,16 +63,19 @@ static int run_main(int argc, char** argv) {
     hevctl::report::outputs_complete();
     return code;
   } catch (...) {
+    hevctl::report::discard_incomplete_outputs();
     return exit_code_for(std::current_exception(), std::cerr);
   }
 }
 
 int main(int argc, char** argv) {
-  // First, before any thread: SIGINT/SIGTERM then leave no half-written --out.
+  // First, before hevctl starts a thread: SIGINT/SIGTERM then leave no half-written --out,
+  // whichever thread takes them (report/atomic_file.h).
   hevctl::report::install_interrupt_cleanup();
   try {
     return run_main(argc, argv);
   } catch (...) {
+    hevctl::report::discard_incomplete_outputs();
     return hevctl::cli::exit_code_for(std::current_exception(), std::cerr);
   }
 }

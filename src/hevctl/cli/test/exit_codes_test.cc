@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/report/atomic_file.h"
 
 namespace hevctl::cli {
 namespace {
@@ -34,6 +35,16 @@ TEST(ExitCodes, NumericalFailuresAreOne) {
   const auto [code, line] = code_of(std::runtime_error("CVODE: too much work\nat t = 3"));
   EXPECT_EQ(code, kExitNumericalFailure);
   EXPECT_EQ(line, "hevctl: numerical failure: CVODE: too much work\n");  // one line
+}
+
+TEST(ExitCodes, AFullDiskIsOneAndABadDestinationTwo) {
+  // Issue 28 item 11: ENOSPC is not the user's input (report/atomic_file.h sorts the errnos).
+  const auto [code, line] =
+      code_of(report::OutputIoError("cannot write 'o/c_vectors.csv': No space left on device"));
+  EXPECT_EQ(code, kExitNumericalFailure);
+  EXPECT_EQ(line, "hevctl: I/O failure: cannot write 'o/c_vectors.csv': No space left on device\n");
+  EXPECT_EQ(code_of(report::OutputError("cannot write 'o/a.csv': Permission denied")).first,
+            kExitBadInput);
 }
 
 TEST(ExitCodes, BugsAreThreeAndSaySo) {

@@ -1,0 +1,213 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// A full disk is not bad input (issue 28 item 11): a command whose --out cannot be stored exits
+// 1 with one line naming the file ("hevctl: I/O failure: cannot write 'FILE': ..."), and leaves
+// --out as it was: absent if the run created it, with its previous files (and only those) if
+// it existed. Two ways to fill the disk: a file-size limit (RLIMIT_FSIZE through prlimit(1),
+// SIGXFSZ ignored, so write(2) fails with EFBIG), which needs no privileges and runs
+// everywhere; and, as root (CI), a real 64 KiB tmpfs (ENOSPC), the issue's reproducer.
+#include <sys/mount.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cli_runner.h"
+
+namespace hevctl::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CommandResult;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+// The file-size limit of most cases below (the sizes of the files each command writes, measured
+// with these commands, are beside them).
+constexpr int kLimitBytes = 4096;
+
+// `hevctl args` with stderr captured, run by /bin/sh after `prefix` (e.g. a prlimit).
+CommandResult run_with(const std::string& prefix, const std::string& args) {
+  const fs::path err_file =
+      fs::temp_directory_path() / ("hevctl_full_disk_err_" + std::to_string(::getpid()));
+  const std::string cmd =
+      prefix + " " + std::string(HEVCTL_BINARY) + " " + args + " 2>" + err_file.string();
+  CommandResult r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int st = ::pclose(pipe);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream in(err_file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  fs::remove(err_file);
+  return r;
+}
+
+// With the .h (1.6 kB) and the .c (4.7 kB) of codegen's C_hinf inside the limit, and its
+// _vectors.csv (87 kB) beyond it.
+CommandResult run_codegen_limited(const std::string& out) {
+  return run_with("trap '' XFSZ; exec prlimit --fsize=20000",
+                  "codegen --controller paper:C_hinf --sample-period 0.01 --out " + out);
+}
+
+std::vector<std::string> names_in(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class FullDisk : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() /
+            ("hevctl_full_disk_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  fs::path root_;
+};
+
+// The issue's codegen: .h (1.6 kB) and .c (4.7 kB) fit, _vectors.csv (87 kB) does not. Before:
+// exit 2 ("bad input"), the .h and .c left without their vectors.
+TEST_F(FullDisk, CodegenLeavesNoOutputAndExitsOneNamingTheFile) {
+  const fs::path out = root_ / "new" / "o";
+  const CommandResult r = run_codegen_limited(out.string());
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_EQ(r.err, "hevctl: I/O failure: cannot write '" +
+                       (out / "hevctl_controller_vectors.csv").string() + "': File too large\n");
+  EXPECT_FALSE(fs::exists(root_ / "new"));  // the topmost directory the run created
+}
+
+// An --out that existed keeps what it had, including a file of the same name as one the run
+// writes, and gets nothing of the run.
+TEST_F(FullDisk, AnExistingDirectoryKeepsItsFilesAndTheirContents) {
+  const fs::path out = root_ / "existing";
+  fs::create_directories(out);
+  std::ofstream(out / "hevctl_controller.h") << "/* the user's own */\n";
+  std::ofstream(out / "notes.txt") << "user data\n";
+  const CommandResult r = run_codegen_limited(out.string());
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_EQ(names_in(out), (std::vector<std::string>{"hevctl_controller.h", "notes.txt"}));
+  EXPECT_EQ(slurp(out / "hevctl_controller.h"), "/* the user's own */\n");
+}
+
+// The lines of `err` that start with "hevctl: " (the error lines; progress lines are apart).
+std::vector<std::string> error_lines(const std::string& err) {
+  std::vector<std::string> out;
+  std::istringstream in(err);
+  for (std::string line; std::getline(in, line);) {
+    if (line.starts_with("hevctl: ")) out.push_back(line);
+  }
+  return out;
+}
+
+// Every command that writes --out: exit 1, the one I/O line, --out absent. (The figures are
+// skipped: gnuplot is not what is tested here.) Each limit lets some of the command's files be
+// written and not the last ones, or none: the file sizes are in the comments.
+TEST_F(FullDisk, EveryCommandWithOutRollsBackAndExitsOne) {
+  // Shards for merge, written without the limit.
+  const fs::path shards = root_ / "shards";
+  for (const char* shard : {"0/2", "1/2"}) {
+    const CommandResult s = testing::run("montecarlo --controller gain:1e-4 -n 200 --shard " +
+                                         std::string(shard) + " --out " + shards.string());
+    ASSERT_EQ(s.status, 0) << s.err;
+  }
+  struct Case {
+    std::string command;
+    int limit_bytes;
+  };
+  const std::vector<Case> cases = {
+      // metrics.json 2.8 kB, timings.json 0.1 kB, trajectory.csv 263 kB
+      {"simulate --no-figures", kLimitBytes},
+      // bode.csv 39 kB, step.csv 2.5 MB
+      {"analyze --plant paper:G_N --controller gain:1e-4 --no-figures", kLimitBytes},
+      // controller.json 4.9 kB, iterations.csv 0.5 kB
+      {"hinf --no-figures", kLimitBytes},
+      // controller.json 7.0 kB
+      {"reduce --order 4 --no-figures", kLimitBytes},
+      // samples.csv 103 kB
+      {"montecarlo --controller gain:1e-4 -n 200 --no-figures", kLimitBytes},
+      // shard-0-of-2.json 92 kB
+      {"montecarlo --controller gain:1e-4 -n 200 --shard 0/2", kLimitBytes},
+      // samples.csv 103 kB
+      {"merge --from-dir " + shards.string() + " --no-figures", kLimitBytes},
+      // .h 1.6 kB, .c 4.7 kB, _vectors.csv 87 kB
+      {"codegen --controller paper:C_hinf --sample-period 0.01", 20000},
+      // results.json 2.7 kB, report.md 2.9 kB, tables/table7.csv 1.0 kB, report.html 10.8 kB
+      {"reproduce --only table7.P.nominal --no-figures", kLimitBytes},
+  };
+  int k = 0;
+  for (const Case& c : cases) {
+    const fs::path out = root_ / ("out" + std::to_string(k++));
+    const CommandResult r =
+        run_with("trap '' XFSZ; exec prlimit --fsize=" + std::to_string(c.limit_bytes),
+                 c.command + " --out " + out.string());
+    EXPECT_EQ(r.status, 1) << c.command << ": " << r.err;
+    const std::vector<std::string> errors = error_lines(r.err);
+    ASSERT_EQ(errors.size(), 1U) << c.command << ": " << r.err;
+    EXPECT_THAT(errors[0], StartsWith("hevctl: I/O failure: cannot write '" + out.string()))
+        << c.command;
+    EXPECT_THAT(errors[0], HasSubstr("': File too large")) << c.command;
+    EXPECT_FALSE(fs::exists(out)) << c.command;
+  }
+}
+
+// The issue's reproducer on a real full file system: a 64 KiB tmpfs, mounted for this test
+// only; root only (CI runs as root), skipped elsewhere.
+TEST_F(FullDisk, ATinyTmpfsIsNoSpaceLeftAndLeavesItEmpty) {
+  const fs::path mnt = root_ / "mnt";
+  fs::create_directories(mnt);
+  if (::geteuid() != 0 || ::mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=64k") != 0) {
+    GTEST_SKIP() << "mounting a tmpfs needs root";
+  }
+  struct Unmount {
+    fs::path path;
+    ~Unmount() { ::umount(path.c_str()); }
+  } const unmount{mnt};
+  const CommandResult c = testing::run(
+      "codegen --controller paper:C_hinf --sample-period 0.01 --out " + (mnt / "o").string());
+  EXPECT_EQ(c.status, 1) << c.err;
+  EXPECT_EQ(c.err, "hevctl: I/O failure: cannot write '" +
+                       (mnt / "o" / "hevctl_controller_vectors.csv").string() +
+                       "': No space left on device\n");
+  EXPECT_TRUE(names_in(mnt).empty());
+  // merge of 2000 samples (samples.csv about 1 MB): before, an empty merged/ was left.
+  const fs::path shards = root_ / "shards";
+  for (const char* shard : {"0/2", "1/2"}) {
+    const CommandResult s = testing::run("montecarlo --controller gain:1e-4 -n 2000 --shard " +
+                                         std::string(shard) + " --out " + shards.string());
+    ASSERT_EQ(s.status, 0) << s.err;
+  }
+  const CommandResult m = testing::run("merge --from-dir " + shards.string() +
+                                       " --no-figures --out " + (mnt / "merged").string());
+  EXPECT_EQ(m.status, 1) << m.err;
+  EXPECT_THAT(m.err, StartsWith("hevctl: I/O failure: cannot write '" + (mnt / "merged").string()));
+  EXPECT_THAT(m.err, HasSubstr("No space left on device"));
+  EXPECT_TRUE(names_in(mnt).empty());
+}
+
+}  // namespace
+}  // namespace hevctl::cli
