@@ -45,14 +45,24 @@ Pieces cut(const std::string& line) {
   return p;
 }
 
-bool numbers_agree(const std::string& a, const std::string& b, const GoldenOptions& options) {
+// The digits for the number between the texts `before_number` and `after_number` of a line.
+int digits_between(const std::string& before_number, const std::string& after_number,
+                   const GoldenOptions& options) {
+  for (const FewerDigits& f : options.fewer_digits) {
+    if (!f.after.empty() && before_number.ends_with(f.after) &&
+        after_number.starts_with(f.before)) {
+      return f.digits;
+    }
+  }
+  return options.digits;
+}
+
+bool printed_numbers_agree(const std::string& a, const std::string& b, int digits,
+                           double abs_floor) {
   if (a == b) return true;
-  if (options.digits <= 0) return false;
-  const double x = std::strtod(a.c_str(), nullptr);
-  const double y = std::strtod(b.c_str(), nullptr);
-  const double diff = std::abs(x - y);
-  return diff <= options.abs_floor ||
-         diff <= std::pow(10.0, 1 - options.digits) * std::max(std::abs(x), std::abs(y));
+  if (digits <= 0) return false;
+  return numbers_agree(std::strtod(a.c_str(), nullptr), std::strtod(b.c_str(), nullptr), digits,
+                       abs_floor);
 }
 
 bool lines_agree(const std::string& expected, const std::string& actual,
@@ -62,12 +72,61 @@ bool lines_agree(const std::string& expected, const std::string& actual,
   const Pieces a = cut(actual);
   if (e.text != a.text) return false;
   for (std::size_t i = 0; i < e.numbers.size(); ++i) {
-    if (!numbers_agree(e.numbers[i], a.numbers[i], options)) return false;
+    if (!printed_numbers_agree(e.numbers[i], a.numbers[i],
+                               digits_between(e.text[i], e.text[i + 1], options),
+                               options.abs_floor)) {
+      return false;
+    }
   }
   return true;
 }
 
+::testing::AssertionResult json_agree_at(const nlohmann::json& g, const nlohmann::json& a,
+                                         int digits, const std::string& pointer) {
+  auto differ = [&] {
+    return ::testing::AssertionFailure()
+           << "at '" << pointer << "': golden " << g.dump() << ", actual " << a.dump()
+           << (g.is_number() && a.is_number()
+                   ? " (compared to " + std::to_string(digits) + " significant digits)"
+                   : std::string());
+  };
+  if (g.is_number() && a.is_number()) {
+    return numbers_agree(g.get<double>(), a.get<double>(), digits) ? ::testing::AssertionSuccess()
+                                                                   : differ();
+  }
+  if (g.type() != a.type() || g.size() != a.size()) return differ();
+  if (g.is_array()) {
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      auto r = json_agree_at(g[i], a[i], digits, pointer + "/" + std::to_string(i));
+      if (!r) return r;
+    }
+    return ::testing::AssertionSuccess();
+  }
+  if (g.is_object()) {
+    for (auto it = g.begin(); it != g.end(); ++it) {
+      if (!a.contains(it.key())) return differ();
+      auto r = json_agree_at(it.value(), a.at(it.key()), digits, pointer + "/" + it.key());
+      if (!r) return r;
+    }
+    return ::testing::AssertionSuccess();
+  }
+  return g == a ? ::testing::AssertionSuccess() : differ();
+}
+
 }  // namespace
+
+bool numbers_agree(double golden, double actual, int digits, double abs_floor) {
+  if (golden == actual) return true;  // infinities too
+  if (digits <= 0) return false;
+  const double diff = std::abs(golden - actual);
+  return diff <= abs_floor ||
+         diff <= std::pow(10.0, 1 - digits) * std::max(std::abs(golden), std::abs(actual));
+}
+
+::testing::AssertionResult json_numbers_agree(const nlohmann::json& golden,
+                                              const nlohmann::json& actual, int digits) {
+  return json_agree_at(golden, actual, digits, "");
+}
 
 ::testing::AssertionResult matches_golden_text(const std::string& actual, std::string_view relative,
                                                const GoldenOptions& options) {

@@ -457,7 +457,10 @@ TEST_F(Campaign, ShardsOfTwoBlasLibrariesAreRefused) {
   }
   const std::string s = (dir_ / "s").string();
   for (int i = 0; i < 2; ++i) {
-    const std::string env = i == 1 ? "LD_LIBRARY_PATH=" + openblas.string() + " " : "";
+    // Shard 0 with the system's BLAS even where the suite itself runs with OpenBLAS selected
+    // (.ci/run's openblas stage sets LD_LIBRARY_PATH for every test).
+    const std::string env = i == 1 ? "LD_LIBRARY_PATH=" + openblas.string() + " "
+                                   : std::string("env -u LD_LIBRARY_PATH ");
     const std::string cmd = env + HEVCTL_BINARY + " montecarlo " + kLti + " --shard " +
                             std::to_string(i) + "/2 --out " + s + " > /dev/null";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;

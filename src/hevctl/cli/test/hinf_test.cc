@@ -146,9 +146,24 @@ TEST(HinfCli, HumanTablesMatchGolden) {
     EXPECT_EQ(r.status, 0) << args << ": " << r.err;
     text += hevctl::cli::testing::transcript(args, r);
   }
+  // Numbers to 6 digits, except two that the synthesis determines to fewer (issue 28 item 10;
+  // the reference BLAS/LAPACK, Debian 3.11.0, against OpenBLAS 0.3.21):
+  //  - the spectral abscissa, to 4: it is the closed loop's pole near -5.0e-4, G_N's slow pole
+  //    (s + 25.4/50800) nearly cancelled by a controller zero, and where a pole and a zero nearly
+  //    cancel the pole moves with the last digits of both: -0.000500308 against -0.000500299
+  //    (hinfopt), -0.000500416 against -0.00050043 (bisection), 1.8e-5 and 2.8e-5 apart;
+  //  - the numerator's constant term (the number before ")/("), to 2: it places that zero, which
+  //    the H-inf norm hardly sees, and the Riccati equations near the optimal gamma are
+  //    ill-conditioned: 148309 against 148320 (7.4e-5 apart), 1.57728e+06 against 1.5813e+06
+  //    with bisection's gamma closer to the optimum (2.5e-3 apart: 2.6 digits agree).
+  // Every gamma, norm and other coefficient agrees to the 6 digits printed under both.
+  const hevctl::test_support::GoldenOptions options{
+      .digits = 6,
+      .fewer_digits = {{.after = "spectral abscissa ", .digits = 4},
+                       {.after = "s + ", .digits = 2, .before = ")/("}}};
   EXPECT_TRUE(hevctl::test_support::matches_golden_text(
       hevctl::test_support::mask_lines(text, "timing"), "src/hevctl/cli/test/data/hinf.golden.txt",
-      {.digits = 6}));
+      options));
 }
 
 TEST(HinfCli, BisectionAgainstOctave) {

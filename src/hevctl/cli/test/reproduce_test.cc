@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hevctl/test_support/golden.h"
 #include "hevctl/test_support/source_tree.h"
 
 #include "cli_runner.h"
@@ -91,8 +92,11 @@ std::map<std::string, std::string> files_under(const std::filesystem::path& dir)
 // The golden file of results.json (src/hevctl/cli/test/data/results.golden.json): every
 // entry's id, paper, unit and status exactly, and our values to 7 significant digits (4 for the
 // nonlinear simulations of Tables 4-6 and of the standard cycles, whose last digits move with the
-// integrator's tolerance-level details), as in SUNDIALS' answer files. Regenerate after a
-// deliberate change with HEVCTL_UPDATE_GOLDEN=1 and review the diff.
+// integrator's tolerance-level details; fewer for the entries of kFewerDigits), as in SUNDIALS'
+// answer files: the file keeps each value rounded to its entry's digits, and ours, unrounded,
+// must agree with it to those digits (test_support::numbers_agree; comparing rounded values for
+// equality failed wherever a value sat near a rounding boundary). Regenerate after a deliberate
+// change with HEVCTL_UPDATE_GOLDEN=1 and review the diff.
 constexpr const char* kGoldenFile = "src/hevctl/cli/test/data/results.golden.json";
 
 nlohmann::json rounded(const nlohmann::json& v, int digits) {
@@ -109,7 +113,32 @@ nlohmann::json rounded(const nlohmann::json& v, int digits) {
   return v;
 }
 
+// Entries that the computation determines to fewer digits than their group, each with the
+// reason (issue 28 item 10). Measured: the full reproduce with the reference BLAS/LAPACK (Debian
+// libblas3/liblapack3 3.11.0) and with OpenBLAS 0.3.21 (libopenblas0-pthread, selected by
+// LD_LIBRARY_PATH). 105 values differ; every other one agrees to 10.6 significant digits or more
+// (the H-inf controllers' and the trim design's nominal runs and cycles, 1e-10 to 1e-15 apart).
+struct EntryDigits {
+  const char* id;
+  int digits;
+};
+constexpr EntryDigits kFewerDigits[] = {
+    // The nonlinear Monte Carlo of the H-inf controllers over the parameter box: the controller
+    // comes out of SLICOT's SB10FD and LAPACK, whose last bits depend on the BLAS (OpenBLAS's
+    // kernels sum in another order); the nominal runs carry that as 1e-13 to 1e-11, but a
+    // sample whose adaptive step sequence or saturation switch falls differently moves by
+    // 1e-7: ISE min 800.32487 against 800.32481 m^2/s (8.7e-8) for table7.Hinf; for the trim
+    // design IAE min 20.518795 against 20.518793 m (8.2e-8) and max 65.118458 against 65.118467
+    // (1.4e-7), ISE min 65.771532 against 65.771542 m^2/s (1.5e-7) and max 439.92472 against
+    // 439.92474 (4.3e-8). 8 digits agree at worst; compared to 6.
+    {"nonlinear.table7.Hinf.mc.ISE", 6},
+    {"nonlinear.hinf_trim.mc.IAE", 6},
+    {"nonlinear.hinf_trim.mc.ISE", 6},
+};
+
 int golden_digits(const std::string& id) {
+  for (const EntryDigits& e : kFewerDigits)
+    if (id == e.id) return e.digits;
   for (const char* p : {"table4.", "table5.", "table6.", "cycles."})
     if (id.rfind(p, 0) == 0) return 4;
   return 7;
@@ -137,10 +166,16 @@ void expect_matches_golden(const nlohmann::json& results) {
   }
   const nlohmann::json golden = hevctl::test_support::load_json(kGoldenFile);
   const auto& g = golden["entries"];
-  const auto& o = ours["entries"];
+  const auto& o = results["entries"];
   ASSERT_EQ(o.size(), g.size()) << "entries added or removed: update the golden file";
   for (std::size_t i = 0; i < g.size(); ++i) {
-    EXPECT_EQ(o[i], g[i]) << "entry " << i;
+    const std::string id = g[i]["id"];
+    for (const char* key : {"id", "paper", "unit", "status"}) {
+      EXPECT_EQ(o[i][key], g[i][key]) << "entry " << i << " (" << id << "): " << key;
+    }
+    EXPECT_TRUE(
+        hevctl::test_support::json_numbers_agree(g[i]["ours"], o[i]["ours"], golden_digits(id)))
+        << "entry " << i << " (" << id << ")";
   }
 }
 

@@ -102,6 +102,55 @@ TEST_F(GoldenText, NumbersToTheStatedDigitsTextExactly) {
   EXPECT_FALSE(matches_golden_text(same + "more\n", "g.txt"));
 }
 
+// Issue 28 item 10: a number the computation determines to fewer digits gets them, and only
+// that number (the values are hinf's under the reference BLAS and under OpenBLAS).
+TEST_F(GoldenText, FewerDigitsForTheMarkedNumbersOnly) {
+  std::ofstream(dir_ / "h.txt") << "stable (spectral abscissa -0.000500308); ||M||inf = 1.3061081\n"
+                                   "K(s) = (2.96609e+08s + 148309)/(s + 1.91822e+09)\n";
+  const GoldenOptions options{.digits = 6,
+                              .fewer_digits = {{.after = "spectral abscissa ", .digits = 4},
+                                               {.after = "s + ", .digits = 2, .before = ")/("}}};
+  const std::string openblas =
+      "stable (spectral abscissa -0.000500299); ||M||inf = 1.3061081\n"
+      "K(s) = (2.96609e+08s + 148320)/(s + 1.91822e+09)\n";
+  EXPECT_FALSE(matches_golden_text(openblas, "h.txt", {.digits = 6}));
+  EXPECT_TRUE(matches_golden_text(openblas, "h.txt", options));
+  // The norm after the abscissa, and the denominator's constant (also after "s + ", but not
+  // before ")/("), keep their 6 digits.
+  EXPECT_FALSE(
+      matches_golden_text("stable (spectral abscissa -0.000500299); ||M||inf = 1.3062081\n"
+                          "K(s) = (2.96609e+08s + 148320)/(s + 1.91822e+09)\n",
+                          "h.txt", options));
+  EXPECT_FALSE(
+      matches_golden_text("stable (spectral abscissa -0.000500299); ||M||inf = 1.3061081\n"
+                          "K(s) = (2.96609e+08s + 148320)/(s + 1.91832e+09)\n",
+                          "h.txt", options));
+  // And 4 digits are 4: the abscissa 1e-3 off fails.
+  EXPECT_FALSE(
+      matches_golden_text("stable (spectral abscissa -0.000501308); ||M||inf = 1.3061081\n"
+                          "K(s) = (2.96609e+08s + 148320)/(s + 1.91822e+09)\n",
+                          "h.txt", options));
+}
+
+// results.golden.json keeps values rounded to 7 digits. Rounding ours and comparing for
+// equality failed on 1.2e-7 differences that crossed a rounding boundary (800.32487 rounds to
+// 800.3249, 800.32481 to 800.3248); the values agree to 7 digits (numbers_agree).
+TEST(GoldenJson, NumbersToTheStatedDigitsTheRestExactly) {
+  const nlohmann::json golden = {{"ours", {800.3249, 889.5552}}, {"status", "ok"}};
+  const nlohmann::json actual = {{"ours", {800.3248050210707, 889.5552183014029}},
+                                 {"status", "ok"}};
+  EXPECT_TRUE(json_numbers_agree(golden, actual, 7));
+  EXPECT_FALSE(json_numbers_agree(golden, {{"ours", {800.3258, 889.5552}}, {"status", "ok"}}, 7));
+  const ::testing::AssertionResult r =
+      json_numbers_agree(golden, {{"ours", {800.3249, 889.5552}}, {"status", "failed"}}, 7);
+  EXPECT_FALSE(r);
+  EXPECT_THAT(r.message(), HasSubstr("at '/status'"));
+  EXPECT_FALSE(json_numbers_agree(golden, {{"ours", {800.3249}}, {"status", "ok"}}, 7));
+  EXPECT_FALSE(json_numbers_agree(nullptr, 0.0, 7));
+  EXPECT_TRUE(numbers_agree(-0.000500308, -0.000500299, 5));
+  EXPECT_FALSE(numbers_agree(-0.000500308, -0.000500299, 6));
+}
+
 TEST_F(GoldenText, FailureNamesTheFileTheLineAndTheRemedy) {
   const ::testing::AssertionResult r = matches_golden_text("gamma = 2\nK = 1\n", "g.txt");
   ASSERT_FALSE(r);
