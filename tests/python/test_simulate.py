@@ -70,6 +70,14 @@ def test_simulate_bad_input(cli):
         hevctl.simulate(t_final=[1.0])
     with pytest.raises(ValueError):
         hevctl.simulate(t_final="long")
+    # Bounded before it starts, as the CLI (issue 28): 2e13 samples beyond --max-steps 1e8,
+    # and the rtol floor 1e-13.
+    with pytest.raises(ValueError) as e:
+        hevctl.simulate(sample_period=1e-12)
+    assert str(e.value) in cli.error("simulate", "--sample-period", "1e-12")
+    assert "beyond the limit of 1e+08" in str(e.value)
+    with pytest.raises(ValueError, match="expected 1e-13 <= rtol"):
+        hevctl.simulate(rtol=1e-300)
 
 
 def test_simulate_numerical_failure_carries_the_status(cli):
