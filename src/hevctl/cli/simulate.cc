@@ -88,6 +88,14 @@ int run_simulate(const SimulateOptions& o) {
     throw NumericalFailure(e.what());
   }
   const study::PreparedScenario& p = *prepared;
+  // --repeat runs the whole scenario N times: the steps of all of them are bounded together.
+  const double steps = p.scenario().t_final / p.scenario().sample_period * o.repeat;
+  if (steps > sc.max_steps) {
+    throw std::invalid_argument("--repeat " + std::to_string(o.repeat) + ": " +
+                                core::format_value(std::ceil(steps)) +
+                                " samples in all, beyond the limit of " +
+                                core::format_value(sc.max_steps) + " (--max-steps N lifts it)");
+  }
   // Every option is valid by now (and gnuplot there when it draws): only then does --out come
   // into existence.
   const bool draw = figures_wanted(o.out, o.no_figures);

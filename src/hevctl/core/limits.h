@@ -31,9 +31,9 @@ inline constexpr double kMaxCodegenVectorSamples = 200'001;
 /// 1e7 is 27.7 hours of trace at 0.01 s (about 240 MB); `drive-quality --max-samples N`
 /// lifts it.
 inline constexpr double kMaxDriveQualitySamples = 1e7;
-/// Data rows of a CSV profile, grade or trace file: 1e8 rows (1.6 GB of knots; 115 days at
-/// 10 Hz). Not a flag: a longer trace is split.
-inline constexpr std::size_t kMaxCsvRows = 100'000'000;
+/// Data rows of a CSV profile, grade or trace file: 1e7 rows (160 MB of knots; 11.6 days at
+/// 10 Hz, beyond what drive-quality's grid takes anyway). Not a flag: a longer trace is split.
+inline constexpr std::size_t kMaxCsvRows = 10'000'000;
 /// Bytes of one line of a CSV profile, grade or trace file: its lines hold two numbers.
 inline constexpr std::size_t kMaxCsvLineBytes = 1024;
 /// Bytes of a JSON or TOML input read whole (controller file, --params, --config): 64 MiB.

@@ -218,51 +218,52 @@ TEST_P(SimulateBadInput, ExitsTwoWithOneLine) {
 
 INSTANTIATE_TEST_SUITE_P(
     Table, SimulateBadInput,
-    ::testing::Values(BadInput{"simulate --controller fuzzy", "fuzzy"},
-                      BadInput{"simulate --grade const:95", "const:95"},
-                      BadInput{"simulate --grade const:abc", "abc"},
-                      BadInput{"simulate --grade random:-1", "random:-1"},
-                      BadInput{"simulate --profile /nonexistent.csv", "/nonexistent.csv"},
-                      BadInput{"simulate --params sample:x", "sample:x"},
-                      BadInput{"simulate --params heavy", "heavy"},
-                      BadInput{"simulate --engine-map turbo", "turbo"},
-                      BadInput{"simulate --solver euler", "euler"},
-                      BadInput{"simulate --rtol 2", "rtol"},
-                      BadInput{"simulate --start flying", "flying"},
-                      BadInput{"simulate --brake disc", "disc"},
-                      BadInput{"simulate --brake friction --brake-decel 0", "--brake-decel 0"},
-                      BadInput{"simulate --brake friction --realization "
-                               "continuous",
-                               "--brake friction"},
-                      BadInput{"linearize --subsystem engine", "engine"},
-                      BadInput{"linearize --at trim:speed=abc", "speed=abc"},
-                      BadInput{"linearize --at trim:grade=3", "speed"},
-                      BadInput{"linearize --method guess", "guess"},
-                      BadInput{"simulate --controller sm-mras "
-                               "--reference-model rm3",
-                               "rm3"},
-                      BadInput{"simulate --controller sm-mras --switching "
-                               "tanh",
-                               "tanh"},
-                      BadInput{"simulate --controller stf-pid --fuzzy-rules "
-                               "/nonexistent.fll",
-                               "/nonexistent.fll"},
-                      BadInput{"simulate --controller stf-pid "
-                               "--realization continuous",
-                               "continuous"},
-                      // Issue 28: bounded before it starts (these ran for hours), and a floor
-                      // under --rtol (1e-300 was reported as used).
-                      BadInput{"simulate --sample-period 1e-12", "2e+13 samples, beyond the limit"},
-                      BadInput{"simulate --sample-period 1e-7 --t-final 1e5", "1e+12 samples"},
-                      BadInput{"simulate --t-final 20 --max-steps 19999", "limit of 19999"},
-                      BadInput{"simulate --rtol 1e-300", "--rtol 1e-300: expected 1e-13 <= rtol"},
-                      // Files: a directory, and /dev/zero (read whole, it never ended).
-                      BadInput{"simulate --profile /tmp", "is a directory"},
-                      BadInput{"simulate --grade /dev/zero", "line longer than 1024 bytes"},
-                      BadInput{"simulate --params /tmp", "is a directory"},
-                      BadInput{"simulate --params /dev/zero", "larger than 67108864 bytes"},
-                      BadInput{"simulate --config /tmp", "--config '/tmp': is a directory"},
-                      BadInput{"simulate --config /dev/zero", "larger than 67108864 bytes"}),
+    ::testing::Values(
+        BadInput{"simulate --controller fuzzy", "fuzzy"},
+        BadInput{"simulate --grade const:95", "const:95"},
+        BadInput{"simulate --grade const:abc", "abc"},
+        BadInput{"simulate --grade random:-1", "random:-1"},
+        BadInput{"simulate --profile /nonexistent.csv", "/nonexistent.csv"},
+        BadInput{"simulate --params sample:x", "sample:x"},
+        BadInput{"simulate --params heavy", "heavy"},
+        BadInput{"simulate --engine-map turbo", "turbo"},
+        BadInput{"simulate --solver euler", "euler"}, BadInput{"simulate --rtol 2", "rtol"},
+        BadInput{"simulate --start flying", "flying"}, BadInput{"simulate --brake disc", "disc"},
+        BadInput{"simulate --brake friction --brake-decel 0", "--brake-decel 0"},
+        BadInput{"simulate --brake friction --realization "
+                 "continuous",
+                 "--brake friction"},
+        BadInput{"linearize --subsystem engine", "engine"},
+        BadInput{"linearize --at trim:speed=abc", "speed=abc"},
+        BadInput{"linearize --at trim:grade=3", "speed"},
+        BadInput{"linearize --method guess", "guess"},
+        BadInput{"simulate --controller sm-mras "
+                 "--reference-model rm3",
+                 "rm3"},
+        BadInput{"simulate --controller sm-mras --switching "
+                 "tanh",
+                 "tanh"},
+        BadInput{"simulate --controller stf-pid --fuzzy-rules "
+                 "/nonexistent.fll",
+                 "/nonexistent.fll"},
+        BadInput{"simulate --controller stf-pid "
+                 "--realization continuous",
+                 "continuous"},
+        // Issue 28: bounded before it starts (these ran for hours), and a floor
+        // under --rtol (1e-300 was reported as used).
+        BadInput{"simulate --sample-period 1e-12", "2e+13 samples, beyond the limit"},
+        BadInput{"simulate --sample-period 1e-7 --t-final 1e5", "1e+12 samples"},
+        BadInput{"simulate --t-final 20 --max-steps 19999", "limit of 19999"},
+        BadInput{"simulate --rtol 1e-300", "--rtol 1e-300: expected 1e-13 <= rtol"},
+        // --repeat multiplies the run: 1000 x 2e7 samples.
+        BadInput{"simulate --t-final 2e4 --repeat 1000", "--repeat 1000: 2e+10 samples in all"},
+        // Files: a directory, and /dev/zero (read whole, it never ended).
+        BadInput{"simulate --profile /tmp", "is a directory"},
+        BadInput{"simulate --grade /dev/zero", "line longer than 1024 bytes"},
+        BadInput{"simulate --params /tmp", "is a directory"},
+        BadInput{"simulate --params /dev/zero", "larger than 67108864 bytes"},
+        BadInput{"simulate --config /tmp", "--config '/tmp': is a directory"},
+        BadInput{"simulate --config /dev/zero", "larger than 67108864 bytes"}),
     hevctl::test_support::ParamName<&BadInput::args>());
 
 }  // namespace
