@@ -51,6 +51,8 @@ if(HEVCTL_BUILD_TESTS)
   find_package(Threads REQUIRED)
   add_library(hevctl_early_thread_preload MODULE test/early_thread_preload.cc)
   target_link_libraries(hevctl_early_thread_preload PRIVATE Threads::Threads)
+  # Uninstrumented under the asan preset too: preloaded into any hevctl, it needs no runtime.
+  target_compile_options(hevctl_early_thread_preload PRIVATE -fno-sanitize=all)
   target_compile_definitions(cli_interrupt_test PRIVATE
     HEVCTL_EARLY_THREAD_PRELOAD="$<TARGET_FILE:hevctl_early_thread_preload>")
   add_dependencies(cli_interrupt_test hevctl_early_thread_preload)
