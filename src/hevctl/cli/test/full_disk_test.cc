@@ -148,6 +148,8 @@ TEST_F(FullDisk, EveryCommandWithOutRollsBackAndExitsOne) {
       {"hinf --no-figures", kLimitBytes},
       // controller.json 7.0 kB
       {"reduce --order 4 --no-figures", kLimitBytes},
+      // kharitonov.json 3.0 kB
+      {"kharitonov --case paper:2 --no-figures", 2048},
       // samples.csv 103 kB
       {"montecarlo --controller gain:1e-4 -n 200 --no-figures", kLimitBytes},
       // shard-0-of-2.json 92 kB
