@@ -6,7 +6,7 @@
 #   -b  where the binaries, the working corpora and any crash artifacts go (default build-fuzz/)
 #   -t  seconds per target (default $HEVCTL_FUZZ_SECONDS, else 60); -n builds only
 #   -j  targets built and run at a time (default $HEVCTL_CI_JOBS, else 2)
-#   TARGET: tf_parser, params_toml, profile_csv, controller_file (default: all)
+#   TARGET: tf_parser, params_toml, profile_csv, controller_file, shard_reader (default: all)
 # Each run starts from the seed corpus fuzz/corpus/TARGET/ (hand-written valid and near-valid
 # inputs; new inputs go to BUILD_DIR/corpus/TARGET/, never into the repository). The exit status
 # is non-zero if a build failed or any target crashed, leaked, timed out (-timeout=10 s per
@@ -29,7 +29,7 @@ while getopts "b:t:j:nh" opt; do
 done
 shift $((OPTIND - 1))
 targets=("$@")
-((${#targets[@]} > 0)) || targets=(tf_parser params_toml profile_csv controller_file)
+((${#targets[@]} > 0)) || targets=(tf_parser params_toml profile_csv controller_file shard_reader)
 
 cxx="${HEVCTL_FUZZ_CXX:-clang++}"
 command -v "$cxx" >/dev/null || { echo "run-fuzzers: $cxx not found (needs clang)" >&2; exit 2; }
@@ -54,8 +54,11 @@ sources_of() {
     controller_file)  # StateSpace's checks call SLICOT (eigenvalues, balancing)
       echo "$src/study/controller_file.cc $src/lti/state_space.cc $src/lti/slicot.cc" \
            "$src/lti/transfer_function.cc $src/lti/polynomial.cc -lslicot -llapack -lblas" ;;
+    shard_reader)  # merge's shard file reader; study::shard_range alone (shard_range.cc)
+      echo "$src/report/montecarlo_shard.cc $src/study/shard_range.cc" ;;
     *)
-      echo "run-fuzzers: unknown target '$1' (tf_parser, params_toml, profile_csv, controller_file)" >&2
+      echo "run-fuzzers: unknown target '$1' (tf_parser, params_toml, profile_csv," \
+           "controller_file, shard_reader)" >&2
       return 2
       ;;
   esac

@@ -405,8 +405,14 @@ ShardFile read_shard(const std::filesystem::path& path, const ShardLimits& limit
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument("merge: cannot read shard file " + where);
-  ShardFile f;
+  ShardFile f = read_shard(in, where, limits);
   f.path = path;
+  return f;
+}
+
+ShardFile read_shard(std::istream& in, const std::string& where, const ShardLimits& limits) {
+  ShardFile f;
+  f.path = where;
   using Event = nlohmann::json::parse_event_t;
   bool have_header = false;
   bool have_samples = false;

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <istream>
 #include <map>
 #include <string>
 #include <string_view>
@@ -104,6 +105,8 @@ struct ShardLimits {
 /// than `limits.max_samples`, a sample out of order or of another dimension, or samples whose
 /// checksum is not the one recorded (edited).
 ShardFile read_shard(const std::filesystem::path& path, const ShardLimits& limits = {});
+/// The same from a stream (`where` names it in the messages): how the fuzzer reads its input.
+ShardFile read_shard(std::istream& in, const std::string& where, const ShardLimits& limits = {});
 
 /// The file name of shard I of N: "shard-I-of-N.json".
 std::string shard_file_name(std::size_t shard, std::size_t shards);

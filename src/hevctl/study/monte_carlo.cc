@@ -118,18 +118,7 @@ std::vector<std::string> lti_assumptions(const robust::ParameterBox& box,
 
 }  // namespace
 
-std::pair<std::size_t, std::size_t> shard_range(std::size_t samples, std::size_t shard,
-                                                std::size_t shards) {
-  if (shards == 0 || shard >= shards || shards > samples) {
-    throw std::invalid_argument("montecarlo: shard " + std::to_string(shard) + "/" +
-                                std::to_string(shards) + " of " + std::to_string(samples) +
-                                " samples: expected 0 <= I < N <= the number of samples");
-  }
-  const auto bound = [&](std::size_t k) {
-    return static_cast<std::size_t>(static_cast<unsigned __int128>(k) * samples / shards);
-  };
-  return {bound(shard), bound(shard + 1)};
-}
+// shard_range is in shard_range.cc (the shard reader's fuzzer links it alone).
 
 namespace {
 
