@@ -151,7 +151,7 @@ Figure cycle_tolerance_figure(sim::DriveCycle cycle, const sim::ReferenceProfile
   speed.series.push_back({"EPA band", t, lo, SeriesStyle::kDashed, 0});
   speed.series.push_back({"", t, hi, SeriesStyle::kDashed, 0});
   FigurePanel error;
-  error.title = "(b) speed error and the band";
+  error.title = "(b) speed error and the band (dots: outside the band)";
   error.xlabel = "time t (s)";
   error.ylabel = "v - v_ref (m/s)";
   error.y_range = std::pair{-3.0, 3.0};  // ±3 m/s: the band is ±0.89 m/s and more on ramps
@@ -174,10 +174,23 @@ Figure cycle_tolerance_figure(sim::DriveCycle cycle, const sim::ReferenceProfile
     speed.series.push_back({trace.label, tr.t, tr.v, SeriesStyle::kLine, color});
     error.series.push_back({trace.label, tr.t, err, SeriesStyle::kLine, color});
     if (!out_t.empty()) {
-      error.series.push_back(
-          {trace.label + ": outside the band", out_t, out_err, SeriesStyle::kPoints, color});
+      error.series.push_back({"", out_t, out_err, SeriesStyle::kPoints, color});
     }
     ++color;
+  }
+  // The legends right of the axes, never over the traces (a cycle's fast phases come last,
+  // where a key inside at the top right hid WLTC's 22-36 m/s extra-high phase), padded to one
+  // width (gnuplot sizes a key by its longest label's characters) so that both panels' time
+  // axes line up. The points outside the band carry their controller's colour and no label
+  // of their own (the panel's title says what they are), so that the keys stay narrow.
+  const auto longest = [](const FigurePanel& p) {
+    std::size_t n = 0;
+    for (const FigureSeries& s : p.series) n = std::max(n, s.label.size());
+    return n;
+  };
+  const std::size_t width = std::max(longest(speed), longest(error));
+  for (FigurePanel* p : {&speed, &error}) {
+    p->key_position = "outside right top vertical width " + std::to_string(width - longest(*p));
   }
   f.panels.push_back(std::move(speed));
   f.panels.push_back(std::move(error));

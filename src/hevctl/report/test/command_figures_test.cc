@@ -5,6 +5,7 @@
 // hull, the gnuplot check and the figures page.
 #include "hevctl/report/command_figures.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdlib>
@@ -156,6 +157,34 @@ TEST(CommandFigures, SimulationAndNonlinearMonteCarloFigures) {
   // At t = 0 every run starts in trim at the profile's 20 m/s.
   EXPECT_NEAR(mc[1].panels[0].series[3].y[0], 20.0, 1e-6);
   EXPECT_TRUE(nonlinear_monte_carlo_figures(r, p, {}).size() == 1U);  // no traces: histograms
+}
+
+// Issue 28 item 6: a drive cycle's figure (simulate's fig-cycle-NAME and reproduce's
+// cycles-NAME, both study::cycle_tolerance_figure) keeps its legends off the traces: right of
+// the axes ("outside": the key inside at the top right hid WLTC's extra-high phase), each
+// padded to the wider one's longest label (gnuplot sizes a key by its characters), so that both
+// panels' plot areas end at the same x and their time axes line up.
+TEST(CommandFigures, CycleFigureLegendsAreOutsideTheAxes) {
+  study::Scenario s;
+  s.profile = "cycle:wltc3b";
+  s.t_final = 20.0;
+  const study::PreparedScenario p(s);
+  const study::ScenarioRun run = p.run();
+  const std::vector<study::Figure> f = simulation_figures(p, run.result);
+  const auto cycle = std::find_if(
+      f.begin(), f.end(), [](const study::Figure& x) { return x.id == "fig-cycle-wltc3b"; });
+  ASSERT_NE(cycle, f.end());
+  ASSERT_EQ(cycle->panels.size(), 2U);
+  std::vector<std::size_t> widths;
+  for (const study::FigurePanel& panel : cycle->panels) {
+    EXPECT_EQ(panel.key_position.rfind("outside right", 0), 0U) << panel.key_position;
+    std::size_t longest = 0;
+    for (const study::FigureSeries& x : panel.series) longest = std::max(longest, x.label.size());
+    const std::size_t at = panel.key_position.find(" width ");
+    ASSERT_NE(at, std::string::npos) << panel.key_position;
+    widths.push_back(longest + std::stoul(panel.key_position.substr(at + 7)));
+  }
+  EXPECT_EQ(widths[0], widths[1]);
 }
 
 TEST(CommandFigures, MissingGnuplotIsNamed) {
