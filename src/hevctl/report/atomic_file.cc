@@ -353,6 +353,30 @@ fs::path make_temporary_directory(const fs::path& dir, std::optional<TemporaryOu
   return tmpl;
 }
 
+void throw_if_no_room(const fs::path& dir, const fs::path& file, std::size_t bytes) {
+  const fs::path probe = hidden_sibling(dir / file.filename(), ".probe");
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  int error = fd < 0 ? errno : 0;
+  if (fd >= 0) {
+    const std::string zeros(bytes, '\0');
+    std::size_t written = 0;
+    while (written < zeros.size() && error == 0) {
+      const ssize_t n = ::write(fd, zeros.data() + written, zeros.size() - written);
+      if (n >= 0) {
+        written += static_cast<std::size_t>(n);
+      } else if (errno != EINTR) {
+        error = errno;
+      }
+    }
+    if (error == 0 && ::fsync(fd) != 0) error = errno;
+    if (::close(fd) != 0 && error == 0) error = errno;
+    ::unlink(probe.c_str());
+  }
+  if (error != 0 && !is_bad_destination(error)) {
+    throw OutputIoError("cannot write '" + file.string() + "': " + std::strerror(error));
+  }
+}
+
 void FileBatch::add(fs::path path, std::string contents) {
   paths_.push_back(std::move(path));
   contents_.push_back(std::move(contents));

@@ -89,6 +89,13 @@ void rename_into_output(const std::filesystem::path& from, const std::filesystem
 std::filesystem::path make_temporary_directory(const std::filesystem::path& dir,
                                                std::optional<TemporaryOutput>& guard);
 
+/// For a program that failed to write `file` into `dir` (gnuplot, which only says it wrote
+/// nothing): throws OutputIoError "cannot write 'FILE': <reason>" if a probe of `bytes` bytes
+/// cannot be written into `dir` either for a reason that is not the path's (ENOSPC, EDQUOT,
+/// EIO, EFBIG, ...), and returns otherwise (the probe is removed).
+void throw_if_no_room(const std::filesystem::path& dir, const std::filesystem::path& file,
+                      std::size_t bytes = 65536);
+
 /// A batch of files written only once every one of them has been rendered: call add() for
 /// each, then commit(), which writes every file to its temporary first and renames them into
 /// place only when all are written, so that a full disk (or any write failure) leaves none of

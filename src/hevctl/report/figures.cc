@@ -212,6 +212,22 @@ int run_program(const std::string& program, const fs::path& script, const fs::pa
   return status;
 }
 
+// Whether an image gnuplot wrote is whole. gnuplot does not check its writes: on a full disk it
+// leaves a truncated file and exits 0. A PNG ends with its IEND chunk, an SVG with </svg>.
+bool image_complete(const fs::path& image) {
+  std::ifstream in(image, std::ios::binary | std::ios::ate);
+  if (!in) return false;
+  const std::streamoff size = in.tellg();
+  const std::streamoff tail = std::min<std::streamoff>(size, 64);
+  in.seekg(size - tail);
+  std::string end(static_cast<std::size_t>(tail), '\0');
+  in.read(end.data(), tail);
+  if (!in) return false;
+  if (image.extension() == ".png") return end.ends_with(std::string("IEND\xAE\x42\x60\x82", 8));
+  const auto last = end.find_last_not_of(" \t\r\n");
+  return last != std::string::npos && end.substr(0, last + 1).ends_with("</svg>");
+}
+
 bool is_executable_file(const fs::path& p) {
   std::error_code ec;
   return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
@@ -392,6 +408,7 @@ std::vector<fs::path> render_figures(const std::vector<study::Figure>& figures, 
   write_file_atomic(script_path, script);
   const int status = run_program(options.gnuplot, script_path, log_path);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw_if_no_room(tmp, dir / (figures.front().id + ".svg"));  // a full disk: exit 1, named
     throw RenderError("gnuplot failed (" +
                       (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
                                          : std::string("killed by a signal")) +
@@ -404,7 +421,13 @@ std::vector<fs::path> render_figures(const std::vector<study::Figure>& figures, 
       std::error_code ec;
       const fs::path image = tmp / (f.id + ext);
       if (!fs::is_regular_file(image, ec) || fs::file_size(image, ec) == 0) {
+        throw_if_no_room(tmp, dir / image.filename());  // a full disk: exit 1, named
         throw RenderError("gnuplot wrote no " + image.filename().string() + ": " +
+                          tail_of_file(log_path, 400));
+      }
+      if (!image_complete(image)) {
+        throw_if_no_room(tmp, dir / image.filename());
+        throw RenderError("gnuplot wrote an incomplete " + image.filename().string() + ": " +
                           tail_of_file(log_path, 400));
       }
     }

@@ -177,6 +177,24 @@ TEST_F(FullDisk, EveryCommandWithOutRollsBackAndExitsOne) {
   }
 }
 
+// gnuplot does not check its writes: past the limit (or on a full disk) it leaves truncated
+// images and exits 0, and hevctl took them. Now an incomplete image is an I/O failure naming
+// the figure when the disk is what failed (report::throw_if_no_room), and the data files
+// written before are gone too. kharitonov.json (3.0 kB), the gnuplot script and the figure's
+// CSV (2.0 kB) fit in 8 kB, fig-value-sets.png (97 kB) and .svg (103 kB) do not.
+TEST_F(FullDisk, AFigureGnuplotCouldNotWriteIsAnIoFailureNamingIt) {
+  const fs::path out = root_ / "k";
+  const CommandResult r = run_with("trap '' XFSZ; exec prlimit --fsize=8192",
+                                   "kharitonov --case paper:2 --out " + out.string());
+  EXPECT_EQ(r.status, 1) << r.err;
+  const std::vector<std::string> errors = error_lines(r.err);
+  ASSERT_EQ(errors.size(), 1U) << r.err;
+  EXPECT_THAT(errors[0], StartsWith("hevctl: I/O failure: cannot write '" +
+                                    (out / "fig-value-sets.").string()));
+  EXPECT_THAT(errors[0], HasSubstr("': File too large"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // The reproducer on a real full file system: a 64 KiB tmpfs, mounted for this test
 // only; root only (CI runs as root), skipped elsewhere.
 TEST_F(FullDisk, ATinyTmpfsIsNoSpaceLeftAndLeavesItEmpty) {
@@ -203,12 +221,16 @@ TEST_F(FullDisk, ATinyTmpfsIsNoSpaceLeftAndLeavesItEmpty) {
                                          std::string(shard) + " --out " + shards.string());
     ASSERT_EQ(s.status, 0) << s.err;
   }
-  const CommandResult m = testing::run("merge --from-dir " + shards.string() +
-                                       " --no-figures --out " + (mnt / "merged").string());
-  EXPECT_EQ(m.status, 1) << m.err;
-  EXPECT_THAT(m.err, StartsWith("hevctl: I/O failure: cannot write '" + (mnt / "merged").string()));
-  EXPECT_THAT(m.err, HasSubstr("No space left on device"));
-  EXPECT_TRUE(names_in(mnt).empty());
+  // With its figures (gnuplot's images truncated on the full tmpfs) and without.
+  for (const char* figures : {"", " --no-figures"}) {
+    const CommandResult m = testing::run("merge --from-dir " + shards.string() + figures +
+                                         " --out " + (mnt / "merged").string());
+    EXPECT_EQ(m.status, 1) << figures << ": " << m.err;
+    EXPECT_THAT(m.err,
+                StartsWith("hevctl: I/O failure: cannot write '" + (mnt / "merged").string()));
+    EXPECT_THAT(m.err, HasSubstr("No space left on device"));
+    EXPECT_TRUE(names_in(mnt).empty()) << figures;
+  }
 }
 
 }  // namespace
