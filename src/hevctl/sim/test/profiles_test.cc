@@ -227,8 +227,8 @@ TEST(SpeedProfileCsv, MissingFileIsACsvErrorAtLineZero) {
 // directory is refused by name instead of reading as "an empty file".
 
 std::filesystem::path scratch_file(const std::string& name, const std::string& text) {
-  const std::filesystem::path p = std::filesystem::temp_directory_path() /
-                                  ("hevctl_profiles_" + std::to_string(::getpid()) + "_" + name);
+  std::filesystem::path p = std::filesystem::temp_directory_path() /
+                            ("hevctl_profiles_" + std::to_string(::getpid()) + "_" + name);
   std::ofstream(p, std::ios::binary) << text;
   return p;
 }
