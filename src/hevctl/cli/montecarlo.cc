@@ -569,9 +569,11 @@ void check_inputs_unchanged(const report::ShardHeader& h, const std::string& pat
                                   "): merge where the shards ran, or give them absolute paths");
     }
     if (now != digest) {
-      throw std::invalid_argument("merge: '" + report::clipped(name) +
-                                  "' has changed since the shards ran (FNV-1a-64 " + digest +
-                                  " in " + report::clipped(path) + ", " + now + " now)");
+      std::string message = "merge: '" + report::clipped(name);
+      message += "' has changed since the shards ran (FNV-1a-64 " + digest;
+      message += " in " + report::clipped(path);
+      message += ", " + now + " now)";
+      throw std::invalid_argument(message);
     }
   }
 }

@@ -276,7 +276,7 @@ std::string escape_dq(const std::string& s) {
 // parallel, the number of lines on its stdin; sbatch prints a job id; scontrol reports
 // MaxArraySize = 1001 (Slurm's default).
 fs::path fake_engines(const fs::path& dir) {
-  const fs::path bin = dir / "bin";
+  fs::path bin = dir / "bin";
   fs::create_directories(bin);
   const std::string record =
       "#!/bin/bash\n"
