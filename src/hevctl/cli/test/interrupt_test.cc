@@ -115,8 +115,8 @@ TEST_F(InterruptTest, SigtermDuringReproduceFullLeavesNoOutput) {
 TEST_F(InterruptTest, AThreadStartedBeforeMainDoesNotEscapeTheCleanup) {
   const fs::path out = root_ / "o";
   const Interrupted r = run_and_signal(
-      {"simulate", "--profile", "cycle:wltc3b", "--t-final", "5000", "--out", out.string()},
-      SIGTERM, std::chrono::milliseconds(500), root_ / "stderr.txt",
+      {"simulate", "--profile", "cycle:wltc3b", "--t-final", "50000", "--out", out.string()},
+      SIGTERM, std::chrono::seconds(1), root_ / "stderr.txt",
       {std::string("LD_PRELOAD=") + HEVCTL_EARLY_THREAD_PRELOAD});
   EXPECT_THAT(r.maps, ::testing::HasSubstr("early_thread_preload")) << "not preloaded";
   EXPECT_EQ(r.exit_code, 143) << r.err;
@@ -124,7 +124,9 @@ TEST_F(InterruptTest, AThreadStartedBeforeMainDoesNotEscapeTheCleanup) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-// The reproducer itself, with OpenBLAS (Debian libopenblas0-pthread, installed by
+// The reproducer (there 5000 s of cycle and the signal after 0.5 s; here a run of about
+// 12 s, signalled after 1 s as in the other cases, so that a slower start under ASan or load
+// still has the handler installed), with OpenBLAS (Debian libopenblas0-pthread, installed by
 // tools/setup-deps.sh) selected for this run only through LD_LIBRARY_PATH, as .ci/run's
 // openblas stage selects it for the whole suite; skipped where OpenBLAS is not installed.
 TEST_F(InterruptTest, SigintAndSigtermUnderOpenBlasLeaveNoOutput) {
@@ -133,9 +135,8 @@ TEST_F(InterruptTest, SigintAndSigtermUnderOpenBlasLeaveNoOutput) {
   for (const int signal : {SIGINT, SIGTERM}) {
     const fs::path out = root_ / ("o" + std::to_string(signal));
     const Interrupted r = run_and_signal(
-        {"simulate", "--profile", "cycle:wltc3b", "--t-final", "5000", "--out", out.string()},
-        signal, std::chrono::milliseconds(500), root_ / "stderr.txt",
-        {"LD_LIBRARY_PATH=" + dir.string()});
+        {"simulate", "--profile", "cycle:wltc3b", "--t-final", "50000", "--out", out.string()},
+        signal, std::chrono::seconds(1), root_ / "stderr.txt", {"LD_LIBRARY_PATH=" + dir.string()});
     // OpenBLAS really is the BLAS of this run (hevctl's and libslicot's calls alike: one
     // libblas.so.3 is loaded, OpenBLAS's), and its threads are there before main.
     EXPECT_THAT(r.maps, ::testing::HasSubstr("libopenblas")) << "OpenBLAS not loaded";
