@@ -46,7 +46,7 @@ namespace hevctl::cli {
 
 namespace {
 
-// The samples one process holds by default (--max-mc-samples): about 2.4 GB (docs/campaigns.md).
+// The samples one process holds by default (--max-mc-samples): about 2 GB (docs/campaigns.md).
 constexpr std::size_t kDefaultMaxSamples = 1000000;
 
 // The nonlinear mode's scenario defaults are simulate's: Dormand-Prince at rtol 1e-6
@@ -207,7 +207,7 @@ std::pair<std::size_t, std::optional<std::pair<std::size_t, std::size_t>>> check
         "--samples " + o.samples + (o.shard.empty() ? "" : " --shard " + o.shard) + ": " +
         std::to_string(held) + " samples in one process, more than --max-mc-samples " +
         std::to_string(o.max_samples) +
-        " (about 2.4 kB each): shard the run (--shard I/N, hevctl campaign) or raise "
+        " (about 2 kB each): shard the run (--shard I/N, hevctl campaign) or raise "
         "--max-mc-samples");
   }
   return {samples, shard};
@@ -728,7 +728,7 @@ int run_merge(const MergeOptions& m) {
     if (held > m.max_samples) {
       throw std::invalid_argument("merge: the shards hold more than --max-mc-samples " +
                                   std::to_string(m.max_samples) +
-                                  " samples (about 2.4 kB each): merge --streaming holds one "
+                                  " samples (about 2 kB each): merge --streaming holds one "
                                   "shard at a time, or raise --max-mc-samples");
     }
   }
@@ -840,7 +840,7 @@ CLI::App* add_montecarlo_command(CLI::App& app,
                   "I/N: compute only shard I (from 0) of N, a contiguous range of the samples, "
                   "and write DIR/shard-I-of-N.json to --out (hevctl merge combines them)");
   cmd->add_option("--max-mc-samples", options->max_samples,
-                  "the most samples this process holds (the run, or its shard), about 2.4 kB "
+                  "the most samples this process holds (the run, or its shard), about 2 kB "
                   "each: a larger -n is refused before it starts")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -891,7 +891,7 @@ void register_merge(CLI::App& app, std::function<int()>& run) {
                   "write samples.csv and the figures here, as montecarlo --out does");
   add_no_figures_flag(*cmd, options->no_figures);
   cmd->add_option("--max-mc-samples", options->max_samples,
-                  "the most samples the exact merge holds (about 2.4 kB each)")
+                  "the most samples the exact merge holds (about 2 kB each)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", options->json, "machine-readable JSON on stdout (montecarlo --json's)");
