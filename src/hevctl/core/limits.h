@@ -20,9 +20,8 @@ namespace hevctl::core {
 
 /// Controller samples (and RK4 steps) one closed-loop run may take, t_final / h: 1e8 is the
 /// longest run the scenario's own bounds allowed at the default h = 1 ms (t_final = 1e5 s:
-/// 44 s and 1.75 GB peak RSS measured). Checked by study::PreparedScenario (simulate, montecarlo
-/// --mode nonlinear, reproduce, Python);
-/// `--max-steps N` (TOML max-steps) lifts it.
+/// 44 s and 1.75 GB peak RSS measured). Checked by study::PreparedScenario (simulate,
+/// montecarlo --mode nonlinear, reproduce, Python); `--max-steps N` (TOML max-steps) lifts it.
 inline constexpr double kMaxRunSteps = 1e8;
 /// Rows of codegen's test vectors (one a sample over the paper's 20 s scenario): 200,001 is
 /// T = 0.1 ms (about 10 MB of CSV); `codegen --max-samples N` lifts it.
@@ -41,8 +40,10 @@ inline constexpr std::uintmax_t kMaxTextFileBytes = 64ULL << 20;
 /// Nesting depth of a JSON controller file (it has 4: document, realization, matrix, row).
 inline constexpr int kMaxJsonDepth = 16;
 /// The smallest relative tolerance a scenario's adaptive integrators take: 1e-13, about 500
-/// double-precision ulps (2.2e-16), below which the error estimate is round-off and the step
-/// size control either stalls (Boost.Odeint) or fails (CVODE's "tolerance too small").
+/// double-precision ulps (2.2e-16). Nearer the rounding of the states a tolerance cannot be
+/// met: CVODE refuses it as too much accuracy (CV_TOO_MUCH_ACC) and an explicit RK's error
+/// estimate is round-off. At 1e-13 the paper run finishes with dopri5, bs32 and cvode alike
+/// (0.04, 0.10 and 0.67 s measured).
 inline constexpr double kMinRtol = 1e-13;
 /// Characters of offending input an error line quotes.
 inline constexpr std::size_t kMaxQuotedChars = 100;
