@@ -8,6 +8,8 @@
 #                                          prints `export SLURM_CONF=DIR/slurm.conf`
 #   tools/slurm-single-node.sh stop DIR    stops the three daemons by their process ids
 # Waits up to 30 s for the node to become idle; exit 1 (with the daemons' logs) otherwise.
+# HEVCTL_SLURM_MAX_ARRAY_SIZE sets the cluster's MaxArraySize (default Slurm's 1001): a small
+# one makes a campaign split its shards into several job arrays.
 set -euo pipefail
 
 usage() { sed -n '3,10p' "${BASH_SOURCE[0]}"; exit 2; }
@@ -76,6 +78,7 @@ AccountingStorageType=accounting_storage/none
 JobCompType=jobcomp/none
 JobAcctGatherType=jobacct_gather/none
 NodeName=localhost NodeHostname=$(hostname) NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
+MaxArraySize=${HEVCTL_SLURM_MAX_ARRAY_SIZE:-1001}
 PartitionName=hevctl Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF="$dir/slurm.conf"

@@ -218,18 +218,21 @@ TEST_F(CampaignEngine, GnuParallelOnThisMachine) {
 }
 
 // A single-node Slurm started for the test (tools/slurm-single-node.sh: munged --force,
-// slurmctld and slurmd on localhost with a private slurm.conf; as root), the job array and the
+// slurmctld and slurmd on localhost with a private slurm.conf; as root), the job arrays and the
 // dependent merge submitted by the script with sbatch, `--wait` for both; then the daemons are
-// stopped by their process ids.
+// stopped by their process ids. The cluster's MaxArraySize is 2, so that the 3 shards go in two
+// arrays (shards 0-1 and 2) and the merge waits for both (issue 28 item 8).
 TEST_F(CampaignEngine, SlurmJobArrayAndDependentMerge) {
   ASSERT_EQ(std::system("command -v sbatch > /dev/null && command -v munged > /dev/null"), 0)
       << "slurm-wlm and munge are not installed (tools/setup-deps.sh installs them)";
   const fs::path cluster = dir_ / "slurm";
   const std::string tool = hevctl::test_support::source_path("tools/slurm-single-node.sh").string();
-  const std::string start =
-      tool + " start " + cluster.string() + " > " + (dir_ / "slurm-start.log").string() + " 2>&1";
+  const std::string start = "HEVCTL_SLURM_MAX_ARRAY_SIZE=2 " + tool + " start " + cluster.string() +
+                            " > " + (dir_ / "slurm-start.log").string() + " 2>&1";
   ASSERT_EQ(std::system(start.c_str()), 0) << read(dir_ / "slurm-start.log");
   run_script("slurm", "--wait", "SLURM_CONF=" + (cluster / "slurm.conf").string());
+  EXPECT_TRUE(fs::exists(dir_ / "slurm" / "logs" / "shards-from-0-task-1.out"));
+  EXPECT_TRUE(fs::exists(dir_ / "slurm" / "logs" / "shards-from-2-task-0.out"));
   const std::string stop = tool + " stop " + cluster.string();
   EXPECT_EQ(std::system(stop.c_str()), 0);
 }
