@@ -48,4 +48,26 @@ int exit_code_for(const std::exception_ptr& error, std::ostream& err) {
   }
 }
 
+bool is_numerical_outcome(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const NumericalFailure&) {
+    return true;
+  } catch (const report::OutputIoError&) {
+    return false;
+  } catch (const std::invalid_argument&) {
+    return false;
+  } catch (const std::domain_error&) {
+    return true;
+  } catch (const std::logic_error&) {
+    return false;
+  } catch (const std::bad_alloc&) {
+    return false;
+  } catch (const std::exception&) {
+    return true;
+  } catch (...) {
+    return false;
+  }
+}
+
 }  // namespace hevctl::cli

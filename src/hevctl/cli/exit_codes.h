@@ -23,4 +23,10 @@ std::string first_line(const char* what);
 ///    is not a std::exception.
 int exit_code_for(const std::exception_ptr& error, std::ostream& err);
 
+/// Whether `error` is a numerical outcome (exit 1, "numerical failure": NumericalFailure,
+/// std::domain_error, std::runtime_error and kin), as opposed to bad input, a bug, or an I/O
+/// failure (report::OutputIoError). main keeps the outputs a command wrote whole before such an
+/// outcome (report::outputs_intact) and discards them after anything else.
+bool is_numerical_outcome(const std::exception_ptr& error);
+
 }  // namespace hevctl::cli

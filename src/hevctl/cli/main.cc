@@ -3,8 +3,9 @@
 // Exit codes: 0 success, 1 numerical (or I/O) failure, 2 bad input, 3 internal error (a bug in
 // hevctl: std::logic_error other than bad input, std::out_of_range, std::bad_alloc, anything not a
 // std::exception), 130/143 interrupted by SIGINT/SIGTERM (incomplete outputs removed). A
-// command that ends with an error leaves its outputs as an interrupted one does: a --out it
-// created is gone, one that existed has what it had (report::discard_incomplete_outputs).
+// command that ends with an error other than a numerical outcome after whole outputs leaves them
+// as an interrupted one does: a --out it created is gone, one that existed has what it had
+// (report::discard_incomplete_outputs).
 #include <exception>
 #include <functional>
 #include <iostream>
@@ -63,8 +64,15 @@ static int run_main(int argc, char** argv) {
     hevctl::report::outputs_complete();
     return code;
   } catch (...) {
-    hevctl::report::discard_incomplete_outputs();
-    return exit_code_for(std::current_exception(), std::cerr);
+    // Outputs written whole, then a numerical outcome (an unstable loop's analysis, a run that
+    // stopped early): kept, with exit 1. After bad input, a bug or a failed write: discarded.
+    const std::exception_ptr error = std::current_exception();
+    if (is_numerical_outcome(error) && hevctl::report::outputs_intact()) {
+      hevctl::report::outputs_complete();
+    } else {
+      hevctl::report::discard_incomplete_outputs();
+    }
+    return exit_code_for(error, std::cerr);
   }
 }
 

@@ -38,6 +38,8 @@ struct Ledger {
   // elsewhere (the Python module, the tests) nothing would ever remove the links.
   std::vector<std::pair<fs::path, fs::path>> replaced;
   bool keep_replaced = false;
+  std::size_t published = 0;  // files put in place since the last outputs_complete()
+  bool failed = false;        // a write or a figure failed since then
 };
 
 Ledger& ledger() {
@@ -81,10 +83,15 @@ bool is_bad_destination(int error) {
   }
 }
 
-[[noreturn]] void throw_cannot_write(const fs::path& path, int error) {
-  const std::string what = "cannot write '" + path.string() + "': " + std::strerror(error);
+// Throws OutputError for a bad destination, OutputIoError otherwise, and records the failure.
+[[noreturn]] void throw_output_failure(const std::string& what, int error) {
+  record_output_failure();
   if (is_bad_destination(error)) throw OutputError(what);
   throw OutputIoError(what);
+}
+
+[[noreturn]] void throw_cannot_write(const fs::path& path, int error) {
+  throw_output_failure("cannot write '" + path.string() + "': " + std::strerror(error), error);
 }
 
 }  // namespace
@@ -119,6 +126,20 @@ void outputs_complete() {
   l.files.clear();
   l.temporaries.clear();
   l.replaced.clear();
+  l.published = 0;
+  l.failed = false;
+}
+
+void record_output_failure() {
+  Ledger& l = ledger();
+  const std::lock_guard<std::recursive_mutex> lock(l.mutex);
+  l.failed = true;
+}
+
+bool outputs_intact() {
+  Ledger& l = ledger();
+  const std::lock_guard<std::recursive_mutex> lock(l.mutex);
+  return l.published > 0 && !l.failed;
 }
 
 std::size_t discard_incomplete_outputs() {
@@ -238,10 +259,8 @@ void prepare_output_directory(const fs::path& dir) {
   for (auto it = levels.rbegin(); it != levels.rend(); ++it) {
     const bool created = fs::create_directory(*it, ec);
     if (ec) {
-      const std::string what =
-          "cannot create output directory '" + dir.string() + "': " + ec.message();
-      if (is_bad_destination(ec.value())) throw OutputError(what);
-      throw OutputIoError(what);
+      throw_output_failure("cannot create output directory '" + dir.string() + "': " + ec.message(),
+                           ec.value());
     }
     if (created && !recorded && !l.created_set.contains(*it) && !inside_created_directory(l, *it)) {
       l.created_directories.push_back(*it);
@@ -317,6 +336,7 @@ void publish(const fs::path& tmp, const fs::path& path) {
   }
   forget_temporary(l, tmp);
   if (backup) l.replaced.emplace_back(*backup, absolute);
+  ++l.published;
   record_output_file(path);
 }
 
@@ -372,9 +392,7 @@ void throw_if_no_room(const fs::path& dir, const fs::path& file, std::size_t byt
     if (::close(fd) != 0 && error == 0) error = errno;
     ::unlink(probe.c_str());
   }
-  if (error != 0 && !is_bad_destination(error)) {
-    throw OutputIoError("cannot write '" + file.string() + "': " + std::strerror(error));
-  }
+  if (error != 0 && !is_bad_destination(error)) throw_cannot_write(file, error);
 }
 
 void FileBatch::add(fs::path path, std::string contents) {

@@ -63,6 +63,16 @@ class TemporaryOutput {
 /// nothing (the replaced files' links are removed).
 void outputs_complete();
 
+/// Records that an output of this run could not be made whole (a figure gnuplot failed to
+/// write; the write functions here record their own failures).
+void record_output_failure();
+
+/// Whether what this run wrote since the start (or the last outputs_complete()) is whole: at
+/// least one file was put in place and no write or figure failed. The CLI keeps such outputs
+/// when the command then ends with a numerical failure (an unstable loop's analysis, a run that
+/// stopped early: written, then reported with exit 1), and discards them after any other error.
+bool outputs_intact();
+
 /// Removes every output this process started and did not complete: the directories it created
 /// (recursively), the files it wrote into directories that existed before (putting back the
 /// ones they replaced), the temporaries. Waits for a write or FileBatch commit in flight to

@@ -409,6 +409,7 @@ std::vector<fs::path> render_figures(const std::vector<study::Figure>& figures, 
   const int status = run_program(options.gnuplot, script_path, log_path);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw_if_no_room(tmp, dir / (figures.front().id + ".svg"));  // a full disk: exit 1, named
+    record_output_failure();
     throw RenderError("gnuplot failed (" +
                       (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
                                          : std::string("killed by a signal")) +
@@ -422,11 +423,13 @@ std::vector<fs::path> render_figures(const std::vector<study::Figure>& figures, 
       const fs::path image = tmp / (f.id + ext);
       if (!fs::is_regular_file(image, ec) || fs::file_size(image, ec) == 0) {
         throw_if_no_room(tmp, dir / image.filename());  // a full disk: exit 1, named
+        record_output_failure();
         throw RenderError("gnuplot wrote no " + image.filename().string() + ": " +
                           tail_of_file(log_path, 400));
       }
       if (!image_complete(image)) {
         throw_if_no_room(tmp, dir / image.filename());
+        record_output_failure();
         throw RenderError("gnuplot wrote an incomplete " + image.filename().string() + ": " +
                           tail_of_file(log_path, 400));
       }

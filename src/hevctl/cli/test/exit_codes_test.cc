@@ -47,6 +47,22 @@ TEST(ExitCodes, AFullDiskIsOneAndABadDestinationTwo) {
             kExitBadInput);
 }
 
+// What main keeps after a command's error: the outputs before a numerical outcome only.
+TEST(ExitCodes, NumericalOutcomesAreTellableFromTheRest) {
+  const auto outcome = [](const auto& e) {
+    return is_numerical_outcome(std::make_exception_ptr(e));
+  };
+  EXPECT_TRUE(outcome(NumericalFailure("the closed loop is unstable")));
+  EXPECT_TRUE(outcome(std::domain_error("no solution")));
+  EXPECT_TRUE(outcome(std::runtime_error("CVODE: too much work")));
+  EXPECT_FALSE(outcome(report::OutputIoError("cannot write 'o/a.csv': No space left on device")));
+  EXPECT_FALSE(outcome(report::OutputError("cannot write 'o/a.csv': Permission denied")));
+  EXPECT_FALSE(outcome(std::invalid_argument("--rtol 2")));
+  EXPECT_FALSE(outcome(std::out_of_range("vector::_M_range_check")));
+  EXPECT_FALSE(outcome(std::bad_alloc()));
+  EXPECT_FALSE(outcome(42));
+}
+
 TEST(ExitCodes, BugsAreThreeAndSaySo) {
   for (const auto& [code, line] :
        {code_of(std::out_of_range("vector::_M_range_check")), code_of(std::logic_error("x")),

@@ -233,5 +233,23 @@ TEST_F(FullDisk, ATinyTmpfsIsNoSpaceLeftAndLeavesItEmpty) {
   }
 }
 
+// The other side of the rule: a command that wrote its outputs whole and then reports a
+// numerical outcome (exit 1) keeps them -- an unstable loop's analysis is complete, and so is
+// the Kharitonov verdict "not robustly stable" (cli/main.cc, report::outputs_intact). Only bad
+// input, a bug or a failed write discard them.
+TEST_F(FullDisk, ANumericalOutcomeAfterWholeOutputsKeepsThem) {
+  const fs::path a = root_ / "a";
+  const CommandResult r = testing::run(
+      "analyze --plant paper:G_N --controller gain:1e-2 --no-figures --out " + a.string());
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_THAT(r.err, StartsWith("hevctl: numerical failure: the closed loop is unstable"));
+  EXPECT_EQ(names_in(a), (std::vector<std::string>{"bode.csv", "step.csv"}));
+  const fs::path k = root_ / "k";
+  const CommandResult q =
+      testing::run("kharitonov --case paper:1 --no-figures --out " + k.string());
+  EXPECT_EQ(q.status, 1) << q.err;
+  EXPECT_EQ(names_in(k), std::vector<std::string>{"kharitonov.json"});
+}
+
 }  // namespace
 }  // namespace hevctl::cli
