@@ -405,7 +405,15 @@ std::vector<fs::path> render_figures(const std::vector<study::Figure>& figures, 
   }
   const fs::path script_path = tmp / "figures.gp";
   const fs::path log_path = tmp / "gnuplot.log";
-  write_file_atomic(script_path, script);
+  try {
+    write_file_atomic(script_path, script);
+  } catch (const OutputIoError& e) {
+    // Name the figure, not the staging directory's script: "cannot write 'FIGURE': <reason>".
+    const std::string what = e.what();
+    const auto reason = what.rfind("': ");
+    throw OutputIoError("cannot write '" + (dir / (figures.front().id + ".svg")).string() +
+                        (reason == std::string::npos ? "'" : what.substr(reason)));
+  }
   const int status = run_program(options.gnuplot, script_path, log_path);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw_if_no_room(tmp, dir / (figures.front().id + ".svg"));  // a full disk: exit 1, named

@@ -214,6 +214,14 @@ TEST_F(FullDisk, ATinyTmpfsIsNoSpaceLeftAndLeavesItEmpty) {
                        (mnt / "o" / "hevctl_controller_vectors.csv").string() +
                        "': No space left on device\n");
   EXPECT_TRUE(names_in(mnt).empty());
+  // simulate with its figures: gnuplot's script (the data inline) is what does not fit; the
+  // line names the figure, not the staging directory's script.
+  const CommandResult sim = testing::run("simulate --t-final 20 --out " + (mnt / "s").string());
+  EXPECT_EQ(sim.status, 1) << sim.err;
+  EXPECT_THAT(sim.err,
+              StartsWith("hevctl: I/O failure: cannot write '" + (mnt / "s" / "fig-").string()));
+  EXPECT_THAT(sim.err, HasSubstr("No space left on device"));
+  EXPECT_TRUE(names_in(mnt).empty());
   // merge of 2000 samples (samples.csv about 1 MB): before, an empty merged/ was left.
   const fs::path shards = root_ / "shards";
   for (const char* shard : {"0/2", "1/2"}) {
