@@ -189,7 +189,15 @@ std::size_t positive_count(const std::string& text, const char* what) {
 // this process (the whole run, or the shard's range); returns N and the shard (I, N) if any.
 std::pair<std::size_t, std::optional<std::pair<std::size_t, std::size_t>>> checked_samples(
     const MonteCarloCliOptions& o, bool merged) {
-  const std::size_t samples = positive_count(o.samples, "--samples");
+  const std::optional<std::uint64_t> n = study::unsigned_number(o.samples);
+  if (!n || *n == 0) {
+    throw std::invalid_argument("--samples '" + report::clipped(o.samples) +
+                                "': expected a positive integer number of samples, at most " +
+                                std::to_string(o.max_samples) +
+                                " in one process (--max-mc-samples) and " +
+                                std::to_string(report::kMaxCampaignSamples) + " in a run");
+  }
+  const auto samples = static_cast<std::size_t>(*n);
   if (samples > report::kMaxCampaignSamples) {
     throw std::invalid_argument("--samples " + o.samples + ": at most " +
                                 std::to_string(report::kMaxCampaignSamples) +

@@ -496,6 +496,10 @@ TEST_F(Campaign, BadShardsAndSampleCountsLeaveNoOut) {
       // 1e12 samples in one process: refused, naming the limit and its flag.
       {"-n 1000000000000", "more than --max-mc-samples 1000000"},
       {"-n 1000000000001 --shard 0/1000000", "at most 1000000000000 samples in a run"},
+      // The exponent spelling is not an integer: refused, naming the limits too.
+      {"-n 1e12",
+       "--samples '1e12': expected a positive integer number of samples, at most "
+       "1000000 in one process (--max-mc-samples)"},
   };
   for (const auto& c : cases) {
     const CommandResult r = run("montecarlo --controller gain:1e-4 " + c.args + " --out " + out);
