@@ -12,7 +12,19 @@ namespace hevctl::cli {
 std::string first_line(const char* what) {
   std::string s(what);
   const auto nl = s.find('\n');
-  return nl == std::string::npos ? s : s.substr(0, nl);
+  if (nl != std::string::npos) s.resize(nl);
+  // A backstop for every error line (issue 28: a 100 MB header line made a 100 MB stderr
+  // line): the readers quote at most core::kMaxQuotedChars of an input, so a message past
+  // kMaxErrorLineBytes is a reader that does not; cut it at a UTF-8 character boundary.
+  constexpr std::size_t kMaxErrorLineBytes = 1000;
+  if (s.size() > kMaxErrorLineBytes) {
+    const std::size_t total = s.size();
+    std::size_t cut = kMaxErrorLineBytes;
+    while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0U) == 0x80U) --cut;
+    s.resize(cut);
+    s += "... (" + std::to_string(total) + " bytes)";
+  }
+  return s;
 }
 
 int exit_code_for(const std::exception_ptr& error, std::ostream& err) {

@@ -29,6 +29,16 @@ TEST(ExitCodes, BadInputIsTwo) {
   EXPECT_EQ(line, "hevctl: --rtol 2: expected 0 < rtol < 1\n");
 }
 
+TEST(ExitCodes, AnyErrorLineIsAtMostAThousandBytes) {
+  // Issue 28: a 100 MB header line came back as a 100 MB stderr line. The readers quote at
+  // most 100 characters; first_line cuts whatever else at 1000 bytes, on a UTF-8 boundary
+  // (the 2-byte 'é' below straddles byte 1000 and is dropped whole).
+  const std::string huge = std::string(999, 'x') + "\xc3\xa9" + std::string(100000, 'y');
+  const auto [code, line] = code_of(std::invalid_argument(huge));
+  EXPECT_EQ(code, kExitBadInput);
+  EXPECT_EQ(line, "hevctl: " + std::string(999, 'x') + "... (101001 bytes)\n");
+}
+
 TEST(ExitCodes, NumericalFailuresAreOne) {
   EXPECT_EQ(code_of(NumericalFailure("the closed loop is unstable")).first, kExitNumericalFailure);
   EXPECT_EQ(code_of(std::domain_error("no solution")).first, kExitNumericalFailure);
