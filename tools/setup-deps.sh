@@ -6,10 +6,8 @@
 # Slurm, tools/slurm-single-node.sh; pybind11-dev, python3-dev, python3-numpy: the Python module,
 # python3-pytest and python3-matplotlib: its tests and docs/python.md's example;
 # libopenblas0-pthread: .ci/run's openblas stage, the test suite with OpenBLAS as the BLAS).
-# The system's BLAS/LAPACK stays the reference one (libblas3/liblapack3): installing OpenBLAS
-# would switch Debian's alternatives to it (priority 100 against 10), so they are pinned to the
-# reference (manual mode) before the install, which then leaves them alone, and again after it;
-# the tests select OpenBLAS per process with LD_LIBRARY_PATH=/usr/lib/<triplet>/openblas-pthread.
+# The system's BLAS/LAPACK choice is left as it was (see the end); the tests select the other
+# one per process with LD_LIBRARY_PATH (.ci/run's openblas stage).
 # Idempotent; run as root (or through sudo). Nothing is downloaded from anywhere else.
 #   tools/setup-deps.sh            build + test + report dependencies
 #   tools/setup-deps.sh --reference  also GNU Octave + octave-control and Python 3 with scipy and
@@ -41,25 +39,12 @@ if ((EUID != 0)); then
   sudo_cmd=(sudo)
 fi
 
-# Points libblas.so.3-<triplet> and liblapack.so.3-<triplet> at the reference implementation
-# (.../blas/libblas.so.3, .../lapack/liblapack.so.3) where it is installed and not already the
-# manual choice; one update-alternatives call each, nothing else touched.
-pin_reference_blas() {
-  local name lib ref
-  for lib in blas lapack; do
-    name="$(update-alternatives --get-selections 2>/dev/null |
-      awk -v p="lib$lib.so.3-" 'index($1, p) == 1 { print $1 " " $2 " " $3; exit }')"
-    [[ -n "$name" ]] || continue
-    read -r name mode current <<<"$name"
-    ref="$(update-alternatives --list "$name" | grep "/$lib/lib$lib.so.3\$" | head -1 || true)"
-    [[ -n "$ref" ]] || continue
-    if [[ "$mode" != manual || "$current" != "$ref" ]]; then
-      echo "setup-deps: $name -> $ref (the reference; OpenBLAS is selected per run)"
-      "${sudo_cmd[@]}" update-alternatives --quiet --set "$name" "$ref"
-    fi
-  done
+# The system's BLAS/LAPACK choice (Debian's libblas.so.3-<triplet> and liblapack.so.3-<triplet>
+# alternatives) as "name path" lines.
+blas_selections() {
+  update-alternatives --get-selections 2>/dev/null |
+    awk '$1 ~ /^lib(blas|lapack)\.so\.3-/ { print $1 " " $3 }'
 }
-pin_reference_blas
 
 missing=()
 for p in "${packages[@]}"; do
@@ -75,6 +60,18 @@ fi
 echo "setup-deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq
+blas_before="$(blas_selections)"
 "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
-# On a fresh machine the reference and OpenBLAS arrive together, in auto mode: pin again.
-pin_reference_blas
+# Installing libopenblas0-pthread would switch an existing reference BLAS/LAPACK to OpenBLAS
+# (priority 100 against 10): put back what the system had, so that this script changes no
+# program's BLAS. A choice the system already had, OpenBLAS included, is never touched; on a
+# fresh machine, where both arrive together, Debian's choice (OpenBLAS) stands. .ci/run's
+# openblas stage runs the suite again with whichever of the two the test stage did not use.
+while read -r name path; do
+  [[ -n "$name" ]] || continue
+  now="$(blas_selections | awk -v n="$name" '$1 == n { print $2 }')"
+  if [[ -n "$now" && "$now" != "$path" ]]; then
+    echo "setup-deps: $name back to $path (the system's choice before the install)"
+    "${sudo_cmd[@]}" update-alternatives --quiet --set "$name" "$path"
+  fi
+done <<<"$blas_before"

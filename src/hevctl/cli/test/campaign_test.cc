@@ -460,10 +460,11 @@ TEST_F(Campaign, ShardsOfTwoBlasLibrariesAreRefused) {
   }
   const std::string s = (dir_ / "s").string();
   for (int i = 0; i < 2; ++i) {
-    // Shard 0 with the system's BLAS even where the suite itself runs with OpenBLAS selected
-    // (.ci/run's openblas stage sets LD_LIBRARY_PATH for every test).
-    const std::string env = i == 1 ? "LD_LIBRARY_PATH=" + openblas.string() + " "
-                                   : std::string("env -u LD_LIBRARY_PATH ");
+    // Shard 0 with the reference BLAS/LAPACK and shard 1 with OpenBLAS, each selected
+    // explicitly: the system's may be either, and .ci/run's openblas stage sets
+    // LD_LIBRARY_PATH for every test.
+    const std::string reference = "/usr/lib/x86_64-linux-gnu/blas:/usr/lib/x86_64-linux-gnu/lapack";
+    const std::string env = "LD_LIBRARY_PATH=" + (i == 1 ? openblas.string() : reference) + " ";
     const std::string cmd = env + HEVCTL_BINARY + " montecarlo " + kLti + " --shard " +
                             std::to_string(i) + "/2 --out " + s + " > /dev/null";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
