@@ -83,12 +83,14 @@ lti::StateSpace controller_from_json(std::string_view text, const std::string& p
     }
     return true;
   };
+  // The whole path is excerpted, not each key: 16 levels of 100-character keys would make a
+  // 1600-character line (the controller_file fuzzer found one).
   const auto key_path = [&] {
     std::string p;
     for (const std::string& k : keys) {
-      if (!k.empty()) p += (p.empty() ? "" : ".") + core::excerpt(k);
+      if (!k.empty()) p += (p.empty() ? "" : ".") + k;
     }
-    return p.empty() ? std::string("the document") : p;
+    return p.empty() ? std::string("the document") : core::excerpt(p);
   };
   try {
     doc = nlohmann::json::parse(text.begin(), text.end(), track);

@@ -21,10 +21,13 @@ struct CommandResult {
   std::string err;
 };
 
-inline CommandResult run(const std::string& args) {
+/// `hevctl args` with stdout and stderr captured; `prefix`, if given, runs first in the same
+/// /bin/sh command line (e.g. "trap '' XFSZ; exec prlimit --fsize=4096").
+inline CommandResult run(const std::string& args, const std::string& prefix = "") {
   const std::filesystem::path err_file =
       std::filesystem::temp_directory_path() / ("hevctl_cli_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(HEVCTL_BINARY) + " " + args + " 2>" + err_file.string();
+  const std::string cmd = (prefix.empty() ? std::string() : prefix + " ") +
+                          std::string(HEVCTL_BINARY) + " " + args + " 2>" + err_file.string();
   CommandResult r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (pipe == nullptr) return r;

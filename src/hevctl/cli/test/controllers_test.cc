@@ -97,6 +97,15 @@ TEST(ControllersCli, BadControllerFilesAreExitTwoNamingFileAndKey) {
       << R"({"realization": {"a": [[1e999]], "b": [[1]], "c": [[1]], "d": [[0]]}})";
   std::ofstream(dir / "deep.json") << std::string(100000, '[') << std::string(100000, ']');
   fs::create_directories(dir / "folder.json");
+  // 12 levels of 150-character keys down to 1e999: the key path is excerpted whole (each key
+  // excerpted alone made a 1,900-byte line; the controller_file fuzzer found the case).
+  {
+    std::string text;
+    for (int k = 0; k < 12; ++k)
+      text += "{\"" + std::string(150, static_cast<char>('a' + k)) + "\": ";
+    text += "1e999" + std::string(12, '}');
+    std::ofstream(dir / "longkeys.json") << text;
+  }
   struct Case {
     std::string file;
     std::string needle;
@@ -105,6 +114,7 @@ TEST(ControllersCli, BadControllerFilesAreExitTwoNamingFileAndKey) {
       {(dir / "huge.json").string(), "huge.json': realization.a: a number beyond double range"},
       {(dir / "deep.json").string(), "nested deeper than 16 levels"},
       {(dir / "folder.json").string(), "folder.json': is a directory"},
+      {(dir / "longkeys.json").string(), "longkeys.json': aaaaaaaaaa"},
   };
   for (const Case& c : cases) {
     for (const std::string cmd :
@@ -114,6 +124,7 @@ TEST(ControllersCli, BadControllerFilesAreExitTwoNamingFileAndKey) {
       EXPECT_EQ(lines(r.err), 1) << r.err;
       EXPECT_NE(r.err.find(c.needle), std::string::npos) << r.err;
       EXPECT_EQ(r.err.find("json.exception"), std::string::npos) << r.err;
+      EXPECT_LT(r.err.size(), 600u) << r.err;
     }
   }
   fs::remove_all(dir);

@@ -36,24 +36,7 @@ constexpr int kLimitBytes = 4096;
 
 // `hevctl args` with stderr captured, run by /bin/sh after `prefix` (e.g. a prlimit).
 CommandResult run_with(const std::string& prefix, const std::string& args) {
-  const fs::path err_file =
-      fs::temp_directory_path() / ("hevctl_full_disk_err_" + std::to_string(::getpid()));
-  const std::string cmd =
-      prefix + " " + std::string(HEVCTL_BINARY) + " " + args + " 2>" + err_file.string();
-  CommandResult r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int st = ::pclose(pipe);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  fs::remove(err_file);
-  return r;
+  return testing::run(args, prefix);
 }
 
 // With the .h (1.6 kB) and the .c (4.7 kB) of codegen's C_hinf inside the limit, and its
