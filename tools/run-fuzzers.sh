@@ -103,24 +103,37 @@ run_one() {
   fi
 }
 
-one() { build_one "$1" && { ((build_only == 1)) || run_one "$1"; }; }
+# `fn` on each target, at most `n` at a time; non-zero if any failed.
+in_parallel() {
+  local n="$1" fn="$2" t running=0 rc=0
+  shift 2
+  for t in "$@"; do
+    if ((running >= n)); then
+      wait -n || rc=1
+      running=$((running - 1))
+    fi
+    "$fn" "$t" &
+    running=$((running + 1))
+  done
+  while ((running > 0)); do
+    wait -n || rc=1
+    running=$((running - 1))
+  done
+  return "$rc"
+}
 
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
-# Up to JOBS targets at a time (each fuzzer is one process on one core).
+for t in "${targets[@]}"; do sources_of "$t" >/dev/null || exit 2; done
+# Every target is built before any runs: a fuzzer running beside a build would take the cores
+# the build needs (the controller_file target, with SLICOT and Eigen, took 110 s of wall time
+# beside four running fuzzers, 50 s alone), and the stage lasts as long as its last target.
+# The builds use at most as many jobs as there are cores; then up to JOBS fuzzers run at once
+# (each one process on one core's share: -max_total_time is wall time).
+cores="$(nproc)"
 status=0
-running=0
-for t in "${targets[@]}"; do
-  sources_of "$t" >/dev/null || exit 2
-  if ((running >= jobs)); then
-    wait -n || status=1
-    running=$((running - 1))
-  fi
-  one "$t" &
-  running=$((running + 1))
-done
-while ((running > 0)); do
-  wait -n || status=1
-  running=$((running - 1))
-done
+in_parallel "$((jobs < cores ? jobs : cores))" build_one "${targets[@]}" || status=1
+if ((status == 0 && build_only == 0)); then
+  in_parallel "$jobs" run_one "${targets[@]}" || status=1
+fi
 exit "$status"
