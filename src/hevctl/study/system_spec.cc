@@ -60,10 +60,8 @@ lti::TransferFunction resolve_system(std::string_view spec, std::string_view wha
   // the size of its rounding-noise realization): no computation from them means anything.
   const lti::ResponseConditioning rc = lti::response_conditioning(g);
   if (!(rc.condition <= kMaxResponseCondition)) {
-    const std::string shown =
-        spec.size() > 100 ? std::string(spec.substr(0, 100)) + "..." : std::string(spec);
     throw std::invalid_argument(
-        where + " '" + shown + "': order " +
+        where + " '" + core::excerpt(spec) + "': order " +
         std::to_string(std::max(g.num().degree(), g.den().degree())) +
         ", and its coefficients do not determine its response in double precision (condition " +
         core::format_number(rc.condition, 3) + " at " + core::format_number(rc.frequency, 4) +
