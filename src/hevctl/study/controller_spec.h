@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "hevctl/control/fuzzy_pid.h"
+#include "hevctl/control/sm_mras.h"
 #include "hevctl/core/name_table.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/transfer_function.h"
@@ -43,6 +45,14 @@ struct ControllerSpec {
   std::optional<lti::StateSpace> law;
   /// Where the law comes from, for the assumptions ("paper eq (56)", "file x.json (hinf)").
   std::string source;
+  /// The law's options given in memory (a study's table varies them), used by
+  /// PreparedScenario in place of those it builds from the scenario's text: kStfPid's (then
+  /// Scenario::fuzzy_rules is not read) and kSmMras's (then Scenario::reference_model,
+  /// switching and boundary_layer are not read). The scenario still sets the sample period
+  /// and the output's lower limit (pid.sample_period, pid.u_min; sample_period, u_min), as for
+  /// the options it builds. parse_controller_spec leaves both empty.
+  std::optional<control::FuzzyPidOptions> fuzzy_pid;
+  std::optional<control::SmMrasOptions> sm_mras;
 };
 
 /// Parses `text` (see ControllerSpec). Throws std::invalid_argument whose message names

@@ -356,6 +356,10 @@ PreparedScenario::PreparedScenario(const Scenario& scenario)
     : PreparedScenario(scenario, parse_controller_spec(scenario.controller, "--controller")) {}
 
 PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
+    : PreparedScenario(std::move(scenario), std::move(controller), ScenarioOverrides{}) {}
+
+PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller,
+                                   ScenarioOverrides overrides)
     : scenario_(std::move(scenario)),
       spec_(std::move(controller)),
       profile_(sim::paper_drive_profile()),
@@ -420,8 +424,12 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
                                 core::joined_names(sim::kStartModeNames));
   }
   const sim::StartMode start = sim::start_mode_from_string(s.start);
-  profile_ = profile_from_spec(s.profile);
-  grade_ = grade_from_spec(s.grade, s.t_final);
+  profile_ = overrides.profile ? std::move(*overrides.profile) : profile_from_spec(s.profile);
+  grade_ = overrides.grade ? std::move(*overrides.grade) : grade_from_spec(s.grade, s.t_final);
+  if (overrides.log_every && *overrides.log_every < 1) {
+    throw std::invalid_argument("log_every " + std::to_string(*overrides.log_every) +
+                                ": expected >= 1");
+  }
 
   // The controllers are designed on the nominal model and applied unchanged to the plant
   // under test (lower/upper/sampled parameters): the robustness experiment of Table 4.
@@ -461,8 +469,13 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
       }
       case ControllerFamily::kStfPid: {
         control::FuzzyPidOptions fo;
-        fo.rules_file = s.fuzzy_rules;
-        fo.pid = control::fuzzy_pid_base_parameters(s.sample_period);
+        if (spec_.fuzzy_pid) {
+          fo = *spec_.fuzzy_pid;
+          fo.pid.sample_period = s.sample_period;
+        } else {
+          fo.rules_file = s.fuzzy_rules;
+          fo.pid = control::fuzzy_pid_base_parameters(s.sample_period);
+        }
         fo.pid.u_min = out_lo;
         speed_ = std::make_unique<control::FuzzyPidController>(fo);
         controller_assumptions_ = {
@@ -479,12 +492,17 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
         break;
       }
       case ControllerFamily::kSmMras: {
-        control::SmMrasOptions mo =
-            control::paper_sm_mras_options(s.reference_model, s.sample_period);
-        mo.switching = control::parse_switching_function(s.switching);
+        control::SmMrasOptions mo;
+        if (spec_.sm_mras) {
+          mo = *spec_.sm_mras;
+          mo.sample_period = s.sample_period;
+        } else {
+          mo = control::paper_sm_mras_options(s.reference_model, s.sample_period);
+          mo.switching = control::parse_switching_function(s.switching);
+          if (mo.switching == control::SwitchingFunction::kSaturation)
+            mo.boundary_layer = s.boundary_layer;
+        }
         mo.u_min = out_lo;
-        if (mo.switching == control::SwitchingFunction::kSaturation)
-          mo.boundary_layer = s.boundary_layer;
         speed_ = std::make_unique<control::SmMrasController>(mo);
         controller_assumptions_ = {
             {"law",
@@ -492,10 +510,11 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
              "f2 by its numerical value k1 of eq (28); output theta_ref in " +
                  std::string(brake_demand ? "[-pi/2, pi/2] (below 0: the brake's demand)"
                                           : "[0, pi/2]")},
-            {"reference_model", s.reference_model},
+            {"reference_model", spec_.sm_mras ? mo.reference_model.name : s.reference_model},
             {"k", mo.k},
             {"M", mo.hitting_gain},
-            {"switching", s.switching},
+            {"switching",
+             spec_.sm_mras ? std::string(control::to_string(mo.switching)) : s.switching},
             {"metrics",
              "IAAE/ISAE of y_m - y: exact integrals of the per-sample linear interpolant"}};
         if (mo.switching == control::SwitchingFunction::kSaturation)
@@ -600,12 +619,15 @@ PreparedScenario::PreparedScenario(Scenario scenario, ControllerSpec controller)
   // RK4 at the sample period is inaccurate for Table 1's lower column (its throttle stop
   // contact mode is near 1270 rad/s): a quarter period keeps IAE within ~0.1 % of CVODE.
   loop_.integrator.rk4.step = s.rk4_step > 0.0 ? s.rk4_step : s.sample_period / 4.0;
-  loop_.log_every = std::max(1, static_cast<int>(std::lround(0.01 / s.sample_period)));
+  loop_.log_every = overrides.log_every
+                        ? *overrides.log_every
+                        : std::max(1, static_cast<int>(std::lround(0.01 / s.sample_period)));
 }
 
 ScenarioRun PreparedScenario::run() const { return run(parameters_); }
 
-ScenarioRun PreparedScenario::run_with(const sim::LoopLaws& laws) const {
+ScenarioRun PreparedScenario::run_with(const sim::LoopLaws& laws,
+                                       const SampleObserver& observer) const {
   if (scenario_.realization != "sampled") {
     throw std::invalid_argument("run_with: the laws run sampled; this scenario's realization is " +
                                 scenario_.realization);
@@ -617,19 +639,27 @@ ScenarioRun PreparedScenario::run_with(const sim::LoopLaws& laws) const {
         " loop; this scenario's is " + std::string(sim::to_string(topology_)));
   }
   const plant::HevModel model(parameters_, model_options_);
+  sim::ClosedLoopOptions options = loop_;
+  options.on_sample = observer;
   ScenarioRun run;
-  run.result = sim::simulate_loop(model, laws, profile_, grade_, loop_);
+  run.result = sim::simulate_loop(model, laws, profile_, grade_, options);
   return run;
 }
 
 ScenarioRun PreparedScenario::run(const plant::Parameters& parameters,
-                                  const sim::GradeProfile* grade) const {
+                                  const sim::GradeProfile* grade,
+                                  const SampleObserver& observer) const {
   const plant::HevModel model(parameters, model_options_);
   const std::unique_ptr<control::Controller> speed = speed_ ? speed_->clone() : nullptr;
   const std::unique_ptr<control::Controller> throttle = throttle_ ? throttle_->clone() : nullptr;
   const sim::GradeProfile& g = grade != nullptr ? *grade : grade_;
   ScenarioRun run;
   if (scenario_.realization == "continuous") {
+    if (observer) {
+      throw std::invalid_argument(
+          "PreparedScenario::run: an observer needs the sampled realization (continuous has no "
+          "samples)");
+    }
     run.result =
         sim::simulate_loop_continuous(model, speed.get(), throttle.get(), profile_, g, loop_);
     return run;
@@ -638,11 +668,14 @@ ScenarioRun PreparedScenario::run(const plant::Parameters& parameters,
   control::AdaptationErrorIntegrals adaptation;
   const bool mras = spec_.family == ControllerFamily::kSmMras;
   if (mras) {
-    options.on_sample = [&adaptation](double t, std::span<const double>,
-                                      const control::Controller* c) {
+    options.on_sample = [&adaptation, &observer](double t, std::span<const double> x,
+                                                 const control::Controller* c) {
       // Null while the standstill hold keeps the law idle: at rest, y_m = y = 0.
       adaptation.add(t, c != nullptr ? c->diagnostics().adaptation_error : 0.0);
+      if (observer) observer(t, x, c);
     };
+  } else {
+    options.on_sample = observer;
   }
   run.result =
       sim::simulate_loop(model, sim::LoopLaws{speed.get(), throttle.get()}, profile_, g, options);

@@ -2,10 +2,12 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <set>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -112,6 +114,25 @@ std::string scenario_toml(const Scenario& scenario);
 using AssumptionValue = std::variant<std::string, double>;
 using Assumptions = std::vector<std::pair<std::string, AssumptionValue>>;
 
+/// What a scenario built in code may give in memory beyond its text fields (none of these is
+/// a flag or a TOML key; empty: the text field decides, as for `hevctl simulate`).
+struct ScenarioOverrides {
+  /// The reference in place of profile_from_spec(Scenario::profile). Scenario::profile still
+  /// sets the topology (throttle-sine: throttle only), t_final, start and brake for a cycle,
+  /// and labels the run.
+  std::optional<sim::ReferenceProfile> profile;
+  /// The grade in place of grade_from_spec(Scenario::grade, t_final) (a label then).
+  std::optional<sim::GradeProfile> grade;
+  /// Trajectory rows every `log_every` samples, >= 1 (default: lround(0.01 s / h), 10 ms).
+  std::optional<int> log_every;
+};
+
+/// What the runner calls at every controller sample of the sampled realization
+/// (ClosedLoopOptions::on_sample): t_k, the plant state, the speed law in use (null in the
+/// throttle-only loop and while the brake's standstill hold keeps it idle). Must not throw.
+using SampleObserver =
+    std::function<void(double t, std::span<const double> x, const control::Controller* speed_law)>;
+
 /// What one run gives.
 struct ScenarioRun {
   sim::ClosedLoopResult result;
@@ -132,19 +153,25 @@ class PreparedScenario {
   /// As above with the controller given as a resolved spec (e.g. a controller designed in
   /// memory); scenario.controller is then only its label.
   PreparedScenario(Scenario scenario, ControllerSpec controller);
+  /// As above with the in-memory profile, grade and log decimation of `overrides`.
+  PreparedScenario(Scenario scenario, ControllerSpec controller, ScenarioOverrides overrides);
 
   /// The run on the scenario's own parameters (Scenario::params).
   ScenarioRun run() const;
-  /// The run on `parameters`, optionally with another grade (e.g. a per-sample random grade).
-  ScenarioRun run(const plant::Parameters& parameters,
-                  const sim::GradeProfile* grade = nullptr) const;
+  /// The run on `parameters`, optionally with another grade (e.g. a per-sample random grade)
+  /// and an observer of every sample (what a study records beside the trajectory: a law's
+  /// diagnostics). Throws std::invalid_argument for an observer in the continuous
+  /// realization, which has no samples.
+  ScenarioRun run(const plant::Parameters& parameters, const sim::GradeProfile* grade = nullptr,
+                  const SampleObserver& observer = {}) const;
 
   /// The sampled loop of this scenario with `laws` in place of its own (of the same topology):
   /// a law built elsewhere from the same design (a compiled controller, software in the loop)
   /// or a recording wrapper around a clone of speed_law()/throttle_law(). The laws are reset
   /// by the simulator. Throws std::invalid_argument when the scenario's realization is
   /// continuous or the laws present another topology.
-  ScenarioRun run_with(const sim::LoopLaws& laws) const;
+  /// `observer` as for run().
+  ScenarioRun run_with(const sim::LoopLaws& laws, const SampleObserver& observer = {}) const;
 
   /// The designed laws (null where the topology has none): the speed law of the cascade or
   /// the single loop, and the inner throttle PI.
