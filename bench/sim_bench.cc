@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Cost of the sim core's integrators on the 5-state stiff linear test system
-// (src/hevctl/sim/test/stiff_test_system.h: eigenvalues ≈ −661, −27, −2, −1.4, −0.02) driven
+// (src/hevctl/sim/ode/test/stiff_test_system.h: eigenvalues ≈ −661, −27, −2, −1.4, −0.02) driven
 // through a zero-order hold sampled every 1 ms for 20 s — the shape of the paper's
 // closed-loop run without the controller. Each iteration is one whole 20-s run (20 000
 // samples). Counters per run: rhs evaluations, steps, Jacobians, and max_rel_err, the largest
@@ -23,8 +23,8 @@
 
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/time_response.h"
-#include "hevctl/sim/ode.h"
-#include "hevctl/sim/test/stiff_test_system.h"
+#include "hevctl/sim/ode/ode.h"
+#include "hevctl/sim/ode/test/stiff_test_system.h"
 
 namespace {
 

@@ -134,7 +134,7 @@ BETA = 10.0 / (180.0 / math.pi)
 SIN_B, COS_B = math.sin(BETA), math.cos(BETA)
 
 # CVODE's absolute tolerance in hevctl: CvodeOptions::atol = 1e-9 for every component
-# (sim/ode.h); neither the closed loop nor the CLI sets atol_per_state.
+# (sim/ode/ode.h); neither the closed loop nor the CLI sets atol_per_state.
 ATOL = 1e-9
 RTOL = 1e-6
 TIGHT_RTOL = 1e-10

@@ -33,7 +33,7 @@
 #include "hevctl/report/montecarlo_output.h"
 #include "hevctl/report/montecarlo_shard.h"
 #include "hevctl/robust/quantile_sketch.h"
-#include "hevctl/sim/ode.h"
+#include "hevctl/sim/ode/ode.h"
 #include "hevctl/study/controller_spec.h"
 #include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/monte_carlo.h"

@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# The simulation core: integrators (Dormand-Prince and Bogacki-Shampine from Boost.Odeint,
-# CVODE BDF, fixed-step RK4), reference and road-grade profiles, trajectories and metrics. Only
-# this module links SUNDIALS; it links it and Boost privately: its headers include neither
-# (ode.cc and erk.cc are the adapters; Boost.Math's root finder also comes in through the
+# The simulation core: the integrators in ode/ (Dormand-Prince from Boost.Odeint, hevctl's
+# Bogacki-Shampine, CVODE BDF, fixed-step RK4; the layer of Drake's systems/analysis: it knows no
+# loop or plant), and beside them the loops, reference and road-grade profiles, drive cycles,
+# trajectories and metrics. Only this module links SUNDIALS; it links it and Boost privately: its
+# headers include neither (ode/cvode.cc and ode/erk.cc are the adapters; Boost.Math's root finder also comes in through the
 # internal lti/scalar_search.h, in dense_quadrature.h).
 
 # The standard drive cycles' 1-Hz tables (data/cycles/*.csv, see its README.md) are compiled
@@ -29,11 +30,11 @@ endforeach()
 add_library(hevctl_sim
   cycles.cc
   ${hevctl_cycle_sources}
-  ode.cc
-  cvode.cc
-  rk4.cc
-  ode_support.cc
-  erk.cc
+  ode/ode.cc
+  ode/cvode.cc
+  ode/rk4.cc
+  ode/ode_support.cc
+  ode/erk.cc
   exponential_step.cc
   profiles.cc
   trajectory.cc
@@ -51,8 +52,8 @@ target_link_libraries(hevctl_sim
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense
           SUNDIALS::sunmatrixdense Boost::headers hevctl_warnings)
 
-hevctl_add_test(NAME sim_ode_test SOURCES test/ode_test.cc LIBS hevctl::sim hevctl::lti)
-hevctl_add_test(NAME sim_erk_test SOURCES test/erk_test.cc LIBS hevctl::sim hevctl::lti)
+hevctl_add_test(NAME sim_ode_test SOURCES ode/test/ode_test.cc LIBS hevctl::sim hevctl::lti)
+hevctl_add_test(NAME sim_erk_test SOURCES ode/test/erk_test.cc LIBS hevctl::sim hevctl::lti)
 hevctl_add_test(NAME sim_exponential_step_test SOURCES test/exponential_step_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_ode_alloc_test SOURCES test/ode_alloc_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_profiles_test SOURCES test/profiles_test.cc LIBS hevctl::sim)
@@ -71,4 +72,4 @@ hevctl_add_test(NAME sim_drive_quality_test SOURCES test/drive_quality_test.cc L
 # The loops and the integrator at -O3: 3-8 % faster runs than at the preset's -O2 (measured
 # with `hevctl simulate --repeat 21`, docs/simulator.md); Odeint's stage algebra itself stays
 # scalar (the instruction counts do not change).
-set_source_files_properties(erk.cc sampled_loop.cc continuous_loop.cc PROPERTIES COMPILE_OPTIONS "-O3")
+set_source_files_properties(ode/erk.cc sampled_loop.cc continuous_loop.cc PROPERTIES COMPILE_OPTIONS "-O3")

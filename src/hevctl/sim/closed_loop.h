@@ -11,7 +11,7 @@
 #include "hevctl/plant/hev_model.h"
 #include "hevctl/plant/trim.h"
 #include "hevctl/sim/metrics.h"
-#include "hevctl/sim/ode.h"
+#include "hevctl/sim/ode/ode.h"
 #include "hevctl/sim/profiles.h"
 #include "hevctl/sim/trajectory.h"
 
@@ -96,12 +96,12 @@ struct ClosedLoopOptions {
   bool locate_events = true;
   /// |V| above this (m/s) or a non-finite state stops the run as diverged.
   double divergence_speed = 1000.0;
-  /// Called at every sampling instant t_k of simulate_cascade (not the continuous realization),
-  /// after both controllers' update(), with the plant state x(t_k) (HevModel's five states
-  /// first) and the outer controller (null in the throttle-only experiment): the hook for
+  /// Called at every sampling instant t_k of simulate_loop (not the continuous realization),
+  /// after every law's update(), with the plant state x(t_k) (HevModel's five states first)
+  /// and the speed law (LoopLaws::speed, null in the throttle-only experiment): the hook for
   /// logging a controller's diagnostics() over time (fuzzy gains, the sliding variable) and
-  /// for metrics on controller-internal signals; the outer controller is null too while the
-  /// brake's standstill hold keeps it idle. Must not throw; may be empty.
+  /// for metrics on controller-internal signals; the speed law is null too while the brake's
+  /// standstill hold keeps it idle. Must not throw; may be empty.
   std::function<void(double t, std::span<const double> x, const control::Controller* outer)>
       on_sample;
   /// The friction brake and standstill hold (disabled: the paper's plant). simulate_loop
@@ -137,9 +137,9 @@ struct ClosedLoopResult {
   double elapsed_s = 0.0;        ///< wall time of the integration loop alone
   plant::TrimResult start_trim;  ///< the trim used for a steady start
   double t_end = 0.0;            ///< where the run stopped (t_final when ok)
-  /// Mode changes located as events (simulate_cascade_continuous with locate_events).
+  /// Mode changes located as events (simulate_loop_continuous with locate_events).
   long events = 0;
-  /// Restarts at the knots of a grade by distance (simulate_cascade_continuous with
+  /// Restarts at the knots of a grade by distance (simulate_loop_continuous with
   /// locate_events: the distance travelled reaching a knot is located as a root).
   long grade_restarts = 0;
   /// With ClosedLoopOptions::brake: how many times the standstill hold engaged, and the time

@@ -22,7 +22,7 @@
 #include "hevctl/plant/parameters.h"
 #include "hevctl/sim/closed_loop.h"
 #include "hevctl/sim/cycles.h"
-#include "hevctl/sim/ode.h"
+#include "hevctl/sim/ode/ode.h"
 #include "hevctl/sim/profiles.h"
 #include "hevctl/study/controller_spec.h"
 

@@ -9,7 +9,7 @@
 
 #include "hevctl/lti/step_info.h"
 #include "hevctl/lti/transfer_function.h"
-#include "hevctl/sim/ode.h"
+#include "hevctl/sim/ode/ode.h"
 
 namespace hevctl::sim {
 namespace {

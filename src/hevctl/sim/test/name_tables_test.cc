@@ -8,8 +8,8 @@
 #include "hevctl/core/test/name_table_checks.h"
 #include "hevctl/sim/closed_loop.h"
 #include "hevctl/sim/metrics.h"
-#include "hevctl/sim/ode.h"
-#include "hevctl/sim/ode_core.h"
+#include "hevctl/sim/ode/ode.h"
+#include "hevctl/sim/ode/ode_core.h"
 
 namespace hevctl::sim {
 namespace {

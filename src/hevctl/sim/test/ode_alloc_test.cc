@@ -24,9 +24,9 @@
 #include "hevctl/sim/closed_loop.h"
 #include "hevctl/sim/cycles.h"
 #include "hevctl/sim/metrics.h"
-#include "hevctl/sim/ode.h"
+#include "hevctl/sim/ode/ode.h"
+#include "hevctl/sim/ode/test/stiff_test_system.h"
 #include "hevctl/sim/profiles.h"
-#include "hevctl/sim/test/stiff_test_system.h"
 #include "hevctl/sim/trajectory.h"
 
 #if defined(__SANITIZE_ADDRESS__)

@@ -2,7 +2,7 @@
 // ErkIntegrator (Dormand–Prince 5(4) and Bogacki–Shampine 3(2)): accuracy against exact
 // solutions, the dense output's order, event location against analytic roots, the sampled
 // loop's one-step-a-sample work, the state types' padding, and the failure statuses.
-#include "hevctl/sim/erk.h"
+#include "hevctl/sim/ode/erk.h"
 
 #include <array>
 #include <cmath>
@@ -19,8 +19,8 @@
 
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/time_response.h"
-#include "hevctl/sim/ode.h"
-#include "hevctl/sim/test/stiff_test_system.h"
+#include "hevctl/sim/ode/ode.h"
+#include "hevctl/sim/ode/test/stiff_test_system.h"
 
 namespace hevctl::sim {
 namespace {

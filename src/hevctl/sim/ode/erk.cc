@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hevctl/sim/erk.h"
+#include "hevctl/sim/ode/erk.h"
 
 #include <algorithm>
 #include <array>
@@ -19,7 +19,7 @@
 #include <boost/numeric/odeint/util/resize.hpp>
 #include <boost/numeric/odeint/util/same_size.hpp>
 
-#include "hevctl/sim/ode_support.h"
+#include "hevctl/sim/ode/ode_support.h"
 
 namespace hevctl::sim {
 namespace {

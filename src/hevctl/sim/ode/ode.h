@@ -5,10 +5,12 @@
 // constant between sample instants t_k (zero-order hold), the plant integrated from t_k to
 // t_{k+1}, the integrator restarted where the input jumps.
 //
-// Four integrators with one interface (ode_core.h), one per file as in Drake's systems/analysis:
+// Three integrators with one interface (ode_core.h), one per file in sim/ode/ as in Drake's
+// systems/analysis:
 // - CvodeIntegrator (cvode.h): SUNDIALS CVODE's BDF, for stiff systems;
-// - ErkIntegrator (erk.h): Boost.Odeint's Dormand–Prince 5(4) and Bogacki–Shampine 3(2) with
-//   hevctl's step control and event location;
+// - ErkIntegrator (erk.h): Boost.Odeint's Dormand–Prince 5(4), and hevctl's own
+//   Bogacki–Shampine 3(2) step (Odeint's `explicit_error_generic_rk` arithmetic with the pair's
+//   tableau), with hevctl's step control and event location;
 // - Rk4Integrator (rk4.h): classical fixed-step RK4 with its continuous extension;
 // and sim::Integrator, the one a caller picks by IntegratorMethod.
 //
@@ -16,7 +18,7 @@
 // integrator never holds a reference to a callable that may have died; the caller may pass a
 // different callable (a new held input) on each call. Nothing here allocates after
 // construction on the success path: not advance_to(), restart(), reinit(), dense() or
-// counters() (test/ode_alloc_test.cc counts every malloc to check it).
+// counters() (sim/test/ode_alloc_test.cc counts every malloc to check it).
 
 #include <limits>
 #include <memory>
@@ -26,10 +28,10 @@
 #include <variant>
 #include <vector>
 
-#include "hevctl/sim/cvode.h"
-#include "hevctl/sim/erk.h"
-#include "hevctl/sim/ode_core.h"
-#include "hevctl/sim/rk4.h"
+#include "hevctl/sim/ode/cvode.h"
+#include "hevctl/sim/ode/erk.h"
+#include "hevctl/sim/ode/ode_core.h"
+#include "hevctl/sim/ode/rk4.h"
 
 namespace hevctl::sim {
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
-// The vocabulary every integrator of hevctl::sim shares (sim/ode.h: CVODE and RK4,
-// sim/dopri5.h: Dormand–Prince): the non-owning callable reference through which the
+// The vocabulary every integrator of hevctl::sim shares (sim/ode/: cvode.h, erk.h, rk4.h and
+// the run-time choice in ode.h): the non-owning callable reference through which the
 // right-hand side, Jacobian, root functions and step observer are passed, the status and
 // result of an advance, and the work counters.
 

@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "hevctl/sim/ode_core.h"
+#include "hevctl/sim/ode/ode_core.h"
 
 namespace hevctl::sim {
 

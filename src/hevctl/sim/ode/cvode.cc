@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hevctl/sim/cvode.h"
+#include "hevctl/sim/ode/cvode.h"
 
 #include <algorithm>
 #include <array>
@@ -16,7 +16,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
-#include "hevctl/sim/ode_support.h"
+#include "hevctl/sim/ode/ode_support.h"
 
 // This file is hevctl's one adapter to SUNDIALS: CVODE's integer return flags become
 // OdeStatus values here, its error messages are captured (not printed), and C++ exceptions

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hevctl/sim/ode.h"
+#include "hevctl/sim/ode/ode.h"
 
 #include <algorithm>
 #include <variant>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hevctl/sim/ode.h"
+#include "hevctl/sim/ode/ode.h"
 
 #include <array>
 #include <cmath>
@@ -12,8 +12,8 @@
 
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/time_response.h"
+#include "hevctl/sim/ode/test/stiff_test_system.h"
 #include "hevctl/sim/profiles.h"
-#include "hevctl/sim/test/stiff_test_system.h"
 
 namespace hevctl::sim {
 namespace {

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hevctl/sim/rk4.h"
+#include "hevctl/sim/ode/rk4.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "hevctl/sim/ode_support.h"
+#include "hevctl/sim/ode/ode_support.h"
 
 namespace hevctl::sim {
 

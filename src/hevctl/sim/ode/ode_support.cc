@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hevctl/sim/ode_support.h"
+#include "hevctl/sim/ode/ode_support.h"
 
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "hevctl/core/format.h"
-#include "hevctl/sim/ode_core.h"
+#include "hevctl/sim/ode/ode_core.h"
 
 namespace hevctl::sim::detail {
 

@@ -31,7 +31,7 @@
 #include <memory>
 #include <span>
 
-#include "hevctl/sim/ode_core.h"
+#include "hevctl/sim/ode/ode_core.h"
 
 namespace hevctl::sim {
 

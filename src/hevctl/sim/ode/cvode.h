@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-#include "hevctl/sim/ode_core.h"
+#include "hevctl/sim/ode/ode_core.h"
 
 namespace hevctl::sim {
 
