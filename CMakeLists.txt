@@ -59,7 +59,7 @@ find_library(HEVCTL_SLICOT_LIBRARY NAMES slicot REQUIRED)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
 # Boost's header-only parts (Debian libboost-dev, libboost-math-dev): Odeint's Runge-Kutta pairs
 # in sim/ode/erk.cc, and Boost.Math's TOMS 748 root finder and Brent minimizer behind
-# lti/scalar_search.h (lti, control and sim link Boost::headers privately).
+# core/scalar_search.h (lti, control and sim link Boost::headers privately).
 find_package(Boost 1.74 REQUIRED)
 # fuzzylite (Debian libfuzzylite-dev) ships a pkg-config module, no CMake package.
 find_package(PkgConfig REQUIRED)

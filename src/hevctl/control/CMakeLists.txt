@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Control laws: PI/PID, the self-tuning fuzzy PID (fuzzylite, behind one adapter, linked
 # privately: no public header includes a fuzzylite header), the sliding-mode MRAS, tuning
-# (Boost.Math's TOMS 748 through lti/scalar_search.h, also private).
+# (Boost.Math's TOMS 748 through core/scalar_search.h, also private).
 # Every .cc here is part of the library; every test/<unit>_test.cc is the test control_<unit>_test.
 file(GLOB HEVCTL_CONTROL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 # The shipped rule base data/fuzzy/stf_pid.fll is compiled into the library, as data/paper.toml

@@ -9,8 +9,8 @@
 #include <utility>
 
 #include "hevctl/core/format.h"
+#include "hevctl/core/scalar_search.h"
 #include "hevctl/lti/polynomial.h"
-#include "hevctl/lti/scalar_search.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
 
@@ -81,19 +81,18 @@ void validate_spec(const PiTuningSpec& s) {
 // then TOMS 748 to machine precision (4e-16 relative). kNoSignChange (x NaN) when f stays
 // positive on [lo, hi].
 template <typename F>
-lti::internal::SearchResult first_root(const F& f, double lo, double hi, int max_iterations) {
+core::SearchResult first_root(const F& f, double lo, double hi, int max_iterations) {
   const int n = 2000;
   const double ratio = std::pow(hi / lo, 1.0 / n);
   double a = lo;
   double fa = f(a);
-  const lti::internal::SearchResult none{kNaN, kNaN, 0, lti::internal::SearchStatus::kNoSignChange};
+  const core::SearchResult none{kNaN, kNaN, 0, core::SearchStatus::kNoSignChange};
   if (!(fa > 0.0)) return none;
   for (int i = 1; i <= n; ++i) {
     const double b = lo * std::pow(ratio, i);
     const double fb = f(b);
     if (fb <= 0.0) {
-      return lti::internal::find_root(f, a, fa, b, fb, {.absolute = 0.0, .relative = 4e-16},
-                                      max_iterations);
+      return core::find_root(f, a, fa, b, fb, {.absolute = 0.0, .relative = 4e-16}, max_iterations);
     }
     a = b;
     fa = fb;
@@ -185,13 +184,12 @@ PiTuning tune_pi(const lti::TransferFunction& plant, const PiTuningSpec& spec) {
     double hi = lo;
     for (const auto& r : poles) lo = std::min(lo, std::abs(r)), hi = std::max(hi, std::abs(r));
     for (const auto& r : zeros) lo = std::min(lo, std::abs(r)), hi = std::max(hi, std::abs(r));
-    const lti::internal::SearchResult crossover =
-        first_root(f, 1e-4 * lo, 1e4 * hi, spec.max_iterations);
-    if (crossover.status != lti::internal::SearchStatus::kNoSignChange && !crossover.converged()) {
+    const core::SearchResult crossover = first_root(f, 1e-4 * lo, 1e4 * hi, spec.max_iterations);
+    if (crossover.status != core::SearchStatus::kNoSignChange && !crossover.converged()) {
       return failure(t, TuningStatus::kNumericalFailure,
                      "the search for the crossover where the phase of L = PI x G with Ti = " +
                          format_ten_digits(ti) +
-                         " s is -180 + PM did not converge: " + lti::internal::describe(crossover));
+                         " s is -180 + PM did not converge: " + core::describe(crossover));
     }
     wc = crossover.x;
     if (std::isnan(wc)) {

@@ -35,7 +35,4 @@ hevctl_add_test(NAME lti_octave_reference_test SOURCES test/octave_reference_tes
 hevctl_add_test(NAME lti_discretize_test SOURCES test/discretize_test.cc
                 LIBS hevctl::lti nlohmann_json::nlohmann_json)
 hevctl_add_test(NAME lti_disk_margin_test SOURCES test/disk_margin_test.cc LIBS hevctl::lti)
-# The internal scalar_search.h (Boost.Math's root and minimum finders) directly.
-hevctl_add_test(NAME lti_scalar_search_test SOURCES test/scalar_search_test.cc
-                LIBS hevctl::lti Boost::headers)
 hevctl_add_test(NAME lti_name_tables_test SOURCES test/name_tables_test.cc LIBS hevctl::lti)

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "hevctl/core/format.h"
-#include "hevctl/lti/scalar_search.h"
+#include "hevctl/core/scalar_search.h"
 
 namespace hevctl::lti {
 
@@ -88,15 +88,15 @@ std::vector<double> nonnegative_real_roots(const Polynomial& q) {
 // Refinement of a sign change of f on [a, b] (fa, fb: f at the ends): TOMS 748 to 1e-14
 // relative.
 template <typename F>
-internal::SearchResult refine_root(F f, double a, double fa, double b, double fb) {
-  return internal::find_root(f, a, fa, b, fb, {.absolute = 0.0, .relative = 1e-14});
+core::SearchResult refine_root(F f, double a, double fa, double b, double fb) {
+  return core::find_root(f, a, fa, b, fb, {.absolute = 0.0, .relative = 1e-14});
 }
 
 // Appends "what did not converge: how" to a margins' message, and marks them not ok.
-void add_failure(StabilityMargins& m, const std::string& what, const internal::SearchResult& r) {
+void add_failure(StabilityMargins& m, const std::string& what, const core::SearchResult& r) {
   m.ok = false;
   if (!m.message.empty()) m.message += "; ";
-  m.message += "the refinement of " + what + " did not converge: " + internal::describe(r);
+  m.message += "the refinement of " + what + " did not converge: " + core::describe(r);
 }
 
 void merge_frequency(std::vector<double>& list, double w) {
@@ -252,7 +252,7 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
     const double ima = la.imag();
     const double imb = lb.imag();
     if ((ima > 0) != (imb > 0) && std::isfinite(ima) && std::isfinite(imb)) {
-      const internal::SearchResult r = refine_root(im_of, a, ima, b, imb);
+      const core::SearchResult r = refine_root(im_of, a, ima, b, imb);
       if (r.converged()) {
         merge_frequency(phase_cross, r.x);
       } else {
@@ -266,7 +266,7 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
     const double ma = magnitude(la) - 1.0;
     const double mb = magnitude(lb) - 1.0;
     if ((ma > 0) != (mb > 0) && std::isfinite(ma) && std::isfinite(mb)) {
-      const internal::SearchResult r = refine_root(mag_of, a, ma, b, mb);
+      const core::SearchResult r = refine_root(mag_of, a, ma, b, mb);
       if (r.converged()) {
         merge_frequency(gain_cross, r.x);
       } else {
@@ -324,7 +324,7 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
       kbest = k;
     }
   }
-  const internal::SearchResult sm = internal::find_maximum(
+  const core::SearchResult sm = core::find_maximum(
       [&](double w) { return -dist(w); }, grid(std::max<Eigen::Index>(kbest - 1, 0)),
       grid(std::min<Eigen::Index>(kbest + 1, grid.size() - 1)));
   if (sm.converged()) {

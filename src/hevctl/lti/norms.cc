@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "hevctl/lti/scalar_search.h"
+#include "hevctl/core/scalar_search.h"
 #include "hevctl/lti/slicot.h"
 
 namespace hevctl::lti {
@@ -41,7 +41,7 @@ double sigma_max(const StateSpace& sys, double w) {
 struct Peak {
   double value = 0.0;
   double frequency = 0.0;
-  internal::SearchResult refinement;  // of the best grid point (converged when none was refined)
+  core::SearchResult refinement;  // of the best grid point (converged when none was refined)
 };
 
 Peak grid_peak(const StateSpace& sys, const std::vector<std::complex<double>>& poles) {
@@ -74,10 +74,10 @@ Peak grid_peak(const StateSpace& sys, const std::vector<std::complex<double>>& p
     }
   }
   if (best_index >= 0) {
-    best.refinement = internal::find_maximum(
-        [&](double x) { return sigma_max(sys, x); },
-        grid[static_cast<std::size_t>(std::max(best_index - 1, 0))],
-        grid[static_cast<std::size_t>(std::min(best_index + 1, points - 1))]);
+    best.refinement =
+        core::find_maximum([&](double x) { return sigma_max(sys, x); },
+                           grid[static_cast<std::size_t>(std::max(best_index - 1, 0))],
+                           grid[static_cast<std::size_t>(std::min(best_index + 1, points - 1))]);
     if (best.refinement.converged() && best.refinement.f > best.value) {
       best.value = best.refinement.f;
       best.frequency = best.refinement.x;

@@ -9,7 +9,7 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "hevctl/lti/scalar_search.h"
+#include "hevctl/core/scalar_search.h"
 #include "hevctl/lti/time_response.h"
 
 namespace hevctl::lti {
@@ -73,9 +73,9 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
   };
   // The first refinement that did not converge, and what it refined: the result is then
   // kSolverFailure rather than the unconverged estimate.
-  internal::SearchResult failed;
+  core::SearchResult failed;
   std::string failed_what;
-  auto accept = [&](const internal::SearchResult& r, const char* what) {
+  auto accept = [&](const core::SearchResult& r, const char* what) {
     if (!r.converged() && failed_what.empty()) {
       failed = r;
       failed_what = what;
@@ -85,12 +85,12 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
   // Root of f on [a, b] where f(a) and f(b) have opposite signs (or one is zero): TOMS 748 to
   // 1e-13 relative (each evaluation is a matrix exponential, so the count matters).
   auto root = [&](auto&& f, double a, double b, const char* what) {
-    const internal::RootTolerance tolerance{.absolute = 1e-13 * std::max(1.0, std::abs(b))};
-    internal::SearchResult r = internal::find_root(f, a, b, tolerance, options.max_iterations);
+    const core::RootTolerance tolerance{.absolute = 1e-13 * std::max(1.0, std::abs(b))};
+    core::SearchResult r = core::find_root(f, a, b, tolerance, options.max_iterations);
     // The grid and the exact response can disagree at rounding level next to a crossing: an
     // end that meets the level to 1e-12 (z is normalized to a final value of 1) is the crossing.
-    if (r.status == internal::SearchStatus::kNoSignChange && std::abs(r.f) <= 1e-12) {
-      r.status = internal::SearchStatus::kConverged;
+    if (r.status == core::SearchStatus::kNoSignChange && std::abs(r.f) <= 1e-12) {
+      r.status = core::SearchStatus::kConverged;
     }
     return accept(r, what);
   };
@@ -103,8 +103,8 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
     if ((maximum && da >= 0.0 && db <= 0.0) || (!maximum && da <= 0.0 && db >= 0.0)) {
       return root(dz_of, a, b, what);
     }
-    return accept(internal::find_maximum([&](double t) { return maximum ? z_of(t) : -z_of(t); }, a,
-                                         b, options.max_iterations),
+    return accept(core::find_maximum([&](double t) { return maximum ? z_of(t) : -z_of(t); }, a, b,
+                                     options.max_iterations),
                   what);
   };
 
@@ -237,7 +237,7 @@ StepInfo step_info(const StateSpace& sys, const StepInfoOptions& options) {
   if (!failed_what.empty()) {
     return all_nan(StepStatus::kSolverFailure,
                    "the refinement of " + failed_what +
-                       " on the exact response did not converge: " + internal::describe(failed),
+                       " on the exact response did not converge: " + core::describe(failed),
                    yf);
   }
   return info;

@@ -4,7 +4,7 @@
 # loop or plant), and beside them the loops, reference and road-grade profiles, drive cycles,
 # trajectories and metrics. Only this module links SUNDIALS; it links it and Boost privately: its
 # headers include neither (ode/cvode.cc and ode/erk.cc are the adapters; Boost.Math's root finder also comes in through the
-# internal lti/scalar_search.h, in dense_quadrature.h).
+# internal core/scalar_search.h, in dense_quadrature.h).
 
 # The standard drive cycles' 1-Hz tables (data/cycles/*.csv, see its README.md) are compiled
 # into the library, as data/paper.toml is into plant, so that an installed hevctl needs no
@@ -60,7 +60,7 @@ hevctl_add_test(NAME sim_profiles_test SOURCES test/profiles_test.cc LIBS hevctl
 hevctl_add_test(NAME sim_cycles_test SOURCES test/cycles_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_trajectory_test SOURCES test/trajectory_test.cc LIBS hevctl::sim)
 hevctl_add_test(NAME sim_metrics_test SOURCES test/metrics_test.cc LIBS hevctl::sim hevctl::lti)
-# The internal dense_quadrature.h directly (it includes Boost.Math through lti/scalar_search.h).
+# The internal dense_quadrature.h directly (it includes Boost.Math through core/scalar_search.h).
 hevctl_add_test(NAME sim_dense_quadrature_test SOURCES test/dense_quadrature_test.cc
                 LIBS hevctl::sim Boost::headers)
 hevctl_add_test(NAME sim_closed_loop_test SOURCES test/closed_loop_test.cc LIBS hevctl::sim)

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "hevctl/core/format.h"
-#include "hevctl/lti/scalar_search.h"
+#include "hevctl/core/scalar_search.h"
 #include "hevctl/sim/metrics.h"
 
 namespace hevctl::sim::detail {
@@ -22,7 +22,7 @@ namespace hevctl::sim::detail {
 // integration restarts at its breakpoints), e_a (linear in the state, or frozen at a limit)
 // and dθ/dt: 3-point Gauss–Legendre integrates them exactly, and e², e_a², t|e| (degree <= 10)
 // to far below the interpolation error. The kinks of |e|, |e_a|, |dθ/dt| are located on the
-// dense output (TOMS 748, Boost.Math toms748_solve, through lti/scalar_search.h) and each
+// dense output (TOMS 748, Boost.Math toms748_solve, through core/scalar_search.h) and each
 // piece between them integrated separately, so they cost the solver nothing. A zero crossing
 // is detected as a sign change among the step's end points and Gauss nodes: a pair of
 // crossings between two of these samples, an area of the order of the interpolation error, is
@@ -42,8 +42,7 @@ class StepQuadrature {
     static constexpr std::array<const char*, 3> kNames = {"e", "e_a", "dtheta/dt"};
     return std::string("the zero crossing of ") + kNames[static_cast<std::size_t>(failure_k_)] +
            " near t = " + core::format_value(failure_time_) +
-           " s (for the |.| metric integrals) was not located: " +
-           lti::internal::describe(failure_);
+           " s (for the |.| metric integrals) was not located: " + core::describe(failure_);
   }
 
   // The integrands at the start, or after a mode change at t (e_a can jump there).
@@ -155,10 +154,10 @@ class StepQuadrature {
   // (and the failure recorded) when the search does not converge.
   template <class At>
   double find_zero(double tl, double sl, double tr, double sr, int k, At& at) {
-    const lti::internal::RootTolerance tolerance{.absolute = 1e-12 * (tr - tl)};
-    const lti::internal::SearchResult r =
-        lti::internal::find_root([&](double t) { return at(t)[static_cast<std::size_t>(k)]; }, tl,
-                                 sl, tr, sr, tolerance, max_iterations_);
+    const core::RootTolerance tolerance{.absolute = 1e-12 * (tr - tl)};
+    const core::SearchResult r =
+        core::find_root([&](double t) { return at(t)[static_cast<std::size_t>(k)]; }, tl, sl, tr,
+                        sr, tolerance, max_iterations_);
     if (r.converged()) return r.x;
     if (!failed_) {
       failed_ = true;
@@ -170,7 +169,7 @@ class StepQuadrature {
   }
 
   int max_iterations_;
-  lti::internal::SearchResult failure_;
+  core::SearchResult failure_;
   int failure_k_ = 0;
   double failure_time_ = 0.0;
   bool failed_ = false;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hevctl/lti/scalar_search.h"
+#include "hevctl/core/scalar_search.h"
 
 #include <cmath>
 #include <limits>
@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-namespace hevctl::lti::internal {
+namespace hevctl::core {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
@@ -152,4 +152,4 @@ TEST(SearchStatus, NamesAndDescription) {
 }
 
 }  // namespace
-}  // namespace hevctl::lti::internal
+}  // namespace hevctl::core

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Internal to hevctl (not installed as API): the one-dimensional root and extremum searches of
 // lti (step_info, stability_margins, hinf_norm), control (tune_pi) and sim (the kinks of the
-// dense-output quadrature), as thin wrappers over Boost.Math that say how the search ended.
-// Include it only from .cc files and internal headers of targets that link Boost::headers
-// privately: no public header may include Boost.
+// dense-output quadrature), as thin wrappers over Boost.Math that say how the search ended; in
+// core, below all three. Include it only from .cc files and internal headers of targets that
+// link Boost::headers privately: no public header may include Boost (hevctl::core itself does
+// not link Boost: each user does).
 #pragma once
 
 #include <algorithm>
@@ -20,7 +21,7 @@
 
 #include "hevctl/core/name_table.h"
 
-namespace hevctl::lti::internal {
+namespace hevctl::core {
 
 /// How a search ended. Only kConverged meets the requested tolerance; every caller turns the
 /// others into its own numerical-failure status.
@@ -217,4 +218,4 @@ SearchResult find_maximum(F&& f, double a, double b, int max_iterations = kDefau
   return r;
 }
 
-}  // namespace hevctl::lti::internal
+}  // namespace hevctl::core
