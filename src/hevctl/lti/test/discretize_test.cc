@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hevctl/test_support/json_systems.h"
 #include "hevctl/test_support/source_tree.h"
 
 namespace hevctl::lti {
@@ -38,18 +39,6 @@ const json& reference() {
   return test_support::reference_json("tools/reference/c2d_reference.json");
 }
 
-Eigen::MatrixXd matrix(const json& rows) {
-  const auto r = static_cast<Eigen::Index>(rows.size());
-  const auto c = r > 0 ? static_cast<Eigen::Index>(rows[0].size()) : 0;
-  Eigen::MatrixXd m(r, c);
-  for (Eigen::Index i = 0; i < r; ++i) {
-    for (Eigen::Index j = 0; j < c; ++j) {
-      m(i, j) = rows[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)].get<double>();
-    }
-  }
-  return m;
-}
-
 // The paper's eq (56), with the coefficients the reference script used (data/paper.toml).
 TransferFunction c_hinf() {
   const json& s = reference().at("system");
@@ -59,7 +48,8 @@ TransferFunction c_hinf() {
 
 StateSpace octave_balanced() {
   const json& b = reference().at("balanced");
-  return {matrix(b.at("a")), matrix(b.at("b")), matrix(b.at("c")), matrix(b.at("d"))};
+  return {test_support::json_matrix(b.at("a")), test_support::json_matrix(b.at("b")),
+          test_support::json_matrix(b.at("c")), test_support::json_matrix(b.at("d"))};
 }
 
 Eigen::VectorXd omega_grid() {

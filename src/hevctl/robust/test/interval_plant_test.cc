@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "hevctl/robust/lambda_margin.h"
+#include "hevctl/test_support/random.h"
 
 namespace hevctl::robust {
 namespace {
@@ -29,7 +30,7 @@ IntervalPlant paper_plant() {
                                           {1.0, 764.0, 2.2e4, 9.1e4, 2.5e5, 200.0}));
 }
 
-double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+using test_support::uniform;
 
 TEST(ClosedLoopInterval, ReproducesEqs65And67) {
   // Eq (65): constant term [1705.5, 18900] for C = 1e-4; eq (67): [1164.9, 12953] for 6.82e-5

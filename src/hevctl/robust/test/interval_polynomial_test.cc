@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/random.h"
+
 namespace hevctl::robust {
 namespace {
 
@@ -140,7 +142,7 @@ TEST(Kharitonov, ConstantAndPointFamilies) {
 
 // Deterministic uniform [0, 1) from the raw 64-bit engine (no library distribution, whose
 // algorithm is implementation-defined).
-double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+using test_support::uniform;
 
 // A Hurwitz nominal polynomial with random stable roots, spread into intervals of random width.
 IntervalPolynomial random_family(std::mt19937_64& rng, int degree) {

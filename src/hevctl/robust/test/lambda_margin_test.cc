@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "hevctl/robust/interval_plant.h"
+#include "hevctl/test_support/random.h"
 
 namespace hevctl::robust {
 namespace {
@@ -151,7 +152,7 @@ TEST(LambdaMargin, CorrectedMarginVanishesAtTheMaxRobustGain) {
       -0.05);
 }
 
-double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+using test_support::uniform;
 
 TEST(LambdaMargin, CorrectedConditionIsKharitonovForPositiveFifthOrderFamilies) {
   // Property (Hermite–Biehler on the Kharitonov even/odd parts): for positive intervals the

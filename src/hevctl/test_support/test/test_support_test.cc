@@ -3,16 +3,22 @@
 // compares numbers to the stated digits and nothing else loosely, masks and test names.
 #include <unistd.h>
 
+#include <cmath>
+#include <complex>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <stdexcept>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/files.h"
 #include "hevctl/test_support/golden.h"
+#include "hevctl/test_support/json_systems.h"
+#include "hevctl/test_support/random.h"
 #include "hevctl/test_support/source_tree.h"
 #include "hevctl/test_support/test_name.h"
 
@@ -168,6 +174,55 @@ TEST_F(GoldenText, UpdateWritesTheFile) {
   ::unsetenv("HEVCTL_UPDATE_GOLDEN");
   EXPECT_TRUE(wrote);
   EXPECT_TRUE(matches_golden_text("new text 1\n", "g.txt"));
+}
+
+TEST(Files, ScratchDirIsFreshPerObjectAndGoneAfterwards) {
+  std::filesystem::path kept;
+  {
+    const ScratchDir a("files_test");
+    const ScratchDir b("files_test");
+    EXPECT_NE(a.path(), b.path());
+    EXPECT_TRUE(std::filesystem::is_empty(a.path()));
+    std::ofstream(a / "x.txt") << "bytes\r\n";
+    EXPECT_EQ(read_file(a / "x.txt"), "bytes\r\n");  // binary: no newline translation
+    kept = a.path();
+  }
+  EXPECT_FALSE(std::filesystem::exists(kept));
+  EXPECT_EQ(read_file(kept / "x.txt"), "");
+}
+
+TEST(Files, FreshPathIsRemovedAndNotCreated) {
+  const std::filesystem::path p = fresh_path("files_test_fresh");
+  std::filesystem::create_directories(p / "old");
+  EXPECT_EQ(fresh_path("files_test_fresh"), p);
+  EXPECT_FALSE(std::filesystem::exists(p));
+}
+
+TEST(Random, UniformIsTheTop53BitsOfOneDraw) {
+  std::mt19937_64 a(7);
+  std::mt19937_64 b(7);
+  const double u = uniform(a);
+  EXPECT_EQ(u, static_cast<double>(b() >> 11) / 9007199254740992.0);  // 2^53
+  for (int i = 0; i < 1000; ++i) {
+    const double v = uniform(a);
+    EXPECT_TRUE(v >= 0.0 && v < 1.0) << v;
+  }
+}
+
+TEST(JsonSystems, RealizationAndPolynomialAgreeOnAFirstOrderLag) {
+  // 2/(s + 3) as {a, b, c, d} = {-3, 1, 2, 0} and as coefficient lists: at ω = 4 both are
+  // 2/(3 + 4j) = (6 − 8j)/25 (by hand).
+  const nlohmann::json r = {{"a", {{-3.0}}}, {"b", {{1.0}}}, {"c", {{2.0}}}, {"d", {{0.0}}}};
+  const std::complex<double> want(6.0 / 25.0, -8.0 / 25.0);
+  EXPECT_LT(std::abs(realization_response(r, 4.0) - want), 1e-15);
+  EXPECT_LT(std::abs(polynomial_response({2.0}, {1.0, 3.0}, 4.0) - want), 1e-15);
+  EXPECT_EQ(json_matrix(nlohmann::json::array()).size(), 0);
+  EXPECT_EQ(realization_response({{"a", nlohmann::json::array()},
+                                  {"b", nlohmann::json::array()},
+                                  {"c", nlohmann::json::array()},
+                                  {"d", {{5.0}}}},
+                                 1.0),
+            std::complex<double>(5.0));
 }
 
 }  // namespace
