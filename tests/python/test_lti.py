@@ -184,7 +184,7 @@ def test_margins_step_info_disk_margin_equal_analyze(cli):
 
 def test_c2d_equals_discretize(cli):
     doc = cli.json("discretize", "--controller", "paper:C_hinf", "--sample-period", "1e-3",
-                   "--method", "tustin")
+                   "--discretization", "tustin")
     d = lti.c2d("paper:C_hinf", 1e-3, method="tustin")
     assert isinstance(d, lti.DiscreteStateSpace) and d.dt == 1e-3
     assert d.A.tolist() == doc["ss"]["a"] and d.B.tolist() == doc["ss"]["b"]
@@ -199,7 +199,7 @@ def test_c2d_equals_discretize(cli):
     with pytest.raises(ValueError) as e:
         lti.c2d("paper:C_hinf", 1e-3, method="bogus")
     message = cli.error("discretize", "--controller", "paper:C_hinf", "--sample-period", "1e-3",
-                        "--method", "bogus")
+                        "--discretization", "bogus")
     assert str(e.value) in message
 
 

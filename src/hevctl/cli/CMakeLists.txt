@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-add_library(hevctl_cli_lib STATIC exit_codes.cc scenario_options.cc figure_options.cc analyze.cc
+add_library(hevctl_cli_lib STATIC exit_codes.cc scenario_options.cc figure_options.cc
+  common_options.cc analyze.cc
   simulate.cc linearize.cc
   cycles.cc
   kharitonov.cc montecarlo.cc campaign.cc reduce.cc hinf.cc discretize.cc codegen.cc reproduce.cc

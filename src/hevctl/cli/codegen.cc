@@ -12,10 +12,11 @@
 #include <string>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/common_options.h"
 #include "hevctl/core/format.h"
 #include "hevctl/core/limits.h"
 #include "hevctl/report/atomic_file.h"
-#include "hevctl/report/json_util.h"
+#include "hevctl/report/codegen_output.h"
 #include "hevctl/study/scenario.h"
 #include "hevctl/study/system_spec.h"
 
@@ -60,7 +61,7 @@ codegen::CodegenRequest request_of(const CodegenOptions& o) {
     }
     if (r.method.value_or("tustin") != "tustin") {
       throw std::invalid_argument("--prewarp " + o.prewarp +
-                                  ": prewarping needs --method tustin, not " + *r.method);
+                                  ": prewarping needs --discretization tustin, not " + *r.method);
     }
     r.prewarp = w;
   }
@@ -81,25 +82,6 @@ codegen::CodegenRequest request_of(const CodegenOptions& o) {
   return r;
 }
 
-nlohmann::json sensitivity_json(const std::vector<codegen::Sensitivity>& at_precision,
-                                const std::vector<codegen::Sensitivity>& at_float,
-                                const std::vector<double>& float_errors) {
-  nlohmann::json a = nlohmann::json::array();
-  for (std::size_t i = 0; i < at_precision.size(); ++i) {
-    const codegen::Sensitivity& s = at_precision[i];
-    nlohmann::json c = {
-        {"kind", std::string(codegen::to_string(s.kind))},
-        {"available", s.available},
-        {"relative_error", report::number(s.relative_error)},
-        {"float_relative_error",
-         report::number(i < at_float.size() ? at_float[i].relative_error : 0.0)},
-        {"float_vector_error", report::number(i < float_errors.size() ? float_errors[i] : 0.0)}};
-    if (!s.note.empty()) c["note"] = s.note;
-    a.push_back(c);
-  }
-  return a;
-}
-
 int run_codegen(const CodegenOptions& o) {
   const codegen::CodegenRequest req = request_of(o);
   const codegen::CodegenResult res = codegen::generate(req);
@@ -116,40 +98,7 @@ int run_codegen(const CodegenOptions& o) {
   const codegen::PrecisionReport& p = res.precision;
   const double scale = p.max_abs_output > 0.0 ? p.max_abs_output : 1.0;
   if (o.json) {
-    nlohmann::json j;
-    j["name"] = req.name;
-    j["kind"] = std::string(codegen::to_string(res.kind));
-    j["controller"] = req.controller;
-    j["loop"] = res.loop;
-    j["precision"] = std::string(codegen::to_string(req.precision));
-    j["sample_period"] = req.sample_period;
-    j["files"] = files;
-    j["design"] = res.design;
-    if (res.choice) {
-      j["realization"] = {
-          {"chosen", std::string(codegen::to_string(res.choice->chosen.kind))},
-          {"nstates", res.choice->chosen.nstates()},
-          {"candidates", sensitivity_json(res.choice->candidates, res.float_sensitivity,
-                                          res.candidate_float_error)}};
-    }
-    j["vectors"] = {{"samples", res.vectors.output.size()},
-                    {"init", report::number_list(res.vectors.init)},
-                    {"scenario_iae", report::number(res.iae)},
-                    {"scenario_ise", report::number(res.ise)}};
-    j["arithmetic"] = {{"max_abs_output", report::number(p.max_abs_output)},
-                       {"double_max_abs_error", report::number(p.double_max_abs_error)},
-                       {"float_max_abs_error", report::number(p.float_max_abs_error)},
-                       {"float_max_relative_error", report::number(p.float_max_abs_error / scale)},
-                       {"float_bound", report::number(p.float_bound)},
-                       {"float_bound_note", p.float_bound_note},
-                       {"saturated_samples", p.saturated_samples}};
-    j["conventions"] =
-        "relative errors are divided by max |u| over the vectors; float_bound bounds |u_float - u| "
-        "(null: not derived, see the note); candidates' relative_error is the coefficient "
-        "sensitivity at the requested precision (max over frequency of |H_q - H| / max |H|), "
-        "float_relative_error the same in float, float_vector_error the candidate's max "
-        "|u_float - u| over the vectors";
-    std::cout << j.dump(2) << "\n";
+    std::cout << report::codegen_json(req, res, files).dump(2) << "\n";
   } else {
     std::cout << "wrote        " << (dir / files[0]).string() << ", " << files[1] << ", "
               << files[2] << "\n"
@@ -196,9 +145,8 @@ void register_codegen(CLI::App& app, std::function<int()>& run) {
                   "pid | throttle-pi | cascade")
       ->required();
   cmd->add_option("--sample-period", o->sample_period, "T, s, in (0, 0.1]")->required();
-  cmd->add_option(
-      "--method", o->method,
-      "LTI controllers: zoh | foh | tustin | matched | backward-euler (default tustin)");
+  add_discretization_option(*cmd, o->method, "LTI controllers; default tustin");
+  add_renamed_flag(*cmd, "--method", "--discretization");
   cmd->add_option("--prewarp", o->prewarp, "tustin: prewarp frequency W, rad/s, 0 < W < pi/T");
   cmd->add_option("--precision", o->precision, "double | float")->capture_default_str();
   cmd->add_option(
@@ -212,13 +160,13 @@ void register_codegen(CLI::App& app, std::function<int()>& run) {
                   "back-calculation (not for cascade)");
   cmd->add_option("--name", o->name, "C prefix of the files, the type and the functions")
       ->capture_default_str();
-  cmd->add_option("--out", o->out, "directory for NAME.h, NAME.c and NAME_vectors.csv")->required();
+  add_out_option(*cmd, o->out, "NAME.h, NAME.c and NAME_vectors.csv")->required();
   cmd->add_option("--max-samples", o->max_samples,
                   "the most test-vector samples (20 s / T + 1, about 50 bytes each; docs/cli.md, "
                   "Limits)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_flag("--json", o->json, "machine-readable JSON on stdout");
+  add_json_flag(*cmd, o->json);
   cmd->callback([o, &run] {
     run = [o] {
       try {

@@ -8,16 +8,16 @@
 #include <memory>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "hevctl/cli/commands.h"
-#include "hevctl/report/json_util.h"
+#include "hevctl/cli/common_options.h"
+#include "hevctl/report/cycles_output.h"
 
 namespace hevctl::cli {
 namespace {
 
 struct CyclesOptions {
   bool json = false;
+  std::string out;
 };
 
 std::string fixed(double x, int decimals) {
@@ -34,23 +34,10 @@ std::string padded(std::string text, std::size_t width, bool right) {
 
 int run_cycles(const CyclesOptions& o) {
   const std::vector<sim::CycleInfo> cycles = sim::cycle_infos();
+  write_out_files(o.out, {{"cycles.json", report::cycles_json(cycles).dump(2) + "\n"},
+                          {"cycles.csv", report::cycles_csv(cycles)}});
   if (o.json) {
-    nlohmann::json list = nlohmann::json::array();
-    for (const sim::CycleInfo& c : cycles) {
-      list.push_back({{"name", c.name},
-                      {"duration_s", report::number(c.duration_s)},
-                      {"distance_m", report::number(c.distance_m)},
-                      {"max_speed_mps", report::number(c.max_speed_mps)},
-                      {"mean_speed_mps", report::number(c.mean_speed_mps)},
-                      {"source", c.source}});
-    }
-    nlohmann::json j;
-    j["cycles"] = std::move(list);
-    j["conventions"] =
-        "SI units; the speed is linear between the points (1 Hz; NEDC's segment ends); "
-        "distance_m = the integral of the speed over [0, duration_s] (the trapezoidal rule on "
-        "the 1-Hz points); mean_speed_mps = distance_m / duration_s, stops included";
-    std::cout << j.dump(2) << "\n";
+    std::cout << report::cycles_json(cycles).dump(2) << "\n";
     return kExitOk;
   }
   std::cout << padded("name", 8, false) << padded("duration s", 12, true)
@@ -75,7 +62,9 @@ void register_cycles(CLI::App& app, std::function<int()>& run) {
       "cycles",
       "the built-in drive cycles (nedc, ftp75, udds, hwfet, us06, wltc3b) with their duration, "
       "distance, maximum and mean speed and regulatory source");
-  cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
+  add_json_flag(*cmd, options->json);
+  add_out_option(*cmd, options->out,
+                 "cycles.json (the --json document) and cycles.csv (the table)");
   cmd->callback([options, &run] { run = [options] { return run_cycles(*options); }; });
 }
 

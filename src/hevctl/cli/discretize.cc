@@ -16,18 +16,15 @@
 #include <string>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/common_options.h"
 #include "hevctl/core/format.h"
 #include "hevctl/lti/state_space.h"
-#include "hevctl/report/json_util.h"
+#include "hevctl/report/discretize_output.h"
+#include "hevctl/study/controller_discretization.h"
 #include "hevctl/study/controller_spec.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
-
-using report::complex_list;
-using report::matrix_json;
-using report::number;
-using report::number_list;
 
 namespace {
 
@@ -37,6 +34,7 @@ struct DiscretizeOptions {
   std::string method = "tustin";
   std::string prewarp;  // empty: none
   bool json = false;
+  std::string out;
 };
 
 // The request after validation, in the order the flags are checked.
@@ -72,32 +70,6 @@ void check_resolution(const DiscretizeOptions& o, const Request& r) {
   }
 }
 
-// The discrete system must keep what every method keeps exactly: the DC gain (z = 1 is s = 0
-// in zoh, foh, tustin, matched and backward Euler) and, for a stable controller, stability
-// (each maps the open left half-plane into the unit disk). A result that does not is a
-// numerical failure (exit 1), never printed as if it were right.
-void verify_discretization(const lti::StateSpace& continuous, const lti::DiscreteStateSpace& d) {
-  const double dc_c = continuous.dcgain()(0, 0);
-  const double dc_d = d.dcgain()(0, 0);
-  // Relative to the terms the DC gain is the difference of, D and C A^-1 B (the H-inf
-  // controller's 7.7e-5 is 0.23 - 0.2299...): their rounding is not the method's error.
-  const double d_c = continuous.d()(0, 0);
-  const double d_d = d.d()(0, 0);
-  const double scale = std::max({std::abs(dc_c), std::abs(d_c) + std::abs(d_c - dc_c),
-                                 std::abs(d_d) + std::abs(d_d - dc_d), 1e-300});
-  if (std::isfinite(dc_c) && !(std::abs(dc_d - dc_c) <= 1e-6 * scale)) {
-    throw NumericalFailure("the discrete DC gain " + core::format_number(dc_d) +
-                           " differs from the continuous " + core::format_number(dc_c) +
-                           " (every method keeps it): the discretization lost its accuracy");
-  }
-  if (continuous.is_stable() && !d.is_stable()) {
-    throw NumericalFailure(
-        "the controller is stable but its discretization has a pole on or outside the unit "
-        "circle (every method maps the left half-plane inside it): the discretization lost its "
-        "accuracy");
-  }
-}
-
 Request parse_request(const DiscretizeOptions& o) {
   Request r;
   r.options.method = lti::parse_c2d_method(o.method);
@@ -110,7 +82,7 @@ Request parse_request(const DiscretizeOptions& o) {
   if (!o.prewarp.empty()) {
     if (r.options.method != lti::C2dMethod::kTustin) {
       throw std::invalid_argument("--prewarp " + o.prewarp +
-                                  ": prewarping needs --method tustin, not " + o.method);
+                                  ": prewarping needs --discretization tustin, not " + o.method);
     }
     const std::optional<double> w = study::finite_number(o.prewarp);
     const double nyquist = std::numbers::pi / r.sample_period;
@@ -129,70 +101,50 @@ Request parse_request(const DiscretizeOptions& o) {
   return r;
 }
 
+void print_matrix(const char* name, const Eigen::MatrixXd& m) {
+  std::cout << name << " =";
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    std::cout << (i == 0 ? " [" : "      ");
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      std::cout << " " << std::setw(12) << core::format_number(m(i, j));
+    std::cout << (i + 1 == m.rows() ? " ]" : "") << "\n";
+  }
+  if (m.rows() == 0) std::cout << " []\n";
+}
+
+void print_summary(const study::ControllerDiscretization& r) {
+  const lti::DiscreteStateSpace& d = r.discrete;
+  const double prewarp = r.options.prewarp_rad_s;
+  std::cout << "controller  C(s) = " << r.controller.to_string() << " (" << r.spec
+            << "), balanced realization, " << r.continuous.nstates() << " states\n"
+            << "method      " << lti::to_string(r.options.method)
+            << ", T = " << core::format_number(d.sample_period()) << " s"
+            << (prewarp > 0.0 ? ", prewarp " + core::format_number(prewarp) + " rad/s"
+                              : std::string())
+            << "\n"
+            << "discrete    " << d.nstates() << " states, " << (r.stable ? "stable" : "NOT stable")
+            << " (largest |z| " << core::format_number(r.spectral_radius, 9) << ")\n"
+            << "dcgain      " << core::format_number(r.dcgain) << " (continuous "
+            << core::format_number(r.continuous_dcgain) << ")\n";
+  print_matrix("  A", d.a());
+  print_matrix("  B", d.b());
+  print_matrix("  C", d.c());
+  print_matrix("  D", d.d());
+}
+
 int run_discretize(const DiscretizeOptions& o) {
   const Request req = parse_request(o);
-  const lti::StateSpace& continuous = req.law;
-  const lti::DiscreteStateSpace d = lti::c2d(continuous, req.sample_period, req.options);
-  verify_discretization(continuous, d);
-  const double dcgain = d.dcgain()(0, 0);
-  const double continuous_dcgain = continuous.dcgain()(0, 0);
-  const auto poles = d.poles();
-  const bool stable = d.is_stable();
-  const std::string method(lti::to_string(req.options.method));
+  const study::ControllerDiscretization r = study::discretize_controller(
+      o.controller, req.controller, req.law, req.sample_period, req.options);
+  // A result that lost what every method keeps is a numerical failure (exit 1), never printed
+  // as if it were right.
+  if (!r.ok) throw NumericalFailure(r.message);
+  const nlohmann::json j = report::discretize_json(r);
+  write_out_files(o.out, {{"discretize.json", j.dump(2) + "\n"}});
   if (o.json) {
-    nlohmann::json j;
-    j["controller"] = {
-        {"spec", o.controller},
-        {"num", number_list(req.controller.num().coefficients())},
-        {"den", number_list(req.controller.den().coefficients())},
-        {"realization", o.controller.ends_with(".json") ? "from the file" : "balanced"}};
-    j["ss"] = {{"a", matrix_json(d.a())},
-               {"b", matrix_json(d.b())},
-               {"c", matrix_json(d.c())},
-               {"d", matrix_json(d.d())}};
-    j["nstates"] = d.nstates();
-    j["sample_period"] = d.sample_period();
-    j["method"] = method;
-    j["prewarp_rad_s"] =
-        req.options.prewarp_rad_s > 0.0 ? nlohmann::json(req.options.prewarp_rad_s) : nullptr;
-    j["dcgain"] = number(dcgain);
-    j["continuous_dcgain"] = number(continuous_dcgain);
-    j["poles"] = complex_list(poles);
-    j["stable"] = stable;
-    j["conventions"] =
-        "x[k+1] = a x[k] + b u[k], y[k] = c x[k] + d u[k] at sample_period (s); matrices as "
-        "arrays of rows; poles as [re, im] (eigenvalues of a); stable = every |pole| < 1; "
-        "dcgain = d + c (I - a)^-1 b; null = infinite or undefined";
     std::cout << j.dump(2) << "\n";
   } else {
-    double radius = 0.0;
-    for (const auto& z : poles) radius = std::max(radius, std::abs(z));
-    std::cout << "controller  C(s) = " << req.controller.to_string() << " (" << o.controller
-              << "), balanced realization, " << continuous.nstates() << " states\n"
-              << "method      " << method << ", T = " << core::format_number(d.sample_period())
-              << " s"
-              << (req.options.prewarp_rad_s > 0.0
-                      ? ", prewarp " + core::format_number(req.options.prewarp_rad_s) + " rad/s"
-                      : std::string())
-              << "\n"
-              << "discrete    " << d.nstates() << " states, " << (stable ? "stable" : "NOT stable")
-              << " (largest |z| " << core::format_number(radius, 9) << ")\n"
-              << "dcgain      " << core::format_number(dcgain) << " (continuous "
-              << core::format_number(continuous_dcgain) << ")\n";
-    auto print = [](const char* name, const Eigen::MatrixXd& m) {
-      std::cout << name << " =";
-      for (Eigen::Index i = 0; i < m.rows(); ++i) {
-        std::cout << (i == 0 ? " [" : "      ");
-        for (Eigen::Index j = 0; j < m.cols(); ++j)
-          std::cout << " " << std::setw(12) << core::format_number(m(i, j));
-        std::cout << (i + 1 == m.rows() ? " ]" : "") << "\n";
-      }
-      if (m.rows() == 0) std::cout << " []\n";
-    };
-    print("  A", d.a());
-    print("  B", d.b());
-    print("  C", d.c());
-    print("  D", d.d());
+    print_summary(r);
   }
   return kExitOk;
 }
@@ -210,12 +162,13 @@ void register_discretize(CLI::App& app, std::function<int()>& run) {
       ->required();
   cmd->add_option("--sample-period", options->sample_period, "sample period T in seconds (> 0)")
       ->required();
-  cmd->add_option("--method", options->method, "zoh | foh | tustin | matched | backward-euler")
-      ->capture_default_str();
+  add_discretization_option(*cmd, options->method, "default tustin");
+  add_renamed_flag(*cmd, "--method", "--discretization");
   cmd->add_option("--prewarp", options->prewarp,
                   "tustin only: match the continuous response exactly at this frequency "
                   "(rad/s, 0 < W < pi/T)");
-  cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
+  add_json_flag(*cmd, options->json);
+  add_out_option(*cmd, options->out, "discretize.json (the --json document)");
   cmd->callback([options, &run] { run = [options] { return run_discretize(*options); }; });
 }
 

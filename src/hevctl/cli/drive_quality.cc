@@ -14,11 +14,11 @@
 #include <variant>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/common_options.h"
 #include "hevctl/core/format.h"
 #include "hevctl/core/limits.h"
 #include "hevctl/plant/parameters.h"
 #include "hevctl/report/drive_quality_output.h"
-#include "hevctl/report/json_util.h"
 #include "hevctl/sim/cycles.h"
 #include "hevctl/sim/profiles.h"
 #include "hevctl/study/system_spec.h"
@@ -36,6 +36,7 @@ struct DriveQualityCliOptions {
   std::string test_mass;
   double max_samples = core::kMaxDriveQualitySamples;
   bool json = false;
+  std::string out;
 };
 
 std::optional<double> parse_number(const std::string& text, const char* flag) {
@@ -95,14 +96,10 @@ int run_drive_quality(const DriveQualityCliOptions& o) {
   options.max_samples = o.max_samples;
   const sim::DriveQualityResult r = sim::drive_quality(target.trace, driven, road_load, options);
 
+  const nlohmann::json j = report::drive_quality_document_json(
+      r, road_load, defaults ? "vehicle model, Table 1 nominal" : "given");
+  write_out_files(o.out, {{"drive-quality.json", j.dump(2) + "\n"}});
   if (o.json) {
-    nlohmann::json j = report::drive_quality_result_json(r);
-    j["road_load"] = {{"f0_n", report::number(road_load.f0_n)},
-                      {"f1_n_per_mps", report::number(road_load.f1_n_per_mps)},
-                      {"f2_n_per_mps2", report::number(road_load.f2_n_per_mps2)},
-                      {"test_mass_kg", report::number(road_load.test_mass_kg)},
-                      {"source", defaults ? "vehicle model, Table 1 nominal" : "given"}};
-    j["span_s"] = {report::number(r.start_s), report::number(r.end_s)};
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
@@ -154,7 +151,8 @@ void register_drive_quality(CLI::App& app, std::function<int()>& run) {
                   "about 24 bytes each; docs/cli.md, Limits)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_flag("--json", o->json, "machine-readable JSON on stdout");
+  add_json_flag(*cmd, o->json);
+  add_out_option(*cmd, o->out, "drive-quality.json (the --json document)");
   cmd->callback([o, &run] { run = [o] { return run_drive_quality(*o); }; });
 }
 

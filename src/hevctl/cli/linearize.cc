@@ -2,22 +2,19 @@
 // `hevctl linearize`: Jacobian linearization of the nonlinear models (plant::linearize).
 #include "hevctl/plant/linearize.h"
 
-#include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/common_options.h"
 #include "hevctl/plant/parameter_sets.h"
-#include "hevctl/report/json_util.h"
+#include "hevctl/report/linearize_output.h"
 #include "hevctl/study/operating_point.h"
 #include "hevctl/study/scenario.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
-
-using report::matrix_json;
-using report::number;
 
 namespace {
 
@@ -28,17 +25,8 @@ struct LinearizeOptions {
   std::string params = "nominal";
   std::string engine_map = "idle-as-braking";
   bool json = false;
+  std::string out;
 };
-
-nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index k = 0; k < m.cols(); ++k) row.push_back(number(m(i, k)));
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 int run_linearize(const LinearizeOptions& o) {
   const plant::Subsystem subsystem = plant::subsystem_from_string(o.subsystem);
@@ -54,32 +42,8 @@ int run_linearize(const LinearizeOptions& o) {
     throw NumericalFailure(e.what());
   }
   const plant::Linearization lin = plant::linearize(model, subsystem, point, method);
-  nlohmann::json j;
-  j["tf"] = {{"num", lin.tf.num().coefficients()}, {"den", lin.tf.den().coefficients()}};
-  j["ss"] = {{"a", matrix_json(lin.ss.a())},
-             {"b", matrix_json(lin.ss.b())},
-             {"c", matrix_json(lin.ss.c())},
-             {"d", matrix_json(lin.ss.d())}};
-  nlohmann::json x = nlohmann::json::object();
-  const auto& names = plant::HevModel::state_names();
-  for (std::size_t i = 0; i < names.size(); ++i) x[names[i]] = number(point.x[i]);
-  j["point"] = {{"label", point.label},
-                {"x", x},
-                {"e_a_V", number(point.u.e_a)},
-                {"beta_rad", number(point.u.beta)}};
-  j["method"] = plant::to_string(method);
-  j["subsystem"] = plant::to_string(subsystem);
-  j["states"] = lin.state_names;
-  j["input"] = lin.input_name;
-  j["output"] = lin.output_name;
-  j["params"] = o.params;
-  j["engine_map"] = o.engine_map;
-  if (method == plant::LinearizationMethod::kLinmod) {
-    j["note"] =
-        "linmod: Simulink's default one-sided perturbation 1e-5*(1+|x|); at the origin "
-        "d(gamma*sqrt(theta))/dtheta is infinite and the finite difference gives the "
-        "paper's eq (27)";
-  }
+  const nlohmann::json j = report::linearization_json(lin, o.params, options.vehicle.engine_map);
+  write_out_files(o.out, {{"linearize.json", j.dump(2) + "\n"}});
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -104,7 +68,8 @@ void register_linearize(CLI::App& app, std::function<int()>& run) {
       ->capture_default_str();
   cmd->add_option("--engine-map", o->engine_map, "as-written|idle-as-braking|regenerative")
       ->capture_default_str();
-  cmd->add_flag("--json", o->json, "machine-readable JSON on stdout");
+  add_json_flag(*cmd, o->json);
+  add_out_option(*cmd, o->out, "linearize.json (the --json document)");
   cmd->callback([o, &run] { run = [o] { return run_linearize(*o); }; });
 }
 

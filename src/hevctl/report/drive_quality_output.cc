@@ -28,4 +28,17 @@ nlohmann::json drive_quality_result_json(const sim::DriveQualityResult& r) {
           {"energy", trace_energy_json(r.energy)}};
 }
 
+nlohmann::json drive_quality_document_json(const sim::DriveQualityResult& r,
+                                           const sim::RoadLoad& road_load,
+                                           const std::string& road_load_source) {
+  nlohmann::json j = drive_quality_result_json(r);
+  j["road_load"] = {{"f0_n", number(road_load.f0_n)},
+                    {"f1_n_per_mps", number(road_load.f1_n_per_mps)},
+                    {"f2_n_per_mps2", number(road_load.f2_n_per_mps2)},
+                    {"test_mass_kg", number(road_load.test_mass_kg)},
+                    {"source", road_load_source}};
+  j["span_s"] = {number(r.start_s), number(r.end_s)};
+  return j;
+}
+
 }  // namespace hevctl::report

@@ -274,7 +274,12 @@ const BadInput kBadInputs[] = {
     {"ReduceOutWithUnknownMethod", "reduce --method pade --order 2 --out {out}", "pade"},
     // ---- discretize ----
     {"DiscretizeUnknownMethod",
-     "discretize --controller paper:C_hinf --sample-period 1e-3 --method bilinear", "bilinear"},
+     "discretize --controller paper:C_hinf --sample-period 1e-3 --discretization bilinear",
+     "bilinear"},
+    // Renamed (issue 29, one vocabulary: --discretization for a c2d method everywhere).
+    {"DiscretizeOldMethodFlag",
+     "discretize --controller paper:C_hinf --sample-period 1e-3 --method tustin",
+     "--method: renamed: use --discretization"},
     {"DiscretizeZeroPeriod", "discretize --controller paper:C_hinf --sample-period 0",
      "--sample-period '0'"},
     {"DiscretizeNanPeriod", "discretize --controller paper:C_hinf --sample-period nan", "'nan'"},
@@ -282,7 +287,7 @@ const BadInput kBadInputs[] = {
      "'-0.01'"},
     {"DiscretizeMissingPeriod", "discretize --controller paper:C_hinf", "--sample-period"},
     {"DiscretizePrewarpWithZoh",
-     "discretize --controller paper:C_hinf --sample-period 1e-3 --method zoh --prewarp 10",
+     "discretize --controller paper:C_hinf --sample-period 1e-3 --discretization zoh --prewarp 10",
      "--prewarp 10"},
     {"DiscretizePrewarpAboveNyquist",
      "discretize --controller paper:C_hinf --sample-period 1e-3 --prewarp 4000", "'4000'"},

@@ -3,11 +3,15 @@
 // resolved run length and start, bad names.
 #include "hevctl/sim/cycles.h"
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "hevctl/core/format.h"
 
 #include "cli_runner.h"
 
@@ -109,6 +113,32 @@ TEST(CyclesCli, UnknownCycleIsBadInputListingTheNames) {
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, HasSubstr("--profile 'cycle:nedc2': unknown drive cycle 'nedc2'; valid "
                                "names: nedc, ftp75, udds, hwfet, us06, wltc3b"));
+}
+
+// --out DIR/cycles.csv: the table of --json, one row a cycle, each number the shortest text
+// that reads back as the library's double (core::format_value), the source quoted.
+TEST(CyclesCli, OutWritesTheTableAsCsv) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("hevctl_cycles_out_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const CommandResult r = run("cycles --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(dir / "cycles.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "name,duration_s,distance_m,max_speed_mps,mean_speed_mps,source");
+  for (const auto& [cycle, name] : hevctl::sim::kDriveCycleNames) {
+    const hevctl::sim::CycleInfo info = hevctl::sim::cycle_info(cycle);
+    ASSERT_TRUE(std::getline(in, line)) << name;
+    EXPECT_EQ(line, std::string(name) + "," + hevctl::core::format_value(info.duration_s) + "," +
+                        hevctl::core::format_value(info.distance_m) + "," +
+                        hevctl::core::format_value(info.max_speed_mps) + "," +
+                        hevctl::core::format_value(info.mean_speed_mps) + ",\"" + info.source +
+                        "\"");
+  }
+  EXPECT_FALSE(std::getline(in, line));
+  EXPECT_TRUE(std::filesystem::exists(dir / "cycles.json"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -36,8 +36,8 @@ Eigen::MatrixXd matrix(const json& rows) {
 }
 
 TEST(DiscretizeCli, PaperControllerTustinAtOneMillisecondMatchesTheLibrary) {
-  const CommandResult r =
-      run("discretize --controller paper:C_hinf --sample-period 1e-3 --method tustin --json");
+  const CommandResult r = run(
+      "discretize --controller paper:C_hinf --sample-period 1e-3 --discretization tustin --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const json j = json::parse(r.out);
   const lti::DiscreteStateSpace want =
@@ -77,7 +77,8 @@ TEST(DiscretizeCli, PaperControllerTustinAtOneMillisecondMatchesTheLibrary) {
 
 TEST(DiscretizeCli, PrewarpIsReported) {
   const CommandResult r =
-      run("discretize --controller paper:C_hinf --sample-period 0.01 --method tustin --prewarp 50 "
+      run("discretize --controller paper:C_hinf --sample-period 0.01 --discretization tustin "
+          "--prewarp 50 "
           "--json");
   ASSERT_EQ(r.status, 0) << r.err;
   const json j = json::parse(r.out);
@@ -93,7 +94,7 @@ TEST(DiscretizeCli, PrewarpIsReported) {
 TEST(DiscretizeCli, EveryMethodRunsOnTheControllerGrammar) {
   for (const char* m : {"zoh", "foh", "tustin", "matched", "backward-euler"}) {
     const CommandResult r = run(std::string("discretize --controller '(s+2)/(s+10)' ") +
-                                "--sample-period 0.1 --json --method " + m);
+                                "--sample-period 0.1 --json --discretization " + m);
     ASSERT_EQ(r.status, 0) << m << ": " << r.err;
     const json j = json::parse(r.out);
     EXPECT_EQ(j.at("method").get<std::string>(), m);
@@ -107,7 +108,7 @@ TEST(DiscretizeCli, EveryMethodRunsOnTheControllerGrammar) {
 
 TEST(DiscretizeCli, HumanSummary) {
   const CommandResult r =
-      run("discretize --controller paper:C_hinf --sample-period 0.01 --method zoh");
+      run("discretize --controller paper:C_hinf --sample-period 0.01 --discretization zoh");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("method      zoh, T = 0.01 s"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("7 states, stable"), std::string::npos) << r.out;
@@ -121,9 +122,10 @@ TEST(DiscretizeCli, BadInputIsOneLineExitTwo) {
     const char* quoted;
   };
   for (const Case& c :
-       {Case{"--method bilinear", "bilinear"}, Case{"--sample-period 0", "--sample-period '0'"},
-        Case{"--sample-period -1e-3", "'-1e-3'"}, Case{"--sample-period inf", "'inf'"},
-        Case{"--method zoh --prewarp 10", "--prewarp 10"}, Case{"--prewarp 3142", "'3142'"},
+       {Case{"--discretization bilinear", "bilinear"},
+        Case{"--sample-period 0", "--sample-period '0'"}, Case{"--sample-period -1e-3", "'-1e-3'"},
+        Case{"--sample-period inf", "'inf'"},
+        Case{"--discretization zoh --prewarp 10", "--prewarp 10"}, Case{"--prewarp 3142", "'3142'"},
         Case{"--prewarp 0", "'0'"}}) {
     const std::string args =
         std::string("discretize --controller paper:C_hinf ") +
@@ -167,7 +169,7 @@ TEST(DiscretizeCli, HighOrderAndTinyPeriodAreRefusedOrRight) {
   // Within the limits the result is right: 1/(s+1)^40 (condition 2^20 = 1e6 at 1 rad/s) keeps
   // its DC gain 1 and stays stable; 1/(s+1) at T = 1e-9 keeps its DC gain to 1e-6.
   for (const char* args : {"--controller '1/(s+1)^40' --sample-period 0.1",
-                           "--controller '1/(s+1)' --sample-period 1e-9 --method zoh"}) {
+                           "--controller '1/(s+1)' --sample-period 1e-9 --discretization zoh"}) {
     const CommandResult r = run(std::string("discretize ") + args + " --json");
     ASSERT_EQ(r.status, 0) << args << ": " << r.err;
     const json j = json::parse(r.out);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <variant>
 
@@ -132,6 +133,20 @@ TEST_F(DriveQualityCli, CycleFileAndAThreeSecondExcursion) {
       << human.out;
   EXPECT_NE(human.out.find("F0 = 100 N"), std::string::npos);
   EXPECT_NE(human.out.find("test mass 1200 kg"), std::string::npos);
+}
+
+// --out DIR/drive-quality.json is the --json document (issue 29: --out on every command that
+// makes data).
+TEST_F(DriveQualityCli, OutWritesTheJsonDocument) {
+  const std::string trace = write("same.csv", "t,v", wltc3b());
+  const fs::path out = dir_ / "out";
+  const CommandResult r =
+      run("drive-quality --cycle wltc3b --trace " + trace + " --json --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(out / "drive-quality.json");
+  std::stringstream file;
+  file << in.rdbuf();
+  EXPECT_EQ(file.str(), r.out);
 }
 
 TEST_F(DriveQualityCli, HugeSpansAndHugeLinesAreRefusedCheaply) {

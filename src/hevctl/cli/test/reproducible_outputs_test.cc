@@ -87,6 +87,9 @@ INSTANTIATE_TEST_SUITE_P(
         WritingCommand{"montecarlo_worst_case",
                        "montecarlo --controller gain:1e-4 --worst-case --box-samples 64"},
         WritingCommand{"reduce", "reduce --order 2"},
+        WritingCommand{"linearize", "linearize --at trim:speed=20,grade=10 --method central"},
+        WritingCommand{"discretize", "discretize --controller paper:C_hinf --sample-period 1e-3"},
+        WritingCommand{"cycles", "cycles"},
         WritingCommand{"kharitonov", "kharitonov --case paper:2"},
         WritingCommand{"codegen", "codegen --controller paper:C_hinf --sample-period 1e-3"},
         WritingCommand{"codegen_cascade",
@@ -94,6 +97,49 @@ INSTANTIATE_TEST_SUITE_P(
         WritingCommand{"reproduce", "reproduce --only table4"},
         WritingCommand{"reproduce_figure", "reproduce --only fig08"}),
     [](const ::testing::TestParamInfo<WritingCommand>& param_info) {
+      return std::string(param_info.param.name);
+    });
+
+// The commands whose --out holds their --json document (issue 29, one vocabulary: --out on every
+// command that makes data): the file is the very document --json prints, and nothing is written
+// on bad input.
+struct DocumentCommand {
+  const char* name;
+  const char* args;  // without --out and --json
+  const char* file;  // the document under --out
+};
+void PrintTo(const DocumentCommand& c, std::ostream* os) { *os << "hevctl " << c.args; }
+
+class OutHoldsTheJsonDocument : public ::testing::TestWithParam<DocumentCommand> {};
+
+TEST_P(OutHoldsTheJsonDocument, FileEqualsStdout) {
+  const DocumentCommand& c = GetParam();
+  const fs::path dir =
+      fs::temp_directory_path() / ("hevctl_document_" + std::to_string(::getpid()) + "_" + c.name);
+  fs::remove_all(dir);
+  const testing::CommandResult r = run(std::string(c.args) + " --json --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::map<std::string, std::string> files = files_under(dir);
+  ASSERT_TRUE(files.contains(c.file)) << c.args;
+  EXPECT_EQ(files.at(c.file), r.out);
+  fs::remove_all(dir);
+  const testing::CommandResult bad =
+      run(std::string(c.args) + " --no-such-flag --out " + dir.string());
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    CommandsThatMakeData, OutHoldsTheJsonDocument,
+    ::testing::Values(DocumentCommand{"linearize", "linearize", "linearize.json"},
+                      DocumentCommand{"discretize",
+                                      "discretize --controller paper:C_hinf --sample-period 0.01 "
+                                      "--discretization zoh",
+                                      "discretize.json"},
+                      DocumentCommand{"cycles", "cycles", "cycles.json"},
+                      DocumentCommand{"kharitonov", "kharitonov --case paper:2 --no-figures",
+                                      "kharitonov.json"}),
+    [](const ::testing::TestParamInfo<DocumentCommand>& param_info) {
       return std::string(param_info.param.name);
     });
 
