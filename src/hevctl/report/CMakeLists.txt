@@ -5,7 +5,7 @@ add_library(hevctl_report atomic_file.cc figures.cc command_figures.cc reproduce
   loop_analysis_output.cc
   simulation_output.cc hinf_output.cc montecarlo_output.cc kharitonov_output.cc
   drive_quality_output.cc montecarlo_shard.cc reproduce_output.cc
-  discretize_output.cc codegen_output.cc linearize_output.cc cycles_output.cc)
+  discretize_output.cc codegen_output.cc linearize_output.cc cycles_output.cc reduce_output.cc)
 add_library(hevctl::report ALIAS hevctl_report)
 target_include_directories(hevctl_report PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
