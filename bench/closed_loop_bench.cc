@@ -29,6 +29,7 @@ void run_scenario(benchmark::State& state, sim::IntegratorMethod method, double 
   o.integrator.erk.rtol = rtol;
   o.integrator.rk4.step = rk4_step;
   o.locate_events = locate_events;
+  if (continuous) o.realization = sim::LoopRealization::kContinuous;
   double iae = 0.0;
   sim::OdeCounters counters;
   long events = 0;
@@ -36,8 +37,7 @@ void run_scenario(benchmark::State& state, sim::IntegratorMethod method, double 
     control::PidController outer(control::paper_pid_parameters());
     control::PidController inner(control::pi_parameters(pi));
     const sim::ClosedLoopResult r =
-        continuous ? sim::simulate_cascade_continuous(model, &outer, inner, profile, grade, o)
-                   : sim::simulate_cascade(model, &outer, inner, profile, grade, o);
+        sim::simulate(model, sim::LoopLaws{&outer, &inner}, profile, grade, o);
     iae = r.integral.iae;
     counters = r.counters;
     events = r.events;
@@ -118,12 +118,12 @@ void run_hinf(benchmark::State& state, sim::IntegratorMethod method, bool contin
   sim::ClosedLoopOptions o;
   o.integrator.method = method;
   o.integrator.rk4.step = 1e-3;
+  if (continuous) o.realization = sim::LoopRealization::kContinuous;
   sim::OdeCounters counters;
   for (auto _ : state) {
     control::LtiController law(lp);
     const sim::ClosedLoopResult r =
-        continuous ? sim::simulate_loop_continuous(model, &law, nullptr, profile, grade, o)
-                   : sim::simulate_loop(model, sim::LoopLaws{&law, nullptr}, profile, grade, o);
+        sim::simulate(model, sim::LoopLaws{&law, nullptr}, profile, grade, o);
     counters = r.counters;
     benchmark::DoNotOptimize(r.integral.iae);
   }
@@ -169,7 +169,8 @@ void BM_WltcPidCascade(benchmark::State& state) {
     if (o.brake.enabled) speed.u_min = -o.brake.demand_span;  // θ_ref below 0: the brake's demand
     control::PidController outer(speed);
     control::PidController inner(control::pi_parameters(pi));
-    const sim::ClosedLoopResult r = sim::simulate_cascade(model, &outer, inner, profile, grade, o);
+    const sim::ClosedLoopResult r =
+        sim::simulate(model, sim::LoopLaws{&outer, &inner}, profile, grade, o);
     counters = r.counters;
     benchmark::DoNotOptimize(r.integral.iae);
   }

@@ -53,7 +53,7 @@ void BM_PidRun(benchmark::State& state) {
   for (auto _ : state) {
     control::PidController outer(control::paper_pid_parameters());
     control::PidController inner(control::pi_parameters(s.pi));
-    r = sim::simulate_cascade(s.model, &outer, inner, s.profile, s.grade, s.options);
+    r = sim::simulate(s.model, sim::LoopLaws{&outer, &inner}, s.profile, s.grade, s.options);
     const double iae = r.integral.iae;  // a const copy: the non-const overload
     benchmark::DoNotOptimize(iae);      // clobbers doubles with this GCC
   }
@@ -68,7 +68,7 @@ void BM_StfPidRunTable(benchmark::State& state) {
   for (auto _ : state) {
     control::FuzzyPidController outer = prototype;
     control::PidController inner(control::pi_parameters(s.pi));
-    r = sim::simulate_cascade(s.model, &outer, inner, s.profile, s.grade, s.options);
+    r = sim::simulate(s.model, sim::LoopLaws{&outer, &inner}, s.profile, s.grade, s.options);
     const double iae = r.integral.iae;  // a const copy: the non-const overload
     benchmark::DoNotOptimize(iae);      // clobbers doubles with this GCC
   }
@@ -82,7 +82,7 @@ void BM_StfPidRunTableWithConstruction(benchmark::State& state) {
   for (auto _ : state) {
     control::FuzzyPidController outer(fuzzy(control::FuzzySurfaceEvaluation::kTable));
     control::PidController inner(control::pi_parameters(s.pi));
-    r = sim::simulate_cascade(s.model, &outer, inner, s.profile, s.grade, s.options);
+    r = sim::simulate(s.model, sim::LoopLaws{&outer, &inner}, s.profile, s.grade, s.options);
     const double iae = r.integral.iae;  // a const copy: the non-const overload
     benchmark::DoNotOptimize(iae);      // clobbers doubles with this GCC
   }
@@ -97,7 +97,7 @@ void BM_StfPidRunEngine(benchmark::State& state) {
   for (auto _ : state) {
     control::FuzzyPidController outer = prototype;
     control::PidController inner(control::pi_parameters(s.pi));
-    r = sim::simulate_cascade(s.model, &outer, inner, s.profile, s.grade, s.options);
+    r = sim::simulate(s.model, sim::LoopLaws{&outer, &inner}, s.profile, s.grade, s.options);
     const double iae = r.integral.iae;  // a const copy: the non-const overload
     benchmark::DoNotOptimize(iae);      // clobbers doubles with this GCC
   }

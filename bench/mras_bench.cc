@@ -4,10 +4,9 @@
 // (docs/sm_mras.md). The counters carry IAAE/ISAE so the bench doubles as a quick check.
 #include <benchmark/benchmark.h>
 
-#include "hevctl/control/pid.h"
 #include "hevctl/control/sm_mras.h"
-#include "hevctl/control/tuning.h"
 #include "hevctl/study/mras_tables.h"
+#include "hevctl/study/scenario.h"
 
 namespace {
 
@@ -30,15 +29,10 @@ void BM_SmMrasPaperRun(benchmark::State& state) {
 }
 
 void BM_PidPaperRun(benchmark::State& state) {
-  const plant::Parameters p = plant::nominal_parameters();
-  const plant::HevModel model(p);
-  const control::PiTuning pi = control::tune_throttle_pi(p);
-  const study::MrasScenario scenario;
+  // `hevctl simulate`'s default scenario: the paper's PID in the same cascade and run.
+  const study::PreparedScenario prepared{study::Scenario{}};
   for (auto _ : state) {
-    control::PidController outer(control::paper_pid_parameters());
-    control::PidController inner(control::pi_parameters(pi));
-    const sim::ClosedLoopResult r = sim::simulate_cascade(model, &outer, inner, scenario.profile,
-                                                          scenario.grade, scenario.loop);
+    const sim::ClosedLoopResult r = prepared.run().result;
     benchmark::DoNotOptimize(r.integral.iae);
   }
 }

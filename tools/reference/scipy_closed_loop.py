@@ -7,8 +7,8 @@ The scenario is hevctl's *continuous realization* of the paper's Fig. 3 loop:
     hevctl simulate --controller pid --params nominal --grade const:10 \
                     --realization continuous --rtol 1e-6 --json
 
-i.e. sim::simulate_cascade_continuous with the outer PID (Kp 9, Ki 0.1, Kd 0.3, N = 10,
-theta_ref in [0, pi/2], clamping) and the inner throttle PI (lambda tuning, +/-12 V,
+i.e. sim::simulate in the continuous realization with the outer PID (Kp 9, Ki 0.1, Kd 0.3,
+N = 10, theta_ref in [0, pi/2], clamping) and the inner throttle PI (lambda tuning, +/-12 V,
 back-calculation with Tt = Ti) integrated together with the plant, the paper's drive profile,
 a constant 10 deg grade, nominal Table 1 parameters, and a steady start at the trim point.
 
@@ -32,7 +32,7 @@ What it computes:
      C++ test src/hevctl/sim/test/scipy_reference_test.cc compares with; LSODA at the same
      tolerances is run as a cross-check of the tight values.
 
-As hevctl does (closed_loop.cc, simulate_cascade_continuous), the integration is split at the
+As hevctl does (continuous_loop.cc, the continuous realization), the integration is split at the
 reference profile's breakpoints (6, 8, 12, 14 s), where dr/dt jumps, and each segment starts a
 fresh solve_ivp (a restart, as hevctl's integrator.restart()). hevctl additionally stops (without
 restarting) every 10 ms to log; this script does not log, so it has no such stops.
@@ -349,7 +349,7 @@ def main():
         "scenario": {
             "hevctl_command": "hevctl simulate --controller pid --params nominal --grade const:10 "
                               "--realization continuous --rtol 1e-6 --json",
-            "function": "sim::simulate_cascade_continuous",
+            "function": "sim::simulate (continuous realization)",
             "t_final_s": T_FINAL,
             "profile_knots_t_s": list(KNOTS_T),
             "profile_knots_v_mps": list(KNOTS_V),

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The loop's vocabulary and the cascade entry points; the realizations are in
+// The loop's vocabulary and its one entry point, simulate(); the realizations are in
 // sampled_loop.cc and continuous_loop.cc, what they share in loop_support.cc, the event
 // machinery in loop_modes.h and the dense-output quadrature in dense_quadrature.h.
 #include "hevctl/sim/closed_loop.h"
@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hevctl/core/format.h"
+#include "hevctl/sim/loop_support.h"
 
 namespace hevctl::sim {
 
@@ -31,6 +32,10 @@ void validate(const BrakeOptions& brake) {
   check(brake.demand_span, "demand_span");
 }
 
+std::string_view to_string(LoopRealization realization) {
+  return core::name_of(kLoopRealizationNames, realization);
+}
+
 std::string_view to_string(RunStatus status) { return core::name_of(kRunStatusNames, status); }
 
 std::string_view to_string(LoopTopology topology) {
@@ -44,19 +49,34 @@ LoopTopology topology_of(const control::Controller* speed, const control::Contro
   throw std::invalid_argument("a closed loop needs a speed or a throttle controller; got none");
 }
 
+ClosedLoopResult simulate(const plant::HevModel& model, const LoopLaws& laws,
+                          const ReferenceProfile& reference, const GradeProfile& grade,
+                          const ClosedLoopOptions& options) {
+  return options.realization == LoopRealization::kContinuous
+             ? detail::simulate_continuous(model, laws.speed, laws.throttle, reference, grade,
+                                           options)
+             : detail::simulate_sampled(model, laws, reference, grade, options);
+}
+
 ClosedLoopResult simulate_cascade(const plant::HevModel& model, control::Controller* outer,
                                   control::Controller& inner, const ReferenceProfile& reference,
                                   const GradeProfile& grade, const ClosedLoopOptions& options) {
-  return simulate_loop(model, LoopLaws{outer, &inner}, reference, grade, options);
+  return detail::simulate_sampled(model, LoopLaws{outer, &inner}, reference, grade, options);
 }
 
-ClosedLoopResult simulate_cascade_continuous(const plant::HevModel& model,
-                                             const control::Controller* outer,
-                                             const control::Controller& inner,
-                                             const ReferenceProfile& reference,
-                                             const GradeProfile& grade,
-                                             const ClosedLoopOptions& options) {
-  return simulate_loop_continuous(model, outer, &inner, reference, grade, options);
+ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& laws,
+                               const ReferenceProfile& reference, const GradeProfile& grade,
+                               const ClosedLoopOptions& options) {
+  return detail::simulate_sampled(model, laws, reference, grade, options);
+}
+
+ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
+                                          const control::Controller* speed,
+                                          const control::Controller* throttle,
+                                          const ReferenceProfile& reference,
+                                          const GradeProfile& grade,
+                                          const ClosedLoopOptions& options) {
+  return detail::simulate_continuous(model, speed, throttle, reference, grade, options);
 }
 
 }  // namespace hevctl::sim

@@ -71,6 +71,17 @@ inline double brake_deceleration(double a0, double v, double a_cmd, double stict
   return a > a_cmd ? a_cmd : (a < -a_cmd ? -a_cmd : a);
 }
 
+/// How the laws run (ClosedLoopOptions::realization): sampled — every law updated every
+/// sample period h, e_a held (zero-order hold) in between; continuous — every law realized in
+/// continuous time (control::ContinuousLaw: PID and LTI controllers) and integrated with the
+/// plant, the sample period setting only the log grid.
+enum class LoopRealization { kSampled, kContinuous };
+inline constexpr core::NameTable<LoopRealization, 2> kLoopRealizationNames = {{
+    {LoopRealization::kSampled, "sampled"},
+    {LoopRealization::kContinuous, "continuous"},
+}};
+std::string_view to_string(LoopRealization realization);
+
 /// The sampled-data cascade of the paper's Fig. 3. Every `sample_period` h, at t_k = k h:
 /// the outer controller maps the speed error to θ_ref (its own limits, [0, π/2] for the paper's
 /// PID), the inner PI maps θ_ref − θ to the armature voltage e_a (±supply), and e_a is held
@@ -80,6 +91,8 @@ inline double brake_deceleration(double a0, double v, double a_cmd, double stict
 /// is θ_ref itself (the throttle-tracking experiment of Fig. 7), the integral metrics are on θ
 /// and the trajectory's v_ref column is 0.
 struct ClosedLoopOptions {
+  /// Which realization simulate() runs (LoopRealization).
+  LoopRealization realization = LoopRealization::kSampled;
   double sample_period = 1e-3;  ///< s
   double t_final = 20.0;        ///< s; the paper's horizon, [drive_profile] duration (tested)
   StartMode start = StartMode::kSteady;
@@ -87,7 +100,7 @@ struct ClosedLoopOptions {
   RestartPolicy restart = RestartPolicy::kOnInputChange;
   /// Trajectory rows are logged every `log_every` samples (1 = every sample).
   int log_every = 10;
-  /// simulate_loop_continuous with Dormand–Prince or CVODE: locate the switches of the laws
+  /// The continuous realization with Dormand–Prince or CVODE: locate the switches of the laws
   /// and the plant (saturations, clamping, the stops' contact and release, θ = 0) as events
   /// and integrate each smooth piece between them with the switches frozen, restarting the
   /// integrator at each (docs/simulator.md). false: integrate across the switches, read off
@@ -96,7 +109,7 @@ struct ClosedLoopOptions {
   bool locate_events = true;
   /// |V| above this (m/s) or a non-finite state stops the run as diverged.
   double divergence_speed = 1000.0;
-  /// Called at every sampling instant t_k of simulate_loop (not the continuous realization),
+  /// Called at every sampling instant t_k of the sampled realization (not the continuous one),
   /// after every law's update(), with the plant state x(t_k) (HevModel's five states first)
   /// and the speed law (LoopLaws::speed, null in the throttle-only experiment): the hook for
   /// logging a controller's diagnostics() over time (fuzzy gains, the sliding variable) and
@@ -104,11 +117,11 @@ struct ClosedLoopOptions {
   /// standstill hold keeps it idle. Must not throw; may be empty.
   std::function<void(double t, std::span<const double> x, const control::Controller* outer)>
       on_sample;
-  /// The friction brake and standstill hold (disabled: the paper's plant). simulate_loop
-  /// only; simulate_loop_continuous refuses it.
+  /// The friction brake and standstill hold (disabled: the paper's plant). The sampled
+  /// realization only; the continuous one refuses it.
   BrakeOptions brake{};
-  /// simulate_loop (speed loops on a constant grade): step the plant over each sample with the
-  /// third-order exponential Adams step of sim/exponential_step.h (the linear throttle and
+  /// The sampled realization (speed loops on a constant grade): step the plant over each sample
+  /// with the third-order exponential Adams step of sim/exponential_step.h (the linear throttle and
   /// engine lag exact, the nonlinear rest from its values at the last three samples, one
   /// evaluation a sample) wherever its error estimate passes the integrator's rtol and atol
   /// (`integrator.erk`) and no stop contact begins or ends; the metric quadratures from the
@@ -178,42 +191,43 @@ std::string_view to_string(LoopTopology topology);
 /// null.
 LoopTopology topology_of(const control::Controller* speed, const control::Controller* throttle);
 
-/// The sampled-data loop: every law updated every sample period h (each law's own
-/// sample_period() must equal options.sample_period), e_a held (zero-order hold) in between.
-/// Throws std::invalid_argument for bad options, no law, or a law whose period differs.
+/// The closed loop of `laws` (which fix its topology, see LoopLaws) on `model`, in the
+/// realization options.realization names:
+/// - sampled: every law updated every sample period h (each law's own sample_period() must
+///   equal options.sample_period), e_a held (zero-order hold) in between; the laws are reset
+///   at the start (bumpless to the trim for a steady start);
+/// - continuous: every law realized in continuous time (control::ContinuousLaw: PID and LTI
+///   controllers) and integrated with the plant: no zero-order hold; the laws' states are ODE
+///   states. With CVODE and options.locate_events, the switches of the laws (saturation,
+///   clamping) and of the plant (the stops, θ = 0) are located as events and each smooth
+///   piece is integrated with its mode frozen (docs/simulator.md); the sample period sets only
+///   the log grid. The laws are only read (their parameters); their sampled state is not
+///   touched.
+/// Throws std::invalid_argument for bad options (non-positive period, t_final < period,
+/// log_every < 1, the brake in the continuous realization), no law, a sampled law whose period
+/// differs, or a law without a continuous realization in the continuous one (the self-tuning
+/// fuzzy PID and the SM-MRAS run sampled only), naming it. A numerical failure is the result's
+/// status.
+ClosedLoopResult simulate(const plant::HevModel& model, const LoopLaws& laws,
+                          const ReferenceProfile& reference, const GradeProfile& grade,
+                          const ClosedLoopOptions& options);
+
+/// simulate() of the cascade in the sampled realization (`outer` null: the throttle-only
+/// loop): kept only for study's tables until they run through study::PreparedScenario.
+ClosedLoopResult simulate_cascade(const plant::HevModel& model, control::Controller* outer,
+                                  control::Controller& inner, const ReferenceProfile& reference,
+                                  const GradeProfile& grade, const ClosedLoopOptions& options);
+
+/// simulate() in the sampled and in the continuous realization whatever options.realization
+/// says: kept only for study/scenario.cc until it calls simulate().
 ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& laws,
                                const ReferenceProfile& reference, const GradeProfile& grade,
                                const ClosedLoopOptions& options);
-
-/// The same loop with every law realized in continuous time (control::ContinuousLaw: PID and
-/// LTI controllers) and integrated with the plant: no zero-order hold; the laws' states are
-/// ODE states. With CVODE and options.locate_events, the switches of the laws (saturation,
-/// clamping) and of the plant (the stops, θ = 0) are located as events and each smooth piece
-/// is integrated with its mode frozen (docs/simulator.md); the sample period sets only the log
-/// grid. Throws std::invalid_argument as simulate_loop(), and when a law has no continuous
-/// realization (the self-tuning fuzzy PID and the SM-MRAS run sampled only), naming it.
-/// The laws are only read (their parameters); their sampled state is not touched.
 ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
                                           const control::Controller* speed,
                                           const control::Controller* throttle,
                                           const ReferenceProfile& reference,
                                           const GradeProfile& grade,
                                           const ClosedLoopOptions& options);
-
-/// simulate_loop() of the cascade; `outer` may be null (throttle-only experiment).
-/// Controllers are reset at the start (bumpless to the trim for a steady start). Throws
-/// std::invalid_argument for bad options (non-positive period, t_final < period,
-/// log_every < 1).
-ClosedLoopResult simulate_cascade(const plant::HevModel& model, control::Controller* outer,
-                                  control::Controller& inner, const ReferenceProfile& reference,
-                                  const GradeProfile& grade, const ClosedLoopOptions& options);
-
-/// simulate_loop_continuous() of the cascade (`outer` null: the throttle-only experiment).
-ClosedLoopResult simulate_cascade_continuous(const plant::HevModel& model,
-                                             const control::Controller* outer,
-                                             const control::Controller& inner,
-                                             const ReferenceProfile& reference,
-                                             const GradeProfile& grade,
-                                             const ClosedLoopOptions& options);
 
 }  // namespace hevctl::sim

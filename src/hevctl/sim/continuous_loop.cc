@@ -71,12 +71,12 @@ LawChain chain_of(const control::Controller* speed, const control::Controller* t
 
 }  // namespace
 
-ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
-                                          const control::Controller* speed,
-                                          const control::Controller* throttle,
-                                          const ReferenceProfile& reference,
-                                          const GradeProfile& grade,
-                                          const ClosedLoopOptions& options) {
+ClosedLoopResult detail::simulate_continuous(const plant::HevModel& model,
+                                             const control::Controller* speed,
+                                             const control::Controller* throttle,
+                                             const ReferenceProfile& reference,
+                                             const GradeProfile& grade,
+                                             const ClosedLoopOptions& options) {
   detail::check_options(options);
   if (options.brake.enabled) {
     throw std::invalid_argument(

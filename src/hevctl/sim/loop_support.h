@@ -11,6 +11,16 @@
 
 namespace hevctl::sim::detail {
 
+/// The two realizations of simulate() (sampled_loop.cc, continuous_loop.cc), whatever
+/// options.realization says.
+ClosedLoopResult simulate_sampled(const plant::HevModel& model, const LoopLaws& laws,
+                                  const ReferenceProfile& reference, const GradeProfile& grade,
+                                  const ClosedLoopOptions& options);
+ClosedLoopResult simulate_continuous(const plant::HevModel& model, const control::Controller* speed,
+                                     const control::Controller* throttle,
+                                     const ReferenceProfile& reference, const GradeProfile& grade,
+                                     const ClosedLoopOptions& options);
+
 /// Throws std::invalid_argument for a non-positive or non-finite period, t_final < period,
 /// log_every < 1.
 void check_options(const ClosedLoopOptions& options);

@@ -147,9 +147,10 @@ void error_integrals(const Cubic& e, double t_k, double h, double* q) {
 
 }  // namespace
 
-ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& laws,
-                               const ReferenceProfile& reference, const GradeProfile& grade,
-                               const ClosedLoopOptions& options) {
+ClosedLoopResult detail::simulate_sampled(const plant::HevModel& model, const LoopLaws& laws,
+                                          const ReferenceProfile& reference,
+                                          const GradeProfile& grade,
+                                          const ClosedLoopOptions& options) {
   detail::check_options(options);
   const LoopTopology topology = topology_of(laws.speed, laws.throttle);
   const double h = options.sample_period;

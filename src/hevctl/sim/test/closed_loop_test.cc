@@ -34,6 +34,12 @@ ClosedLoopOptions with_solver(IntegratorMethod method, double rk4_step = 1e-3, d
   return o;
 }
 
+// `o` in the continuous realization (the laws integrated with the plant).
+ClosedLoopOptions continuous_realization(ClosedLoopOptions o) {
+  o.realization = LoopRealization::kContinuous;
+  return o;
+}
+
 TEST(ClosedLoop, HoldsTrimWhenNothingChanges) {
   // Certificate: started at the trim of 20 m/s on a 10° grade with a constant reference, the
   // loop stays there (the trim is an equilibrium and the controllers start bumpless).
@@ -42,7 +48,7 @@ TEST(ClosedLoop, HoldsTrimWhenNothingChanges) {
   ClosedLoopOptions o = with_solver(IntegratorMethod::kRk4);
   o.t_final = 5.0;
   const ClosedLoopResult r =
-      simulate_cascade(l.model, &l.outer, l.inner, flat, GradeProfile::constant_deg(10.0), o);
+      simulate(l.model, LoopLaws{&l.outer, &l.inner}, flat, GradeProfile::constant_deg(10.0), o);
   ASSERT_EQ(r.status, RunStatus::kOk) << r.message;
   EXPECT_LT(std::abs(r.final_error), 1e-6);
   EXPECT_LT(r.integral.iae, 1e-5);
@@ -54,8 +60,8 @@ TEST(ClosedLoop, PaperScenarioIsTrackedAndSolversAgree) {
   const plant::Parameters p = plant::nominal_parameters();
   auto run = [&](const ClosedLoopOptions& o) {
     Loop l = paper_loop(p);
-    return simulate_cascade(l.model, &l.outer, l.inner, paper_drive_profile(),
-                            GradeProfile::constant_deg(10.0), o);
+    return simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(),
+                    GradeProfile::constant_deg(10.0), o);
   };
   const ClosedLoopResult fine = run(with_solver(IntegratorMethod::kRk4, 1e-4));
   const ClosedLoopResult rk4 = run(with_solver(IntegratorMethod::kRk4, 1e-3));
@@ -89,8 +95,8 @@ TEST(ClosedLoop, DefaultSampledIntegratorMatchesATightRunOfTheSameLoop) {
     Loop l = paper_loop(p);
     ClosedLoopOptions o;
     o.integrator = integrator;
-    return simulate_cascade(l.model, &l.outer, l.inner, paper_drive_profile(),
-                            GradeProfile::constant_deg(10.0), o);
+    return simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(),
+                    GradeProfile::constant_deg(10.0), o);
   };
   IntegratorOptions tight;
   tight.method = IntegratorMethod::kDopri5;
@@ -121,10 +127,10 @@ TEST(ClosedLoop, SteadyStartBeyondTheControllersReachIsAnInfeasibleStart) {
     ClosedLoopOptions o;
     o.integrator = continuous ? continuous_loop_integrator() : sampled_loop_integrator();
     const ClosedLoopResult r =
-        continuous ? simulate_cascade_continuous(l.model, &l.outer, l.inner, paper_drive_profile(),
-                                                 GradeProfile::constant_deg(10.0), o)
-                   : simulate_cascade(l.model, &l.outer, l.inner, paper_drive_profile(),
-                                      GradeProfile::constant_deg(10.0), o);
+        continuous ? simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(),
+                              GradeProfile::constant_deg(10.0), continuous_realization(o))
+                   : simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(),
+                              GradeProfile::constant_deg(10.0), o);
     EXPECT_EQ(r.status, RunStatus::kInfeasibleStart) << continuous;
     EXPECT_NE(r.message.find("outside the limits"), std::string::npos) << r.message;
   }
@@ -137,9 +143,9 @@ TEST(ClosedLoop, ContinuousRealizationApproachesTheSampledLoop) {
   const plant::Parameters p = plant::nominal_parameters();
   auto continuous = [&](double rtol) {
     Loop l = paper_loop(p);
-    return simulate_cascade_continuous(l.model, &l.outer, l.inner, paper_drive_profile(),
-                                       GradeProfile::constant_deg(10.0),
-                                       with_solver(IntegratorMethod::kCvodeBdf, 1e-3, rtol));
+    return simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(),
+                    GradeProfile::constant_deg(10.0),
+                    continuous_realization(with_solver(IntegratorMethod::kCvodeBdf, 1e-3, rtol)));
   };
   const ClosedLoopResult c6 = continuous(1e-6);
   const ClosedLoopResult c9 = continuous(1e-9);
@@ -147,9 +153,9 @@ TEST(ClosedLoop, ContinuousRealizationApproachesTheSampledLoop) {
   ASSERT_EQ(c9.status, RunStatus::kOk) << c9.message;
   EXPECT_NEAR(c6.integral.iae, c9.integral.iae, 1e-3 * c9.integral.iae);
   Loop l = paper_loop(p);
-  const ClosedLoopResult sampled = simulate_cascade(
-      l.model, &l.outer, l.inner, paper_drive_profile(), GradeProfile::constant_deg(10.0),
-      with_solver(IntegratorMethod::kRk4, 2.5e-4));
+  const ClosedLoopResult sampled =
+      simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(),
+               GradeProfile::constant_deg(10.0), with_solver(IntegratorMethod::kRk4, 2.5e-4));
   ASSERT_EQ(sampled.status, RunStatus::kOk) << sampled.message;
   EXPECT_NEAR(c9.integral.iae, sampled.integral.iae, 0.05 * sampled.integral.iae);
   // Far fewer right-hand-side evaluations than the sampled loop's restarts every millisecond.
@@ -166,8 +172,8 @@ TEST(ClosedLoop, ContinuousRowsComeFromDenseOutputOnTheLogGrid) {
     ClosedLoopOptions o = with_solver(IntegratorMethod::kCvodeBdf, 1e-3, 1e-8);
     o.t_final = t_final;
     o.log_every = 7;  // 7 ms: the rows do not coincide with the reference's breakpoints
-    return simulate_cascade_continuous(l.model, &l.outer, l.inner, paper_drive_profile(),
-                                       GradeProfile::constant_deg(10.0), o);
+    return simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(),
+                    GradeProfile::constant_deg(10.0), continuous_realization(o));
   };
   const ClosedLoopResult full = run(9.0);
   ASSERT_EQ(full.status, RunStatus::kOk) << full.message;
@@ -197,8 +203,8 @@ TEST(ClosedLoop, EventLocatedContinuousRunAgreesWithIntegrationAcrossTheSwitches
     Loop l = paper_loop(p);
     ClosedLoopOptions o = with_solver(IntegratorMethod::kCvodeBdf, 1e-3, rtol);
     o.locate_events = events;
-    return simulate_cascade_continuous(l.model, &l.outer, l.inner, paper_drive_profile(),
-                                       GradeProfile::constant_deg(10.0), o);
+    return simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(),
+                    GradeProfile::constant_deg(10.0), continuous_realization(o));
   };
   const ClosedLoopResult tight = run(1e-10, true);
   const ClosedLoopResult located = run(1e-6, true);
@@ -248,7 +254,8 @@ TEST(ClosedLoop, ContinuousRunRestartsAtTheKnotsOfAGradeByDistance) {
     Loop l = paper_loop(p);
     ClosedLoopOptions o = with_solver(method, 1e-3, rtol);
     o.integrator.erk.rtol = rtol;
-    return simulate_cascade_continuous(l.model, &l.outer, l.inner, paper_drive_profile(), route, o);
+    return simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(), route,
+                    continuous_realization(o));
   };
   const ClosedLoopResult tight = run(IntegratorMethod::kDopri5, 1e-10);
   ASSERT_EQ(tight.status, RunStatus::kOk) << tight.message;
@@ -282,8 +289,8 @@ TEST(ClosedLoop, EventLocatedStandingStartFindsTheClosedStop) {
     o.start = StartMode::kStanding;
     o.t_final = 8.0;
     o.locate_events = events;
-    return simulate_cascade_continuous(l.model, &l.outer, l.inner, paper_drive_profile(),
-                                       GradeProfile::constant_deg(10.0), o);
+    return simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(),
+                    GradeProfile::constant_deg(10.0), continuous_realization(o));
   };
   const ClosedLoopResult located = run(true);
   const ClosedLoopResult across = run(false);
@@ -311,8 +318,8 @@ TEST(ClosedLoop, SampleObserverSeesEverySampleAndTheOuterController) {
     ASSERT_NE(outer, nullptr);
     kp = outer->diagnostics().kp;
   };
-  const ClosedLoopResult r = simulate_cascade(l.model, &l.outer, l.inner, paper_drive_profile(),
-                                              GradeProfile::constant_deg(10.0), o);
+  const ClosedLoopResult r = simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(),
+                                      GradeProfile::constant_deg(10.0), o);
   ASSERT_EQ(r.status, RunStatus::kOk) << r.message;
   EXPECT_EQ(calls, 2001);
   EXPECT_DOUBLE_EQ(last_t, 2.0);
@@ -324,9 +331,8 @@ TEST(ClosedLoop, InfeasibleStartIsAStatus) {
   plant::HevOptions options;
   options.vehicle.engine_map = plant::EngineMap::kAsWritten;
   Loop l = paper_loop(plant::nominal_parameters(), options);
-  const ClosedLoopResult r =
-      simulate_cascade(l.model, &l.outer, l.inner, paper_drive_profile(),
-                       GradeProfile::constant_deg(10.0), ClosedLoopOptions{});
+  const ClosedLoopResult r = simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(),
+                                      GradeProfile::constant_deg(10.0), ClosedLoopOptions{});
   EXPECT_EQ(r.status, RunStatus::kInfeasibleStart);
   EXPECT_NE(r.message.find("steady"), std::string::npos) << r.message;
 }
@@ -338,7 +344,7 @@ TEST(ClosedLoop, ThrottleTracksTheSineOfFig7) {
   o.t_final = 10.0;
   const ReferenceProfile sine = throttle_sine_reference();
   const ClosedLoopResult r =
-      simulate_cascade(l.model, nullptr, l.inner, sine, GradeProfile::none(), o);
+      simulate(l.model, LoopLaws{nullptr, &l.inner}, sine, GradeProfile::none(), o);
   ASSERT_EQ(r.status, RunStatus::kOk) << r.message;
   // Independent linear check: after the transient the tracking error of the 0.5 Hz, 0.7 rad sine
   // is |S(jw)| times the amplitude, S = 1/(1 + C G) of the tuned PI on eq (16) (lti). The
@@ -391,7 +397,7 @@ TEST(ClosedLoop, FrictionBrakeHoldsTheStandstillWithoutThrottleChatter) {
     o.t_final = 25.0;
     o.log_every = 1;
     o.brake.enabled = brake;
-    return simulate_cascade(l.model, &l.outer, l.inner, cycle, climb, o);
+    return simulate(l.model, LoopLaws{&l.outer, &l.inner}, cycle, climb, o);
   };
   auto extremes = [](const ClosedLoopResult& r, double t0, double t1, const auto& column) {
     double lo = INFINITY;
@@ -443,8 +449,8 @@ TEST(ClosedLoop, TheContinuousRealizationRefusesTheBrake) {
   Loop l = paper_loop(plant::nominal_parameters());
   ClosedLoopOptions o;
   o.brake.enabled = true;
-  EXPECT_THROW(simulate_cascade_continuous(l.model, &l.outer, l.inner, paper_drive_profile(),
-                                           GradeProfile::none(), o),
+  EXPECT_THROW(simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(),
+                        GradeProfile::none(), continuous_realization(o)),
                std::invalid_argument);
 }
 
@@ -452,9 +458,9 @@ TEST(ClosedLoop, RejectsBadOptions) {
   Loop l = paper_loop(plant::nominal_parameters());
   ClosedLoopOptions o;
   o.sample_period = 0.0;
-  EXPECT_THROW(
-      simulate_cascade(l.model, &l.outer, l.inner, paper_drive_profile(), GradeProfile::none(), o),
-      std::invalid_argument);
+  EXPECT_THROW(simulate(l.model, LoopLaws{&l.outer, &l.inner}, paper_drive_profile(),
+                        GradeProfile::none(), o),
+               std::invalid_argument);
 }
 
 }  // namespace

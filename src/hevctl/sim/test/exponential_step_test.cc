@@ -42,8 +42,8 @@ ClosedLoopResult wltc_run(const IntegratorOptions& integrator, bool exponential,
   speed.u_min = -o.brake.demand_span;
   control::PidController outer(speed);
   control::PidController inner(control::pi_parameters(pi));
-  return simulate_cascade(model, &outer, inner, drive_cycle(DriveCycle::kWltc3b),
-                          GradeProfile::none(), o);
+  return simulate(model, LoopLaws{&outer, &inner}, drive_cycle(DriveCycle::kWltc3b),
+                  GradeProfile::none(), o);
 }
 
 struct Deviation {

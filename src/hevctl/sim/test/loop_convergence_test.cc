@@ -24,8 +24,9 @@ ReferenceProfile step_profile() {
   return ReferenceProfile(PiecewiseLinear({0.0, 1.0, 1.5, 6.0}, {20.0, 20.0, 22.0, 22.0}), "step");
 }
 
-ClosedLoopOptions options(double h) {
+ClosedLoopOptions options(double h, LoopRealization realization = LoopRealization::kSampled) {
   ClosedLoopOptions o;
+  o.realization = realization;
   o.sample_period = h;
   o.t_final = 6.0;
   o.integrator.method = IntegratorMethod::kCvodeBdf;
@@ -69,10 +70,11 @@ Errors convergence(MakeLaws make, const std::vector<double>& periods) {
   Errors errors;
   for (double h : periods) {
     auto [speed, throttle] = make(h);
-    const ClosedLoopResult sampled = simulate_loop(model, LoopLaws{speed.get(), throttle.get()},
-                                                   step_profile(), grade, options(h));
-    const ClosedLoopResult continuous = simulate_loop_continuous(model, speed.get(), throttle.get(),
-                                                                 step_profile(), grade, options(h));
+    const ClosedLoopResult sampled =
+        simulate(model, LoopLaws{speed.get(), throttle.get()}, step_profile(), grade, options(h));
+    const ClosedLoopResult continuous =
+        simulate(model, LoopLaws{speed.get(), throttle.get()}, step_profile(), grade,
+                 options(h, LoopRealization::kContinuous));
     EXPECT_EQ(sampled.status, RunStatus::kOk) << sampled.message;
     EXPECT_EQ(continuous.status, RunStatus::kOk) << continuous.message;
     errors.iae.push_back(std::abs(sampled.integral.iae - continuous.integral.iae));
@@ -121,13 +123,13 @@ TEST(LoopConvergence, SetpointWeightReachesTheContinuousLaw) {
   control::PidParameters unweighted = weighted_pid(1e-3);
   unweighted.setpoint_weight_b = 1.0;
   unweighted.derivative_on = control::DerivativeOn::kError;
-  const control::PidController weighted(weighted_pid(1e-3));
-  const control::PidController plain(unweighted);
-  const control::PidController inner = inner_pi(1e-3);
-  const ClosedLoopResult a =
-      simulate_loop_continuous(model, &weighted, &inner, step_profile(), grade, options(1e-3));
-  const ClosedLoopResult b =
-      simulate_loop_continuous(model, &plain, &inner, step_profile(), grade, options(1e-3));
+  control::PidController weighted(weighted_pid(1e-3));
+  control::PidController plain(unweighted);
+  control::PidController inner = inner_pi(1e-3);
+  const ClosedLoopResult a = simulate(model, LoopLaws{&weighted, &inner}, step_profile(), grade,
+                                      options(1e-3, LoopRealization::kContinuous));
+  const ClosedLoopResult b = simulate(model, LoopLaws{&plain, &inner}, step_profile(), grade,
+                                      options(1e-3, LoopRealization::kContinuous));
   ASSERT_EQ(a.status, RunStatus::kOk) << a.message;
   ASSERT_EQ(b.status, RunStatus::kOk) << b.message;
   EXPECT_GT(std::abs(a.integral.iae - b.integral.iae), 0.05 * b.integral.iae);
@@ -178,13 +180,13 @@ TEST(LoopConvergence, SampledOnlyLawsAreRefusedByTheContinuousLoop) {
   const plant::HevModel model(plant::nominal_parameters());
   control::PidParameters improper = weighted_pid(1e-3);
   improper.filter_time_constant = 0.0;  // Kd > 0 with Tf = 0: no continuous realization
-  const control::PidController pid(improper);
-  const control::PidController inner = inner_pi(1e-3);
-  EXPECT_THROW((void)simulate_loop_continuous(model, &pid, &inner, step_profile(),
-                                              GradeProfile::none(), options(1e-3)),
+  control::PidController pid(improper);
+  control::PidController inner = inner_pi(1e-3);
+  EXPECT_THROW((void)simulate(model, LoopLaws{&pid, &inner}, step_profile(), GradeProfile::none(),
+                              options(1e-3, LoopRealization::kContinuous)),
                std::invalid_argument);
-  EXPECT_THROW((void)simulate_loop_continuous(model, nullptr, nullptr, step_profile(),
-                                              GradeProfile::none(), options(1e-3)),
+  EXPECT_THROW((void)simulate(model, LoopLaws{nullptr, nullptr}, step_profile(),
+                              GradeProfile::none(), options(1e-3, LoopRealization::kContinuous)),
                std::invalid_argument);
 }
 

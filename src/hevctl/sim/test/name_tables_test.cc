@@ -28,6 +28,7 @@ TEST(SimNameTables, ToStringOnly) {
   expect_names_match(kRestartPolicyNames);
   expect_names_match(kRunStatusNames);
   expect_names_match(kLoopTopologyNames);
+  expect_names_match(kLoopRealizationNames);
   expect_names_match(kStepMetricsStatusNames);
 }
 

@@ -285,11 +285,11 @@ TEST(NoAllocation, ContinuousClosedLoopAllocatesOnlyInItsSetUp) {
       control::PidController outer(control::paper_pid_parameters());
       control::PidController inner(control::pi_parameters(pi));
       ClosedLoopOptions o;
+      o.realization = LoopRealization::kContinuous;
       o.t_final = t_final;
       o.integrator = integrator;
       CountAllocations count;
-      const ClosedLoopResult r =
-          simulate_cascade_continuous(model, &outer, inner, profile, grade, o);
+      const ClosedLoopResult r = simulate(model, LoopLaws{&outer, &inner}, profile, grade, o);
       const long n = count.mallocs() + count.news();
       EXPECT_EQ(r.status, RunStatus::kOk) << r.message;
       events = r.events;
@@ -327,7 +327,7 @@ TEST(NoAllocation, ExponentialPlantLoopAllocatesOnlyInItsSetUp) {
     control::PidController outer(speed);
     control::PidController inner(control::pi_parameters(pi));
     CountAllocations count;
-    r = simulate_cascade(model, &outer, inner, profile, grade, o);
+    r = simulate(model, LoopLaws{&outer, &inner}, profile, grade, o);
     return count.mallocs() + count.news();
   };
   ClosedLoopResult short_result;
@@ -362,11 +362,12 @@ TEST(NoAllocation, LtiControllerLoopsAllocateOnlyInTheirSetUp) {
     o.t_final = t_final;
     o.integrator.method = IntegratorMethod::kRk4;
     o.integrator.rk4.step = 2.5e-4;
-    if (continuous) o.integrator.method = IntegratorMethod::kCvodeBdf;
+    if (continuous) {
+      o.realization = LoopRealization::kContinuous;
+      o.integrator.method = IntegratorMethod::kCvodeBdf;
+    }
     CountAllocations count;
-    const ClosedLoopResult r =
-        continuous ? simulate_loop_continuous(model, &law, nullptr, profile, grade, o)
-                   : simulate_loop(model, LoopLaws{&law, nullptr}, profile, grade, o);
+    const ClosedLoopResult r = simulate(model, LoopLaws{&law, nullptr}, profile, grade, o);
     const long n = count.mallocs() + count.news();
     EXPECT_EQ(r.status, RunStatus::kOk) << r.message;
     return n;

@@ -39,12 +39,13 @@ ClosedLoopResult run_scenario(const IntegratorOptions* integrator = nullptr) {
   const ReferenceProfile profile = paper_drive_profile();
   const GradeProfile grade = GradeProfile::constant_deg(10.0);
   ClosedLoopOptions o;
+  o.realization = LoopRealization::kContinuous;
   o.integrator.method = IntegratorMethod::kCvodeBdf;
   o.integrator.cvode.rtol = 1e-6;
   if (integrator != nullptr) o.integrator = *integrator;
   control::PidController outer(control::paper_pid_parameters());
   control::PidController inner(control::pi_parameters(pi));
-  return simulate_cascade_continuous(model, &outer, inner, profile, grade, o);
+  return simulate(model, LoopLaws{&outer, &inner}, profile, grade, o);
 }
 
 // The script's hard-coded inputs are still hevctl's: the same trim and the same inner PI.
