@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/common_options.h"
 #include "hevctl/cli/figure_options.h"
 #include "hevctl/core/format.h"
 #include "hevctl/lti/state_space.h"
@@ -34,7 +35,11 @@ namespace hevctl::cli {
 namespace {
 
 struct HinfCliOptions {
-  study::HinfQuery query;
+  study::HinfQuery query;  // the systems' specs; the method and the numbers parsed from below
+  std::string method = "hinfopt";
+  std::string tol;  // "" = the method's default
+  std::string gamma_min;
+  std::string gamma_max;
   bool json = false;
   std::string out;
   bool no_figures = false;
@@ -106,8 +111,28 @@ void print_summary(std::ostream& os, const study::HinfProblem& p, const study::H
      << core::format_number(1e3 * r.certify_elapsed_s, 3) << " ms\n";
 }
 
+std::optional<double> optional_number(const std::string& text, const char* flag) {
+  if (text.empty()) return std::nullopt;
+  const std::optional<double> x = study::finite_number(text);
+  if (!x) throw std::invalid_argument(std::string(flag) + " '" + text + "': not a finite number");
+  return x;
+}
+
+study::HinfQuery parse_query(const HinfCliOptions& o) {
+  study::HinfQuery q = o.query;
+  try {
+    q.method = study::hinf_method_from_string(o.method);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--method: " + std::string(e.what()));
+  }
+  q.tol = optional_number(o.tol, "--tol");
+  q.gamma_min = optional_number(o.gamma_min, "--gamma-min");
+  q.gamma_max = optional_number(o.gamma_max, "--gamma-max");
+  return q;
+}
+
 int run_hinf(const HinfCliOptions& o) {
-  const study::HinfProblem p = study::hinf_problem(o.query);
+  const study::HinfProblem p = study::hinf_problem(parse_query(o));
   // augw validates the weights (all none, improper W3 G) before any output is prepared.
   const std::vector<std::string> z_names = robust::augw(p.g, p.weights).z_names;
   const bool draw = figures_wanted(o.out, o.no_figures);
@@ -155,22 +180,22 @@ void register_hinf(CLI::App& app, std::function<int()>& run) {
       ->capture_default_str();
   cmd->add_option("--w3", options->query.w3, "weight on T (robustness); 'none' drops it")
       ->capture_default_str();
-  cmd->add_option("--method", options->query.method,
+  cmd->add_option("--method", options->method,
                   "hinfopt (bisection on vartheta = 1/gamma, as the paper) | bisection (on gamma)")
       ->capture_default_str();
-  cmd->add_option("--tol", options->query.tol,
+  cmd->add_option("--tol", options->tol,
                   "relative tolerance of the bisection (default 0.01 for hinfopt, the paper's; "
                   "1e-3 for bisection)");
-  cmd->add_option("--gamma-min", options->query.gamma_min,
+  cmd->add_option("--gamma-min", options->gamma_min,
                   "lower end of the gamma range (bisection: default 0; hinfopt: vartheta <= "
                   "1/gamma_min, default 1)");
-  cmd->add_option("--gamma-max", options->query.gamma_max,
+  cmd->add_option("--gamma-max", options->gamma_max,
                   "upper end of the gamma range (bisection: default doubled from 1 until "
                   "feasible; hinfopt: vartheta >= 1/gamma_max, default 0)");
-  cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
-  cmd->add_option("--out", options->out,
-                  "write controller.json, iterations.csv and the figures (fig-hinf-sigma, "
-                  "fig-hinf-iterations, figures.html) here");
+  add_json_flag(*cmd, options->json);
+  add_out_option(*cmd, options->out,
+                 "controller.json, iterations.csv, timings.json and the figures (fig-hinf-sigma, "
+                 "fig-hinf-iterations, figures.html)");
   add_no_figures_flag(*cmd, options->no_figures);
   cmd->callback([options, &run] { run = [options] { return run_hinf(*options); }; });
 }

@@ -38,11 +38,9 @@ std::string spec_of(const py::handle& sys, std::optional<lti::TransferFunction>&
   return tf_out->to_string();
 }
 
-std::string number_text(const py::handle& x) {
-  if (x.is_none()) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x.cast<double>());
-  return buf;
+std::optional<double> optional_number(const py::handle& x) {
+  if (x.is_none()) return std::nullopt;
+  return x.cast<double>();
 }
 
 std::string list_text(const std::vector<double>& values) {
@@ -133,10 +131,10 @@ bisection on gamma), the independent certificate, and `json`, the document `hevc
         q.w1 = spec_of(w1, w1t);
         q.w2 = spec_of(w2, w2t);
         q.w3 = spec_of(w3, w3t);
-        q.method = method;
-        q.tol = number_text(tol);
-        q.gamma_min = number_text(gamma_min);
-        q.gamma_max = number_text(gamma_max);
+        q.method = study::hinf_method_from_string(method);
+        q.tol = optional_number(tol);
+        q.gamma_min = optional_number(gamma_min);
+        q.gamma_max = optional_number(gamma_max);
         study::HinfProblem p = study::hinf_problem(q);
         // Systems given as objects are used as given (their spec is only their label).
         if (gt) p.g = *gt;

@@ -24,10 +24,12 @@ double default_hinf_tolerance(HinfMethod method) {
 
 namespace {
 
-std::optional<double> optional_number(const std::string& text, const char* flag) {
-  if (text.empty()) return std::nullopt;
-  const std::optional<double> x = finite_number(text);
-  if (!x) throw std::invalid_argument(std::string(flag) + " '" + text + "': not a finite number");
+// A number of the query: finite (std::nullopt stays the default).
+std::optional<double> checked(const std::optional<double>& x, const char* flag) {
+  if (x && !std::isfinite(*x)) {
+    throw std::invalid_argument(std::string(flag) + " '" + core::format_value(*x) +
+                                "': not a finite number");
+  }
   return x;
 }
 
@@ -40,7 +42,7 @@ std::optional<lti::TransferFunction> resolve_weight(const std::string& spec, con
 
 HinfProblem hinf_problem(const HinfQuery& o) {
   HinfProblem p;
-  p.method = hinf_method_from_string(o.method);
+  p.method = o.method;
   p.plant_spec = o.plant;
   p.w1_spec = o.w1;
   p.w2_spec = o.w2;
@@ -49,19 +51,21 @@ HinfProblem hinf_problem(const HinfQuery& o) {
   p.weights.w1 = resolve_weight(o.w1, "--w1");
   p.weights.w2 = resolve_weight(o.w2, "--w2");
   p.weights.w3 = resolve_weight(o.w3, "--w3");
-  const std::optional<double> tol = optional_number(o.tol, "--tol");
-  const std::optional<double> gmin = optional_number(o.gamma_min, "--gamma-min");
-  const std::optional<double> gmax = optional_number(o.gamma_max, "--gamma-max");
-  if (tol && !(*tol > 0.0)) throw std::invalid_argument("--tol " + o.tol + ": must be > 0");
+  const std::optional<double> tol = checked(o.tol, "--tol");
+  const std::optional<double> gmin = checked(o.gamma_min, "--gamma-min");
+  const std::optional<double> gmax = checked(o.gamma_max, "--gamma-max");
+  if (tol && !(*tol > 0.0)) {
+    throw std::invalid_argument("--tol " + core::format_value(*tol) + ": must be > 0");
+  }
   if (gmin && *gmin < 0.0) {
-    throw std::invalid_argument("--gamma-min " + o.gamma_min + ": must be >= 0");
+    throw std::invalid_argument("--gamma-min " + core::format_value(*gmin) + ": must be >= 0");
   }
   if (gmax && !(*gmax > 0.0)) {
-    throw std::invalid_argument("--gamma-max " + o.gamma_max + ": must be > 0");
+    throw std::invalid_argument("--gamma-max " + core::format_value(*gmax) + ": must be > 0");
   }
   if (gmin && gmax && !(*gmin < *gmax)) {
-    throw std::invalid_argument("--gamma-min " + o.gamma_min + " must be below --gamma-max " +
-                                o.gamma_max);
+    throw std::invalid_argument("--gamma-min " + core::format_value(*gmin) +
+                                " must be below --gamma-max " + core::format_value(*gmax));
   }
   if (p.method == HinfMethod::kBisection) {
     p.tol = tol.value_or(default_hinf_tolerance(p.method));
@@ -82,7 +86,7 @@ HinfProblem hinf_problem(const HinfQuery& o) {
     }
     if (gmax) p.hinfopt.vartheta_min = 1.0 / *gmax;
     if (!(p.hinfopt.vartheta_min < p.hinfopt.vartheta_max)) {
-      throw std::invalid_argument("--gamma-max " + o.gamma_max +
+      throw std::invalid_argument("--gamma-max " + core::format_value(*gmax) +
                                   " must be above gamma_min = 1/vartheta_max = " +
                                   core::format_number(1.0 / p.hinfopt.vartheta_max));
     }

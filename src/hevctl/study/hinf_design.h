@@ -6,6 +6,7 @@
 // paper's loop. docs/hinf.md.
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -56,22 +57,23 @@ struct HinfProblem {
   robust::HinfoptOptions hinfopt;
 };
 
-/// A mixed-sensitivity problem as `hevctl hinf` and the Python hevctl.robust.mixsyn spell it:
-/// systems as specs (study::resolve_system; "none" drops a weight) and numbers as text (""
-/// leaves the method's default).
+/// A mixed-sensitivity problem as `hevctl hinf` and the Python hevctl.robust.mixsyn give it:
+/// systems as specs (study::resolve_system; "none" drops a weight), the method and the numbers
+/// typed (std::nullopt leaves the method's default).
 struct HinfQuery {
   std::string plant = "paper:G_N";
   std::string w1 = "paper:W1";
   std::string w2 = "paper:W2";
   std::string w3 = "paper:W3";
-  std::string method = "hinfopt";  ///< hinfopt | bisection
-  std::string tol;                 ///< relative tolerance ("" = default_hinf_tolerance)
-  std::string gamma_min;           ///< bisection: lower γ; hinfopt: ϑ ≤ 1/gamma_min
-  std::string gamma_max;           ///< bisection: upper γ; hinfopt: ϑ ≥ 1/gamma_max
+  HinfMethod method = HinfMethod::kHinfopt;
+  std::optional<double> tol;        ///< relative tolerance (default_hinf_tolerance), > 0
+  std::optional<double> gamma_min;  ///< bisection: lower γ (>= 0); hinfopt: ϑ ≤ 1/gamma_min
+  std::optional<double> gamma_max;  ///< bisection: upper γ (> 0); hinfopt: ϑ ≥ 1/gamma_max
 };
 
-/// The query resolved and validated. Throws std::invalid_argument naming the flag (--plant,
-/// --w1, --tol, --gamma-min, ...) and quoting the value.
+/// The query resolved and validated. Throws std::invalid_argument naming the option as the
+/// CLI spells it (--plant, --w1, --tol, --gamma-min, ...) and quoting the value: a system that
+/// does not resolve, a number that is not finite or out of its range, gamma_min >= gamma_max.
 HinfProblem hinf_problem(const HinfQuery& query);
 
 /// One row of the iteration trace, whichever the method.
