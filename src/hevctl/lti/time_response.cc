@@ -134,8 +134,12 @@ TimeResponse forced_response(const StateSpace& sys, const Eigen::VectorXd& t,
   return r;
 }
 
-TimeResponse step_response(const StateSpace& sys, double tfinal, int input, int npoints) {
-  check_input(sys, input);
+namespace {
+
+// The time grid of step_response() and impulse_response(): [0, tfinal] (default_horizon()'s
+// when tfinal <= 0) in npoints points (when npoints <= 1, the horizon's step, the count clamped
+// to [kMinPoints, kMaxPoints]).
+Eigen::VectorXd response_grid(const StateSpace& sys, double tfinal, int npoints) {
   Horizon h = default_horizon(sys);
   if (tfinal > 0.0) h.tfinal = tfinal;
   if (npoints <= 1) {
@@ -143,23 +147,23 @@ TimeResponse step_response(const StateSpace& sys, double tfinal, int input, int 
     npoints = static_cast<int>(
         std::clamp(n, static_cast<double>(kMinPoints), static_cast<double>(kMaxPoints)));
   }
-  const Eigen::VectorXd t = uniform_grid(h.tfinal, npoints);
-  Eigen::MatrixXd u = Eigen::MatrixXd::Zero(npoints, sys.ninputs());
+  return uniform_grid(h.tfinal, npoints);
+}
+
+}  // namespace
+
+TimeResponse step_response(const StateSpace& sys, double tfinal, int input, int npoints) {
+  check_input(sys, input);
+  const Eigen::VectorXd t = response_grid(sys, tfinal, npoints);
+  Eigen::MatrixXd u = Eigen::MatrixXd::Zero(t.size(), sys.ninputs());
   u.col(input).setOnes();
   return forced_response(sys, t, u);
 }
 
 TimeResponse impulse_response(const StateSpace& sys, double tfinal, int input, int npoints) {
   check_input(sys, input);
-  Horizon h = default_horizon(sys);
-  if (tfinal > 0.0) h.tfinal = tfinal;
-  if (npoints <= 1) {
-    const double n = std::ceil(h.tfinal / h.dt) + 1.0;
-    npoints = static_cast<int>(
-        std::clamp(n, static_cast<double>(kMinPoints), static_cast<double>(kMaxPoints)));
-  }
-  const Eigen::VectorXd t = uniform_grid(h.tfinal, npoints);
-  const Eigen::MatrixXd u = Eigen::MatrixXd::Zero(npoints, sys.ninputs());
+  const Eigen::VectorXd t = response_grid(sys, tfinal, npoints);
+  const Eigen::MatrixXd u = Eigen::MatrixXd::Zero(t.size(), sys.ninputs());
   const Eigen::VectorXd x0 = sys.b().col(input);
   return forced_response(
       StateSpace(sys.a(), sys.b(), sys.c(), Eigen::MatrixXd::Zero(sys.noutputs(), sys.ninputs())),

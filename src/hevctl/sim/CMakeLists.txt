@@ -52,22 +52,16 @@ target_link_libraries(hevctl_sim
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense
           SUNDIALS::sunmatrixdense Boost::headers hevctl_warnings)
 
-hevctl_add_test(NAME sim_ode_test SOURCES ode/test/ode_test.cc LIBS hevctl::sim hevctl::lti)
-hevctl_add_test(NAME sim_erk_test SOURCES ode/test/erk_test.cc LIBS hevctl::sim hevctl::lti)
-hevctl_add_test(NAME sim_exponential_step_test SOURCES test/exponential_step_test.cc LIBS hevctl::sim)
-hevctl_add_test(NAME sim_ode_alloc_test SOURCES test/ode_alloc_test.cc LIBS hevctl::sim)
-hevctl_add_test(NAME sim_profiles_test SOURCES test/profiles_test.cc LIBS hevctl::sim)
-hevctl_add_test(NAME sim_cycles_test SOURCES test/cycles_test.cc LIBS hevctl::sim)
-hevctl_add_test(NAME sim_trajectory_test SOURCES test/trajectory_test.cc LIBS hevctl::sim)
-hevctl_add_test(NAME sim_metrics_test SOURCES test/metrics_test.cc LIBS hevctl::sim hevctl::lti)
-# The internal dense_quadrature.h directly (it includes Boost.Math through core/scalar_search.h).
-hevctl_add_test(NAME sim_dense_quadrature_test SOURCES test/dense_quadrature_test.cc
-                LIBS hevctl::sim Boost::headers)
-hevctl_add_test(NAME sim_closed_loop_test SOURCES test/closed_loop_test.cc LIBS hevctl::sim)
-hevctl_add_test(NAME sim_loop_convergence_test SOURCES test/loop_convergence_test.cc LIBS hevctl::sim)
-hevctl_add_test(NAME sim_scipy_reference_test SOURCES test/scipy_reference_test.cc LIBS hevctl::sim nlohmann_json::nlohmann_json)
-hevctl_add_test(NAME sim_name_tables_test SOURCES test/name_tables_test.cc LIBS hevctl::sim)
-hevctl_add_test(NAME sim_drive_quality_test SOURCES test/drive_quality_test.cc LIBS hevctl::sim)
+# Every test/<unit>_test.cc and ode/test/<unit>_test.cc is the test sim_<unit>_test; the
+# internal dense_quadrature.h includes Boost.Math (through core/scalar_search.h).
+foreach(unit ode erk)
+  hevctl_add_test(NAME sim_${unit}_test SOURCES ode/test/${unit}_test.cc LIBS hevctl::sim hevctl::lti)
+endforeach()
+foreach(unit exponential_step ode_alloc profiles cycles trajectory metrics dense_quadrature
+             closed_loop loop_convergence scipy_reference name_tables drive_quality)
+  hevctl_add_test(NAME sim_${unit}_test SOURCES test/${unit}_test.cc
+                  LIBS hevctl::sim hevctl::lti Boost::headers)
+endforeach()
 
 # The loops and the integrator at -O3: 3-8 % faster runs than at the preset's -O2 (measured
 # with `hevctl simulate --repeat 21`, docs/simulator.md); Odeint's stage algebra itself stays

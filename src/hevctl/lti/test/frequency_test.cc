@@ -8,16 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/bisect.h"
+
 namespace hevctl::lti {
 namespace {
 
-double solve(const std::function<double(double)>& f, double a, double b) {
-  for (int i = 0; i < 200; ++i) {
-    const double m = 0.5 * (a + b);
-    ((f(m) > 0) == (f(a) > 0) ? a : b) = m;
-  }
-  return 0.5 * (a + b);
-}
+using test_support::bisect;
 
 TEST(Margins, ThirdOrderTypeOneTextbookLoop) {
   // L = 1/(s(s+1)(s+2)): phase crossover where w^2 = 2 (Im of the denominator s^3+3s^2+2s
@@ -29,7 +25,7 @@ TEST(Margins, ThirdOrderTypeOneTextbookLoop) {
   EXPECT_NEAR(m.gain_margin_db, 20 * std::log10(6.0), 1e-9);
   // Gain crossover: w^2 (w^2 + 1)(w^2 + 4) = 1; PM = 90 - atan(w) - atan(w/2) in degrees.
   const double wgc =
-      solve([](double w) { return w * w * (w * w + 1) * (w * w + 4) - 1; }, 0.1, 1.0);
+      bisect([](double w) { return w * w * (w * w + 1) * (w * w + 4) - 1; }, 0.1, 1.0);
   EXPECT_NEAR(m.gain_crossover, wgc, 1e-10);
   EXPECT_NEAR(m.phase_margin_deg, 90 - (std::atan(wgc) + std::atan(wgc / 2)) * 180 / M_PI, 1e-8);
   EXPECT_TRUE(m.closed_loop_stable);

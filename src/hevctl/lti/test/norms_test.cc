@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/random.h"
+
 namespace hevctl::lti {
 namespace {
 
@@ -21,15 +23,7 @@ double sigma_max(const StateSpace& sys, double omega) {
   return Eigen::JacobiSVD<Eigen::MatrixXcd>(sys({0.0, omega})).singularValues()(0);
 }
 
-double uniform(std::mt19937& gen) { return static_cast<double>(gen()) / 4294967296.0 * 2.0 - 1.0; }
-
-Eigen::MatrixXd random_matrix(std::mt19937& gen, int rows, int cols) {
-  Eigen::MatrixXd x(rows, cols);
-  for (int j = 0; j < cols; ++j) {
-    for (int i = 0; i < rows; ++i) x(i, j) = uniform(gen);
-  }
-  return x;
-}
+using test_support::random_matrix;
 
 Eigen::MatrixXd block_diagonal(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
   Eigen::MatrixXd r = Eigen::MatrixXd::Zero(x.rows() + y.rows(), x.cols() + y.cols());

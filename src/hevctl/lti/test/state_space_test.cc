@@ -13,6 +13,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/random.h"
+
 namespace hevctl::lti {
 namespace {
 
@@ -56,17 +58,7 @@ double relative_error(Complex value, Complex reference) {
   return std::abs(value - reference) / std::max(std::abs(reference), 1e-300);
 }
 
-// Uniform in [-1, 1) from the raw (standardized) mt19937 output, so the numbers do not depend
-// on the standard library's distribution implementation.
-double uniform(std::mt19937& gen) { return static_cast<double>(gen()) / 4294967296.0 * 2.0 - 1.0; }
-
-Eigen::MatrixXd random_matrix(std::mt19937& gen, int rows, int cols) {
-  Eigen::MatrixXd x(rows, cols);
-  for (int j = 0; j < cols; ++j) {
-    for (int i = 0; i < rows; ++i) x(i, j) = uniform(gen);
-  }
-  return x;
-}
+using test_support::random_matrix;
 
 // A random stable system: A is shifted so that its rightmost eigenvalue sits at -0.2.
 StateSpace random_stable(std::uint32_t seed, int n, int m, int p) {

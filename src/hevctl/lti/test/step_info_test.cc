@@ -6,17 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/bisect.h"
+
 namespace hevctl::lti {
 namespace {
 
 // Independent reference: bisection on a closed-form response (no matrix exponential).
-double solve(const std::function<double(double)>& f, double a, double b) {
-  for (int i = 0; i < 200; ++i) {
-    const double m = 0.5 * (a + b);
-    ((f(m) > 0) == (f(a) > 0) ? a : b) = m;
-  }
-  return 0.5 * (a + b);
-}
+using test_support::bisect;
 
 // Closed-form unit-step response of wn^2/(s^2 + 2 zeta wn s + wn^2), 0 < zeta < 1.
 double underdamped(double zeta, double wn, double t) {
@@ -53,11 +49,11 @@ TEST(StepInfo, ReferenceModelRm1AgainstClosedForm) {
   EXPECT_NEAR(i.peak_time, tp, 1e-6);
   EXPECT_NEAR(i.peak, 1.0 + os / 100, 1e-9);
   auto y = [&](double t) { return underdamped(zeta, wn, t); };
-  const double t10 = solve([&](double t) { return y(t) - 0.1; }, 0.0, tp);
-  const double t90 = solve([&](double t) { return y(t) - 0.9; }, 0.0, tp);
+  const double t10 = bisect([&](double t) { return y(t) - 0.1; }, 0.0, tp);
+  const double t90 = bisect([&](double t) { return y(t) - 0.9; }, 0.0, tp);
   EXPECT_NEAR(i.rise_time, t90 - t10, 1e-8);
   // Overshoot 4.6 % > 2 %: the last exit from the band is on the way down after the peak.
-  const double ts = solve([&](double t) { return y(t) - 1.02; }, tp, 2 * tp);
+  const double ts = bisect([&](double t) { return y(t) - 1.02; }, tp, 2 * tp);
   EXPECT_NEAR(i.settling_time, ts, 1e-8);
   // Versus Table 3's estimates: RT 0.7 = 1/(zeta wn), ST 2.86 = 4/(zeta wn).
   EXPECT_NEAR(1.0 / (zeta * wn), 0.714, 1e-3);
@@ -70,9 +66,9 @@ TEST(StepInfo, ReferenceModelRm2IsCriticallyDamped) {
   const StepInfo i = step_info(TransferFunction(Polynomial{4.0}, Polynomial{1.0, 4.0, 4.0}));
   ASSERT_EQ(i.status, StepStatus::kOk);
   auto y = [](double t) { return 1 - std::exp(-2 * t) * (1 + 2 * t); };
-  const double t10 = solve([&](double t) { return y(t) - 0.1; }, 0.0, 10.0);
-  const double t90 = solve([&](double t) { return y(t) - 0.9; }, 0.0, 10.0);
-  const double ts = solve([&](double t) { return y(t) - 0.98; }, 0.0, 10.0);
+  const double t10 = bisect([&](double t) { return y(t) - 0.1; }, 0.0, 10.0);
+  const double t90 = bisect([&](double t) { return y(t) - 0.9; }, 0.0, 10.0);
+  const double ts = bisect([&](double t) { return y(t) - 0.98; }, 0.0, 10.0);
   EXPECT_NEAR(i.rise_time, t90 - t10, 1e-8);
   EXPECT_NEAR(i.settling_time, ts, 1e-8);
   EXPECT_EQ(i.overshoot, 0.0);
@@ -144,8 +140,8 @@ TEST(StepInfo, NonMinimumPhaseLoopUndershootsThenOvershoots) {
            ((-a * c1 + w * c2) * std::cos(w * tt) + (-a * c2 - w * c1) * std::sin(w * tt));
   };
   const double half = M_PI / w;  // extrema of y are pi/w apart
-  const double t_dip = solve(dy, 1e-9, half);
-  const double t_top = solve(dy, t_dip + 1e-9, t_dip + half);
+  const double t_dip = bisect(dy, 1e-9, half);
+  const double t_top = bisect(dy, t_dip + 1e-9, t_dip + half);
   const StepInfo i = step_info(t);
   ASSERT_EQ(i.status, StepStatus::kOk) << i.message;
   EXPECT_NEAR(i.final_value, yf, 1e-15);
