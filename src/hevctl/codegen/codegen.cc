@@ -292,7 +292,7 @@ CodegenResult generate(const CodegenRequest& req) {
   }
   const bool lti = result.kind == ModuleKind::kLti;
   if (!lti && (req.method || req.prewarp || req.realization)) {
-    bad("--discretization/--prewarp/--realization apply to LTI controllers; " + req.controller +
+    bad("--method/--prewarp/--realization apply to LTI controllers; " + req.controller +
         " keeps its own discretization (integral forward-euler, derivative backward-euler)");
   }
   if (result.kind == ModuleKind::kCascade && (req.limits || req.anti_windup)) {
@@ -442,8 +442,9 @@ CodegenResult generate(const CodegenRequest& req) {
         " (lti::c2d in state space).");
     std::string sens;
     for (const Sensitivity& c : choice.candidates) {
-      sens += (sens.empty() ? "" : ", ") + std::string(to_string(c.kind)) + " " +
-              (c.available ? format_number(c.relative_error, 3) : std::string("n/a"));
+      sens +=
+          (sens.empty() ? "" : ", ") + std::string(to_string(c.kind)) + " " +
+          (c.available ? format_number(c.relative_error, 3) : std::string(core::kUndefinedText));
     }
     design.push_back("Realization: " + std::string(to_string(choice.chosen.kind)) +
                      (req.realization ? std::string(", as requested; coefficient sensitivity at ")

@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +18,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "hevctl/core/format.h"
 #include "hevctl/report/atomic_file.h"
 
 extern char** environ;  // NOLINT(readability-identifier-naming): POSIX's name
@@ -33,14 +33,6 @@ namespace {
 constexpr const char* kPalette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
                                     "#E69F00", "#56B4E9", "#000000", "#7F7F7F"};
 constexpr int kPaletteSize = sizeof kPalette / sizeof kPalette[0];
-
-std::string shortest(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return {buf, r.ptr};
-}
 
 std::string csv_quoted(const std::string& s) {
   std::string out = "\"";
@@ -127,14 +119,14 @@ std::string plot_commands(const study::Figure& f) {
     os << "set key " << (panel.key_position.empty() ? std::string("top right") : panel.key_position)
        << "\n";
     if (panel.x_range) {
-      os << "set xrange [" << shortest(panel.x_range->first) << ":"
-         << shortest(panel.x_range->second) << "]\n";
+      os << "set xrange [" << core::format_value(panel.x_range->first) << ":"
+         << core::format_value(panel.x_range->second) << "]\n";
     } else {
       os << "set autoscale x\n";
     }
     if (panel.y_range) {
-      os << "set yrange [" << shortest(panel.y_range->first) << ":"
-         << shortest(panel.y_range->second) << "]\n";
+      os << "set yrange [" << core::format_value(panel.y_range->first) << ":"
+         << core::format_value(panel.y_range->second) << "]\n";
     } else {
       os << "set autoscale y\n";
     }
@@ -336,9 +328,9 @@ std::string figure_csv(const study::Figure& figure) {
           std::to_string(p + 1) + "," + csv_quoted(series_name(series, s)) + ",";
       for (std::size_t i = 0; i < series.x.size(); ++i) {
         out += prefix;
-        out += shortest(series.x[i]);
+        out += core::format_value(series.x[i]);
         out += ',';
-        out += shortest(series.y[i]);
+        out += core::format_value(series.y[i]);
         out += '\n';
       }
     }

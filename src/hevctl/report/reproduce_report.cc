@@ -98,11 +98,20 @@ std::vector<std::string> section_order(const study::ReproduceResult& r, bool wit
   return order;
 }
 
-std::map<study::ComparisonStatus, int> status_counts(const study::ReproduceResult& r) {
-  std::map<study::ComparisonStatus, int> counts;
-  for (const study::ReproduceEntry& e : r.entries) ++counts[e.status];
-  return counts;
-}
+// How many entries of a result have each status: count(status), 0 for one no entry has.
+class StatusCounts {
+ public:
+  explicit StatusCounts(const study::ReproduceResult& r) {
+    for (const study::ReproduceEntry& e : r.entries) ++counts_[e.status];
+  }
+  int operator()(study::ComparisonStatus s) const {
+    const auto it = counts_.find(s);
+    return it == counts_.end() ? 0 : it->second;
+  }
+
+ private:
+  std::map<study::ComparisonStatus, int> counts_;
+};
 
 // The issues that bite in a section, including those keyed by one of its figures' ids.
 std::vector<study::PaperIssue> issues_in(const std::string& section,
@@ -159,11 +168,7 @@ std::string figure_section(const std::string& id) {
 std::string reproduce_markdown(const study::ReproduceResult& r, const std::string& version,
                                bool with_figures) {
   std::ostringstream os;
-  const auto counts = status_counts(r);
-  const auto count = [&](study::ComparisonStatus s) {
-    const auto it = counts.find(s);
-    return it == counts.end() ? 0 : it->second;
-  };
+  const StatusCounts count(r);
   os << "# hevctl reproduce: the paper's numbers beside ours\n\n"
      << r.entries.size() << " entries: " << count(study::ComparisonStatus::kReproduced)
      << " reproduced, " << count(study::ComparisonStatus::kDiffers) << " differs, "
@@ -213,11 +218,7 @@ std::string reproduce_section_csv(const std::vector<const study::ReproduceEntry*
 std::string reproduce_html(const study::ReproduceResult& r, const std::string& version,
                            bool with_figures) {
   std::ostringstream os;
-  const auto counts = status_counts(r);
-  const auto count = [&](study::ComparisonStatus s) {
-    const auto it = counts.find(s);
-    return it == counts.end() ? 0 : it->second;
-  };
+  const StatusCounts count(r);
   os << R"(<!DOCTYPE html>
 <html lang="en">
 <head>

@@ -117,6 +117,14 @@ ReproduceEntry coefficient_entry(std::string id, const std::string& tf_key, cons
   return e;
 }
 
+// The entries ID_PREFIX"num" and ID_PREFIX"den" of one transfer function, against tf.TF_KEY.
+void add_coefficient_entries(Entries& out, const std::string& id_prefix, const std::string& tf_key,
+                             const std::vector<double>& num, const std::vector<double>& den,
+                             const std::string& what, const std::string& why_differs) {
+  out.push_back(coefficient_entry(id_prefix + "num", tf_key, "num", num, what, why_differs));
+  out.push_back(coefficient_entry(id_prefix + "den", tf_key, "den", den, what, why_differs));
+}
+
 std::vector<double> monic(const lti::Polynomial& p, double leading) {
   std::vector<double> c = p.coefficients();
   for (double& x : c) x /= leading;
@@ -170,10 +178,8 @@ void transfer_functions(Entries& out) {
       "Eq (16)'s formulas at the printed Table 1 values give these digits; the paper's "
       "s^2 coefficient 689.7 rounds 689.619 up and its s^1 coefficient 1.82e4 is 0.37 % above "
       "(R_a B + N^2 K_t K_b + 2 K_sp L_a)/(L_a J) = 1.8133e4 (docs/paper-notes.md)";
-  out.push_back(coefficient_entry("eq17.etcs.num", "G_ETCS", "num", monic(etcs.num(), d17),
-                                  etcs_what, etcs_why));
-  out.push_back(coefficient_entry("eq17.etcs.den", "G_ETCS", "den", monic(etcs.den(), d17),
-                                  etcs_what, etcs_why));
+  add_coefficient_entries(out, "eq17.etcs.", "G_ETCS", monic(etcs.num(), d17),
+                          monic(etcs.den(), d17), etcs_what, etcs_why);
 
   const lti::TransferFunction vehicle = plant::paper_vehicle_transfer_function(p);
   const double d27 = vehicle.den().leading();
@@ -183,10 +189,8 @@ void transfer_functions(Entries& out) {
   const std::string vehicle_why =
       "The paper does not print linmod's operating point; the origin is the one that gives its "
       "digits (docs/paper-notes.md)";
-  out.push_back(coefficient_entry("eq27.vehicle.num", "G_vehicle", "num", monic(vehicle.num(), d27),
-                                  vehicle_what, vehicle_why));
-  out.push_back(coefficient_entry("eq27.vehicle.den", "G_vehicle", "den", monic(vehicle.den(), d27),
-                                  vehicle_what, vehicle_why));
+  add_coefficient_entries(out, "eq27.vehicle.", "G_vehicle", monic(vehicle.num(), d27),
+                          monic(vehicle.den(), d27), vehicle_what, vehicle_why);
 
   const lti::TransferFunction g =
       plant::paper_plant_transfer_function(plant::TableColumn::kNominal);
@@ -197,10 +201,8 @@ void transfer_functions(Entries& out) {
       "eq17.etcs.den). Eq (28) is not even the product of the printed (17) and (27), which "
       "gives s^3: 19579 and s^2: 61801 where eq (28) prints 1.95e4 and 6.17e4 "
       "(docs/paper-notes.md)";
-  out.push_back(coefficient_entry("eq28.plant.num", "G_N", "num", monic(g.num(), d28), plant_what,
-                                  plant_why));
-  out.push_back(coefficient_entry("eq28.plant.den", "G_N", "den", monic(g.den(), d28), plant_what,
-                                  plant_why));
+  add_coefficient_entries(out, "eq28.plant.", "G_N", monic(g.num(), d28), monic(g.den(), d28),
+                          plant_what, plant_why);
 }
 
 // --- Table 3 -------------------------------------------------------------------------------
@@ -459,10 +461,8 @@ void routh(Entries& out) {
     const std::string base = "routh.order" + std::to_string(order) + ".";
     const std::string what = "Routh-table reduction (Krishnamurthy-Seshadri) of eq (56) to order " +
                              std::to_string(order) + ", unnormalized as in the Appendix";
-    out.push_back(
-        coefficient_entry(base + "num", key, "num", r.reduced.num().coefficients(), what, why));
-    out.push_back(
-        coefficient_entry(base + "den", key, "den", r.reduced.den().coefficients(), what, why));
+    add_coefficient_entries(out, base, key, r.reduced.num().coefficients(),
+                            r.reduced.den().coefficients(), what, why);
     if (order == 0) {
       out.push_back(number_entry(
           "routh.order0.gain", printed_number(plant::paper_value("routh_tables.reduced_gain"), 3),

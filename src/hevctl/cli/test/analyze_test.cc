@@ -17,6 +17,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hevctl/test_support/bad_input.h"
+#include "hevctl/test_support/files.h"
 #include "hevctl/test_support/test_name.h"
 
 #include "cli_runner.h"
@@ -27,6 +29,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 using hevctl::cli::testing::CommandResult;
+using hevctl::cli::testing::expect_usage_error;
 using hevctl::cli::testing::lines;
 using hevctl::cli::testing::run;
 
@@ -157,22 +160,12 @@ TEST(AnalyzeCli, UnstableLoopExitsOneWithOneLine) {
   EXPECT_TRUE(dm.at("frequency_rad_s").is_null());
 }
 
-struct BadInput {
-  const char* args;
-  const char* needle;  // must appear in the one error line
-};
-
-// What GoogleTest prints for the parameter (ctest -N, failure messages) instead of its bytes.
-void PrintTo(const BadInput& c, std::ostream* os) { *os << "hevctl " << c.args; }
+using hevctl::test_support::BadInput;
 
 class AnalyzeBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(AnalyzeBadInput, ExitsTwoWithOneLineNamingTheValue) {
-  const CommandResult r = run(GetParam().args);
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_EQ(lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(GetParam().needle), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
+  expect_usage_error(run(GetParam().args), GetParam().needle);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -196,9 +189,7 @@ INSTANTIATE_TEST_SUITE_P(
     hevctl::test_support::ParamName<&BadInput::args>());
 
 TEST(AnalyzeCli, OutWritesCsvFiles) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("hevctl_analyze_out_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = hevctl::test_support::fresh_path("analyze_out");
   const CommandResult r =
       run("analyze --plant paper:G_N --controller gain:1e-4 --no-figures --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;

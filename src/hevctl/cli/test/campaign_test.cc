@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hevctl/cli/test/cli_runner.h"
+#include "hevctl/test_support/files.h"
 #include "hevctl/test_support/source_tree.h"
 
 namespace {
@@ -26,27 +27,11 @@ namespace fs = std::filesystem;
 using hevctl::cli::testing::CommandResult;
 using hevctl::cli::testing::lines;
 using hevctl::cli::testing::run;
+using hevctl::test_support::read_file;
 using ::testing::HasSubstr;
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 class Campaign : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hevctl_campaign_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // Runs the N shards of `args` into DIR/name/ and returns the shard file paths, space-separated.
   std::string shards(const std::string& args, int n, const std::string& name) {
     std::string files;
@@ -74,13 +59,15 @@ class Campaign : public ::testing::Test {
     const CommandResult mj = run("merge" + files + " --json --out " + merged);
     ASSERT_EQ(mj.status, 0) << mj.err;
     EXPECT_TRUE(mj.out == json.out) << "N = " << n << ": merge --json differs";
-    EXPECT_TRUE(read(fs::path(merged) / "samples.csv") == read(fs::path(full) / "samples.csv"))
+    EXPECT_TRUE(read_file(fs::path(merged) / "samples.csv") ==
+                read_file(fs::path(full) / "samples.csv"))
         << "N = " << n;
     const CommandResult mh = run("merge" + files);
     EXPECT_EQ(mh.out, human.out) << "N = " << n;
   }
 
-  fs::path dir_;
+  hevctl::test_support::ScratchDir scratch_{"campaign"};
+  const fs::path dir_ = scratch_.path();
 };
 
 constexpr const char* kLti = "--controller gain:1e-4 -n 40 --seed 5";
@@ -96,9 +83,9 @@ TEST_F(Campaign, NonlinearMergeIsTheUnshardedRun) { expect_merge_equals_unsharde
 
 TEST_F(Campaign, ARerunShardWritesTheSameBytesAndAKilledOneNoFile) {
   const std::string files = shards(kLti, 3, "a");
-  const std::string first = read(dir_ / "a" / "shard-1-of-3.json");
+  const std::string first = read_file(dir_ / "a" / "shard-1-of-3.json");
   shards(kLti, 3, "a");
-  EXPECT_EQ(read(dir_ / "a" / "shard-1-of-3.json"), first);
+  EXPECT_EQ(read_file(dir_ / "a" / "shard-1-of-3.json"), first);
   // Killed (SIGKILL, no cleanup possible) half way through a shard of 10,000 nonlinear samples:
   // no shard file, and nothing a merge would take for one.
   const fs::path killed = dir_ / "killed";
@@ -157,7 +144,7 @@ TEST_F(Campaign, StreamingMergeKeepsItsErrorBound) {
   EXPECT_EQ(j.at("stable_count"), f.at("stable_count"));
   // The settling times of the stable samples, sorted (column 28 of samples.csv: index, 20
   // parameters, stable, spectral_abscissa, overshoot, rise, settling, ...).
-  std::istringstream csv(read(dir_ / "full" / "samples.csv"));
+  std::istringstream csv(read_file(dir_ / "full" / "samples.csv"));
   std::string line;
   std::getline(csv, line);
   std::vector<double> settling;
@@ -197,17 +184,19 @@ class CampaignEngine : public Campaign {
     std::ofstream(file) << script.out;
     const std::string cmd = env + " timeout 300 bash " + file.string() + " " + script_args + " > " +
                             (dir_ / (engine + ".log")).string() + " 2>&1";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir_ / (engine + ".log"));
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file(dir_ / (engine + ".log"));
     const CommandResult full =
         run("montecarlo " + std::string(kLti) + " --no-figures --out " + (dir_ / "full").string());
     ASSERT_EQ(full.status, 0) << full.err;
-    EXPECT_TRUE(read(out / "merged" / "samples.csv") == read(dir_ / "full" / "samples.csv"));
+    EXPECT_TRUE(read_file(out / "merged" / "samples.csv") ==
+                read_file(dir_ / "full" / "samples.csv"));
     for (int i = 0; i < 3; ++i) {
       EXPECT_TRUE(fs::exists(out / "shards" / ("shard-" + std::to_string(i) + "-of-3.json")));
     }
     // Run again: every shard file exists, so it only merges, to the same bytes.
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir_ / (engine + ".log"));
-    EXPECT_TRUE(read(out / "merged" / "samples.csv") == read(dir_ / "full" / "samples.csv"));
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file(dir_ / (engine + ".log"));
+    EXPECT_TRUE(read_file(out / "merged" / "samples.csv") ==
+                read_file(dir_ / "full" / "samples.csv"));
   }
 };
 
@@ -229,7 +218,7 @@ TEST_F(CampaignEngine, SlurmJobArrayAndDependentMerge) {
   const std::string tool = hevctl::test_support::source_path("tools/slurm-single-node.sh").string();
   const std::string start = "HEVCTL_SLURM_MAX_ARRAY_SIZE=2 " + tool + " start " + cluster.string() +
                             " > " + (dir_ / "slurm-start.log").string() + " 2>&1";
-  ASSERT_EQ(std::system(start.c_str()), 0) << read(dir_ / "slurm-start.log");
+  ASSERT_EQ(std::system(start.c_str()), 0) << read_file(dir_ / "slurm-start.log");
   run_script("slurm", "--wait", "SLURM_CONF=" + (cluster / "slurm.conf").string());
   EXPECT_TRUE(fs::exists(dir_ / "slurm" / "logs" / "shards-from-0-task-1.out"));
   EXPECT_TRUE(fs::exists(dir_ / "slurm" / "logs" / "shards-from-2-task-0.out"));
@@ -261,7 +250,7 @@ TEST_F(Campaign, CampaignBadInputIsOneLine) {
 
 // ---- Issue 28: shards that do not belong together, bounded input, scripts that stay scripts.
 
-nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read(p)); }
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
 void write_json(const fs::path& p, const nlohmann::json& j) { std::ofstream(p) << j.dump(1); }
 
 // `s` inside bash's double quotes.
@@ -300,7 +289,7 @@ fs::path fake_engines(const fs::path& dir) {
 // The arguments one stand-in call recorded.
 std::vector<std::string> recorded_args(const fs::path& file) {
   std::vector<std::string> args;
-  std::istringstream in(read(file));
+  std::istringstream in(read_file(file));
   for (std::string a; std::getline(in, a, '\0');) args.push_back(a);
   return args;
 }
@@ -314,7 +303,8 @@ void expect_same_files(const fs::path& a, const fs::path& b) {
   std::sort(na.begin(), na.end());
   std::sort(nb.begin(), nb.end());
   EXPECT_EQ(na, nb) << a << " against " << b;
-  for (const std::string& n : na) EXPECT_TRUE(read(a / n) == read(b / n)) << n << " differs";
+  for (const std::string& n : na)
+    EXPECT_TRUE(read_file(a / n) == read_file(b / n)) << n << " differs";
 }
 
 // Issue 28 item 6: merge --out writes the unsharded run's files, figures included
@@ -431,7 +421,7 @@ TEST_F(Campaign, TheInputFilesContentsBelongToTheCampaign) {
     const int st = std::system(("cd " + where + " && " + HEVCTL_BINARY + " merge " + files +
                                 " --out o > /dev/null 2> " + err)
                                    .c_str());
-    return std::pair{WEXITSTATUS(st), read(err)};
+    return std::pair{WEXITSTATUS(st), read_file(err)};
   };
   auto [status, message] = merge(work.string(), s0 + " " + s1 + " " + s2);
   EXPECT_EQ(status, 2);
@@ -600,9 +590,9 @@ TEST_F(Campaign, ScriptsOf100000ShardsKeepEveryCommandLineShort) {
     const std::string cmd = "PATH=" + bin.string() + ":$PATH HEVCTL=" + (bin / "hevctl").string() +
                             " LOG=" + log.string() + " bash " + (dir_ / "script.sh").string() +
                             " > " + (dir_ / "run.log").string() + " 2>&1";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir_ / "run.log");
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file(dir_ / "run.log");
     // The list: every shard file once, in order.
-    std::istringstream list(read(out / "shards.list"));
+    std::istringstream list(read_file(out / "shards.list"));
     std::size_t i = 0;
     for (std::string line; std::getline(list, line); ++i) {
       ASSERT_EQ(line, (out / "shards" /
@@ -614,7 +604,8 @@ TEST_F(Campaign, ScriptsOf100000ShardsKeepEveryCommandLineShort) {
     if (engine == "parallel") {
       const std::vector<std::string> p = recorded_args(log / "parallel-0");
       EXPECT_LT(argv_bytes(p), 4096U);
-      EXPECT_EQ(read(log / "parallel-0.stdin"), std::to_string(kShards) + "\n");  // a job a shard
+      EXPECT_EQ(read_file(log / "parallel-0.stdin"),
+                std::to_string(kShards) + "\n");  // a job a shard
       merge = recorded_args(log / "hevctl-0");
     } else {
       // ceil(100,000 / 1,001) = 100 arrays, then the merge.

@@ -12,6 +12,9 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
+
+#include <gtest/gtest.h>
 
 namespace hevctl::cli::testing {
 
@@ -58,6 +61,15 @@ inline int lines(const std::string& s) {
   int n = 0;
   for (char c : s) n += c == '\n';
   return n;
+}
+
+/// The contract of a usage error: exit 2, one line on stderr that quotes `needle`, nothing on
+/// stdout.
+inline void expect_usage_error(const CommandResult& r, std::string_view needle) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 }  // namespace hevctl::cli::testing

@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hevctl/test_support/files.h"
+
 #include "cli_runner.h"
 
 namespace {
@@ -19,6 +21,7 @@ namespace fs = std::filesystem;
 using hevctl::cli::testing::CommandResult;
 using hevctl::cli::testing::lines;
 using hevctl::cli::testing::run;
+using hevctl::test_support::fresh_path;
 using nlohmann::json;
 
 json simulate(const std::string& controller, const std::string& realization) {
@@ -26,12 +29,6 @@ json simulate(const std::string& controller, const std::string& realization) {
       run("simulate --controller " + controller + " --realization " + realization + " --json");
   EXPECT_EQ(r.status, 0) << controller << " " << realization << ": " << r.err;
   return json::parse(r.out);
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
 }
 
 TEST(ControllersCli, TableSevenControllersRunSampledAndContinuous) {
@@ -54,7 +51,7 @@ TEST(ControllersCli, TableSevenControllersRunSampledAndContinuous) {
 }
 
 TEST(ControllersCli, ControllerFilesOfHinfAndReduceRun) {
-  const fs::path dir = temp_dir("hevctl_ctl_files");
+  const fs::path dir = fresh_path("ctl_files");
   const CommandResult hinf = run("hinf --no-figures --out " + (dir / "hinf").string());
   ASSERT_EQ(hinf.status, 0) << hinf.err;
   const CommandResult reduce =
@@ -91,7 +88,7 @@ TEST(ControllersCli, BadControllerFilesAreExitTwoNamingFileAndKey) {
   // Issue 28: a controller file holding 1e999 was exit 1 with nlohmann's raw
   // "[json.exception.out_of_range.406]" and no file name; a directory read as "an empty file";
   // a deeply nested document risks the stack. Each is now one line, exit 2, the file named.
-  const fs::path dir = temp_dir("hevctl_ctl_bad");
+  const fs::path dir = fresh_path("ctl_bad");
   fs::create_directories(dir);
   std::ofstream(dir / "huge.json")
       << R"({"realization": {"a": [[1e999]], "b": [[1]], "c": [[1]], "d": [[0]]}})";

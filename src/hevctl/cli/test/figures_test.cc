@@ -25,6 +25,7 @@
 #include "hevctl/report/command_figures.h"
 #include "hevctl/study/kharitonov_study.h"
 #include "hevctl/study/paper_figures.h"
+#include "hevctl/test_support/files.h"
 
 #include "cli_runner.h"
 #include "render_check.h"
@@ -39,26 +40,17 @@ using testing::run;
 
 constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("hevctl_figures_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
+  return hevctl::test_support::fresh_path("figures_" + name);
 }
 
 using Points = std::vector<std::pair<double, double>>;
 // A figure's long-form CSV (panel,series,x,y) by (panel, series label).
 using FigureData = std::map<std::pair<int, std::string>, Points>;
+using test_support::read_file;
 
 FigureData figure_data(const fs::path& csv) {
-  std::istringstream in(read(csv));
+  std::istringstream in(read_file(csv));
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line, "panel,series,x,y") << csv;
@@ -109,7 +101,7 @@ const Points& series_starting(const FigureData& d, int panel, const std::string&
 
 // A numeric CSV with a header: column name -> values (non-numbers as NaN).
 std::map<std::string, std::vector<double>> csv_columns(const fs::path& path) {
-  std::istringstream in(read(path));
+  std::istringstream in(read_file(path));
   std::string line;
   std::getline(in, line);
   std::vector<std::string> names;
@@ -143,7 +135,7 @@ std::vector<std::string> expect_figures_render(const fs::path& dir, std::size_t 
       ids.push_back(id);
       EXPECT_GT(fs::file_size(dir / (id + ".png")), 1000U) << id;
       EXPECT_TRUE(fs::exists(dir / (id + ".csv"))) << id;
-      EXPECT_NE(read(dir / "figures.html").find("src=\"" + id + ".svg\""), std::string::npos);
+      EXPECT_NE(read_file(dir / "figures.html").find("src=\"" + id + ".svg\""), std::string::npos);
     }
   }
   EXPECT_EQ(ids.size(), expected) << dir;
@@ -184,7 +176,7 @@ TEST(CliFigures, SimulateDrawsTheTrajectoryCsvRows) {
     }
   }
   // The paper's profile with the PID: Fig. 8.
-  EXPECT_NE(read(dir / "figures.html").find("Fig. 8: Vehicle speed"), std::string::npos);
+  EXPECT_NE(read_file(dir / "figures.html").find("Fig. 8: Vehicle speed"), std::string::npos);
   fs::remove_all(dir);
 }
 
@@ -355,7 +347,7 @@ TEST(CliFigures, HinfDrawsTheCertifiedChannelsAndIterationsCsv) {
   const CommandResult r = run("hinf --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   expect_figures_render(dir, 2);
-  const nlohmann::json j = nlohmann::json::parse(read(dir / "controller.json"));
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "controller.json"));
   const FigureData sigma = figure_data(dir / "fig-hinf-sigma.csv");
   const double gamma = j["gamma"].get<double>();
   EXPECT_NEAR(series_starting(sigma, 1, "gamma = ").front().second, 20.0 * std::log10(gamma),
@@ -386,7 +378,7 @@ TEST(CliFigures, ReduceDrawsTheControllersOfControllerJson) {
   const CommandResult r = run("reduce --order 2 --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   expect_figures_render(dir, 2);
-  const nlohmann::json j = nlohmann::json::parse(read(dir / "controller.json"));
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "controller.json"));
   const lti::Polynomial num_full(j["controller"]["num"].get<std::vector<double>>());
   const lti::Polynomial den_full(j["controller"]["den"].get<std::vector<double>>());
   const lti::Polynomial num(j["num"].get<std::vector<double>>());
@@ -423,7 +415,7 @@ TEST(CliFigures, KharitonovDrawsTheValueSetsOfTheJsonPolynomials) {
   const CommandResult r = run("kharitonov --case paper:2 --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   expect_figures_render(dir, 1);
-  const nlohmann::json j = nlohmann::json::parse(read(dir / "kharitonov.json"));
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "kharitonov.json"));
   study::KharitonovQuery q;
   q.paper_case = "paper:2";
   const std::vector<double> freqs = report::value_set_frequencies(study::kharitonov_study(q));

@@ -20,12 +20,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/files.h"
+
 #include "cli_runner.h"
 
 namespace hevctl::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using test_support::read_file;
 using testing::CommandResult;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
@@ -53,24 +56,10 @@ std::vector<std::string> names_in(const fs::path& dir) {
   return names;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 class FullDisk : public ::testing::Test {
  protected:
-  void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("hevctl_full_disk_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override { fs::remove_all(root_); }
-  fs::path root_;
+  hevctl::test_support::ScratchDir scratch_{"full_disk"};
+  const fs::path root_ = scratch_.path();
 };
 
 // The issue's codegen: .h (1.6 kB) and .c (4.7 kB) fit, _vectors.csv (87 kB) does not. Before:
@@ -94,7 +83,7 @@ TEST_F(FullDisk, AnExistingDirectoryKeepsItsFilesAndTheirContents) {
   const CommandResult r = run_codegen_limited(out.string());
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_EQ(names_in(out), (std::vector<std::string>{"hevctl_controller.h", "notes.txt"}));
-  EXPECT_EQ(slurp(out / "hevctl_controller.h"), "/* the user's own */\n");
+  EXPECT_EQ(read_file(out / "hevctl_controller.h"), "/* the user's own */\n");
 }
 
 // The lines of `err` that start with "hevctl: " (the error lines; progress lines are apart).

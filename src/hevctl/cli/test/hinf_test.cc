@@ -11,11 +11,12 @@
 #include <sstream>
 #include <string>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hevctl/test_support/files.h"
 #include "hevctl/test_support/golden.h"
+#include "hevctl/test_support/json_systems.h"
 #include "hevctl/test_support/source_tree.h"
 
 #include "cli_runner.h"
@@ -25,50 +26,13 @@ namespace {
 using hevctl::cli::testing::CommandResult;
 using hevctl::cli::testing::lines;
 using hevctl::cli::testing::run;
+using hevctl::test_support::polynomial_response;
+using hevctl::test_support::read_file;
+using hevctl::test_support::realization_response;
 using nlohmann::json;
 
 const json& octave_reference() {
   return hevctl::test_support::reference_json("tools/reference/hinf_reference.json");
-}
-
-// C(jω) of a realization {"a", "b", "c", "d"} (arrays of rows) by a complex LU solve.
-std::complex<double> realization_response(const json& r, double w) {
-  auto matrix = [](const json& rows) {
-    Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
-                      rows.empty() ? 0 : static_cast<Eigen::Index>(rows[0].size()));
-    for (Eigen::Index i = 0; i < m.rows(); ++i) {
-      for (Eigen::Index j = 0; j < m.cols(); ++j) {
-        m(i, j) = rows[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)].get<double>();
-      }
-    }
-    return m;
-  };
-  const Eigen::MatrixXd a = matrix(r.at("a"));
-  const Eigen::MatrixXd b = matrix(r.at("b"));
-  const Eigen::MatrixXd c = matrix(r.at("c"));
-  const double d = r.at("d")[0][0].get<double>();
-  if (a.rows() == 0) return d;
-  Eigen::MatrixXcd m = -a.cast<std::complex<double>>();
-  m.diagonal().array() += std::complex<double>(0.0, w);
-  const Eigen::MatrixXcd x = m.partialPivLu().solve(b.cast<std::complex<double>>());
-  return (c.cast<std::complex<double>>() * x)(0, 0) + d;
-}
-
-// num(jω)/den(jω) of coefficient lists, highest power first.
-std::complex<double> polynomial_response(const json& num, const json& den, double w) {
-  auto eval = [w](const json& p) {
-    std::complex<double> v = 0.0;
-    for (const auto& c : p) v = v * std::complex<double>(0.0, w) + c.get<double>();
-    return v;
-  };
-  return eval(num) / eval(den);
-}
-
-std::string read(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 TEST(HinfCli, DefaultRunReproducesThePapersTrace) {
@@ -233,12 +197,10 @@ TEST(HinfCli, BadInputIsOneLineAndExitTwo) {
 }
 
 TEST(HinfCli, OutWritesControllerAndIterations) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("hevctl_hinf_out_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
+  const std::filesystem::path dir = hevctl::test_support::fresh_path("hinf_out");
   const CommandResult r = run("hinf --json --no-figures --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
-  const json file = json::parse(read(dir / "controller.json"));
+  const json file = json::parse(read_file(dir / "controller.json"));
   const json printed = json::parse(r.out);
   EXPECT_EQ(file.at("controller"), printed.at("controller"));
   EXPECT_EQ(file.at("iterations"), printed.at("iterations"));
@@ -261,7 +223,7 @@ TEST(HinfCli, OutWritesControllerAndIterations) {
                                                           printed.at("controller").at("den"), w);
     EXPECT_LT(std::abs(realization_response(real, w) - want), 1e-6 * std::abs(want)) << w;
   }
-  const std::string csv = read(dir / "iterations.csv");
+  const std::string csv = read_file(dir / "iterations.csv");
   EXPECT_EQ(csv.rfind("iteration,vartheta,gamma,feasible,verdict\n", 0), 0U) << csv;
   EXPECT_EQ(lines(csv), 10);  // header + 9 iterations
   EXPECT_NE(csv.find("\n7,0.765625,"), std::string::npos) << csv;
@@ -269,7 +231,7 @@ TEST(HinfCli, OutWritesControllerAndIterations) {
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir)) ++files;
   EXPECT_EQ(files, 3U);  // controller.json, iterations.csv, timings.json; no temporaries
   // The wall times are in timings.json only (checked above for controller.json).
-  const json timings = json::parse(read(dir / "timings.json"));
+  const json timings = json::parse(read_file(dir / "timings.json"));
   ASSERT_EQ(timings.at("stages").size(), 2U);
   EXPECT_EQ(timings.at("stages")[0].at("stage"), "synthesis");
   EXPECT_GT(timings.at("stages")[0].at("elapsed_s").get<double>(), 0.0);

@@ -20,6 +20,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/files.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -76,15 +78,8 @@ Interrupted run_and_signal(const std::vector<std::string>& args, int signal,
 
 class InterruptTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("hevctl_interrupt_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override { fs::remove_all(root_); }
-  fs::path root_;
+  hevctl::test_support::ScratchDir scratch_{"interrupt"};
+  const fs::path root_ = scratch_.path();
 };
 
 TEST_F(InterruptTest, SigintDuringAMillionSampleMonteCarloLeavesNoOutput) {

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hevctl/test_support/bad_input.h"
 #include "hevctl/test_support/golden.h"
 #include "hevctl/test_support/test_name.h"
 
@@ -19,6 +20,7 @@ namespace {
 using nlohmann::json;
 
 using hevctl::cli::testing::CommandResult;
+using hevctl::cli::testing::expect_usage_error;
 using hevctl::cli::testing::lines;
 using hevctl::cli::testing::run;
 
@@ -149,22 +151,12 @@ TEST(KharitonovCli, HumanTablesMatchGolden) {
       text, "src/hevctl/cli/test/data/kharitonov.golden.txt", {.digits = 6}));
 }
 
-struct BadInput {
-  const char* args;
-  const char* needle;
-};
-
-// What GoogleTest prints for the parameter (ctest -N, failure messages) instead of its bytes.
-void PrintTo(const BadInput& c, std::ostream* os) { *os << "hevctl " << c.args; }
+using hevctl::test_support::BadInput;
 
 class KharitonovBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(KharitonovBadInput, ExitsTwoWithOneLineNamingTheValue) {
-  const CommandResult r = run(GetParam().args);
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_EQ(lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(GetParam().needle), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
+  expect_usage_error(run(GetParam().args), GetParam().needle);
 }
 
 INSTANTIATE_TEST_SUITE_P(

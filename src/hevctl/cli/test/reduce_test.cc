@@ -15,13 +15,14 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "hevctl/lti/reduction.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
+#include "hevctl/test_support/files.h"
+#include "hevctl/test_support/json_systems.h"
 
 #include "cli_runner.h"
 
@@ -30,49 +31,12 @@ namespace {
 using hevctl::cli::testing::CommandResult;
 using hevctl::cli::testing::lines;
 using hevctl::cli::testing::run;
+using hevctl::test_support::polynomial_response;
+using hevctl::test_support::read_file;
+using hevctl::test_support::realization_response;
 using nlohmann::json;
 namespace lti = hevctl::lti;
 namespace plant = hevctl::plant;
-
-// C(jω) of a realization {"a", "b", "c", "d"} (arrays of rows) by a complex LU solve.
-std::complex<double> realization_response(const json& r, double w) {
-  auto matrix = [](const json& rows) {
-    Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
-                      rows.empty() ? 0 : static_cast<Eigen::Index>(rows[0].size()));
-    for (Eigen::Index i = 0; i < m.rows(); ++i) {
-      for (Eigen::Index j = 0; j < m.cols(); ++j) {
-        m(i, j) = rows[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)].get<double>();
-      }
-    }
-    return m;
-  };
-  const Eigen::MatrixXd a = matrix(r.at("a"));
-  const Eigen::MatrixXd b = matrix(r.at("b"));
-  const Eigen::MatrixXd c = matrix(r.at("c"));
-  const double d = r.at("d")[0][0].get<double>();
-  if (a.rows() == 0) return d;
-  Eigen::MatrixXcd m = -a.cast<std::complex<double>>();
-  m.diagonal().array() += std::complex<double>(0.0, w);
-  const Eigen::MatrixXcd x = m.partialPivLu().solve(b.cast<std::complex<double>>());
-  return (c.cast<std::complex<double>>() * x)(0, 0) + d;
-}
-
-// num(jω)/den(jω) of coefficient lists, highest power first.
-std::complex<double> polynomial_response(const json& num, const json& den, double w) {
-  auto eval = [w](const json& p) {
-    std::complex<double> v = 0.0;
-    for (const auto& c : p) v = v * std::complex<double>(0.0, w) + c.get<double>();
-    return v;
-  };
-  return eval(num) / eval(den);
-}
-
-std::string read(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Significant digits of a printed value (stored exactly as printed in data/paper.toml): the
 // digits of its shortest representation without leading and trailing zeros (2.04e4 -> 3,
@@ -334,14 +298,12 @@ TEST(ReduceCli, OutWritesControllerWithRealization) {
   for (const Case& c : {Case{"routh", 2, "balanced"}, Case{"hutton-friedland", 4, "balanced"},
                         Case{"balanced", 3, "as-synthesized"}, Case{"routh", 0, "balanced"}}) {
     SCOPED_TRACE(c.method + std::string(" order ") + std::to_string(c.order));
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                      ("hevctl_reduce_out_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
+    const std::filesystem::path dir = hevctl::test_support::fresh_path("reduce_out");
     const CommandResult r = run(std::string("reduce --json --method ") + c.method + " --order " +
                                 std::to_string(c.order) + " --no-figures --out " + dir.string());
     ASSERT_EQ(r.status, 0) << r.err;
     const json printed = json::parse(r.out);
-    const json file = json::parse(read(dir / "controller.json"));
+    const json file = json::parse(read_file(dir / "controller.json"));
     json without = file;
     without.erase("realization");
     EXPECT_EQ(without, printed);

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hevctl/test_support/files.h"
 #include "hevctl/test_support/golden.h"
 #include "hevctl/test_support/source_tree.h"
 
@@ -23,22 +24,13 @@
 namespace hevctl::cli {
 namespace {
 
+using test_support::read_file;
 using testing::images_loaded_in_chromium;
 using testing::lines;
 using testing::run;
 
-std::string read(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::filesystem::path fresh_dir(const std::string& name) {
-  std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                              ("hevctl_reproduce_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  return dir;
+  return test_support::fresh_path("reproduce_" + name);
 }
 
 TEST(CliReproduce, Table7WritesResultsReportAndTables) {
@@ -47,7 +39,7 @@ TEST(CliReproduce, Table7WritesResultsReportAndTables) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("reproduce: [1/1] table7 nominal"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("table7.P.nominal.GM"), std::string::npos) << r.out;
-  const nlohmann::json j = nlohmann::json::parse(read(dir / "results.json"));
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "results.json"));
   ASSERT_EQ(j["entries"].size(), 5U);
   for (const auto& e : j["entries"]) {
     for (const char* k : {"id", "paper", "ours", "unit", "status", "note"})
@@ -57,7 +49,7 @@ TEST(CliReproduce, Table7WritesResultsReportAndTables) {
   EXPECT_EQ(j["entries"][3]["status"], "reproduced");
   EXPECT_TRUE(j["assumptions"].is_object());
   EXPECT_TRUE(j.contains("version"));
-  const std::string md = read(dir / "report.md");
+  const std::string md = read_file(dir / "report.md");
   EXPECT_NE(md.find("| table7.P.nominal.PM |"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir / "tables" / "table7.csv"));
   std::filesystem::remove_all(dir);
@@ -69,11 +61,11 @@ TEST(CliReproduce, JsonGoesToStdoutAndRerunsAreIdentical) {
   ASSERT_EQ(a.status, 0) << a.err;
   const nlohmann::json j = nlohmann::json::parse(a.out);
   EXPECT_EQ(j["entries"].size(), 3U);
-  const std::string first = read(dir / "results.json");
+  const std::string first = read_file(dir / "results.json");
   EXPECT_EQ(nlohmann::json::parse(first), j);
   const auto b = run("reproduce --json --only hinf --out " + dir.string());
   ASSERT_EQ(b.status, 0) << b.err;
-  EXPECT_EQ(read(dir / "results.json"), first);
+  EXPECT_EQ(read_file(dir / "results.json"), first);
   std::filesystem::remove_all(dir);
 }
 
@@ -209,7 +201,7 @@ TEST(CliReproduce, FullRunIsByteIdenticalForAnyThreadCountAndRendersInChromium) 
   const auto ra = run("reproduce --threads 2 --out " + a.string());
   ASSERT_EQ(ra.status, 0) << ra.err;
   EXPECT_NE(ra.out.find("report: " + (a / "report.html").string()), std::string::npos) << ra.out;
-  const nlohmann::json results = nlohmann::json::parse(read(a / "results.json"));
+  const nlohmann::json results = nlohmann::json::parse(read_file(a / "results.json"));
   expect_matches_golden(results);
   expect_standard_cycle_verdicts(results);
   const auto rb = run("reproduce --threads 1 --out " + b.string());

@@ -17,6 +17,8 @@
 #include "hevctl/control/sm_mras.h"
 #include "hevctl/plant/parameters.h"
 #include "hevctl/study/mras_tables.h"
+#include "hevctl/test_support/bad_input.h"
+#include "hevctl/test_support/files.h"
 #include "hevctl/test_support/test_name.h"
 
 #include "cli_runner.h"
@@ -27,12 +29,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 using hevctl::cli::testing::CommandResult;
+using hevctl::cli::testing::expect_usage_error;
 using hevctl::cli::testing::lines;
 using hevctl::cli::testing::run;
 
 TEST(SimulateCli, PaperScenarioJsonAndFiles) {
-  const fs::path dir = fs::temp_directory_path() / ("hevctl_sim_out_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = hevctl::test_support::fresh_path("sim_out");
   const CommandResult r =
       run("simulate --controller pid --params nominal --grade const:10 --json --no-figures --out " +
           dir.string());
@@ -198,22 +200,12 @@ TEST(SimulateCli, FuzzyPidAndSlidingModeMras) {
   EXPECT_EQ(jm["assumptions"]["controller"]["reference_model"], "rm2");
 }
 
-struct BadInput {
-  const char* args;
-  const char* needle;
-};
-
-// What GoogleTest prints for the parameter (ctest -N, failure messages) instead of its bytes.
-void PrintTo(const BadInput& c, std::ostream* os) { *os << "hevctl " << c.args; }
+using hevctl::test_support::BadInput;
 
 class SimulateBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(SimulateBadInput, ExitsTwoWithOneLine) {
-  const CommandResult r = run(GetParam().args);
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_EQ(lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(GetParam().needle), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
+  expect_usage_error(run(GetParam().args), GetParam().needle);
 }
 
 INSTANTIATE_TEST_SUITE_P(

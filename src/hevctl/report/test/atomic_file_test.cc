@@ -13,30 +13,22 @@
 
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/files.h"
+
 namespace hevctl::report {
 namespace {
 
+using test_support::read_file;
+
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  fs::path dir =
-      fs::temp_directory_path() / ("hevctl_atomic_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path fresh_dir(const std::string& name) { return test_support::fresh_path("atomic_" + name); }
 
 TEST(AtomicFile, WritesWholeFileAndLeavesNoTemporary) {
   const fs::path dir = fresh_dir("write");
   prepare_output_directory(dir / "nested");
   write_file_atomic(dir / "nested" / "a.csv", "t,y\n0,1\n");
-  EXPECT_EQ(slurp(dir / "nested" / "a.csv"), "t,y\n0,1\n");
+  EXPECT_EQ(read_file(dir / "nested" / "a.csv"), "t,y\n0,1\n");
   int entries = 0;
   for (const auto& e : fs::directory_iterator(dir / "nested")) {
     (void)e;
@@ -51,7 +43,7 @@ TEST(AtomicFile, OverwritesExistingFile) {
   prepare_output_directory(dir);
   write_file_atomic(dir / "a.txt", "old");
   write_file_atomic(dir / "a.txt", "new contents");
-  EXPECT_EQ(slurp(dir / "a.txt"), "new contents");
+  EXPECT_EQ(read_file(dir / "a.txt"), "new contents");
   fs::remove_all(dir);
 }
 
@@ -177,7 +169,7 @@ TEST(OutputLedger, DiscardPutsBackAReplacedFileAndCompletionDropsTheLink) {
         std::_Exit(0);
       },
       ::testing::ExitedWithCode(0), "");
-  EXPECT_EQ(slurp(root / "keep.txt"), "user data\n");
+  EXPECT_EQ(read_file(root / "keep.txt"), "user data\n");
   EXPECT_EQ(names_in(root), std::vector<std::string>{"keep.txt"});
   EXPECT_EXIT(
       {
@@ -187,7 +179,7 @@ TEST(OutputLedger, DiscardPutsBackAReplacedFileAndCompletionDropsTheLink) {
         std::_Exit(discard_incomplete_outputs() == 0 ? 0 : 1);
       },
       ::testing::ExitedWithCode(0), "");
-  EXPECT_EQ(slurp(root / "keep.txt"), "this run's\n");
+  EXPECT_EQ(read_file(root / "keep.txt"), "this run's\n");
   EXPECT_EQ(names_in(root), std::vector<std::string>{"keep.txt"});
   fs::remove_all(root);
 }

@@ -16,9 +16,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/files.h"
+
 namespace hevctl::report {
 namespace {
 
+using test_support::read_file;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
@@ -48,19 +51,7 @@ study::Figure two_panel_figure() {
   return f;
 }
 
-fs::path fresh_dir(const std::string& name) {
-  fs::path dir =
-      fs::temp_directory_path() / ("hevctl_figures_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+fs::path fresh_dir(const std::string& name) { return test_support::fresh_path("figures_" + name); }
 
 TEST(FigureCsv, LongFormWithPanelSeriesAndRoundTripNumbers) {
   const std::string csv = figure_csv(two_panel_figure());
@@ -115,19 +106,19 @@ TEST(RenderFigures, WritesSvgPngAndCsvThroughGnuplot) {
     ASSERT_TRUE(fs::exists(dir / name)) << name;
     EXPECT_GT(fs::file_size(dir / name), 20U) << name;
   }
-  const std::string svg = read(dir / "test-figure.svg");
+  const std::string svg = read_file(dir / "test-figure.svg");
   EXPECT_NE(svg.find("<svg"), std::string::npos);
   EXPECT_NE(svg.find("speed V (m/s)"), std::string::npos);
-  EXPECT_EQ(read(dir / "test-figure.png").substr(1, 3), "PNG");
+  EXPECT_EQ(read_file(dir / "test-figure.png").substr(1, 3), "PNG");
   // Nothing else is left behind (the private render directory is gone).
   int files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
   EXPECT_EQ(files, 6);
   // The same figures render to the same bytes.
-  const std::string png = read(dir / "test-figure.png");
+  const std::string png = read_file(dir / "test-figure.png");
   render_figures({f}, dir);
-  EXPECT_EQ(read(dir / "test-figure.svg"), svg);
-  EXPECT_EQ(read(dir / "test-figure.png"), png);
+  EXPECT_EQ(read_file(dir / "test-figure.svg"), svg);
+  EXPECT_EQ(read_file(dir / "test-figure.png"), png);
   fs::remove_all(dir);
 }
 
