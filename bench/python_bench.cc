@@ -3,14 +3,14 @@
 // tools/python_bench.py times from Python, here without the binding.
 //   - stability_margins on the loop G_N * 1e-4 (eq 28 with K = 1e-4);
 //   - simulate of the default scenario (the paper's 20 s PID cascade) as `hevctl simulate
-//     --json` runs it in process: PreparedScenario, run, report::simulation_json.
+//     --json` runs it in process: study::simulate, report::simulation_json.
 // Run build*/bin/hevctl_python_bench, then tools/python_bench.py with the same build.
 #include <benchmark/benchmark.h>
 
 #include "hevctl/lti/frequency.h"
 #include "hevctl/lti/transfer_function.h"
 #include "hevctl/report/simulation_output.h"
-#include "hevctl/study/scenario.h"
+#include "hevctl/study/simulation.h"
 
 namespace {
 
@@ -29,9 +29,8 @@ BENCHMARK(bm_stability_margins_gn)->Unit(benchmark::kMicrosecond);
 void bm_simulate_scenario_in_process(benchmark::State& state) {
   const hevctl::study::Scenario scenario;
   for (auto _ : state) {
-    const hevctl::study::PreparedScenario prepared(scenario);
-    const hevctl::study::ScenarioRun run = prepared.run();
-    benchmark::DoNotOptimize(hevctl::report::simulation_json(prepared, run));
+    const hevctl::study::SimulationResult result = hevctl::study::simulate(scenario);
+    benchmark::DoNotOptimize(hevctl::report::simulation_json(result));
   }
 }
 BENCHMARK(bm_simulate_scenario_in_process)->Unit(benchmark::kMillisecond)->MinTime(2.0);

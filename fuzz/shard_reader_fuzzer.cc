@@ -21,8 +21,9 @@ namespace {
 using hevctl::report::ShardFile;
 
 std::string text_of(const ShardFile& f) {
-  return f.header.mode == "lti" ? hevctl::report::lti_shard_text(f.header, f.lti)
-                                : hevctl::report::nonlinear_shard_text(f.header, f.nonlinear);
+  return f.header.mode == hevctl::study::MonteCarloMode::kLti
+             ? hevctl::report::lti_shard_text(f.header, f.lti)
+             : hevctl::report::nonlinear_shard_text(f.header, f.nonlinear);
 }
 
 // The seed corpus's shards have 20 parameters a sample; a small limit keeps inputs cheap.
@@ -43,7 +44,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (hevctl::study::shard_range(h.samples, h.shard, h.shards) != std::pair{h.first, h.last}) {
     std::abort();
   }
-  const std::size_t count = h.mode == "lti" ? f.lti.size() : f.nonlinear.size();
+  const std::size_t count =
+      h.mode == hevctl::study::MonteCarloMode::kLti ? f.lti.size() : f.nonlinear.size();
   if (count != h.last - h.first || count > kLimits.max_samples) std::abort();
   for (std::size_t i = 0; i < f.lti.size(); ++i) {
     if (f.lti[i].index != h.first + i || f.lti[i].x.size() != kLimits.dimension) std::abort();

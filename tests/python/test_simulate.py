@@ -43,6 +43,39 @@ def test_simulate_options_as_the_cli_and_config(cli, tmp_path):
     assert from_dict.metrics == doc["metrics"]
 
 
+def test_simulate_result_is_typed(cli):
+    # The typed attributes are the --json document's numbers (the same struct serialized).
+    doc = cli.json("simulate", "--t-final", "5")
+    run = hevctl.simulate(t_final=5.0)
+    m = doc["metrics"]
+    assert (run.iae, run.ise, run.itae) == (m["iae"], m["ise"], m["itae"])
+    assert run.final_error == m["steady_state_error"]
+    def same(x, documented):  # JSON writes an undefined figure (nan) as null
+        return np.isnan(x) if documented is None else x == documented
+    assert same(run.overshoot_pct, m["overshoot_pct"])
+    assert same(run.rise_time_s, m["rise_time_s"])
+    assert same(run.settling_time_s, m["settling_time_s"])
+    assert run.controller == "pid" and run.loop == "cascade"
+    assert run.solver == doc["solver"]["name"] and run.steps == doc["solver"]["steps"]
+
+
+def test_simulate_takes_objects_not_text(cli):
+    # A TransferFunction is used as given (never printed and parsed back); a dict of Table 1
+    # names replaces nominal values. The references are the CLI's runs of the same text and
+    # of a parameter file.
+    args = ["--controller", "paper:C_hinf", "--grade", "none", "--t-final", "3"]
+    doc = cli.json("simulate", *args)
+    c = hevctl.lti.TransferFunction("paper:C_hinf")
+    run = hevctl.simulate(controller=c, grade="none", t_final=3.0)
+    assert run.iae == pytest.approx(doc["metrics"]["iae"], rel=1e-9)
+    assert run.assumptions["controller_name"] == str(c)
+    heavy = hevctl.simulate(params={"m": 1500.0}, t_final=10.0)
+    light = hevctl.simulate(t_final=10.0)
+    assert heavy.assumptions["params"] == "given" and heavy.iae != light.iae
+    with pytest.raises(ValueError, match="'m'|mass|unknown"):
+        hevctl.simulate(params={"mass": 1.0})
+
+
 def test_trajectory_columns_are_views():
     run = hevctl.simulate(t_final=2.0)
     t = run.t

@@ -3,7 +3,8 @@ add_library(hevctl_cli_lib STATIC exit_codes.cc scenario_options.cc figure_optio
   common_options.cc analyze.cc
   simulate.cc linearize.cc
   cycles.cc
-  kharitonov.cc montecarlo.cc campaign.cc reduce.cc hinf.cc discretize.cc codegen.cc reproduce.cc
+  kharitonov.cc montecarlo.cc montecarlo_run.cc montecarlo_worst_case.cc merge.cc campaign.cc
+  reduce.cc hinf.cc discretize.cc codegen.cc reproduce.cc
   drive_quality.cc)
 target_include_directories(hevctl_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hevctl_cli_lib

@@ -79,6 +79,56 @@ void apply_config(SimulateOptions& o, const CLI::App& cmd) {
   }
 }
 
+// The summary printed without --json, from the result's structs.
+void print_summary(const study::SimulationResult& res) {
+  const sim::ClosedLoopResult& r = res.run.result;
+  const study::RunAssumptions& a = res.assumptions;
+  std::cout << "status            " << sim::to_string(r.status) << "\n"
+            << "controller        " << a.controller_name << " (" << sim::to_string(a.loop)
+            << " loop, " << core::name_of(study::kRealizationNames, a.realization) << ")\n"
+            << "IAE               " << core::format_number(r.integral.iae) << " m\n"
+            << "ISE               " << core::format_number(r.integral.ise) << " m^2/s\n"
+            << "ITAE              " << core::format_number(r.integral.itae) << " m s\n"
+            << "final error       " << core::format_number(r.final_error) << " m/s\n";
+  // A run that could not start has no step to describe.
+  if (r.status != sim::RunStatus::kInfeasibleStart) {
+    std::cout << "first step        ";
+    if (r.step.status == sim::StepMetricsStatus::kOk) {
+      std::cout << "overshoot " << core::format_number(r.step.overshoot_pct) << " %, rise "
+                << core::format_number(r.step.rise_time) << " s, settling "
+                << core::format_number(r.step.settling_time) << " s\n";
+    } else {
+      std::cout << sim::to_string(r.step.status)
+                << (r.step.message.empty() ? "" : ": " + r.step.message) << "\n";
+    }
+  }
+  if (res.drive) {
+    const sim::DriveQualityRatings& dq = res.drive->quality.ratings;
+    const sim::TraceTolerance& tt = res.drive->quality.tolerance;
+    auto num = [](double x) { return core::format_number(x, 4); };
+    std::cout << "J2951             ER " << num(dq.er_pct) << " %, DR " << num(dq.dr_pct)
+              << " %, EER " << num(dq.eer_pct) << " %, ASCR " << num(dq.ascr_pct) << " %, IWR "
+              << num(dq.iwr_pct) << " %, RMSSE " << num(dq.rmsse_mps) << " m/s\n"
+              << "trace tolerance   " << tt.violations << " violations ("
+              << num(tt.violation_time_s) << " s), " << tt.short_excursions
+              << " excursions under 2 s\n"
+              << "closed throttle   reference decelerates beyond it for "
+              << num(res.drive->closed_throttle.unreachable_time_s) << " s"
+              << (res.brake ? " (the friction brake's work)\n" : " (no friction brake in this run)\n");
+  }
+  if (res.brake) {
+    std::cout << "brake             applied for " << core::format_number(r.braking_time_s, 4)
+              << " s, " << r.brake_holds << " standstill holds\n";
+  }
+  std::cout << "solver            " << res.solver.name;
+  if (res.solver.fallback) {
+    std::cout << " (" << r.exponential_steps << " samples; " << sim::to_string(*res.solver.fallback)
+              << " for the rest)";
+  }
+  std::cout << ", " << r.counters.steps << " steps, " << r.counters.rhs_evals
+            << " rhs evaluations, " << core::format_number(r.elapsed_s) << " s\n";
+}
+
 int run_simulate(const SimulateOptions& o) {
   const study::Scenario& sc = o.scenario;
   std::optional<study::PreparedScenario> prepared;
@@ -101,16 +151,10 @@ int run_simulate(const SimulateOptions& o) {
   const bool draw = figures_wanted(o.out, o.no_figures);
   if (!o.out.empty()) report::prepare_output_directory(o.out);
   // --repeat: the same run again (identical results); the median of the integration times.
-  std::vector<double> times;
-  study::ScenarioRun run = p.run();
-  times.push_back(run.result.elapsed_s);
-  for (int i = 1; i < o.repeat; ++i) times.push_back(p.run().result.elapsed_s);
-  std::nth_element(times.begin(), times.begin() + static_cast<std::ptrdiff_t>(times.size() / 2),
-                   times.end());
-  run.result.elapsed_s = times[times.size() / 2];
-  const sim::ClosedLoopResult& r = run.result;
+  const study::SimulationResult result = study::simulate(p, o.repeat);
+  const sim::ClosedLoopResult& r = result.run.result;
 
-  nlohmann::json j = report::simulation_json(p, run);
+  nlohmann::json j = report::simulation_json(result);
   if (!o.out.empty()) {
     report::FileBatch batch;
     const std::filesystem::path dir(o.out);
@@ -121,62 +165,11 @@ int run_simulate(const SimulateOptions& o) {
     if (draw) write_figures(report::simulation_figures(p, r), o.out, "hevctl simulate");
     batch.commit();
   }
-  j["solver"]["elapsed_s"] = r.elapsed_s;
   if (o.json) {
+    j["solver"]["elapsed_s"] = r.elapsed_s;
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << "status            " << j["status"].get<std::string>() << "\n"
-              << "controller        " << sc.controller << " (" << sim::to_string(p.topology())
-              << " loop, " << sc.realization << ")\n"
-              << "IAE               " << core::format_number(r.integral.iae) << " m\n"
-              << "ISE               " << core::format_number(r.integral.ise) << " m^2/s\n"
-              << "ITAE              " << core::format_number(r.integral.itae) << " m s\n"
-              << "final error       " << core::format_number(r.final_error) << " m/s\n";
-    // A run that could not start has no step to describe.
-    if (r.status != sim::RunStatus::kInfeasibleStart) {
-      std::cout << "first step        ";
-      if (r.step.status == sim::StepMetricsStatus::kOk) {
-        std::cout << "overshoot " << core::format_number(r.step.overshoot_pct) << " %, rise "
-                  << core::format_number(r.step.rise_time) << " s, settling "
-                  << core::format_number(r.step.settling_time) << " s\n";
-      } else {
-        std::cout << sim::to_string(r.step.status)
-                  << (r.step.message.empty() ? "" : ": " + r.step.message) << "\n";
-      }
-    }
-    if (j["metrics"].contains("drive_quality")) {
-      const nlohmann::json& dq = j["metrics"]["drive_quality"];
-      const nlohmann::json& tt = j["metrics"]["trace_tolerance"];
-      const nlohmann::json& ct = j["metrics"]["closed_throttle_limit"];
-      auto num = [](const nlohmann::json& x) {
-        return x.is_number() ? core::format_number(x.get<double>(), 4) : std::string("undefined");
-      };
-      std::cout << "J2951             ER " << num(dq["er_pct"]) << " %, DR " << num(dq["dr_pct"])
-                << " %, EER " << num(dq["eer_pct"]) << " %, ASCR " << num(dq["ascr_pct"])
-                << " %, IWR " << num(dq["iwr_pct"]) << " %, RMSSE " << num(dq["rmsse_mps"])
-                << " m/s\n"
-                << "trace tolerance   " << tt["violations"].get<int>() << " violations ("
-                << num(tt["violation_time_s"]) << " s), " << tt["short_excursions"].get<int>()
-                << " excursions under 2 s\n"
-                << "closed throttle   reference decelerates beyond it for "
-                << num(ct["unreachable_time_s"]) << " s"
-                << (j["metrics"].contains("brake") ? " (the friction brake's work)\n"
-                                                   : " (no friction brake in this run)\n");
-    }
-    if (j["metrics"].contains("brake")) {
-      const nlohmann::json& b = j["metrics"]["brake"];
-      std::cout << "brake             applied for "
-                << core::format_number(b["braking_time_s"].get<double>(), 4) << " s, "
-                << b["holds"].get<long>() << " standstill holds\n";
-    }
-    const nlohmann::json& solver = j["solver"];
-    std::cout << "solver            " << solver["name"].get<std::string>();
-    if (!solver["fallback"].is_null()) {
-      std::cout << " (" << r.exponential_steps << " samples; "
-                << solver["fallback"].get<std::string>() << " for the rest)";
-    }
-    std::cout << ", " << r.counters.steps << " steps, " << r.counters.rhs_evals
-              << " rhs evaluations, " << core::format_number(r.elapsed_s) << " s\n";
+    print_summary(result);
   }
   // The step metrics' status is reported, not failed on: the paper's own scenario does not
   // settle in the 2 % band within its first step's window (6-12 s) with any of the controllers.

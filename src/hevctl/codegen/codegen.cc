@@ -300,12 +300,12 @@ CodegenResult generate(const CodegenRequest& req) {
         "within the supply); generate pid or throttle-pi alone to change them");
   }
   if (lti) {
-    s.controller = req.controller;
-    s.discretization = req.method.value_or("tustin");
+    hevctl::study::set_option(s, "controller", req.controller);
+    hevctl::study::set_option(s, "discretization", req.method.value_or("tustin"));
     s.prewarp = req.prewarp.value_or(0.0);
-    s.anti_windup = req.anti_windup.value_or("auto");
+    hevctl::study::set_option(s, "anti-windup", req.anti_windup.value_or("auto"));
   } else {
-    s.controller = "pid";
+    hevctl::study::set_option(s, "controller", "pid");
   }
   const study::PreparedScenario prepared =
       spec ? study::PreparedScenario(s, *spec) : study::PreparedScenario(s);

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <pybind11/pybind11.h>
 
+#include "hevctl/plant/parameters.h"
+
 namespace hevctl::python {
 
 namespace py = pybind11;
@@ -30,6 +32,10 @@ void set_numerical_error(std::string_view status, const std::string& message,
 /// A JSON document as Python objects (dict, list, str, float, int, bool, None), through the
 /// standard json module: the same values the CLI's --json prints.
 py::object to_python(const nlohmann::json& document);
+
+/// Parameters from Python: a spec string (nominal, lower, upper, sample:SEED, FILE.toml) or a
+/// dict of Table 1 names (nominal values with the entries replaced, validated).
+plant::Parameters parameters_of(const py::handle& params);
 
 void register_lti(py::module_& m);
 void register_robust(py::module_& m);

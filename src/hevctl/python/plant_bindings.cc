@@ -19,8 +19,6 @@
 
 namespace hevctl::python {
 
-namespace {
-
 plant::Parameters parameters_of(const py::handle& params) {
   if (py::isinstance<py::str>(params))
     return plant::parameters_from_spec(params.cast<std::string>());
@@ -32,6 +30,8 @@ plant::Parameters parameters_of(const py::handle& params) {
   plant::validate(p);
   return p;
 }
+
+namespace {
 
 plant::HevModel model_of(const py::handle& params, const std::string& engine_map) {
   plant::HevOptions options;

@@ -16,7 +16,9 @@
 #include <pybind11/stl.h>
 #include <toml++/toml.h>
 
+#include "hevctl/core/fields.h"
 #include "hevctl/lti/loop_analysis.h"
+#include "hevctl/lti/transfer_function.h"
 #include "hevctl/python/bindings.h"
 #include "hevctl/report/json_util.h"
 #include "hevctl/report/loop_analysis_output.h"
@@ -30,44 +32,57 @@
 #include "hevctl/study/monte_carlo_scenario.h"
 #include "hevctl/study/reproduce.h"
 #include "hevctl/study/scenario.h"
+#include "hevctl/study/simulation.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::python {
 
 namespace {
 
-// Python keyword arguments (t_final or t-final) as the scenario's TOML document, read by the
-// same study::apply_scenario_toml as `hevctl simulate --config`: the same names, types and
-// messages. `where` names the caller in messages.
+// Python keyword arguments (t_final or t-final) set through the scenario's field table
+// (study::scenario_fields(), the one list behind `hevctl simulate`'s flags and --config): the
+// same names and messages. A number goes to a number field, a str to any other field, and
+// objects where they have a type: controller=TransferFunction (used as given, labelled by its
+// text), params=dict (nominal with the entries replaced). `where` names the caller in messages.
 void apply_options(study::Scenario& s, const py::dict& options, const std::string& where) {
-  toml::table table;
+  const core::FieldTable<study::Scenario>& table = study::scenario_fields();
   for (const auto& [key, value] : options) {
-    std::string name = key.cast<std::string>();
-    for (char& c : name) c = c == '_' ? '-' : c;
-    if (py::isinstance<py::bool_>(value)) {
-      table.insert(name, value.cast<bool>());
-    } else if (py::isinstance<py::int_>(value)) {
-      table.insert(name, value.cast<std::int64_t>());
-    } else if (py::isinstance<py::float_>(value)) {
-      table.insert(name, value.cast<double>());
-    } else if (py::isinstance<py::str>(value)) {
-      table.insert(name, value.cast<std::string>());
-    } else {
+    const std::string name = core::canonical_key(key.cast<std::string>());
+    const core::Field<study::Scenario>* field = table.find(name);
+    if (field == nullptr) {
+      std::string known;
+      for (const auto& f : table.fields()) known += (known.empty() ? "" : ", ") + std::string(f.key);
+      throw std::invalid_argument(where + ": unknown option '" + name +
+                                  "' (the scenario's options: " + known + ")");
+    }
+    const bool number = !py::isinstance<py::bool_>(value) &&
+                        (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value));
+    const bool controller_object = field->key == std::string_view("controller") &&
+                                   py::isinstance<lti::TransferFunction>(value);
+    const bool params_object =
+        field->key == std::string_view("params") && py::isinstance<py::dict>(value);
+    if (!number && !py::isinstance<py::str>(value) && !py::isinstance<py::bool_>(value) &&
+        !controller_object && !params_object) {
       std::string message = where;
       message += ": option '" + name + "' must be a string or a number, not ";
       message += py::str(py::type::of(value).attr("__name__")).cast<std::string>();
       throw std::invalid_argument(message);
     }
-  }
-  std::ostringstream text;
-  text << table;
-  const std::vector<std::string> unknown = study::apply_scenario_toml(s, text.str(), where, {});
-  if (!unknown.empty()) {
-    std::string known;
-    for (std::string_view k : study::scenario_keys())
-      known += (known.empty() ? "" : ", ") + std::string(k);
-    throw std::invalid_argument(where + ": unknown option '" + unknown.front() +
-                                "' (the scenario's options: " + known + ")");
+    if (field->type == core::FieldType::kNumber) {
+      if (!number) {
+        throw std::invalid_argument(where + ": '" + name + "' must be a number");
+      }
+      field->assign(s, value.cast<double>());
+    } else if (py::isinstance<py::str>(value)) {
+      field->parse(s, value.cast<std::string>());
+    } else if (controller_object) {
+      const auto tf = value.cast<lti::TransferFunction>();
+      s.controller = study::lti_controller_spec(tf, tf.to_string());
+    } else if (params_object) {
+      s.params = study::ParameterChoice::given(parameters_of(value));
+    } else {
+      throw std::invalid_argument(where + ": '" + name + "' must be a string");
+    }
   }
 }
 
@@ -92,10 +107,12 @@ study::Scenario scenario_of(const py::object& scenario, const py::dict& options,
   return s;
 }
 
-// One simulate() run: the scenario's run and its document (report::simulation_json).
+// One simulate() run: the result (study::SimulationResult) and its document
+// (report::simulation_json of it).
 struct Simulation {
-  study::ScenarioRun run;
+  study::SimulationResult result;
   py::object document;
+  const study::ScenarioRun& run() const { return result.run; }
 };
 
 // A read-only numpy view of one trajectory column; `owner` (the Simulation) stays alive.
@@ -127,7 +144,7 @@ document (solver.elapsed_s included).)doc");
     cls.def_property_readonly(
         name,
         [ptr](const py::object& self) {
-          return column_view(self.cast<const Simulation&>().run.result.trajectory.*ptr, self);
+          return column_view(self.cast<const Simulation&>().run().result.trajectory.*ptr, self);
         },
         (std::string("trajectory column ") + name + " (read-only view, no copy)").c_str());
   }
@@ -137,7 +154,7 @@ document (solver.elapsed_s included).)doc");
            py::dict d;
            const Simulation& s = self.cast<const Simulation&>();
            for (const auto& [name, member] : columns()) {
-             d[name] = column_view(s.run.result.trajectory.*member, self);
+             d[name] = column_view(s.run().result.trajectory.*member, self);
            }
            return d;
          },
@@ -150,16 +167,50 @@ document (solver.elapsed_s included).)doc");
           "how the run was set up (controller, loop, solver, ...), as a dict")
       .def_property_readonly(
           "status",
-          [](const Simulation& s) { return std::string(sim::to_string(s.run.result.status)); },
+          [](const Simulation& s) { return std::string(sim::to_string(s.run().result.status)); },
           "ok | infeasible_start | solver_failure | diverged")
       .def_readonly("json", &Simulation::document, "the hevctl simulate --json document")
       .def_property_readonly(
-          "elapsed_s", [](const Simulation& s) { return s.run.result.elapsed_s; },
+          "iae", [](const Simulation& s) { return s.run().result.integral.iae; },
+          "IAE = int |v_ref - v| dt, m")
+      .def_property_readonly(
+          "ise", [](const Simulation& s) { return s.run().result.integral.ise; },
+          "ISE = int (v_ref - v)^2 dt, m^2/s")
+      .def_property_readonly(
+          "itae", [](const Simulation& s) { return s.run().result.integral.itae; },
+          "ITAE = int t |v_ref - v| dt, m s")
+      .def_property_readonly(
+          "final_error", [](const Simulation& s) { return s.run().result.final_error; },
+          "v_ref - v at t_final, m/s")
+      .def_property_readonly(
+          "overshoot_pct", [](const Simulation& s) { return s.run().result.step.overshoot_pct; },
+          "the first step's overshoot, % (nan when it has none to measure)")
+      .def_property_readonly(
+          "rise_time_s", [](const Simulation& s) { return s.run().result.step.rise_time; },
+          "the first step's 10-90 % rise time, s")
+      .def_property_readonly(
+          "settling_time_s", [](const Simulation& s) { return s.run().result.step.settling_time; },
+          "the first step's 2 % settling time, s")
+      .def_property_readonly(
+          "controller", [](const Simulation& s) { return s.result.assumptions.controller_name; },
+          "the controller as named")
+      .def_property_readonly(
+          "loop",
+          [](const Simulation& s) { return std::string(sim::to_string(s.result.assumptions.loop)); },
+          "cascade | single | throttle-only")
+      .def_property_readonly(
+          "solver", [](const Simulation& s) { return s.result.solver.name; },
+          "the integrator that ran (exponential, dopri5, bs32, cvode, rk4)")
+      .def_property_readonly(
+          "steps", [](const Simulation& s) { return s.result.solver.counters.steps; },
+          "integrator steps")
+      .def_property_readonly(
+          "elapsed_s", [](const Simulation& s) { return s.run().result.elapsed_s; },
           "the integration's wall time, s (solver.elapsed_s)")
       .def(
-          "to_csv", [](const Simulation& s) { return sim::to_csv(s.run.result.trajectory); },
+          "to_csv", [](const Simulation& s) { return sim::to_csv(s.run().result.trajectory); },
           "the trajectory as the CSV text simulate --out writes (trajectory.csv)")
-      .def("__len__", [](const Simulation& s) { return s.run.result.trajectory.size(); });
+      .def("__len__", [](const Simulation& s) { return s.run().result.trajectory.size(); });
 
   m.def(
       "simulate",
@@ -169,14 +220,13 @@ document (solver.elapsed_s included).)doc");
         nlohmann::json j;
         {
           const py::gil_scoped_release release;
-          const study::PreparedScenario p(sc);
-          out.run = p.run();
-          j = report::simulation_json(p, out.run);
+          out.result = study::simulate(study::PreparedScenario(sc));
+          j = report::simulation_json(out.result);
         }
-        j["solver"]["elapsed_s"] = out.run.result.elapsed_s;
+        j["solver"]["elapsed_s"] = out.run().result.elapsed_s;
         out.document = to_python(j);
-        const sim::RunStatus status = out.run.result.status;
-        const std::string message = out.run.result.message;
+        const sim::RunStatus status = out.run().result.status;
+        const std::string message = out.run().result.message;
         py::object result = py::cast(std::move(out));
         if (status != sim::RunStatus::kOk) {
           raise_numerical_error(sim::to_string(status), message, result);

@@ -70,9 +70,10 @@ std::vector<double> pick(const std::vector<double>& column, const std::vector<st
 
 std::string scenario_text(const study::PreparedScenario& p) {
   const study::Scenario& s = p.scenario();
-  return "controller " + s.controller + " (" + std::string(sim::to_string(p.topology())) +
-         " loop, " + s.realization + "), profile " + s.profile + ", grade " + s.grade +
-         ", parameters " + s.params + ", " + core::format_value(s.t_final) + " s";
+  return "controller " + s.controller.text + " (" + std::string(sim::to_string(p.topology())) +
+         " loop, " + std::string(core::name_of(study::kRealizationNames, s.realization)) +
+         "), profile " + s.profile.text() + ", grade " + s.grade.text() + ", parameters " +
+         s.params.text() + ", " + core::format_value(s.t_final) + " s";
 }
 
 // A vertical mark at x from y0 to y1 (two points).
@@ -115,15 +116,16 @@ std::vector<Figure> simulation_figures(const study::PreparedScenario& scenario,
   const std::vector<std::size_t> rows = figure_rows(tr.size());
   const std::vector<double> t = pick(tr.t, rows);
   const std::string what = scenario_text(scenario);
-  const bool paper_profile = sc.profile == "paper";
+  const bool paper_profile = sc.profile.kind == study::ProfileSpec::Kind::kPaper;
+  const study::ControllerFamily family = sc.controller.family;
   std::vector<Figure> out;
 
   Figure speed;
   speed.id = "fig-speed";
   speed.title = "Vehicle speed and its reference";
-  if (paper_profile && sc.controller == "pid") speed.paper_number = "8";
-  if (paper_profile && sc.controller == "stf-pid") speed.paper_number = "9";
-  if (paper_profile && sc.controller == "sm-mras") speed.paper_number = "11";
+  if (paper_profile && family == study::ControllerFamily::kPid) speed.paper_number = "8";
+  if (paper_profile && family == study::ControllerFamily::kStfPid) speed.paper_number = "9";
+  if (paper_profile && family == study::ControllerFamily::kSmMras) speed.paper_number = "11";
   speed.caption = "hevctl simulate: " + what +
                   ". The points are trajectory.csv's rows (every row up to " +
                   std::to_string(kMaxFigureRows) + ", else every k-th and the last).";
@@ -139,7 +141,7 @@ std::vector<Figure> simulation_figures(const study::PreparedScenario& scenario,
   Figure throttle;
   throttle.id = "fig-throttle";
   throttle.title = "Throttle angle and its reference";
-  if (sc.profile == "throttle-sine") throttle.paper_number = "7";
+  if (sc.profile.kind == study::ProfileSpec::Kind::kThrottleSine) throttle.paper_number = "7";
   throttle.caption = "hevctl simulate: " + what +
                      ". theta and theta_ref of trajectory.csv (rad) in degrees; the single loop "
                      "has no throttle reference.";
@@ -168,7 +170,7 @@ std::vector<Figure> simulation_figures(const study::PreparedScenario& scenario,
   Figure grade;
   grade.id = "fig-grade";
   grade.title = "Road grade";
-  if (sc.grade.rfind("random:", 0) == 0) grade.paper_number = "12";
+  if (sc.grade.kind == study::GradeSpec::Kind::kRandom) grade.paper_number = "12";
   {
     const bool by_distance = scenario.grade().domain() == sim::GradeDomain::kDistance;
     std::vector<double> x = t;
@@ -192,10 +194,10 @@ std::vector<Figure> simulation_figures(const study::PreparedScenario& scenario,
   }
   out.push_back(std::move(grade));
 
-  if (const std::optional<sim::DriveCycle> cycle = study::drive_cycle_of_profile(sc.profile)) {
+  if (const std::optional<sim::DriveCycle> cycle = sc.profile.drive_cycle()) {
     if (!tr.empty()) {
       Figure f = study::cycle_tolerance_figure(*cycle, scenario.profile(), tr.t.back(),
-                                               {{"speed V (" + sc.controller + ")", &tr}});
+                                               {{"speed V (" + sc.controller.text + ")", &tr}});
       f.id = "fig-" + f.id;
       f.caption = "hevctl simulate: " + what +
                   ". The band is EPA's: 2 mph (0.894 m/s) beyond the target's highest and "
@@ -502,7 +504,7 @@ std::vector<double> monte_carlo_speed_times(const study::Scenario& scenario) {
 std::vector<Figure> nonlinear_monte_carlo_figures(const study::NonlinearMonteCarloResult& r,
                                                   const study::PreparedScenario& scenario,
                                                   const std::vector<double>& speed_times) {
-  const std::string controller = scenario.scenario().controller;
+  const std::string controller = scenario.scenario().controller.text;
   std::vector<HistogramSpec> specs = {
       {"(a) IAE", "IAE = int |v_ref - V| dt (m)", " m", {}, r.nominal.iae},
       {"(b) ISE", "ISE = int (v_ref - V)^2 dt (m^2/s)", " m^2/s", {}, r.nominal.ise}};

@@ -1,10 +1,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hevctl/report/montecarlo_output.h"
 
+#include <cmath>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
+#include <utility>
 
+#include "hevctl/core/name_table.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/report/json_util.h"
+#include "hevctl/report/montecarlo_shard.h"
+#include "hevctl/study/system_spec.h"
 
 namespace hevctl::report {
 
@@ -208,6 +215,109 @@ std::string worst_case_csv(const study::PhysicalBoxResult& r) {
     csv << r.box.names()[i] << "," << r.search.worst[i] << "\n";
   csv << "spectral_abscissa," << r.worst_spectral_abscissa << "\n";
   return csv.str();
+}
+
+std::string run_options_text(const study::MonteCarloRun& run) {
+  // "integrator" (the removed --integrator) stays, empty, so that shard files keep their bytes.
+  const nlohmann::json j = {{"controller", run.controller},
+                            {"mode", std::string(study::to_string(run.mode))},
+                            {"grade", run.grade},
+                            {"samples", std::to_string(run.samples)},
+                            {"seed", std::to_string(run.seed)},
+                            {"sampling", std::string(robust::to_string(run.scheme))},
+                            {"integrator", ""},
+                            {"scenario", study::scenario_toml(run.scenario)}};
+  return j.dump();
+}
+
+study::MonteCarloRun run_from_options(const std::string& options, const std::string& source) {
+  const auto not_ours = [&source](const std::string& why) {
+    return std::invalid_argument("merge: " + source + ": its options are not montecarlo's (" +
+                                 clipped(why) + ")");
+  };
+  study::MonteCarloRun run;
+  std::string mode, samples, seed, sampling, integrator, scenario;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(options);
+    run.controller = j.at("controller").get<std::string>();
+    mode = j.at("mode").get<std::string>();
+    run.grade = j.at("grade").get<std::string>();
+    samples = j.at("samples").get<std::string>();
+    seed = j.at("seed").get<std::string>();
+    sampling = j.at("sampling").get<std::string>();
+    integrator = j.at("integrator").get<std::string>();
+    scenario = j.at("scenario").get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    throw not_ours(e.what());
+  }
+  const std::optional<std::uint64_t> n = study::unsigned_number(samples);
+  const std::optional<std::uint64_t> s = study::unsigned_number(seed);
+  if (!core::is_name(study::kMonteCarloModeNames, mode) || !n || !s) {
+    throw not_ours("mode '" + mode + "', samples '" + samples + "', seed '" + seed + "'");
+  }
+  // A shard of a version that had --integrator (since removed: --solver is its spelling).
+  if (!integrator.empty()) throw not_ours("--integrator " + integrator + ": removed, use --solver");
+  run.mode = core::parse_name(study::kMonteCarloModeNames, mode, "mode");
+  run.samples = static_cast<std::size_t>(*n);
+  run.seed = *s;
+  run.scheme = robust::sampling_scheme_from_string(sampling);
+  study::apply_scenario_toml(run.scenario, scenario, "shard header", {});
+  return run;
+}
+
+std::string run_command_line(const study::MonteCarloRun& run) {
+  std::string c = "hevctl montecarlo --controller '" + run.controller + "' --mode " +
+                  std::string(study::to_string(run.mode)) + " -n " + std::to_string(run.samples) +
+                  " --seed " + std::to_string(run.seed) + " --sampling " +
+                  std::string(robust::to_string(run.scheme));
+  if (run.mode == study::MonteCarloMode::kNonlinear) {
+    c += " --grade '" + run.grade + "'";
+    c += " (scenario: " + std::to_string(study::scenario_keys().size()) + " keys in options)";
+  }
+  return c;
+}
+
+study::ShardHeader shard_header(const study::MonteCarloRun& run, study::ShardIndex index,
+                                std::map<std::string, std::string> inputs, std::string version) {
+  study::ShardHeader h;
+  h.version = std::move(version);
+  h.options = run_options_text(run);
+  h.command = run_command_line(run);
+  h.mode = run.mode;
+  h.seed = run.seed;
+  h.samples = run.samples;
+  h.shards = index.shards;
+  h.shard = index.shard;
+  std::tie(h.first, h.last) = study::shard_range(run.samples, index.shard, index.shards);
+  h.inputs = std::move(inputs);
+  h.numerics = numerical_libraries();
+  h.digest = shard_digest(h);
+  return h;
+}
+
+nlohmann::json streaming_merge_json(const study::StreamingMergeResult& r) {
+  const auto num = [](double x) {
+    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+  };
+  nlohmann::json j;
+  j["mode"] = std::string(study::to_string(r.mode));
+  j["samples"] = r.samples;
+  j["of_samples"] = r.of_samples;
+  j["shards"] = r.shards;
+  j["of_shards"] = r.of_shards;
+  j[r.mode == study::MonteCarloMode::kLti ? "stable_count" : "ok_count"] = r.good;
+  j["streaming"] = {{"alpha", r.alpha},
+                    {"method",
+                     "DDSketch per figure: count, min, max and mean exact; median, p05, p95 the "
+                     "order statistic of rank floor(q (n - 1)) within relative error alpha"}};
+  nlohmann::json stats;
+  for (const auto& [name, st] : r.figures) {
+    stats[name] = {{"count", st.count},  {"non_finite", st.non_finite}, {"min", num(st.min)},
+                   {"max", num(st.max)}, {"mean", num(st.mean)},        {"median", num(st.median)},
+                   {"p05", num(st.p05)}, {"p95", num(st.p95)}};
+  }
+  j["stats"] = stats;
+  return j;
 }
 
 }  // namespace hevctl::report

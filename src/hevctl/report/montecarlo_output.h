@@ -4,11 +4,13 @@
 // "Uncertain" rows), the nonlinear mode (IAE/ISE over the samples) and the physical-box worst
 // case, and their CSV files (samples.csv, worst_case.csv).
 
+#include <map>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "hevctl/robust/sampling.h"
+#include "hevctl/study/campaign.h"
 #include "hevctl/study/kharitonov_cases.h"
 #include "hevctl/study/monte_carlo.h"
 #include "hevctl/study/physical_box.h"
@@ -42,5 +44,23 @@ std::string lti_samples_csv(const study::LtiMonteCarloResult& result);
 std::string nonlinear_samples_csv(const study::NonlinearMonteCarloResult& result);
 /// worst_case.csv: parameter,value rows of the worst point and its spectral abscissa.
 std::string worst_case_csv(const study::PhysicalBoxResult& result);
+
+/// The run's options as a shard header carries them (study::ShardHeader::options): a compact
+/// JSON object's text (samples and seed as decimal strings, the scenario as its TOML), what
+/// run_from_options() reads back.
+std::string run_options_text(const study::MonteCarloRun& run);
+/// The run from a shard header's options; throws std::invalid_argument "merge: SOURCE: its
+/// options are not montecarlo's (...)" for anything run_options_text() does not write.
+study::MonteCarloRun run_from_options(const std::string& options, const std::string& source);
+/// The run as a command line, for people (study::ShardHeader::command).
+std::string run_command_line(const study::MonteCarloRun& run);
+/// The header of shard `index` of `run`: its range (study::shard_range), the `inputs` with
+/// their digests, the numerical libraries of this process and the digest.
+study::ShardHeader shard_header(const study::MonteCarloRun& run, study::ShardIndex index,
+                                std::map<std::string, std::string> inputs, std::string version);
+
+/// merge --streaming's document: the coverage, the good count (stable_count or ok_count) and
+/// the statistics per figure (non-finite values as null).
+nlohmann::json streaming_merge_json(const study::StreamingMergeResult& result);
 
 }  // namespace hevctl::report

@@ -97,7 +97,7 @@ nlohmann::json header_json(const ShardHeader& h, const std::string& checksum) {
           {"version", h.version},
           {"command", h.command},
           {"options", nlohmann::json::parse(h.options)},
-          {"mode", h.mode},
+          {"mode", std::string(study::to_string(h.mode))},
           {"seed", h.seed},
           {"samples", h.samples},
           {"shards", h.shards},
@@ -219,9 +219,11 @@ std::string fnv1a64_file(const std::filesystem::path& path) {
 
 std::string shard_digest(const ShardHeader& h) {
   const nlohmann::json shared = {
-      {"version", h.version}, {"options", h.options}, {"command", h.command},
-      {"mode", h.mode},       {"seed", h.seed},       {"samples", h.samples},
-      {"shards", h.shards},   {"inputs", h.inputs},   {"numerics", h.numerics}};
+      {"version", h.version},  {"options", h.options},
+      {"command", h.command},  {"mode", std::string(study::to_string(h.mode))},
+      {"seed", h.seed},        {"samples", h.samples},
+      {"shards", h.shards},    {"inputs", h.inputs},
+      {"numerics", h.numerics}};
   return fnv1a64_hex(shared.dump());
 }
 
@@ -235,12 +237,27 @@ std::string numerical_libraries() {
 }
 
 std::string clipped(std::string_view text, std::size_t max) {
-  std::string s;
-  for (const char c : text.substr(0, max)) {
-    s += static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? '?' : c;
+  return study::clipped_text(text, max);
+}
+
+void check_inputs_unchanged(const ShardHeader& h, const std::string& source) {
+  for (const auto& [name, digest] : h.inputs) {
+    std::string now;
+    try {
+      now = fnv1a64_file(name);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("merge: the shards' input file '" + clipped(name) + "' (" +
+                                  clipped(source) + ") cannot be read here (" + e.what() +
+                                  "): merge where the shards ran, or give them absolute paths");
+    }
+    if (now != digest) {
+      std::string message = "merge: '" + clipped(name);
+      message += "' has changed since the shards ran (FNV-1a-64 " + digest;
+      message += " in " + clipped(source);
+      message += ", " + now + " now)";
+      throw std::invalid_argument(message);
+    }
   }
-  if (text.size() > max) s += "...";
-  return s;
 }
 
 std::string shard_file_name(std::size_t shard, std::size_t shards) {
@@ -284,10 +301,11 @@ ShardHeader parse_header(const nlohmann::json& h, const ShardLimits& limits) {
   const nlohmann::json& options = field(h, "options");
   if (!options.is_object()) throw bad("its options are not an object");
   r.options = options.dump();
-  r.mode = string_field(h, "mode");
-  if (r.mode != "lti" && r.mode != "nonlinear") {
-    throw bad("mode '" + clipped(r.mode) + "': expected lti or nonlinear");
+  const std::string mode = string_field(h, "mode");
+  if (!core::is_name(study::kMonteCarloModeNames, mode)) {
+    throw bad("mode '" + clipped(mode) + "': expected lti or nonlinear");
   }
+  r.mode = core::parse_name(study::kMonteCarloModeNames, mode, "mode");
   r.seed = unsigned_field(h, "seed");
   r.samples = unsigned_field(h, "samples");
   r.shards = unsigned_field(h, "shards");
@@ -317,7 +335,8 @@ ShardHeader parse_header(const nlohmann::json& h, const ShardLimits& limits) {
     throw bad("its " + std::to_string(last - first) + " samples exceed the limit of " +
               std::to_string(limits.max_samples) + " (--max-mc-samples)");
   }
-  if (field(options, "mode") != r.mode || field(options, "seed") != std::to_string(r.seed) ||
+  if (field(options, "mode") != std::string(study::to_string(r.mode)) ||
+      field(options, "seed") != std::to_string(r.seed) ||
       field(options, "samples") != std::to_string(r.samples)) {
     throw bad("its mode, seed or samples disagree with its options");
   }
@@ -406,13 +425,13 @@ ShardFile read_shard(const std::filesystem::path& path, const ShardLimits& limit
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument("merge: cannot read shard file " + where);
   ShardFile f = read_shard(in, where, limits);
-  f.path = path;
+  f.source = path.string();
   return f;
 }
 
 ShardFile read_shard(std::istream& in, const std::string& where, const ShardLimits& limits) {
   ShardFile f;
-  f.path = where;
+  f.source = where;
   using Event = nlohmann::json::parse_event_t;
   bool have_header = false;
   bool have_samples = false;
@@ -462,7 +481,7 @@ ShardFile read_shard(std::istream& in, const std::string& where, const ShardLimi
           throw bad("sample " + std::to_string(count) + " has index " +
                     clipped(field(parsed, "index").dump()) + ", expected " + std::to_string(index));
         }
-        if (h.mode == "lti") {
+        if (h.mode == study::MonteCarloMode::kLti) {
           f.lti.push_back(lti_sample(parsed, index, limits.dimension));
         } else {
           f.nonlinear.push_back(nonlinear_sample(parsed, index, limits.dimension));

@@ -15,43 +15,20 @@
 #include <string_view>
 #include <vector>
 
+#include "hevctl/study/campaign.h"
 #include "hevctl/study/monte_carlo.h"
 
 namespace hevctl::report {
 
-/// The largest shard count of a campaign (montecarlo --shard I/N, campaign --shards, a shard
-/// header's "shards").
-inline constexpr std::size_t kMaxShards = 1000000;
-/// The largest number of samples of a campaign (-n, a shard header's "samples"): shard ranges
-/// stay exact in 64 bits; one process holds at most --max-mc-samples of them.
-inline constexpr std::size_t kMaxCampaignSamples = 1000000000000ULL;
+/// The campaign's bounds (study/campaign.h), as the shard reader checks them.
+inline constexpr std::size_t kMaxShards = study::kMaxShards;
+inline constexpr std::size_t kMaxCampaignSamples = study::kMaxCampaignSamples;
 /// The nesting a shard file may have (its samples' x is at depth 3).
 inline constexpr int kMaxShardDepth = 8;
 
-/// What every shard of one campaign shares, and which shard it is.
-struct ShardHeader {
-  std::string version;  ///< hevctl's
-  /// The montecarlo options that define the run, as merge re-reads them (montecarlo's flags
-  /// without --shard, --out, --threads, --progress and --json): a compact JSON object's text.
-  std::string options;
-  std::string command;  ///< the same as a command line, for people
-  std::string mode;     ///< "lti" or "nonlinear"
-  std::uint64_t seed = 0;
-  std::size_t samples = 0;  ///< N of the whole run
-  std::size_t shards = 0;
-  std::size_t shard = 0;
-  std::size_t first = 0;  ///< the shard's samples are [first, last)
-  std::size_t last = 0;
-  /// The files the options name (a controller file, a grade or profile CSV, ...), as the
-  /// options spell them, each with the FNV-1a-64 (hex) of its contents when the shard ran.
-  std::map<std::string, std::string> inputs;
-  /// The BLAS and LAPACK the shard computed with (numerical_libraries()): shards of two
-  /// libraries differ in the last digits and must not be merged.
-  std::string numerics;
-  /// FNV-1a-64 (hex) of every field above but shard, first and last (shard_digest()): two
-  /// shards of one campaign have the same digest.
-  std::string digest;
-};
+/// A shard file's header and its contents: study's types, this file their text.
+using ShardHeader = study::ShardHeader;
+using ShardFile = study::Shard;
 
 /// FNV-1a-64, fed in pieces.
 class Fnv1a64 {
@@ -83,13 +60,6 @@ std::string lti_shard_text(const ShardHeader& header, const std::vector<study::L
 std::string nonlinear_shard_text(const ShardHeader& header,
                                  const std::vector<study::NonlinearSample>& samples);
 
-struct ShardFile {
-  std::filesystem::path path;
-  ShardHeader header;
-  std::vector<study::LtiSample> lti;              ///< mode lti
-  std::vector<study::NonlinearSample> nonlinear;  ///< mode nonlinear
-};
-
 /// What read_shard accepts.
 struct ShardLimits {
   std::size_t dimension = 20;         ///< the length of every sample's x (table1_box())
@@ -107,6 +77,12 @@ struct ShardLimits {
 ShardFile read_shard(const std::filesystem::path& path, const ShardLimits& limits = {});
 /// The same from a stream (`where` names it in the messages): how the fuzzer reads its input.
 ShardFile read_shard(std::istream& in, const std::string& where, const ShardLimits& limits = {});
+
+/// Throws std::invalid_argument naming the file unless every input file the shards' options
+/// name (ShardHeader::inputs: a controller file, a CSV, ...) is readable here and has the
+/// contents it had when the shards ran (`source` names the shard in the message): the merge
+/// re-reads them (the nominal run, the controller's figures).
+void check_inputs_unchanged(const ShardHeader& header, const std::string& source);
 
 /// The file name of shard I of N: "shard-I-of-N.json".
 std::string shard_file_name(std::size_t shard, std::size_t shards);

@@ -10,6 +10,7 @@
 #include "hevctl/report/drive_quality_output.h"
 #include "hevctl/report/json_util.h"
 #include "hevctl/study/drive_metrics.h"
+#include "hevctl/study/simulation.h"
 
 namespace hevctl::report {
 
@@ -51,77 +52,54 @@ nlohmann::json assumptions_json(const study::Assumptions& assumptions) {
   return j;
 }
 
-nlohmann::json simulation_json(const study::PreparedScenario& p, const study::ScenarioRun& run) {
-  const study::Scenario& sc = p.scenario();
-  const sim::ClosedLoopResult& r = run.result;
+nlohmann::json simulation_json(const study::SimulationResult& result) {
+  const sim::ClosedLoopResult& r = result.run.result;
+  const study::RunAssumptions& a = result.assumptions;
   nlohmann::json j;
   j["status"] = std::string(sim::to_string(r.status));
   if (!r.message.empty()) j["message"] = r.message;
   j["metrics"] = run_metrics_json(r);
-  if (p.controller().family == study::ControllerFamily::kSmMras) {
-    j["metrics"]["iaae"] = number(run.iaae);
-    j["metrics"]["isae"] = number(run.isae);
+  if (result.has_adaptation_metrics) {
+    j["metrics"]["iaae"] = number(result.run.iaae);
+    j["metrics"]["isae"] = number(result.run.isae);
   }
-  if (const std::optional<study::DriveMetrics> d = study::drive_metrics(p, run, p.parameters())) {
-    add_drive_metrics(j["metrics"], *d);
-  }
-  if (p.loop_options().brake.enabled) {
+  if (result.drive) add_drive_metrics(j["metrics"], *result.drive);
+  if (result.brake) {
     j["metrics"]["brake"] = {{"holds", r.brake_holds},
                              {"braking_time_s", number(r.braking_time_s)}};
   }
-  const sim::ClosedLoopOptions& loop = p.loop_options();
-  const sim::IntegratorMethod method = loop.integrator.method;
-  const bool rk4 = method == sim::IntegratorMethod::kRk4;
-  // The exponential step (Scenario::solver) with the integrator as its fallback.
-  const bool exponential = loop.exponential_plant;
+  const study::SolverReport& s = result.solver;
   j["solver"] = {
-      {"name", exponential ? std::string("exponential") : std::string(sim::to_string(method))},
-      {"fallback",
-       exponential ? nlohmann::json(std::string(sim::to_string(method))) : nlohmann::json(nullptr)},
-      {"exponential_steps", r.exponential_steps},
-      {"rtol", rk4 ? nlohmann::json(nullptr)
-                   : number(method == sim::IntegratorMethod::kCvodeBdf ? loop.integrator.cvode.rtol
-                                                                       : loop.integrator.erk.rtol)},
-      {"rk4_step_s", rk4 ? number(loop.integrator.rk4.step) : nlohmann::json(nullptr)},
-      {"rhs_evals", r.counters.rhs_evals},
-      {"steps", r.counters.steps},
-      {"restarts", r.counters.restarts},
-      {"events", r.events}};
+      {"name", s.name},
+      {"fallback", s.fallback ? nlohmann::json(std::string(sim::to_string(*s.fallback)))
+                              : nlohmann::json(nullptr)},
+      {"exponential_steps", s.exponential_steps},
+      {"rtol", s.rtol ? number(*s.rtol) : nlohmann::json(nullptr)},
+      {"rk4_step_s", s.rk4_step_s ? number(*s.rk4_step_s) : nlohmann::json(nullptr)},
+      {"rhs_evals", s.counters.rhs_evals},
+      {"steps", s.counters.steps},
+      {"restarts", s.counters.restarts},
+      {"events", s.events}};
   nlohmann::json assumptions = {
-      {"controller", assumptions_json(p.controller_assumptions())},
-      {"controller_name", sc.controller},
-      {"loop", std::string(sim::to_string(p.topology()))},
-      {"loop_description", p.loop_description()},
-      {"sample_period_s", sc.sample_period},
-      {"realization", sc.realization == "sampled"
-                          ? "sampled-data: controllers every sample period, zero-order hold"
-                          : "continuous: the laws' states integrated with the plant (no hold)"},
-      {"params", sc.params},
-      {"engine_map", sc.engine_map},
-      {"brake", sc.brake == "friction"
-                    ? "friction: full brake " + core::format_number(sc.brake_decel) +
-                          " m/s^2 of deceleration at theta_ref = -pi/2, proportional "
-                          "above, standstill hold while v_ref = 0 and |v| < 0.5 m/s "
-                          "(docs/cycles.md)"
-                    : std::string("none (the paper's plant)")},
-      {"grade", p.grade().description()},
-      {"profile", p.profile().name()},
-      {"start", sc.start},
-      {"t_final_s", sc.t_final},
-      {"metrics",
-       "IAE/ISE/ITAE of v_ref - v integrated as quadrature states with the plant; "
-       "step metrics over the first step of the reference; drive_quality (SAE J2951), "
-       "trace_tolerance (EPA, 2 mph within +/-1 s) and energy of the logged v against v_ref with "
-       "the road load of the parameters (docs/drive-quality.md); closed_throttle_limit: where "
-       "dv_ref/dt is below the closed throttle's deceleration at v_ref (what the friction "
-       "brake, when on, delivers)"}};
-  if (p.inner_pi()) {
-    const control::PiTuning& pi = *p.inner_pi();
+      {"controller", assumptions_json(a.controller)},
+      {"controller_name", a.controller_name},
+      {"loop", std::string(sim::to_string(a.loop))},
+      {"loop_description", a.loop_description},
+      {"sample_period_s", a.sample_period_s},
+      {"realization", study::realization_description(a.realization)},
+      {"params", a.params},
+      {"engine_map", std::string(plant::to_string(a.engine_map))},
+      {"brake", study::brake_description(a.brake_decel_mps2)},
+      {"grade", a.grade},
+      {"profile", a.profile},
+      {"start", std::string(sim::to_string(a.start))},
+      {"t_final_s", a.t_final_s},
+      {"metrics", std::string(study::simulation_metrics_description())}};
+  if (a.inner_pi) {
+    const control::PiTuning& pi = *a.inner_pi;
     assumptions["inner_pi"] = {{"kp", pi.gains.kp},
                                {"ki", pi.gains.ki},
-                               {"rule",
-                                "lambda: PI zero cancels "
-                                "the slowest pole of eq (16) at nominal parameters, PM 70 deg"},
+                               {"rule", std::string(study::inner_pi_rule_description())},
                                {"supply_voltage_V", pi.spec.supply_voltage}};
   }
   j["assumptions"] = assumptions;

@@ -9,6 +9,7 @@
 #include "hevctl/sim/closed_loop.h"
 #include "hevctl/study/drive_metrics.h"
 #include "hevctl/study/scenario.h"
+#include "hevctl/study/simulation.h"
 
 namespace hevctl::report {
 
@@ -22,7 +23,8 @@ void add_drive_metrics(nlohmann::json& metrics, const study::DriveMetrics& d);
 nlohmann::json assumptions_json(const study::Assumptions& assumptions);
 
 /// metrics.json of `hevctl simulate --out` (and its --json output before the wall time is
-/// added): {"status", "message"?, "metrics", "solver", "assumptions"}.
-nlohmann::json simulation_json(const study::PreparedScenario& p, const study::ScenarioRun& run);
+/// added): {"status", "message"?, "metrics", "solver", "assumptions"}, serialized from the
+/// result alone.
+nlohmann::json simulation_json(const study::SimulationResult& result);
 
 }  // namespace hevctl::report

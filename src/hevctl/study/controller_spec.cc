@@ -7,6 +7,7 @@
 
 #include "hevctl/control/pid.h"
 #include "hevctl/control/tuning.h"
+#include "hevctl/core/fields.h"
 #include "hevctl/core/limits.h"
 #include "hevctl/lti/discretize.h"
 #include "hevctl/study/system_spec.h"
@@ -17,21 +18,54 @@ std::string_view to_string(ControllerFamily family) {
   return core::name_of(kControllerFamilyNames, family);
 }
 
+namespace {
+
+// A static gain needs no realization; anything else is balanced (polynomial coefficients of
+// high-order controllers span many decades: docs/discretize.md).
+lti::StateSpace realization_of(const lti::TransferFunction& g) {
+  return g.den().degree() == 0
+             ? lti::StateSpace(Eigen::MatrixXd::Constant(
+                   1, 1, g.num().coefficients()[0] / g.den().coefficients()[0]))
+             : lti::balanced_realization(g);
+}
+
+}  // namespace
+
+ControllerSpec pid_controller_spec() {
+  static const ControllerSpec kPid = parse_controller_spec("pid");
+  return kPid;
+}
+
+ControllerSpec lti_controller_spec(const lti::TransferFunction& law, std::string label) {
+  if (law.num().degree() > law.den().degree()) {
+    throw std::invalid_argument("controller '" + core::excerpt(label) +
+                                "': an improper controller cannot be realized");
+  }
+  ControllerSpec spec;
+  spec.text = std::move(label);
+  spec.family = ControllerFamily::kLti;
+  spec.law = realization_of(law);
+  spec.transfer_function = law;
+  spec.source = "transfer function";
+  return spec;
+}
+
 ControllerSpec parse_controller_spec(std::string_view text, std::string_view what) {
   ControllerSpec spec;
   spec.text = std::string(text);
   const std::string where(what);
-  if (text == "pid") {
+  const std::optional<ControllerFamily> named = core::lookup_name(kControllerFamilyNames, text);
+  if (named == ControllerFamily::kPid) {
     spec.family = ControllerFamily::kPid;
     const control::PidController pid(control::paper_pid_parameters());
     spec.law = pid.continuous_state_space();
     spec.source = "the paper's PID (Section 6): Kp 9, Ki 0.1, Kd 0.3, derivative filter N = 10";
     return spec;
   }
-  if (text == "stf-pid" || text == "sm-mras") {
-    spec.family = text == "stf-pid" ? ControllerFamily::kStfPid : ControllerFamily::kSmMras;
-    spec.source = text == "stf-pid" ? "the self-tuning fuzzy PID (Section 3)"
-                                    : "the sliding-mode MRAS (Section 4)";
+  if (named == ControllerFamily::kStfPid || named == ControllerFamily::kSmMras) {
+    spec.family = *named;
+    spec.source = *named == ControllerFamily::kStfPid ? "the self-tuning fuzzy PID (Section 3)"
+                                                      : "the sliding-mode MRAS (Section 4)";
     return spec;
   }
   spec.family = ControllerFamily::kLti;
@@ -54,12 +88,8 @@ ControllerSpec parse_controller_spec(std::string_view text, std::string_view wha
     throw std::invalid_argument(where + " '" + std::string(text) +
                                 "': an improper controller cannot be realized");
   }
-  // A static gain needs no realization; anything else is balanced (polynomial coefficients
-  // of high-order controllers span many decades: docs/discretize.md).
-  spec.law = g.den().degree() == 0
-                 ? lti::StateSpace(Eigen::MatrixXd::Constant(
-                       1, 1, g.num().coefficients()[0] / g.den().coefficients()[0]))
-                 : lti::balanced_realization(g);
+  spec.law = realization_of(g);
+  spec.transfer_function = g;
   spec.source = text.starts_with("paper:")  ? "published transfer function " + std::string(text)
                 : text.starts_with("gain:") ? "static gain"
                                             : "transfer function";
@@ -73,10 +103,8 @@ lti::TransferFunction controller_transfer_function(const ControllerSpec& spec,
                                 std::string(to_string(spec.family)) +
                                 " law is nonlinear or adaptive and has no transfer function");
   }
-  if (spec.family == ControllerFamily::kLti && !spec.text.ends_with(".json")) {
-    // The spec's own transfer function, without a round trip through the realization.
-    return resolve_system(spec.text, what);
-  }
+  // The spec's own transfer function, without a round trip through the realization.
+  if (spec.transfer_function) return *spec.transfer_function;
   return lti::tf(*spec.law);
 }
 

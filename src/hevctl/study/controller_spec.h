@@ -53,7 +53,17 @@ struct ControllerSpec {
   /// the options it builds. parse_controller_spec leaves both empty.
   std::optional<control::FuzzyPidOptions> fuzzy_pid;
   std::optional<control::SmMrasOptions> sm_mras;
+  /// kLti from a transfer function (text or object): the transfer function itself, which
+  /// controller_transfer_function() returns without a round trip through the realization.
+  std::optional<lti::TransferFunction> transfer_function;
 };
+
+/// parse_controller_spec("pid"): the default controller of a Scenario.
+ControllerSpec pid_controller_spec();
+
+/// An LTI controller given as an object (Python's TransferFunction, a design in memory),
+/// labelled `label` in the outputs. Throws std::invalid_argument for an improper one.
+ControllerSpec lti_controller_spec(const lti::TransferFunction& law, std::string label);
 
 /// Parses `text` (see ControllerSpec). Throws std::invalid_argument whose message names
 /// `what` ("--controller") and the offending text: an unknown paper name, a malformed gain

@@ -25,7 +25,7 @@ std::optional<DriveMetrics> drive_metrics(const PreparedScenario& scenario, cons
   m.quality = sim::drive_quality(target, driven, sim::road_load_from_parameters(parameters));
 
   plant::VehicleOptions vehicle;
-  vehicle.engine_map = plant::engine_map_from_string(scenario.scenario().engine_map);
+  vehicle.engine_map = scenario.scenario().engine_map;
   const plant::VehicleModel model(parameters, vehicle);
   const sim::ReferenceProfile& reference = scenario.profile();
   bool inside = false;

@@ -368,13 +368,15 @@ NonlinearMonteCarloResult nonlinear_monte_carlo_summary(const PreparedScenario& 
   r.assumptions = {
       "per sample p (Table 1 box, " + std::string(robust::to_string(options.scheme)) + ", seed " +
           std::to_string(options.seed) + "): the nonlinear HevModel(p), engine map " +
-          sc.engine_map +
+          std::string(plant::to_string(sc.engine_map)) +
           ", with the scenario's controllers designed once on the nominal "
           "parameters and applied unchanged: controller " +
-          sc.controller + " in the " + std::string(sim::to_string(scenario.topology())) +
+          sc.controller.text + " in the " + std::string(sim::to_string(scenario.topology())) +
           " loop (" + scenario.loop_description() + ")",
       "profile " + scenario.profile().name() + ", " + core::format_value(sc.t_final) + " s" +
-          ", start " + sc.start + ", " + sc.realization + " realization, sample period " +
+          ", start " + std::string(sim::to_string(sc.start.value_or(sim::StartMode::kSteady))) +
+          ", " + std::string(core::name_of(kRealizationNames, sc.realization)) +
+          " realization, sample period " +
           core::format_value(sc.sample_period) + " s" + ", solver " +
           integrator_text(scenario, nonlinear.random_grade_per_sample),
       nonlinear.random_grade_per_sample

@@ -13,18 +13,20 @@ namespace hevctl::study {
 Scenario nonlinear_monte_carlo_scenario(Scenario base, std::string_view controller,
                                         std::string_view grade, bool& per_sample_grade) {
   Scenario s = std::move(base);
-  s.controller = std::string(controller);
-  per_sample_grade = grade == "random:per-sample";
+  s.controller = parse_controller_spec(controller);
+  constexpr std::string_view kPerSample = "random:per-sample";
+  per_sample_grade = grade.starts_with(kPerSample) && grade.size() == kPerSample.size();
   if (per_sample_grade) {
-    s.grade = "none";  // replaced sample by sample
+    s.grade.kind = GradeSpec::Kind::kNone;  // replaced sample by sample
   } else if (const std::optional<double> deg = finite_number(grade)) {
-    s.grade = "const:" + std::string(grade);
     if (!(std::abs(*deg) < 90.0)) {
       throw std::invalid_argument("--grade " + std::string(grade) +
                                   ": a grade must lie strictly between -90 and 90 degrees");
     }
+    s.grade.kind = GradeSpec::Kind::kConstant;
+    s.grade.degrees = *deg;
   } else {
-    s.grade = std::string(grade);
+    s.grade = parse_grade(grade);
   }
   return s;
 }

@@ -102,10 +102,10 @@ NonlinearTable7Result nonlinear_table7(const NonlinearTable7Options& options) {
   std::vector<PreparedScenario> continuous;
   for (const auto& [study, spec] : runs_to_do) {
     Scenario s = out.scenario;
-    s.controller = spec.text;
+    s.controller = spec;
     sampled.emplace_back(s, spec);
-    s.realization = "continuous";
-    s.solver = "cvode";
+    s.realization = Realization::kContinuous;
+    s.solver = SolverChoice::kCvode;
     continuous.emplace_back(s, spec);
   }
   const std::size_t n_runs = runs_to_do.size() * 3;

@@ -51,10 +51,14 @@ std::pair<double, double> tolerance_band(const sim::ReferenceProfile& target, do
 
 }  // namespace
 
+// The id of the trim H-infinity controller among the study's controllers (designed here, not
+// a controller spec).
+constexpr std::string_view kTrimHinfId = "hinf_trim";
+
 StandardCyclesResult standard_cycles(const StandardCyclesOptions& options) {
   StandardCyclesResult out;
-  out.scenario.grade = "none";
-  out.scenario.brake = "auto";  // friction: a drive cycle in the sampled loop
+  out.scenario.grade.kind = GradeSpec::Kind::kNone;
+  out.scenario.brake = std::nullopt;  // auto: friction, a drive cycle in the sampled loop
   const TrimHinfDesign trim = trim_hinf_design();
   if (!trim.ok) throw std::runtime_error("the trim H-infinity design failed: " + trim.message);
   out.lti_note =
@@ -80,17 +84,18 @@ StandardCyclesResult standard_cycles(const StandardCyclesOptions& options) {
     out.cycles.push_back(std::move(study));
     for (const auto& [id, label] : out.controllers) {
       Scenario s = out.scenario;
-      s.profile = "cycle:" + std::string(sim::to_string(cycle));
-      s.controller = id;
+      s.profile.kind = ProfileSpec::Kind::kCycle;
+      s.profile.cycle = cycle;
       if (options.t_final > 0.0) s.t_final = options.t_final;
-      if (id == "hinf_trim") {
+      if (id == kTrimHinfId) {
         ControllerSpec spec;
-        spec.text = "hinf_trim";
+        spec.text = std::string(kTrimHinfId);
         spec.family = ControllerFamily::kLti;
         spec.law = trim.controller;
         spec.source = "the paper's weights on the trim linearization (hinfopt emulation)";
         prepared.emplace_back(s, std::move(spec));
       } else {
+        s.controller = parse_controller_spec(id);
         prepared.emplace_back(s);
       }
     }
@@ -104,7 +109,7 @@ StandardCyclesResult standard_cycles(const StandardCyclesOptions& options) {
     const plant::Parameters parameters = plant::parameters_from_spec(column);
     ScenarioRun run = p.run(parameters);
     StandardCycleRun& r = runs[i];
-    r.controller = p.scenario().controller;
+    r.controller = p.scenario().controller.text;
     r.column = column;
     r.metrics = drive_metrics(p, run, parameters);
     r.result = std::move(run.result);

@@ -4,6 +4,9 @@
 #include <unistd.h>
 
 #include <array>
+#include <cstdlib>
+#include <optional>
+#include <vector>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,11 +17,19 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <CLI/CLI.hpp>
+
+#include "hevctl/cli/field_options.h"
 #include "hevctl/control/sm_mras.h"
+#include "hevctl/core/fields.h"
+#include "hevctl/lti/discretize.h"
 #include "hevctl/plant/parameters.h"
 #include "hevctl/study/mras_tables.h"
+#include "hevctl/study/options_toml.h"
+#include "hevctl/study/scenario_fields.h"
 #include "hevctl/test_support/bad_input.h"
 #include "hevctl/test_support/files.h"
+#include "hevctl/test_support/source_tree.h"
 #include "hevctl/test_support/test_name.h"
 
 #include "cli_runner.h"
@@ -257,5 +268,107 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"simulate --config /tmp", "--config '/tmp': is a directory"},
         BadInput{"simulate --config /dev/zero", "larger than 67108864 bytes"}),
     hevctl::test_support::ParamName<&BadInput::args>());
+
+// ---- the field table (core/fields.h): one entry drives flags, TOML, validation and docs ----
+
+struct ScratchOptions {
+  double gain = 2.0;
+  std::optional<hevctl::lti::C2dMethod> method;
+};
+
+hevctl::core::FieldTable<ScratchOptions> scratch_table(bool with_gain) {
+  std::vector<hevctl::core::Field<ScratchOptions>> f;
+  f.push_back(hevctl::core::optional_name_field<ScratchOptions>(
+      "method", &ScratchOptions::method, hevctl::lti::kC2dMethodNames, "auto", "a c2d method"));
+  // The one line that adds a knob:
+  if (with_gain) {
+    f.push_back(hevctl::core::number_field<ScratchOptions>(
+        "gain", &ScratchOptions::gain, "V/V", "(0, 10]", "the scratch gain", [](double x) {
+          return x > 0.0 && x <= 10.0 ? std::string() : std::string("expected 0 < K <= 10");
+        }));
+  }
+  return hevctl::core::FieldTable<ScratchOptions>(std::move(f));
+}
+
+TEST(FieldTable, AFieldAddedOnceAppearsInFlagsTomlValidationAndDocs) {
+  const auto without = scratch_table(false);
+  const auto table = scratch_table(true);
+  // Flags: --gain exists only with the entry, and parses into the struct.
+  {
+    ScratchOptions o;
+    CLI::App app;
+    hevctl::cli::add_field_options(app, without, o);
+    EXPECT_THROW(app.parse(std::vector<std::string>{"5", "--gain"}), CLI::ParseError);
+  }
+  ScratchOptions o;
+  CLI::App app;
+  hevctl::cli::add_field_options(app, table, o);
+  app.parse(std::vector<std::string>{"zoh", "--method", "3.5", "--gain"});  // reversed argv
+  EXPECT_EQ(o.gain, 3.5);
+  EXPECT_EQ(o.method, hevctl::lti::C2dMethod::kZoh);
+  EXPECT_NE(app.help().find("--gain"), std::string::npos);
+  // TOML: written and read back, '_' or '-', unknown keys returned, wrong types refused.
+  const std::string toml = hevctl::study::to_toml(table, o);
+  EXPECT_NE(toml.find("gain = 3.5"), std::string::npos) << toml;
+  ScratchOptions back;
+  EXPECT_TRUE(hevctl::study::apply_toml(table, back, toml, "t.toml").empty());
+  EXPECT_EQ(back.gain, 3.5);
+  EXPECT_EQ(back.method, hevctl::lti::C2dMethod::kZoh);
+  EXPECT_EQ(hevctl::study::apply_toml(without, back, toml, "t.toml"),
+            std::vector<std::string>{"gain"});
+  EXPECT_THROW((void)hevctl::study::apply_toml(table, back, "gain = 'big'\n", "t.toml"),
+               std::invalid_argument);
+  // Validation: the entry's own range, naming the key as the flag.
+  back.gain = 11.0;
+  try {
+    table.check(back);
+    ADD_FAILURE() << "gain 11 accepted";
+  } catch (const hevctl::core::OptionError& e) {
+    EXPECT_EQ(e.key(), "gain");
+    EXPECT_STREQ(e.what(), "--gain 11: expected 0 < K <= 10");
+  }
+  EXPECT_NO_THROW(without.check(back));
+  // Docs: one row of the generated option table.
+  EXPECT_NE(table.markdown().find("| `--gain` | number | V/V | (0, 10] | `2` | the scratch gain |"),
+            std::string::npos)
+      << table.markdown();
+  EXPECT_EQ(without.markdown().find("--gain"), std::string::npos);
+}
+
+TEST(FieldTable, DuplicateAndAliasedKeysAreRefused) {
+  // A key twice in one table is a bug in hevctl; in a document, two spellings of one key are
+  // bad input ('t-final' and 't_final'), as are unknown names.
+  std::vector<hevctl::core::Field<ScratchOptions>> twice;
+  for (int i = 0; i < 2; ++i) {
+    twice.push_back(hevctl::core::number_field<ScratchOptions>("gain", &ScratchOptions::gain, "",
+                                                               "", "g"));
+  }
+  EXPECT_THROW(hevctl::core::FieldTable<ScratchOptions>{std::move(twice)}, std::logic_error);
+  hevctl::study::Scenario s;
+  EXPECT_THROW((void)hevctl::study::apply_scenario_toml(s, "t-final = 1\nt_final = 2\n", "t", {}),
+               std::invalid_argument);
+  EXPECT_THROW(hevctl::study::set_option(s, "no-such-key", "1"), std::invalid_argument);
+}
+
+TEST(FieldTable, TheDocsTableIsTheScenarioTable) {
+  // docs/cli.md's simulate option table is generated from study::scenario_fields(): regenerate
+  // it with HEVCTL_UPDATE_GOLDEN=1 (this test writes it between the markers).
+  const std::string begin = "<!-- scenario-options:begin (generated from study::scenario_fields()) -->\n";
+  const std::string end = "<!-- scenario-options:end -->";
+  const fs::path path = hevctl::test_support::source_path("docs/cli.md");
+  std::string doc = hevctl::test_support::read_source_file("docs/cli.md");
+  const std::size_t b = doc.find(begin);
+  const std::size_t e = doc.find(end);
+  ASSERT_NE(b, std::string::npos) << "docs/cli.md lacks the marker " << begin;
+  ASSERT_NE(e, std::string::npos);
+  const std::string expected = hevctl::study::scenario_fields().markdown();
+  const std::string actual = doc.substr(b + begin.size(), e - b - begin.size());
+  if (actual != expected && std::getenv("HEVCTL_UPDATE_GOLDEN") != nullptr) {
+    doc.replace(b + begin.size(), e - b - begin.size(), expected);
+    std::ofstream(path, std::ios::binary) << doc;
+    return;
+  }
+  EXPECT_EQ(actual, expected) << "regenerate with HEVCTL_UPDATE_GOLDEN=1";
+}
 
 }  // namespace

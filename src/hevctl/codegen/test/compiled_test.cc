@@ -362,7 +362,7 @@ TEST(SoftwareInTheLoop, CompiledHinfControllerRunsTheNonlinearLoop) {
   ASSERT_EQ(b->error, "");
   const Library& lib = *b->lib;
   study::Scenario s;
-  s.controller = "paper:C_hinf";
+  hevctl::study::set_option(s, "controller", "paper:C_hinf");
   const study::PreparedScenario prepared(s);
   CompiledLaw law(lib, s.sample_period);
   expect_same_run(prepared.run(), prepared.run_with({&law, nullptr}));

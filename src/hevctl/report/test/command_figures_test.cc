@@ -166,7 +166,7 @@ TEST(CommandFigures, SimulationAndNonlinearMonteCarloFigures) {
 // panels' plot areas end at the same x and their time axes line up.
 TEST(CommandFigures, CycleFigureLegendsAreOutsideTheAxes) {
   study::Scenario s;
-  s.profile = "cycle:wltc3b";
+  hevctl::study::set_option(s, "profile", "cycle:wltc3b");
   s.t_final = 20.0;
   const study::PreparedScenario p(s);
   const study::ScenarioRun run = p.run();

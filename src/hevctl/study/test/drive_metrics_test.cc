@@ -32,7 +32,7 @@ TEST(DriveMetrics, PaperScenarioHasFiguresTheThrottleExperimentNone) {
   EXPECT_EQ(d->closed_throttle.unreachable_time_s, 0.0);  // its decelerations are gentle
 
   Scenario throttle;
-  throttle.profile = "throttle-sine";
+  hevctl::study::set_option(throttle, "profile", "throttle-sine");
   const PreparedScenario p2(throttle);
   EXPECT_FALSE(drive_metrics(p2, p2.run(), p2.parameters()).has_value());
 }
@@ -49,8 +49,8 @@ TEST(DriveMetrics, BrakingBeyondTheClosedThrottleIsReported) {
     out << "t,v_ref\n0,20\n10,20\n12,0\n20,0\n";
   }
   Scenario s;
-  s.profile = csv.string();
-  s.grade = "none";
+  hevctl::study::set_option(s, "profile", csv.string());
+  hevctl::study::set_option(s, "grade", "none");
   const PreparedScenario prepared(s);
   const ScenarioRun run = prepared.run();
   std::filesystem::remove(csv);

@@ -1,13 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hevctl/study/monte_carlo.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <optional>
 #include <stdexcept>
+#include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "hevctl/plant/paper_models.h"
+#include "hevctl/study/campaign.h"
 
 namespace hevctl::study {
 namespace {
@@ -185,6 +192,161 @@ TEST(MonteCarlo, ShardsPartitionTheSamplesAndEachIsTheWholeRunsSlice) {
     EXPECT_EQ(part[k].x, whole.samples[5 + k].x);
     EXPECT_EQ(part[k].figures.spectral_abscissa, whole.samples[5 + k].figures.spectral_abscissa);
   }
+}
+
+// A campaign of study::Campaign's tests: 12 LTI samples of gain:1e-4 (Latin hypercube, seed 3)
+// in 4 shards, each computed alone as `montecarlo --shard I/4` computes it.
+struct TestCampaign {
+  MonteCarloOptions options;
+  lti::TransferFunction controller = lti::TransferFunction(1e-4);
+  std::vector<Shard> shards;
+
+  TestCampaign() {
+    options.samples = 12;
+    options.seed = 3;
+    options.scheme = robust::SamplingScheme::kLatinHypercube;
+    for (std::size_t k = 0; k < 4; ++k) {
+      Shard s;
+      s.source = "shard-" + std::to_string(k) + "-of-4.json";
+      ShardHeader& h = s.header;
+      h.version = "test";
+      h.options = "{}";
+      h.mode = MonteCarloMode::kLti;
+      h.seed = options.seed;
+      h.samples = options.samples;
+      h.shards = 4;
+      h.shard = k;
+      std::tie(h.first, h.last) = shard_range(h.samples, k, h.shards);
+      h.numerics = "blas";
+      h.digest = "0123456789abcdef";
+      s.lti = lti_monte_carlo_samples(controller, options, h.first, h.last);
+      shards.push_back(std::move(s));
+    }
+  }
+};
+
+void expect_same_samples(const std::vector<LtiSample>& a, const std::vector<LtiSample>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].index, b[i].index);
+    EXPECT_EQ(a[i].x, b[i].x);
+    EXPECT_EQ(a[i].figures.stable, b[i].figures.stable);
+    EXPECT_EQ(a[i].figures.spectral_abscissa, b[i].figures.spectral_abscissa);
+  }
+}
+
+// Every one of the 4! orders merges to the unsharded run's samples in index order, and so to
+// its summary (the whole run computed by lti_monte_carlo is the reference).
+TEST(Campaign, MergeOfShardsInAnyOrderIsTheUnshardedRun) {
+  const TestCampaign c;
+  const LtiMonteCarloResult whole = lti_monte_carlo(c.controller, c.options);
+  std::vector<std::size_t> order = {0, 1, 2, 3};
+  std::size_t orders = 0;
+  do {
+    Campaign campaign(1000);
+    for (const std::size_t k : order) campaign.add(c.shards[k]);
+    EXPECT_EQ(campaign.header().shard, order[0]);
+    const MergedSamples m = std::move(campaign).merge(false);
+    EXPECT_TRUE(m.missing_shards.empty());
+    EXPECT_EQ(m.coverage, "");
+    EXPECT_EQ(m.present_samples, 12U);
+    EXPECT_EQ(m.campaign_source, c.shards[order[0]].source);
+    expect_same_samples(m.lti, whole.samples);
+    const LtiMonteCarloResult merged = lti_monte_carlo_summary(c.controller, c.options, m.lti);
+    EXPECT_EQ(merged.stable_count, whole.stable_count);
+    EXPECT_EQ(merged.worst_index, whole.worst_index);
+    EXPECT_EQ(merged.spectral_abscissa.median, whole.spectral_abscissa.median);
+    EXPECT_EQ(merged.spectral_abscissa.mean, whole.spectral_abscissa.mean);
+    ++orders;
+  } while (std::next_permutation(order.begin(), order.end()));
+  EXPECT_EQ(orders, 24U);
+}
+
+// The streaming merge of the same shards, in any order, against the exact merge's samples:
+// counts, min and max exact, the mean to rounding (a sum in another order), and the median,
+// p05 and p95 within alpha of the order statistic x_(floor(q (n - 1))) of the sorted values
+// (robust::QuantileSketch's contract).
+TEST(Campaign, StreamingMergeEqualsTheInMemoryMerge) {
+  const TestCampaign c;
+  const double alpha = 1e-3;
+  Campaign campaign(1000);
+  for (const Shard& s : c.shards) campaign.add(s);
+  const MergedSamples exact = std::move(campaign).merge(false);
+  std::vector<double> abscissa;
+  for (const LtiSample& s : exact.lti) abscissa.push_back(s.figures.spectral_abscissa);
+  std::sort(abscissa.begin(), abscissa.end());
+  const auto order_statistic = [&](double q) {
+    return abscissa[static_cast<std::size_t>(q * static_cast<double>(abscissa.size() - 1))];
+  };
+  for (const std::vector<std::size_t>& order :
+       {std::vector<std::size_t>{0, 1, 2, 3}, {3, 1, 0, 2}, {2, 3, 1, 0}}) {
+    StreamingMerge merge(alpha);
+    for (const std::size_t k : order) merge.add(c.shards[k]);
+    const StreamingMergeResult r = merge.result(false);
+    EXPECT_EQ(r.mode, MonteCarloMode::kLti);
+    EXPECT_EQ(r.samples, 12U);
+    EXPECT_EQ(r.of_samples, 12U);
+    EXPECT_EQ(r.shards, 4U);
+    EXPECT_EQ(r.of_shards, 4U);
+    EXPECT_EQ(r.figures.size(), 6U);
+    const robust::Statistics& st = r.figures.at("spectral_abscissa");
+    EXPECT_EQ(st.count, abscissa.size());
+    EXPECT_EQ(st.min, abscissa.front());
+    EXPECT_EQ(st.max, abscissa.back());
+    const double mean = std::accumulate(abscissa.begin(), abscissa.end(), 0.0) / 12.0;
+    EXPECT_NEAR(st.mean, mean, 1e-14 * std::abs(mean));
+    EXPECT_NEAR(st.median, order_statistic(0.5), alpha * std::abs(order_statistic(0.5)));
+    EXPECT_NEAR(st.p05, order_statistic(0.05), alpha * std::abs(order_statistic(0.05)));
+    EXPECT_NEAR(st.p95, order_statistic(0.95), alpha * std::abs(order_statistic(0.95)));
+    std::size_t stable = 0;
+    for (const LtiSample& s : exact.lti) stable += s.figures.stable ? 1 : 0;
+    EXPECT_EQ(r.good, stable);
+    EXPECT_EQ(r.figures.at("overshoot_pct").count + r.figures.at("overshoot_pct").non_finite,
+              stable);
+  }
+}
+
+TEST(Campaign, MissingDuplicateAndForeignShardsAreNamed) {
+  const TestCampaign c;
+  {
+    Campaign campaign(1000);
+    campaign.add(c.shards[2]);
+    campaign.add(c.shards[0]);
+    EXPECT_THROW(Campaign(campaign).merge(false), std::invalid_argument);
+    const MergedSamples m = std::move(campaign).merge(true);
+    EXPECT_EQ(m.missing_shards, (std::vector<std::size_t>{1, 3}));
+    EXPECT_EQ(m.coverage, "6/12 samples, 2/4 shards (missing: 1, 3)");
+    ASSERT_EQ(m.lti.size(), 6U);
+    EXPECT_EQ(m.lti.front().index, 0U);
+    EXPECT_EQ(m.lti.back().index, 8U);
+  }
+  {
+    Campaign campaign(1000);
+    campaign.add(c.shards[1]);
+    campaign.add(c.shards[1]);
+    EXPECT_THROW(std::move(campaign).merge(true), std::invalid_argument);
+  }
+  Shard other = c.shards[1];
+  other.header.seed = 4;
+  Campaign campaign(1000);
+  campaign.add(c.shards[0]);
+  try {
+    campaign.add(other);
+    ADD_FAILURE() << "a shard of another seed was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "merge: shard-1-of-4.json belongs to another seed than shard-0-of-4.json");
+  }
+  Campaign small(5);  // 3 samples a shard: the second exceeds 5
+  small.add(c.shards[0]);
+  EXPECT_THROW(small.add(c.shards[1]), std::invalid_argument);
+  StreamingMerge streaming(1e-3);
+  streaming.add(c.shards[3]);
+  EXPECT_THROW(streaming.add(c.shards[3]), std::invalid_argument);
+  EXPECT_THROW(streaming.result(false), std::invalid_argument);
+  EXPECT_EQ(streaming.result(true).samples, 3U);
+  EXPECT_EQ(samples_held(12, ShardIndex{3, 4}), 3U);
+  EXPECT_EQ(samples_held(12, std::nullopt), 12U);
 }
 
 }  // namespace

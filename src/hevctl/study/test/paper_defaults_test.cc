@@ -70,11 +70,11 @@ TEST(PaperDefaults, GradeAndHorizonDefaults) {
   EXPECT_EQ(sim::ClosedLoopOptions{}.t_final, paper_value("drive_profile.duration"));
   EXPECT_EQ(FuzzyScenario{}.t_final, paper_value("drive_profile.duration"));
   EXPECT_EQ(FuzzyScenario{}.grade_deg, paper_value("road.beta_deg"));
-  EXPECT_EQ(MrasScenario::default_loop().t_final, paper_value("drive_profile.duration"));
+  EXPECT_EQ(MrasScenario{}.t_final, paper_value("drive_profile.duration"));
   EXPECT_EQ(Scenario{}.t_final, paper_value("drive_profile.duration"));
   // `hevctl simulate`'s default grade is Fig. 2's 10 deg, spelled as the flag takes it.
   EXPECT_EQ(paper_value("road.beta_deg"), 10.0);
-  EXPECT_EQ(Scenario{}.grade, "const:10");
+  EXPECT_EQ(Scenario{}.grade.text(), "const:10");
 }
 
 TEST(PaperDefaults, DriveProfileIsSection6s) {

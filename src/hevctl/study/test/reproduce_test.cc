@@ -162,8 +162,8 @@ TEST(Reproduce, StandardCycles) {
     return e == nullptr ? 0.0 : std::get<double>(e->ours);
   };
   Scenario s;
-  s.profile = "cycle:wltc3b";
-  s.grade = "none";
+  hevctl::study::set_option(s, "profile", "cycle:wltc3b");
+  hevctl::study::set_option(s, "grade", "none");
   s.t_final = kCycleSeconds;
   const PreparedScenario p(s);
   const ScenarioRun run = p.run();

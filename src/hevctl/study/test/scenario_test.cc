@@ -14,7 +14,7 @@ namespace {
 
 Scenario short_run(const std::string& controller) {
   Scenario s;
-  s.controller = controller;
+  set_option(s, "controller", controller);
   s.t_final = 8.0;  // the first step (6–8 s) and its start
   return s;
 }
@@ -29,15 +29,28 @@ void throws_with(Scenario s, const std::string& needle) {
   }
 }
 
+// Parsing `text` for `key` throws core::OptionError for that key with `needle` in its message:
+// the typed scenario refuses a bad value where it is read, before anything is prepared.
+void parse_throws_with(const std::string& key, const std::string& text, const std::string& needle) {
+  Scenario s;
+  try {
+    set_option(s, key, text);
+    ADD_FAILURE() << "no exception for " << key << " " << text;
+  } catch (const core::OptionError& e) {
+    EXPECT_EQ(e.key(), key);
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
 TEST(Scenario, LoopTopologyFollowsTheController) {
   EXPECT_EQ(PreparedScenario(short_run("pid")).topology(), sim::LoopTopology::kCascade);
   EXPECT_EQ(PreparedScenario(short_run("gain:1e-4")).topology(), sim::LoopTopology::kSingle);
   EXPECT_EQ(PreparedScenario(short_run("paper:C_hinf")).topology(), sim::LoopTopology::kSingle);
   Scenario cascade = short_run("gain:0.01");
-  cascade.loop = "cascade";
+  set_option(cascade, "loop", "cascade");
   EXPECT_EQ(PreparedScenario(cascade).topology(), sim::LoopTopology::kCascade);
   Scenario throttle = short_run("pid");
-  throttle.profile = "throttle-sine";
+  set_option(throttle, "profile", "throttle-sine");
   EXPECT_EQ(PreparedScenario(throttle).topology(), sim::LoopTopology::kThrottleOnly);
 }
 
@@ -47,7 +60,7 @@ TEST(Scenario, TableSevenControllersRunSampledAndContinuous) {
   for (const char* controller : {"gain:1e-4", "gain:6.82e-5", "paper:C_hinf", "paper:C_hinf_r2"}) {
     for (const char* realization : {"sampled", "continuous"}) {
       Scenario s = short_run(controller);
-      s.realization = realization;
+      set_option(s, "realization", realization);
       const ScenarioRun run = PreparedScenario(s).run();
       const sim::ClosedLoopResult& r = run.result;
       if (r.status == sim::RunStatus::kOk) {
@@ -65,7 +78,7 @@ TEST(Scenario, SampledAndContinuousAgreeForTheGain) {
   // zero-order hold, small at 1 ms.
   Scenario s = short_run("gain:1e-4");
   const ScenarioRun sampled = PreparedScenario(s).run();
-  s.realization = "continuous";
+  set_option(s, "realization", "continuous");
   const ScenarioRun continuous = PreparedScenario(s).run();
   ASSERT_EQ(sampled.result.status, sim::RunStatus::kOk) << sampled.result.message;
   ASSERT_EQ(continuous.result.status, sim::RunStatus::kOk) << continuous.result.message;
@@ -87,28 +100,24 @@ TEST(Scenario, AntiWindupChoiceIsRecorded) {
 
 TEST(Scenario, BadInputThrowsNamingTheFlag) {
   Scenario s = short_run("stf-pid");
-  s.realization = "continuous";
+  set_option(s, "realization", "continuous");
   throws_with(s, "--realization continuous");
   s = short_run("sm-mras");
-  s.loop = "single";
+  set_option(s, "loop", "single");
   throws_with(s, "--loop single");
-  s = short_run("paper:C_nosuch");
-  throws_with(s, "--controller");
+  parse_throws_with("controller", "paper:C_nosuch", "--controller 'paper:C_nosuch'");
   s = short_run("pid");
-  s.anti_windup = "hanus";
+  set_option(s, "anti-windup", "hanus");
   throws_with(s, "LTI controllers only");
-  s = short_run("gain:1");
-  s.discretization = "bilinear";
-  throws_with(s, "--discretization 'bilinear'");
+  parse_throws_with("discretization", "bilinear", "--discretization 'bilinear'");
   s = short_run("gain:1");
   s.prewarp = 10.0;
-  s.discretization = "zoh";
+  set_option(s, "discretization", "zoh");
   throws_with(s, "--prewarp");
   s = short_run("1/(s+1)");
-  s.anti_windup = "hanus";
+  set_option(s, "anti-windup", "hanus");
   throws_with(s, "hanus");
-  s = short_run("nosuch.json");
-  throws_with(s, "nosuch.json");
+  parse_throws_with("controller", "nosuch.json", "nosuch.json");
 }
 
 TEST(Scenario, SolverAutoTakesTheExponentialStepOnDriveCyclesOnly) {
@@ -120,26 +129,26 @@ TEST(Scenario, SolverAutoTakesTheExponentialStepOnDriveCyclesOnly) {
   };
   Scenario s = short_run("pid");
   EXPECT_FALSE(exponential(s));  // the paper's profile
-  s.profile = "cycle:wltc3b";
+  set_option(s, "profile", "cycle:wltc3b");
   s.t_final = 30.0;
   EXPECT_TRUE(exponential(s));
   EXPECT_EQ(PreparedScenario(s).loop_options().integrator.method, sim::IntegratorMethod::kBs32);
-  s.grade = "random:3";  // a grade that varies: not for the exponential step
+  set_option(s, "grade", "random:3");  // a grade that varies: not for the exponential step
   EXPECT_FALSE(exponential(s));
-  s.grade = "none";
-  s.solver = "bs32";
+  set_option(s, "grade", "none");
+  set_option(s, "solver", "bs32");
   EXPECT_FALSE(exponential(s));
-  s.solver = "auto";
-  s.realization = "continuous";
-  s.brake = "none";
+  set_option(s, "solver", "auto");
+  set_option(s, "realization", "continuous");
+  set_option(s, "brake", "none");
   EXPECT_FALSE(exponential(s));
   Scenario paper = short_run("gain:1e-4");  // the single loop too, when asked for
-  paper.solver = "exponential";
+  set_option(paper, "solver", "exponential");
   EXPECT_TRUE(exponential(paper));
 
   // ... and the exponential step runs: most samples are its own.
   s = short_run("pid");
-  s.profile = "cycle:nedc";
+  set_option(s, "profile", "cycle:nedc");
   s.t_final = 60.0;
   const sim::ClosedLoopResult r = PreparedScenario(s).run().result;
   ASSERT_EQ(r.status, sim::RunStatus::kOk) << r.message;
@@ -148,20 +157,18 @@ TEST(Scenario, SolverAutoTakesTheExponentialStepOnDriveCyclesOnly) {
 
 TEST(Scenario, ExponentialSolverRefusesWhatItCannotRun) {
   Scenario s = short_run("pid");
-  s.solver = "exponential";
-  s.realization = "continuous";
+  set_option(s, "solver", "exponential");
+  set_option(s, "realization", "continuous");
   throws_with(s, "--solver exponential: the exponential step runs in the sampled realization");
   s = short_run("pid");
-  s.solver = "exponential";
-  s.grade = "random:7";
+  set_option(s, "solver", "exponential");
+  set_option(s, "grade", "random:7");
   throws_with(s, "--grade random:7");
   s = short_run("pid");
-  s.solver = "exponential";
-  s.profile = "throttle-sine";
+  set_option(s, "solver", "exponential");
+  set_option(s, "profile", "throttle-sine");
   throws_with(s, "the profile is throttle-sine");
-  s = short_run("pid");
-  s.solver = "exp";
-  throws_with(s, "--solver 'exp': expected auto, exponential,");
+  parse_throws_with("solver", "exp", "--solver 'exp': expected auto, exponential,");
 }
 
 TEST(Scenario, RunIsBoundedBeforeItStarts) {
@@ -180,7 +187,7 @@ TEST(Scenario, RunIsBoundedBeforeItStarts) {
   (void)apply_scenario_toml(from_toml, "sample-period = 1e-12\n", "t.toml", {});
   throws_with(from_toml, "--max-steps N");
   Scenario rk4;
-  rk4.solver = "rk4";
+  set_option(rk4, "solver", "rk4");
   rk4.rk4_step = 1e-9;
   throws_with(rk4, "2e+10 RK4 steps");
   // The limit moves both ways: 8 s at 1 ms is 8000 samples.
@@ -228,9 +235,10 @@ TEST(Scenario, TomlKeysMatchTheFlags) {
   const std::vector<std::string> others = apply_scenario_toml(
       s, "controller = 'gain:1e-4'\nsample_period = 0.002\nloop = 'single'\nout = 'x'\n", "t.toml",
       {"loop"});
-  EXPECT_EQ(s.controller, "gain:1e-4");
+  EXPECT_EQ(s.controller.text, "gain:1e-4");
+  EXPECT_EQ(s.controller.family, ControllerFamily::kLti);
   EXPECT_EQ(s.sample_period, 0.002);
-  EXPECT_EQ(s.loop, "auto");  // given on the command line: not overwritten
+  EXPECT_EQ(s.loop, std::nullopt);  // given on the command line: not overwritten (auto)
   ASSERT_EQ(others.size(), 1u);
   EXPECT_EQ(others[0], "out");
   EXPECT_THROW((void)apply_scenario_toml(s, "rtol = 'small'\n", "t.toml", {}),
@@ -240,20 +248,22 @@ TEST(Scenario, TomlKeysMatchTheFlags) {
 TEST(Scenario, TomlRoundTripsEveryField) {
   // How a shard carries its scenario to the merge: every field back exactly, numbers included.
   Scenario s;
-  s.controller = "paper:C_hinf";
-  s.profile = "cycle:wltc3b";
-  s.brake = "friction";
+  set_option(s, "controller", "paper:C_hinf");
+  set_option(s, "profile", "cycle:wltc3b");
+  set_option(s, "brake", "friction");
   s.brake_decel = 0.1 + 0.2;  // not a short decimal
   s.rtol = 1.0 / 3.0;
   s.sample_period = 1e-3;
   s.t_final = 123.456789012345678;
   s.max_steps = 2.5e9;
-  s.fuzzy_rules = "a 'quoted' \"name\"";
+  set_option(s, "fuzzy-rules", "a 'quoted' \"name\"");
   Scenario back;
-  back.controller = "pid";
+  set_option(back, "controller", "pid");
   EXPECT_TRUE(apply_scenario_toml(back, scenario_toml(s), "test", {}).empty());
   EXPECT_EQ(scenario_toml(back), scenario_toml(s));
-  EXPECT_EQ(back.controller, s.controller);
+  EXPECT_EQ(back.controller.text, s.controller.text);
+  EXPECT_EQ(back.profile, s.profile);
+  EXPECT_EQ(back.brake, BrakeChoice::kFriction);
   EXPECT_EQ(back.fuzzy_rules, s.fuzzy_rules);
   EXPECT_EQ(back.brake_decel, s.brake_decel);
   EXPECT_EQ(back.rtol, s.rtol);
