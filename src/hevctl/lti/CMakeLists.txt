@@ -1,18 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-add_library(hevctl_lti
-  polynomial.cc
-  transfer_function.cc
-  tf_parser.cc
-  state_space.cc
-  slicot.cc
-  norms.cc
-  time_response.cc
-  step_info.cc
-  frequency.cc
-  loop_analysis.cc
-  reduction.cc
-  discretize.cc
-  disk_margin.cc)
+# Every .cc here is part of the library; every test/<unit>_test.cc is the test lti_<unit>_test.
+file(GLOB HEVCTL_LTI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(hevctl_lti ${HEVCTL_LTI_SOURCES})
 add_library(hevctl::lti ALIAS hevctl_lti)
 target_include_directories(hevctl_lti PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
@@ -20,8 +9,8 @@ target_link_libraries(hevctl_lti
   PUBLIC hevctl::core Eigen3::Eigen
   PRIVATE ${HEVCTL_SLICOT_LIBRARY} LAPACK::LAPACK Boost::headers hevctl_warnings)
 
-# Every test/<unit>_test.cc is the test lti_<unit>_test (nlohmann_json comes with test_support).
-foreach(unit polynomial transfer_function tf_parser state_space norms time_response step_info
-             frequency loop_analysis reduction octave_reference discretize disk_margin name_tables)
-  hevctl_add_test(NAME lti_${unit}_test SOURCES test/${unit}_test.cc LIBS hevctl::lti)
+file(GLOB HEVCTL_LTI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cc)
+foreach(test_source ${HEVCTL_LTI_TESTS})
+  get_filename_component(unit ${test_source} NAME_WE)
+  hevctl_add_test(NAME lti_${unit} SOURCES ${test_source} LIBS hevctl::lti)
 endforeach()

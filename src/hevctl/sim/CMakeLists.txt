@@ -27,23 +27,11 @@ foreach(cycle ftp75 udds hwfet us06 wltc3b)
   list(APPEND hevctl_cycle_sources "${cycle_cc}")
 endforeach()
 
-add_library(hevctl_sim
-  cycles.cc
-  ${hevctl_cycle_sources}
-  ode/ode.cc
-  ode/cvode.cc
-  ode/rk4.cc
-  ode/ode_support.cc
-  ode/erk.cc
-  exponential_step.cc
-  profiles.cc
-  trajectory.cc
-  metrics.cc
-  closed_loop.cc
-  loop_support.cc
-  sampled_loop.cc
-  continuous_loop.cc
-  drive_quality.cc)
+# Every .cc here and in ode/ is part of the library; every test/<unit>_test.cc and
+# ode/test/<unit>_test.cc is the test sim_<unit>_test.
+file(GLOB HEVCTL_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/ode/*.cc)
+add_library(hevctl_sim ${HEVCTL_SIM_SOURCES} ${hevctl_cycle_sources})
 add_library(hevctl::sim ALIAS hevctl_sim)
 target_include_directories(hevctl_sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
@@ -52,15 +40,12 @@ target_link_libraries(hevctl_sim
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense
           SUNDIALS::sunmatrixdense Boost::headers hevctl_warnings)
 
-# Every test/<unit>_test.cc and ode/test/<unit>_test.cc is the test sim_<unit>_test; the
-# internal dense_quadrature.h includes Boost.Math (through core/scalar_search.h).
-foreach(unit ode erk)
-  hevctl_add_test(NAME sim_${unit}_test SOURCES ode/test/${unit}_test.cc LIBS hevctl::sim hevctl::lti)
-endforeach()
-foreach(unit exponential_step ode_alloc profiles cycles trajectory metrics dense_quadrature
-             closed_loop loop_convergence scipy_reference name_tables drive_quality)
-  hevctl_add_test(NAME sim_${unit}_test SOURCES test/${unit}_test.cc
-                  LIBS hevctl::sim hevctl::lti Boost::headers)
+# The internal dense_quadrature.h includes Boost.Math (through core/scalar_search.h).
+file(GLOB HEVCTL_SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/ode/test/*_test.cc)
+foreach(test_source ${HEVCTL_SIM_TESTS})
+  get_filename_component(unit ${test_source} NAME_WE)
+  hevctl_add_test(NAME sim_${unit} SOURCES ${test_source} LIBS hevctl::sim hevctl::lti Boost::headers)
 endforeach()
 
 # The loops and the integrator at -O3: 3-8 % faster runs than at the preset's -O2 (measured
