@@ -58,12 +58,6 @@ ClosedLoopResult simulate(const plant::HevModel& model, const LoopLaws& laws,
              : detail::simulate_sampled(model, laws, reference, grade, options);
 }
 
-ClosedLoopResult simulate_cascade(const plant::HevModel& model, control::Controller* outer,
-                                  control::Controller& inner, const ReferenceProfile& reference,
-                                  const GradeProfile& grade, const ClosedLoopOptions& options) {
-  return detail::simulate_sampled(model, LoopLaws{outer, &inner}, reference, grade, options);
-}
-
 ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& laws,
                                const ReferenceProfile& reference, const GradeProfile& grade,
                                const ClosedLoopOptions& options) {

@@ -212,12 +212,6 @@ ClosedLoopResult simulate(const plant::HevModel& model, const LoopLaws& laws,
                           const ReferenceProfile& reference, const GradeProfile& grade,
                           const ClosedLoopOptions& options);
 
-/// simulate() of the cascade in the sampled realization (`outer` null: the throttle-only
-/// loop): kept only for study's tables until they run through study::PreparedScenario.
-ClosedLoopResult simulate_cascade(const plant::HevModel& model, control::Controller* outer,
-                                  control::Controller& inner, const ReferenceProfile& reference,
-                                  const GradeProfile& grade, const ClosedLoopOptions& options);
-
 /// simulate() in the sampled and in the continuous realization whatever options.realization
 /// says: kept only for study/scenario.cc until it calls simulate().
 ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& laws,

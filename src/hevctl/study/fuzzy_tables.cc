@@ -4,14 +4,14 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <utility>
 
-#include "hevctl/control/tuning.h"
-#include "hevctl/plant/hev_model.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/robust/parallel.h"
 #include "hevctl/sim/profiles.h"
+#include "hevctl/study/scenario.h"
 
 namespace hevctl::study {
 
@@ -20,31 +20,26 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kLogEvery = 10;
 
-sim::ClosedLoopOptions loop_options(const FuzzyScenario& s) {
-  sim::ClosedLoopOptions o;
-  o.sample_period = s.sample_period;
-  o.t_final = s.t_final;
-  o.start = s.start;
-  o.integrator = sim::sampled_loop_integrator();
-  if (s.rtol > 0.0) o.integrator.erk.rtol = s.rtol;
-  o.log_every = kLogEvery;
-  return o;
+// The runner of every run here: `controller` (pid or stf-pid with scenario.fuzzy) in the
+// cascade of FuzzyScenario, through the one loop builder (PreparedScenario).
+PreparedScenario prepared(const FuzzyScenario& s, const char* controller) {
+  Scenario sc;
+  sc.grade.kind = GradeSpec::Kind::kConstant;
+  sc.grade.degrees = s.grade_deg;
+  sc.start = s.start;
+  sc.sample_period = s.sample_period;
+  sc.t_final = s.t_final;
+  sc.rtol = s.rtol;
+  ControllerSpec spec = parse_controller_spec(controller);
+  if (spec.family == ControllerFamily::kStfPid) spec.fuzzy_pid = s.fuzzy;
+  ScenarioOverrides overrides;
+  overrides.log_every = kLogEvery;
+  return {std::move(sc), std::move(spec), std::move(overrides)};
 }
 
-control::PidController inner_pi(double sample_period) {
-  control::PiTuningSpec spec;
-  spec.sample_period = sample_period;
-  const control::PiTuning pi = control::tune_throttle_pi(plant::nominal_parameters(), spec);
-  return control::PidController(control::pi_parameters(pi));  // throws unless kOk
-}
-
-FuzzyRun run(const plant::Parameters& parameters, const FuzzyScenario& scenario,
-             control::Controller& outer, double gain_min, double gain_span) {
-  const plant::HevModel model(parameters);
-  control::PidController inner = inner_pi(scenario.sample_period);
-  const sim::ReferenceProfile profile = sim::paper_drive_profile();
-  const sim::GradeProfile grade = sim::GradeProfile::constant_deg(scenario.grade_deg);
-  sim::ClosedLoopOptions options = loop_options(scenario);
+FuzzyRun run(const PreparedScenario& prepared, const plant::Parameters& parameters, double gain_min,
+             double gain_span) {
+  const Scenario& scenario = prepared.scenario();
   FuzzyRun out;
   const auto samples = static_cast<std::size_t>(scenario.t_final / scenario.sample_period) + 2;
   for (std::vector<double>* v : {&out.t, &out.kp, &out.ki, &out.kd, &out.kp_normalized,
@@ -52,8 +47,8 @@ FuzzyRun run(const plant::Parameters& parameters, const FuzzyScenario& scenario,
     v->reserve(samples / kLogEvery + 2);
   }
   long count = 0;
-  options.on_sample = [&](double t, std::span<const double> /*x*/,
-                          const control::Controller* controller) {
+  const SampleObserver observer = [&](double t, std::span<const double> /*x*/,
+                                      const control::Controller* controller) {
     if (controller == nullptr || count++ % kLogEvery != 0) return;
     const control::Diagnostics d = controller->diagnostics();
     out.t.push_back(t);
@@ -64,14 +59,20 @@ FuzzyRun run(const plant::Parameters& parameters, const FuzzyScenario& scenario,
     out.ki_normalized.push_back((d.ki - gain_min) / gain_span);
     out.kd_normalized.push_back((d.kd - gain_min) / gain_span);
   };
-  out.result = sim::simulate_cascade(model, &outer, inner, profile, grade, options);
+  out.result = prepared.run(parameters, nullptr, observer).result;
   return out;
 }
 
-control::FuzzyPidOptions fuzzy_options(const FuzzyScenario& scenario) {
-  control::FuzzyPidOptions o = scenario.fuzzy;
-  o.pid.sample_period = scenario.sample_period;
-  return o;
+FuzzyRun run_pid(const PreparedScenario& pid, const plant::Parameters& parameters,
+                 const FuzzyScenario& scenario) {
+  return run(pid, parameters, scenario.fuzzy.gain_min,
+             scenario.fuzzy.gain_max - scenario.fuzzy.gain_min);
+}
+
+FuzzyRun run_stf_pid(const PreparedScenario& stf_pid, const plant::Parameters& parameters) {
+  const auto& law = static_cast<const control::FuzzyPidController&>(*stf_pid.speed_law());
+  const control::FuzzyPidOptions& o = law.options();
+  return run(stf_pid, parameters, o.gain_min, o.gain_max - o.gain_min);
 }
 
 std::string printed(double paper) {
@@ -139,21 +140,11 @@ void table5_rows(std::vector<FuzzyTableRow>& rows, const char* controller, const
 }  // namespace
 
 FuzzyRun run_pid(const plant::Parameters& parameters, const FuzzyScenario& scenario) {
-  control::PidController pid(control::paper_pid_parameters(scenario.sample_period));
-  return run(parameters, scenario, pid, scenario.fuzzy.gain_min,
-             scenario.fuzzy.gain_max - scenario.fuzzy.gain_min);
-}
-
-FuzzyRun run_stf_pid(const plant::Parameters& parameters, const FuzzyScenario& scenario,
-                     const control::FuzzyPidController& controller) {
-  control::FuzzyPidController copy = controller;
-  const control::FuzzyPidOptions& o = copy.options();
-  return run(parameters, scenario, copy, o.gain_min, o.gain_max - o.gain_min);
+  return run_pid(prepared(scenario, "pid"), parameters, scenario);
 }
 
 FuzzyRun run_stf_pid(const plant::Parameters& parameters, const FuzzyScenario& scenario) {
-  const control::FuzzyPidController controller(fuzzy_options(scenario));
-  return run_stf_pid(parameters, scenario, controller);
+  return run_stf_pid(prepared(scenario, "stf-pid"), parameters);
 }
 
 std::vector<FuzzyTableRow> fuzzy_table4(const FuzzyScenario& scenario) {
@@ -181,28 +172,26 @@ FuzzyFigures fuzzy_figures(const FuzzyScenario& scenario) {
 
 std::vector<ScalingSensitivityRow> fuzzy_scaling_sensitivity(const FuzzyScenario& scenario,
                                                              std::span<const double> factors) {
-  const control::FuzzyPidController prototype(fuzzy_options(scenario));
+  const PreparedScenario stf_pid = prepared(scenario, "stf-pid");
+  const auto& prototype = static_cast<const control::FuzzyPidController&>(*stf_pid.speed_law());
   const double ke = prototype.options().error_scale;
   const double kde = prototype.options().error_rate_scale;
-  const plant::Parameters nominal = plant::nominal_parameters();
   std::vector<ScalingSensitivityRow> rows;
   for (const double fe : factors) {
     for (const double fde : factors) {
       control::FuzzyPidController c = prototype;
       c.set_input_scales(fe * ke, fde * kde);
-      const plant::HevModel model(nominal);
-      control::PidController inner = inner_pi(scenario.sample_period);
-      sim::ClosedLoopOptions options = loop_options(scenario);
+      const std::unique_ptr<control::Controller> inner = stf_pid.throttle_law()->clone();
       long clamped = 0;
       long samples = 0;
-      options.on_sample = [&](double, std::span<const double>, const control::Controller*) {
+      const SampleObserver observer = [&](double, std::span<const double>,
+                                          const control::Controller*) {
         const std::array<double, 2> x = c.scaled_inputs();
         ++samples;
         if (std::abs(x[0]) >= 0.1 || std::abs(x[1]) >= 0.1) ++clamped;
       };
       const sim::ClosedLoopResult r =
-          sim::simulate_cascade(model, &c, inner, sim::paper_drive_profile(),
-                                sim::GradeProfile::constant_deg(scenario.grade_deg), options);
+          stf_pid.run_with(sim::LoopLaws{&c, inner.get()}, observer).result;
       ScalingSensitivityRow s;
       s.error_scale = fe * ke;
       s.error_rate_scale = fde * kde;
@@ -219,11 +208,10 @@ std::vector<ScalingSensitivityRow> fuzzy_scaling_sensitivity(const FuzzyScenario
 }
 
 FuzzyColumnRuns fuzzy_column_runs(const FuzzyScenario& scenario, unsigned threads) {
-  // Controllers are built here, on the calling thread, and each worker runs on its own copy.
-  control::FuzzyPidOptions options = scenario.fuzzy;
-  options.pid.sample_period = scenario.sample_period;
-  const control::FuzzyPidController prototype(options);
-  std::vector<control::FuzzyPidController> copies(3, prototype);
+  // The laws are designed here, on the calling thread (the STF-PID's surface once); each
+  // worker runs on its own clones (PreparedScenario::run is const and thread-safe).
+  const PreparedScenario pid = prepared(scenario, "pid");
+  const PreparedScenario stf_pid = prepared(scenario, "stf-pid");
   FuzzyColumnRuns out;
   out.pid.resize(3);
   out.stf_pid.resize(3);
@@ -231,9 +219,9 @@ FuzzyColumnRuns fuzzy_column_runs(const FuzzyScenario& scenario, unsigned thread
     const std::size_t column = k % 3;
     const plant::Parameters p = plant::table1_parameters(column_of(column));
     if (k < 3) {
-      out.pid[column] = run_pid(p, scenario);
+      out.pid[column] = run_pid(pid, p, scenario);
     } else {
-      out.stf_pid[column] = run_stf_pid(p, scenario, copies[column]);
+      out.stf_pid[column] = run_stf_pid(stf_pid, p);
     }
   });
   return out;

@@ -17,11 +17,15 @@
 
 namespace hevctl::study {
 
-/// The closed-loop scenario of every run here: the paper's drive profile
-/// (sim::paper_drive_profile()), a constant grade, the inner PI tuned on the nominal throttle
-/// (control::tune_throttle_pi, designed once on the nominal model and applied unchanged to the
-/// plant under test, as for Table 4's PID), the outer law sampled at h, integrated by
-/// sim::sampled_loop_integrator() (Bogacki–Shampine at rtol 1e-3) or at `rtol` when it is > 0.
+/// The closed-loop scenario of every run here, run by study::PreparedScenario (the runner of
+/// `hevctl simulate`): the paper's drive profile (sim::paper_drive_profile()), a constant
+/// grade, the inner PI tuned on the nominal throttle (control::tune_throttle_pi, designed once
+/// on the nominal model and applied unchanged to the plant under test, as for Table 4's PID),
+/// the outer law sampled at h, integrated by sim::sampled_loop_integrator() (Bogacki–Shampine
+/// at rtol 1e-3) or at `rtol` when it is > 0; the trajectory and the gains logged every 10th
+/// sample. The runs throw what PreparedScenario throws (std::invalid_argument for bad input,
+/// NumericalSetupError when the inner PI cannot be tuned); a numerical failure of the run is
+/// its result's status.
 /// grade_deg and t_final are data/paper.toml road.beta_deg and drive_profile.duration
 /// (study/test/paper_defaults_test.cc checks).
 struct FuzzyScenario {
@@ -59,9 +63,6 @@ struct FuzzyRun {
 FuzzyRun run_pid(const plant::Parameters& parameters, const FuzzyScenario& scenario = {});
 /// The STF-PID (control::FuzzyPidController with scenario.fuzzy) on `parameters`.
 FuzzyRun run_stf_pid(const plant::Parameters& parameters, const FuzzyScenario& scenario = {});
-/// The same with a prepared controller (copied, so the caller's stays untouched).
-FuzzyRun run_stf_pid(const plant::Parameters& parameters, const FuzzyScenario& scenario,
-                     const control::FuzzyPidController& controller);
 
 /// Table 4: IAE and ISE of PID and STF-PID at lower, nominal, upper (12 rows, paper order:
 /// PID IAE, PID ISE, STF-PID IAE, STF-PID ISE, each lower, nominal, upper).

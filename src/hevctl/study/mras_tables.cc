@@ -8,14 +8,14 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
-#include "hevctl/control/pid.h"
-#include "hevctl/control/tuning.h"
 #include "hevctl/lti/step_info.h"
 #include "hevctl/plant/hev_model.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/robust/parallel.h"
 #include "hevctl/study/comparison.h"
+#include "hevctl/study/scenario.h"
 
 namespace hevctl::study {
 namespace {
@@ -79,36 +79,24 @@ std::vector<Table3Row> table3_reference_models() {
   return rows;
 }
 
-sim::ClosedLoopOptions MrasScenario::default_loop() {
-  sim::ClosedLoopOptions o;
-  o.sample_period = 1e-3;
-  o.t_final = plant::paper_value("drive_profile.duration");
-  o.start = sim::StartMode::kSteady;
-  o.integrator = sim::sampled_loop_integrator();
-  o.log_every = 10;
-  return o;
-}
-
 MrasRun run_sm_mras(const plant::Parameters& parameters, const control::SmMrasOptions& controller,
                     const MrasScenario& scenario) {
   if (scenario.series_every < 1) {
     throw std::invalid_argument("series_every must be >= 1, got " +
                                 std::to_string(scenario.series_every));
   }
-  const plant::HevModel model(parameters);
-  control::PiTuningSpec spec;
-  spec.sample_period = scenario.loop.sample_period;
-  const control::PiTuning pi = control::tune_throttle_pi(plant::nominal_parameters(), spec);
-  if (pi.status != control::TuningStatus::kOk) {
-    MrasRun failed;
-    failed.loop.status = sim::RunStatus::kSolverFailure;
-    failed.loop.message = "inner PI tuning failed: " + pi.message;
-    return failed;
-  }
-  control::PidController inner(control::pi_parameters(pi));
-  control::SmMrasOptions outer_options = controller;
-  outer_options.sample_period = scenario.loop.sample_period;
-  control::SmMrasController outer(outer_options);
+  Scenario sc;
+  sc.start = scenario.start;
+  sc.sample_period = scenario.sample_period;
+  sc.t_final = scenario.t_final;
+  sc.rtol = scenario.rtol;
+  ControllerSpec spec = parse_controller_spec("sm-mras");
+  spec.sm_mras = controller;
+  ScenarioOverrides overrides;
+  overrides.profile = scenario.profile;
+  overrides.grade = scenario.grade;
+  overrides.log_every = scenario.log_every;
+  const PreparedScenario prepared(std::move(sc), std::move(spec), std::move(overrides));
 
   MrasRun run;
   control::AdaptationErrorIntegrals integrals;
@@ -116,11 +104,11 @@ MrasRun run_sm_mras(const plant::Parameters& parameters, const control::SmMrasOp
   long saturated = 0;
   long switches = 0;
   double last_switch = 0.0;
-  const double h = scenario.loop.sample_period;
-  const double t_last = static_cast<double>(std::lround(scenario.loop.t_final / h)) * h;
-  sim::ClosedLoopOptions loop = scenario.loop;
+  const double h = scenario.sample_period;
+  const double t_last = static_cast<double>(std::lround(scenario.t_final / h)) * h;
   MrasSeries& series = run.series;
-  loop.on_sample = [&](double t, std::span<const double> x, const control::Controller* c) {
+  const SampleObserver observer = [&](double t, std::span<const double> x,
+                                      const control::Controller* c) {
     if (c == nullptr) return;
     const control::Diagnostics d = c->diagnostics();
     integrals.add(t, d.adaptation_error);
@@ -145,7 +133,7 @@ MrasRun run_sm_mras(const plant::Parameters& parameters, const control::SmMrasOp
     }
     ++samples;
   };
-  run.loop = sim::simulate_cascade(model, &outer, inner, scenario.profile, scenario.grade, loop);
+  run.loop = prepared.run(parameters, nullptr, observer).result;
   // β at the series instants from the profile (a grade by distance would need the position,
   // which the loop's trajectory has at its own log instants).
   for (std::size_t i = 0; i < series.t.size(); ++i) {
@@ -175,8 +163,7 @@ std::vector<Table6Row> table6_sm_mras(const MrasScenario& scenario,
                                       void (*configure)(control::SmMrasOptions&)) {
   std::vector<Table6Row> rows;
   for (const char* name : kModels) {
-    control::SmMrasOptions options =
-        control::paper_sm_mras_options(name, scenario.loop.sample_period);
+    control::SmMrasOptions options = control::paper_sm_mras_options(name, scenario.sample_period);
     if (configure != nullptr) configure(options);
     const std::string key = std::string("table6.") + (std::string(name) == "rm1" ? "RM1" : "RM2");
     for (plant::TableColumn column : kColumns) {
@@ -203,7 +190,7 @@ std::vector<MrasFigureRun> fig11_12_sm_mras(const MrasScenario& scenario) {
   std::vector<MrasFigureRun> runs;
   for (const char* name : kModels) {
     const control::SmMrasOptions options =
-        control::paper_sm_mras_options(name, scenario.loop.sample_period);
+        control::paper_sm_mras_options(name, scenario.sample_period);
     for (plant::TableColumn column : kColumns) {
       runs.push_back({name, std::string(plant::to_string(column)),
                       run_sm_mras(plant::table1_parameters(column), options, scenario)});
@@ -218,7 +205,7 @@ std::vector<MrasFigureRun> sm_mras_column_runs(const MrasScenario& scenario, uns
     const char* model = k < 3 ? "rm1" : "rm2";
     const std::size_t column = k % 3;
     const control::SmMrasOptions options =
-        control::paper_sm_mras_options(model, scenario.loop.sample_period);
+        control::paper_sm_mras_options(model, scenario.sample_period);
     runs[k] = {model, std::string(plant::to_string(kColumns[column])),
                run_sm_mras(plant::table1_parameters(kColumns[column]), options, scenario)};
   });

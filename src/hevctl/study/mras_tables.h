@@ -39,19 +39,23 @@ struct Table3Row {
 /// The rows of Table 3 for RM-1 and RM-2 (ξ and ωn from data/paper.toml), 5 quantities each.
 std::vector<Table3Row> table3_reference_models();
 
-/// The closed-loop scenario of the SM-MRAS runs. Defaults: the paper's drive profile over
-/// 20 s, steady start at the trim of 20 m/s, a constant 10° grade (the grade of Fig. 2 and of
-/// `hevctl simulate`'s default), inner PI tuned on the nominal throttle (tune_throttle_pi,
-/// as `hevctl simulate` does), h = 1 ms, sim::sampled_loop_integrator(). The controller is designed
+/// The closed-loop scenario of the SM-MRAS runs, run by study::PreparedScenario (the runner of
+/// `hevctl simulate`). Defaults: the paper's drive profile over 20 s, steady start at the
+/// trim of 20 m/s, a constant 10° grade (the grade of Fig. 2 and of `hevctl simulate`'s
+/// default), inner PI tuned on the nominal throttle (tune_throttle_pi, as `hevctl simulate`
+/// does), h = 1 ms, sim::sampled_loop_integrator() (Bogacki–Shampine at rtol 1e-3, or at
+/// `rtol` when it is > 0), the trajectory logged every 10th sample. The controller is designed
 /// on eq (28) and applied unchanged to the plant under test.
 struct MrasScenario {
   sim::ReferenceProfile profile = sim::paper_drive_profile();
   sim::GradeProfile grade = sim::GradeProfile::constant_deg(plant::paper_value("road.beta_deg"));
-  sim::ClosedLoopOptions loop = default_loop();
+  sim::StartMode start = sim::StartMode::kSteady;
+  double sample_period = 1e-3;                                    ///< h, s
+  double t_final = plant::paper_value("drive_profile.duration");  ///< s
+  double rtol = 0.0;                                              ///< 0: the integrator's default
+  int log_every = 10;  ///< the trajectory's rows, every `log_every` samples
   /// Figure series are recorded every `series_every` samples (and at the last one).
   int series_every = 10;
-
-  static sim::ClosedLoopOptions default_loop();
 };
 
 /// A time series for Figs 11–12 (every `series_every` samples).
@@ -82,11 +86,13 @@ struct MrasRun {
   MrasSeries series;
 };
 
-/// Runs the cascade with SmMrasController(controller) outside and the tuned inner PI inside on
-/// HevModel(parameters). IAAE and ISAE are accumulated at every controller sample (h = 1 ms)
-/// by control::AdaptationErrorIntegrals in ClosedLoopOptions::on_sample (an O(h²) quadrature,
-/// not the 10-ms log). Throws what the controller and simulator throw for bad input;
-/// numerical failure comes back as loop.status.
+/// Runs the cascade with SmMrasController(controller) outside (its sample period and lower
+/// output limit the scenario's) and the tuned inner PI inside on HevModel(parameters). IAAE
+/// and ISAE are accumulated at every controller sample (h = 1 ms) by
+/// control::AdaptationErrorIntegrals in PreparedScenario::run's observer (an O(h²)
+/// quadrature, not the 10-ms log). Throws what PreparedScenario throws (std::invalid_argument
+/// for bad input, NumericalSetupError when the inner PI cannot be tuned); numerical failure of
+/// the run comes back as loop.status.
 MrasRun run_sm_mras(const plant::Parameters& parameters, const control::SmMrasOptions& controller,
                     const MrasScenario& scenario = {});
 

@@ -14,17 +14,15 @@
 #include <vector>
 
 #include "hevctl/control/fuzzy_pid.h"
-#include "hevctl/control/pid.h"
 #include "hevctl/control/sm_mras.h"
-#include "hevctl/control/tuning.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/time_response.h"
-#include "hevctl/plant/hev_model.h"
 #include "hevctl/plant/linearize.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/parameters.h"
 #include "hevctl/robust/parallel.h"
 #include "hevctl/sim/profiles.h"
+#include "hevctl/study/scenario.h"
 
 namespace hevctl::study {
 
@@ -73,23 +71,15 @@ std::string status_suffix(const sim::ClosedLoopResult& r) {
 // --- runs -----------------------------------------------------------------------------------
 
 sim::ClosedLoopResult fig7_throttle_tracking_run() {
-  const plant::Parameters p = plant::nominal_parameters();
-  const plant::HevModel model(p);
-  control::PiTuningSpec spec;
-  spec.sample_period = 1e-3;
-  const control::PiTuning pi = control::tune_throttle_pi(p, spec);
-  if (pi.status != control::TuningStatus::kOk) {
-    throw std::runtime_error("inner PI tuning failed: " + pi.message);
-  }
-  control::PidController inner(control::pi_parameters(pi));
-  sim::ClosedLoopOptions o;
-  o.sample_period = 1e-3;
-  o.t_final = 6.0;
-  o.start = sim::StartMode::kStanding;
-  o.integrator = sim::sampled_loop_integrator();
-  o.log_every = 5;
-  return sim::simulate_cascade(model, nullptr, inner, sim::throttle_sine_reference(),
-                               sim::GradeProfile::none(), o);
+  Scenario sc;
+  sc.profile.kind = ProfileSpec::Kind::kThrottleSine;  // the throttle-only loop
+  sc.grade.kind = GradeSpec::Kind::kNone;
+  sc.start = sim::StartMode::kStanding;
+  sc.t_final = 6.0;
+  ScenarioOverrides overrides;
+  overrides.log_every = 5;
+  const ControllerSpec controller = sc.controller;  // no speed law in this loop
+  return PreparedScenario(std::move(sc), controller, std::move(overrides)).run().result;
 }
 
 // --- the paper's figures ----------------------------------------------------------------------
@@ -260,7 +250,7 @@ std::vector<MrasFigureRun> fig12_random_grade_runs(std::uint64_t seed, unsigned 
     runs[k] = {
         model, "nominal",
         run_sm_mras(plant::nominal_parameters(),
-                    control::paper_sm_mras_options(model, scenario.loop.sample_period), scenario)};
+                    control::paper_sm_mras_options(model, scenario.sample_period), scenario)};
   });
   return runs;
 }

@@ -22,8 +22,10 @@
 namespace hevctl::study {
 
 /// Fig. 7's experiment: the inner throttle loop alone (the PI tuned on the nominal eq 16 as
-/// everywhere, 1-ms sampling, CVODE) tracking sim::throttle_sine_reference() for 6 s from a
-/// standing start on Table 1's nominal parameters.
+/// everywhere, 1-ms sampling, sim::sampled_loop_integrator()) tracking
+/// sim::throttle_sine_reference() for 6 s from a standing start on Table 1's nominal
+/// parameters, logged every 5th sample: the scenario `--profile throttle-sine --grade none
+/// --start standing --t-final 6` run by study::PreparedScenario.
 sim::ClosedLoopResult fig7_throttle_tracking_run();
 
 Figure fig6c_figure(const FrequencyFigure& data);

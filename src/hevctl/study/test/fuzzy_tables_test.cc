@@ -3,10 +3,13 @@
 #include "hevctl/study/fuzzy_tables.h"
 
 #include <cmath>
+#include <span>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
 #include "hevctl/plant/paper_data.h"
+#include "hevctl/study/scenario.h"
 
 namespace hevctl::study {
 namespace {
@@ -78,6 +81,48 @@ TEST(FuzzyTables, ScalingSensitivityGridAndSetter) {
     EXPECT_GE(r.clamped_fraction, 0.0);
     EXPECT_LE(r.clamped_fraction, 1.0);
   }
+}
+
+// The sensitivity's runs go through PreparedScenario::run_with (the prototype's clone with new
+// scales), the tables' through PreparedScenario::run: at factor 1 the two are the same run,
+// to the last bit.
+TEST(FuzzyTables, ScalingSensitivityAtFactorOneIsTheTablesRun) {
+  const std::vector<double> one = {1.0};
+  const std::vector<ScalingSensitivityRow> rows = fuzzy_scaling_sensitivity(FuzzyScenario{}, one);
+  ASSERT_EQ(rows.size(), 1u);
+  const FuzzyRun f = run_stf_pid(plant::nominal_parameters());
+  EXPECT_EQ(rows[0].iae, f.result.integral.iae);
+  EXPECT_EQ(rows[0].ise, f.result.integral.ise);
+  EXPECT_EQ(rows[0].overshoot_pct, f.result.step.overshoot_pct);
+}
+
+// PreparedScenario's observer (what the tables record with) is called at every sample of the
+// sampled realization with the speed law in use: 1,001 samples t = 0, 1 ms, ..., 1 s; with
+// ScenarioOverrides::log_every = 1 the trajectory has a row at each of them. The continuous
+// realization has no samples and refuses an observer.
+TEST(FuzzyTables, TheRunnersObserverSeesEverySample) {
+  Scenario sc;
+  sc.t_final = 1.0;
+  ScenarioOverrides overrides;
+  overrides.log_every = 1;
+  const PreparedScenario prepared(sc, sc.controller, overrides);
+  long samples = 0;
+  long without_law = 0;
+  const SampleObserver observer = [&](double, std::span<const double> x,
+                                      const control::Controller* law) {
+    ++samples;
+    if (law == nullptr) ++without_law;
+    EXPECT_GE(x.size(), 5u);  // HevModel's five states first
+  };
+  const ScenarioRun run = prepared.run(prepared.parameters(), nullptr, observer);
+  ASSERT_EQ(run.result.status, sim::RunStatus::kOk) << run.result.message;
+  EXPECT_EQ(samples, 1001);
+  EXPECT_EQ(without_law, 0);
+  EXPECT_EQ(run.result.trajectory.size(), 1001u);
+  sc.realization = Realization::kContinuous;
+  const PreparedScenario continuous(sc);
+  EXPECT_THROW((void)continuous.run(continuous.parameters(), nullptr, observer),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hevctl/study/scenario.h"
+
 namespace hevctl::study {
 namespace {
 
@@ -68,6 +70,23 @@ TEST(SmMrasRun, NominalPaperOptions) {
   // The reference model starts on the measurement and follows the drive profile.
   EXPECT_EQ(run.series.model_output.front(), run.series.speed.front());
   EXPECT_NEAR(run.series.model_output.back(), 24.0, 0.05);
+}
+
+// run_sm_mras is `hevctl simulate --controller sm-mras --reference-model rm2` run by the same
+// PreparedScenario with the paper's options given in memory (ControllerSpec::sm_mras): the
+// trajectory and the IAAE/ISAE its observer integrates equal the runner's own, to the bit.
+TEST(SmMrasRun, IsTheScenarioRunnersRun) {
+  const MrasRun table =
+      run_sm_mras(plant::nominal_parameters(), control::paper_sm_mras_options("rm2"));
+  Scenario sc;
+  sc.controller = parse_controller_spec("sm-mras");
+  sc.reference_model = ReferenceModelChoice::kRm2;
+  const ScenarioRun direct = PreparedScenario(sc).run();
+  ASSERT_EQ(direct.result.status, sim::RunStatus::kOk) << direct.result.message;
+  EXPECT_EQ(table.iaae, direct.iaae);
+  EXPECT_EQ(table.isae, direct.isae);
+  EXPECT_EQ(table.loop.integral.iae, direct.result.integral.iae);
+  EXPECT_EQ(table.loop.trajectory.v, direct.result.trajectory.v);
 }
 
 TEST(Table6, SixRunsWithPaperValues) {
