@@ -7,6 +7,9 @@
 #include <string>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/common_options.h"
+#include "hevctl/cli/config_file.h"
+#include "hevctl/cli/field_options.h"
 #include "hevctl/cli/figure_options.h"
 #include "hevctl/core/format.h"
 #include "hevctl/lti/loop_analysis.h"
@@ -14,6 +17,7 @@
 #include "hevctl/report/command_figures.h"
 #include "hevctl/report/loop_analysis_output.h"
 #include "hevctl/study/controller_spec.h"
+#include "hevctl/study/loop_query.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
@@ -21,9 +25,8 @@ namespace hevctl::cli {
 namespace {
 
 struct AnalyzeOptions {
-  std::string plant;
-  std::string controller = "gain:1";
-  std::string skew = "0";
+  study::LoopQuery query;  // set by its fields' flags (study::loop_query_fields), then --config
+  std::string config;
   bool json = false;
   std::string out;
   bool no_figures = false;
@@ -81,21 +84,23 @@ void print_summary(const lti::LoopAnalysis& a, std::ostream& os) {
      << core::format_number(a.max_gain_multiplier) << "\n";
 }
 
-int run_analyze(const AnalyzeOptions& o) {
-  const lti::TransferFunction plant = study::resolve_system(o.plant, "--plant");
+int run_analyze(AnalyzeOptions& o, const CLI::App& cmd) {
+  apply_config_file(study::loop_query_fields(), o.query, o.config, cmd);
+  const study::LoopQuery& q = o.query;
+  if (q.plant.empty()) throw std::invalid_argument("--plant is required (or plant in --config)");
+  const lti::TransferFunction plant = study::resolve_system(q.plant, "--plant");
   const lti::TransferFunction controller = study::controller_transfer_function(
-      study::parse_controller_spec(o.controller, "--controller"), "--controller");
-  const std::optional<double> skew = study::finite_number(o.skew);
-  if (!skew) throw std::invalid_argument("--skew '" + o.skew + "': not a finite number");
+      study::parse_controller_spec(q.controller, "--controller"), "--controller");
+  study::loop_query_fields().check(q);
   const bool draw = figures_wanted(o.out, o.no_figures);
   if (!o.out.empty()) report::prepare_output_directory(o.out);
-  const lti::LoopAnalysis a = lti::analyze_loop(plant, controller, *skew);
+  const lti::LoopAnalysis a = lti::analyze_loop(plant, controller, q.skew);
   if (!o.out.empty()) {
     report::FileBatch batch;
     const std::filesystem::path dir(o.out);
     batch.add(dir / "step.csv", report::loop_step_csv(a));
     batch.add(dir / "bode.csv", report::loop_bode_csv(a));
-    if (draw) write_figures(report::loop_analysis_figures(a), o.out, "hevctl analyze");
+    if (draw) write_figures(study::loop_analysis_figures(a), o.out, "hevctl analyze");
     batch.commit();
   }
   if (o.json) {
@@ -127,24 +132,15 @@ void register_analyze(CLI::App& app, std::function<int()>& run) {
   auto options = std::make_shared<AnalyzeOptions>();
   CLI::App* cmd = app.add_subcommand(
       "analyze", "Margins, step info, poles and H-inf norms of the unity-feedback loop C*P");
-  cmd->add_option("--plant", options->plant,
-                  "plant: paper:G_N|G_L|G_U|G_ETCS|G_vehicle, gain:K, or a transfer function "
-                  "string such as \"2/(s^2+s+0.01)\"")
-      ->required();
-  cmd->add_option("--controller", options->controller,
-                  "controller: paper:C_hinf, gain:K, or a transfer function string")
-      ->capture_default_str();
-  cmd->add_option(
-         "--skew", options->skew,
-         "skew sigma of the disk margin (finite): 0 balanced; > 0 allows more gain increase "
-         "(1: alpha = 1/||S||inf), < 0 more gain decrease (-1: alpha = 1/||T||inf)")
-      ->capture_default_str();
-  cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
-  cmd->add_option("--out", options->out,
-                  "write step.csv, bode.csv and the figures (fig-step, fig-bode, fig-nyquist, "
-                  "figures.html) under this directory");
+  add_field_options(*cmd, study::loop_query_fields(), options->query);
+  add_config_option(*cmd, options->config);
+  add_json_flag(*cmd, options->json);
+  add_out_option(*cmd, options->out,
+                 "step.csv, bode.csv and the figures (fig-step, fig-bode, fig-nyquist, "
+                 "figures.html)");
   add_no_figures_flag(*cmd, options->no_figures);
-  cmd->callback([options, &run] { run = [options] { return run_analyze(*options); }; });
+  cmd->callback(
+      [options, cmd, &run] { run = [options, cmd] { return run_analyze(*options, *cmd); }; });
 }
 
 }  // namespace hevctl::cli

@@ -20,6 +20,8 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/common_options.h"
+#include "hevctl/cli/config_file.h"
+#include "hevctl/cli/field_options.h"
 #include "hevctl/cli/figure_options.h"
 #include "hevctl/core/format.h"
 #include "hevctl/lti/state_space.h"
@@ -35,11 +37,8 @@ namespace hevctl::cli {
 namespace {
 
 struct HinfCliOptions {
-  study::HinfQuery query;  // the systems' specs; the method and the numbers parsed from below
-  std::string method = "hinfopt";
-  std::string tol;  // "" = the method's default
-  std::string gamma_min;
-  std::string gamma_max;
+  study::HinfQuery query;  // set by its fields' flags (study::hinf_query_fields), then --config
+  std::string config;
   bool json = false;
   std::string out;
   bool no_figures = false;
@@ -111,28 +110,9 @@ void print_summary(std::ostream& os, const study::HinfProblem& p, const study::H
      << core::format_number(1e3 * r.certify_elapsed_s, 3) << " ms\n";
 }
 
-std::optional<double> optional_number(const std::string& text, const char* flag) {
-  if (text.empty()) return std::nullopt;
-  const std::optional<double> x = study::finite_number(text);
-  if (!x) throw std::invalid_argument(std::string(flag) + " '" + text + "': not a finite number");
-  return x;
-}
-
-study::HinfQuery parse_query(const HinfCliOptions& o) {
-  study::HinfQuery q = o.query;
-  try {
-    q.method = study::hinf_method_from_string(o.method);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("--method: " + std::string(e.what()));
-  }
-  q.tol = optional_number(o.tol, "--tol");
-  q.gamma_min = optional_number(o.gamma_min, "--gamma-min");
-  q.gamma_max = optional_number(o.gamma_max, "--gamma-max");
-  return q;
-}
-
-int run_hinf(const HinfCliOptions& o) {
-  const study::HinfProblem p = study::hinf_problem(parse_query(o));
+int run_hinf(HinfCliOptions& o, const CLI::App& cmd) {
+  apply_config_file(study::hinf_query_fields(), o.query, o.config, cmd);
+  const study::HinfProblem p = study::hinf_problem(o.query);
   // augw validates the weights (all none, improper W3 G) before any output is prepared.
   const std::vector<std::string> z_names = robust::augw(p.g, p.weights).z_names;
   const bool draw = figures_wanted(o.out, o.no_figures);
@@ -147,7 +127,7 @@ int run_hinf(const HinfCliOptions& o) {
     batch.add(dir / "iterations.csv", report::hinf_iterations_csv(p, r));
     batch.add(dir / "timings.json", report::timings_json({{"synthesis", r.elapsed_s},
                                                           {"certificate", r.certify_elapsed_s}}));
-    if (draw) write_figures(report::hinf_figures(p, r), o.out, "hevctl hinf");
+    if (draw) write_figures(study::hinf_figures(p, r), o.out, "hevctl hinf");
     batch.commit();
   }
   if (o.json) {
@@ -170,34 +150,15 @@ void register_hinf(CLI::App& app, std::function<int()>& run) {
       "Mixed-sensitivity H-inf synthesis min ||[W1 S; W2 K S; W3 T]||inf (Section 5.1): legacy "
       "hinfopt emulation or gamma bisection, with an independent certificate; exit 1 when an "
       "assumption fails or no controller is found");
-  cmd->add_option("--plant", options->query.plant,
-                  "plant: paper:G_N|G_L|G_U, gain:K, or a transfer function string")
-      ->capture_default_str();
-  cmd->add_option("--w1", options->query.w1,
-                  "weight on S (tracking error); 'none' drops the channel")
-      ->capture_default_str();
-  cmd->add_option("--w2", options->query.w2, "weight on K S (control effort); 'none' drops it")
-      ->capture_default_str();
-  cmd->add_option("--w3", options->query.w3, "weight on T (robustness); 'none' drops it")
-      ->capture_default_str();
-  cmd->add_option("--method", options->method,
-                  "hinfopt (bisection on vartheta = 1/gamma, as the paper) | bisection (on gamma)")
-      ->capture_default_str();
-  cmd->add_option("--tol", options->tol,
-                  "relative tolerance of the bisection (default 0.01 for hinfopt, the paper's; "
-                  "1e-3 for bisection)");
-  cmd->add_option("--gamma-min", options->gamma_min,
-                  "lower end of the gamma range (bisection: default 0; hinfopt: vartheta <= "
-                  "1/gamma_min, default 1)");
-  cmd->add_option("--gamma-max", options->gamma_max,
-                  "upper end of the gamma range (bisection: default doubled from 1 until "
-                  "feasible; hinfopt: vartheta >= 1/gamma_max, default 0)");
+  add_field_options(*cmd, study::hinf_query_fields(), options->query);
+  add_config_option(*cmd, options->config);
   add_json_flag(*cmd, options->json);
   add_out_option(*cmd, options->out,
                  "controller.json, iterations.csv, timings.json and the figures (fig-hinf-sigma, "
                  "fig-hinf-iterations, figures.html)");
   add_no_figures_flag(*cmd, options->no_figures);
-  cmd->callback([options, &run] { run = [options] { return run_hinf(*options); }; });
+  cmd->callback(
+      [options, cmd, &run] { run = [options, cmd] { return run_hinf(*options, *cmd); }; });
 }
 
 }  // namespace hevctl::cli

@@ -2,8 +2,11 @@
 #include "hevctl/study/hinf_design.h"
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
+#include <string_view>
+#include <utility>
 
 #include "hevctl/core/format.h"
 #include "hevctl/plant/paper_data.h"
@@ -38,7 +41,73 @@ std::optional<lti::TransferFunction> resolve_weight(const std::string& spec, con
   return resolve_system(spec, flag);
 }
 
+core::Field<HinfQuery> spec_field(std::string_view key, std::string HinfQuery::*member,
+                                  std::string values, std::string_view help) {
+  return core::text_field<HinfQuery>(
+      key, std::move(values), help,
+      [member](HinfQuery& q, std::string_view text) { q.*member = std::string(text); },
+      [member](const HinfQuery& q) { return q.*member; });
+}
+
+// A number that may be left to the method's default (std::nullopt; "" as text, NaN as a
+// number for the TOML writer, which then reads it back as not finite: leave such keys out).
+core::Field<HinfQuery> optional_number_field(std::string_view key,
+                                             std::optional<double> HinfQuery::*member,
+                                             std::string values, std::string_view help) {
+  core::Field<HinfQuery> f;
+  f.key = key;
+  f.type = core::FieldType::kNumber;
+  f.values = std::move(values);
+  f.help = help;
+  f.assign = [member](HinfQuery& q, double x) { q.*member = x; };
+  f.parse = [member, key](HinfQuery& q, std::string_view text) {
+    if (text.empty()) {
+      q.*member = std::nullopt;
+      return;
+    }
+    const std::optional<double> x = core::parse_double(text);
+    if (!x) {
+      throw core::OptionError(std::string(key),
+                              "'" + core::excerpt(text) + "': not a finite number");
+    }
+    q.*member = *x;
+  };
+  f.print = [member](const HinfQuery& q) {
+    return q.*member ? core::format_value(*(q.*member)) : std::string();
+  };
+  f.number = [member](const HinfQuery& q) {
+    return (q.*member).value_or(std::numeric_limits<double>::quiet_NaN());
+  };
+  return f;
+}
+
 }  // namespace
+
+const core::FieldTable<HinfQuery>& hinf_query_fields() {
+  static const core::FieldTable<HinfQuery> table({
+      spec_field("plant", &HinfQuery::plant, "a system spec",
+                 "plant: paper:G_N|G_L|G_U, gain:K, or a transfer function string"),
+      spec_field("w1", &HinfQuery::w1, "a system spec or none",
+                 "weight on S (tracking error); 'none' drops the channel"),
+      spec_field("w2", &HinfQuery::w2, "a system spec or none",
+                 "weight on K S (control effort); 'none' drops it"),
+      spec_field("w3", &HinfQuery::w3, "a system spec or none",
+                 "weight on T (robustness); 'none' drops it"),
+      core::name_field("method", &HinfQuery::method, kHinfMethodNames,
+                       "hinfopt (bisection on vartheta = 1/gamma, as the paper) | bisection (on "
+                       "gamma)"),
+      optional_number_field("tol", &HinfQuery::tol, "> 0",
+                            "relative tolerance of the bisection (default 0.01 for hinfopt, the "
+                            "paper's; 1e-3 for bisection)"),
+      optional_number_field("gamma-min", &HinfQuery::gamma_min, ">= 0",
+                            "lower end of the gamma range (bisection: default 0; hinfopt: "
+                            "vartheta <= 1/gamma_min, default 1)"),
+      optional_number_field("gamma-max", &HinfQuery::gamma_max, "> 0",
+                            "upper end of the gamma range (bisection: default doubled from 1 "
+                            "until feasible; hinfopt: vartheta >= 1/gamma_max, default 0)"),
+  });
+  return table;
+}
 
 HinfProblem hinf_problem(const HinfQuery& o) {
   HinfProblem p;

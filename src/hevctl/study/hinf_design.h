@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hevctl/core/fields.h"
 #include "hevctl/core/name_table.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/transfer_function.h"
@@ -70,6 +71,13 @@ struct HinfQuery {
   std::optional<double> gamma_min;  ///< bisection: lower γ (>= 0); hinfopt: ϑ ≤ 1/gamma_min
   std::optional<double> gamma_max;  ///< bisection: upper γ (> 0); hinfopt: ϑ ≥ 1/gamma_max
 };
+
+/// HinfQuery's options, once (core/fields.h): plant, w1, w2, w3, method, tol, gamma-min,
+/// gamma-max. They are `hevctl hinf`'s flags (--KEY), the keys of its --config TOML and the
+/// option table of docs/hinf.md; a number left unset ("" as text) is the method's default. A
+/// value that does not parse throws core::OptionError naming the key; ranges are checked by
+/// hinf_problem.
+const core::FieldTable<HinfQuery>& hinf_query_fields();
 
 /// The query resolved and validated. Throws std::invalid_argument naming the option as the
 /// CLI spells it (--plant, --w1, --tol, --gamma-min, ...) and quoting the value: a system that

@@ -208,3 +208,36 @@ TEST(AnalyzeCli, OutWritesCsvFiles) {
 }
 
 }  // namespace
+
+// --config FILE (issue 29: --config on every command that takes a design): plant, controller
+// and skew from a TOML file (study::loop_query_fields) give what the flags give; a flag beside
+// it wins; a skew that is not finite is refused as on the command line.
+namespace {
+
+TEST(AnalyzeCli, ConfigFileGivesWhatTheFlagsGive) {
+  const fs::path config =
+      fs::temp_directory_path() / ("hevctl_analyze_config_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(config) << "plant = \"paper:G_N\"\ncontroller = \"paper:C_hinf\"\nskew = 1\n";
+  const CommandResult from_file = run("analyze --json --config " + config.string());
+  const CommandResult from_flags =
+      run("analyze --json --plant paper:G_N --controller paper:C_hinf --skew 1");
+  ASSERT_EQ(from_file.status, 0) << from_file.err;
+  EXPECT_EQ(from_file.out, from_flags.out);
+  const CommandResult flag_wins =
+      run("analyze --json --config " + config.string() + " --controller gain:1e-4");
+  ASSERT_EQ(flag_wins.status, 0) << flag_wins.err;
+  EXPECT_EQ(flag_wins.out,
+            run("analyze --json --plant paper:G_N --controller gain:1e-4 --skew 1").out);
+  std::ofstream(config) << "plant = \"paper:G_N\"\nskew = nan\n";
+  const CommandResult nan = run("analyze --config " + config.string());
+  EXPECT_EQ(nan.status, 2);
+  EXPECT_EQ(lines(nan.err), 1) << nan.err;
+  EXPECT_NE(nan.err.find("--skew 'nan'"), std::string::npos) << nan.err;
+  std::ofstream(config) << "controller = \"gain:2\"\n";
+  const CommandResult no_plant = run("analyze --config " + config.string());
+  EXPECT_EQ(no_plant.status, 2);
+  EXPECT_NE(no_plant.err.find("--plant is required"), std::string::npos) << no_plant.err;
+  fs::remove(config);
+}
+
+}  // namespace

@@ -239,3 +239,57 @@ TEST(HinfCli, OutWritesControllerAndIterations) {
 }
 
 }  // namespace
+
+// --config FILE (issue 29: --config on every command that takes a design): the keys of the
+// hinf field table (study::hinf_query_fields) give the same document as the flags; a flag
+// beside the file wins; an unknown key, a wrong type or a key in two spellings is bad input.
+namespace {
+
+std::string write_config(const std::string& name, const std::string& text) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+json without_wall_times(json j) {
+  j.erase("elapsed_s");
+  j.erase("certify_elapsed_s");
+  return j;
+}
+
+TEST(HinfCli, ConfigFileGivesWhatTheFlagsGive) {
+  const std::string config =
+      write_config("hevctl_hinf_config", "method = \"bisection\"\ntol = 1e-4\nw3 = \"none\"\n");
+  const CommandResult from_file = run("hinf --json --config " + config);
+  const CommandResult from_flags = run("hinf --json --method bisection --tol 1e-4 --w3 none");
+  ASSERT_EQ(from_file.status, 0) << from_file.err;
+  ASSERT_EQ(from_flags.status, 0) << from_flags.err;
+  EXPECT_EQ(without_wall_times(json::parse(from_file.out)),
+            without_wall_times(json::parse(from_flags.out)));
+  // The command line wins over the file.
+  const CommandResult flag_wins = run("hinf --config " + config + " --method hinfopt");
+  ASSERT_EQ(flag_wins.status, 0) << flag_wins.err;
+  EXPECT_NE(flag_wins.out.find("method      hinfopt"), std::string::npos) << flag_wins.out;
+  EXPECT_NE(flag_wins.out.find("tol 0.0001"), std::string::npos) << flag_wins.out;
+  std::filesystem::remove(config);
+  struct Case {
+    const char* text;
+    const char* needle;
+  };
+  for (const Case& c :
+       {Case{"methd = \"bisection\"\n", "unknown key 'methd'"},
+        Case{"tol = \"small\"\n", "'tol' must be a number"},
+        Case{"gamma_min = 1\ngamma-min = 2\n", "the same key"},
+        Case{"method = \"lmi\"\n", "--method 'lmi'"}, Case{"tol = -1.0\n", "--tol -1"}}) {
+    const std::string bad = write_config("hevctl_hinf_bad_config", c.text);
+    const CommandResult r = run("hinf --config " + bad);
+    EXPECT_EQ(r.status, 2) << c.text << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+    std::filesystem::remove(bad);
+  }
+}
+
+}  // namespace
