@@ -110,7 +110,8 @@ nlohmann::json nonlinear_monte_carlo_json(const std::string& controller, const s
   j["ok_count"] = result.ok_count;
   j["ok_fraction"] = result.ok_fraction;
   j["loop"] = std::string(sim::to_string(scenario.topology()));
-  j["realization"] = scenario.scenario().realization;
+  j["realization"] =
+      std::string(core::name_of(study::kRealizationNames, scenario.scenario().realization));
   j["grade"] = grade;
   j["stats"] = {{"iae", statistics_json(result.iae)},
                 {"ise", statistics_json(result.ise)},

@@ -92,8 +92,8 @@ TEST(MonteCarlo, Table1BoxHasTheTwentyIntervals) {
 // The paper's scenario with RK4 at 1 ms (the montecarlo command's default solver).
 Scenario fast_scenario(const std::string& controller) {
   Scenario s;
-  s.controller = controller;
-  s.solver = "rk4";
+  hevctl::study::set_option(s, "controller", controller);
+  hevctl::study::set_option(s, "solver", "rk4");
   s.rk4_step = 1e-3;
   return s;
 }
