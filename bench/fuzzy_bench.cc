@@ -47,61 +47,43 @@ void report(benchmark::State& state, const sim::ClosedLoopResult& r) {
   state.counters["rhs_evals"] = static_cast<double>(r.counters.rhs_evals);
 }
 
-void BM_PidRun(benchmark::State& state) {
+// Runs the loop once an iteration with the speed law make_outer() returns (made inside the timed
+// loop: each benchmark says what that costs) and the paper's inner PI.
+template <typename MakeOuter>
+void run_loop(benchmark::State& state, MakeOuter make_outer) {
   const Scenario& s = scenario();
   sim::ClosedLoopResult r;
   for (auto _ : state) {
-    control::PidController outer(control::paper_pid_parameters());
+    auto outer = make_outer();
     control::PidController inner(control::pi_parameters(s.pi));
     r = sim::simulate(s.model, sim::LoopLaws{&outer, &inner}, s.profile, s.grade, s.options);
     const double iae = r.integral.iae;  // a const copy: the non-const overload
     benchmark::DoNotOptimize(iae);      // clobbers doubles with this GCC
   }
   report(state, r);
+}
+
+void BM_PidRun(benchmark::State& state) {
+  run_loop(state, [] { return control::PidController(control::paper_pid_parameters()); });
 }
 
 // A prepared controller copied per run (how Table 4 and Monte Carlo use it).
 void BM_StfPidRunTable(benchmark::State& state) {
-  const Scenario& s = scenario();
   const control::FuzzyPidController prototype(fuzzy(control::FuzzySurfaceEvaluation::kTable));
-  sim::ClosedLoopResult r;
-  for (auto _ : state) {
-    control::FuzzyPidController outer = prototype;
-    control::PidController inner(control::pi_parameters(s.pi));
-    r = sim::simulate(s.model, sim::LoopLaws{&outer, &inner}, s.profile, s.grade, s.options);
-    const double iae = r.integral.iae;  // a const copy: the non-const overload
-    benchmark::DoNotOptimize(iae);      // clobbers doubles with this GCC
-  }
-  report(state, r);
+  run_loop(state, [&prototype] { return prototype; });
 }
 
 // The same with the table built inside every run (101 x 101 fuzzylite evaluations).
 void BM_StfPidRunTableWithConstruction(benchmark::State& state) {
-  const Scenario& s = scenario();
-  sim::ClosedLoopResult r;
-  for (auto _ : state) {
-    control::FuzzyPidController outer(fuzzy(control::FuzzySurfaceEvaluation::kTable));
-    control::PidController inner(control::pi_parameters(s.pi));
-    r = sim::simulate(s.model, sim::LoopLaws{&outer, &inner}, s.profile, s.grade, s.options);
-    const double iae = r.integral.iae;  // a const copy: the non-const overload
-    benchmark::DoNotOptimize(iae);      // clobbers doubles with this GCC
-  }
-  report(state, r);
+  run_loop(state, [] {
+    return control::FuzzyPidController(fuzzy(control::FuzzySurfaceEvaluation::kTable));
+  });
 }
 
 // fuzzylite's Mamdani engine at every one of the 20,000 samples.
 void BM_StfPidRunEngine(benchmark::State& state) {
-  const Scenario& s = scenario();
   const control::FuzzyPidController prototype(fuzzy(control::FuzzySurfaceEvaluation::kEngine));
-  sim::ClosedLoopResult r;
-  for (auto _ : state) {
-    control::FuzzyPidController outer = prototype;
-    control::PidController inner(control::pi_parameters(s.pi));
-    r = sim::simulate(s.model, sim::LoopLaws{&outer, &inner}, s.profile, s.grade, s.options);
-    const double iae = r.integral.iae;  // a const copy: the non-const overload
-    benchmark::DoNotOptimize(iae);      // clobbers doubles with this GCC
-  }
-  report(state, r);
+  run_loop(state, [&prototype] { return prototype; });
 }
 
 // One evaluation of the surface K'(x_e, x_de), inputs swept over the universe.
