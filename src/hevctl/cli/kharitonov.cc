@@ -35,7 +35,7 @@ int run_kharitonov(const KharitonovOptions& o) {
     report::prepare_output_directory(o.out);
     report::FileBatch batch;
     batch.add(std::filesystem::path(o.out) / "kharitonov.json", d.json.dump(2) + "\n");
-    if (draw) write_figures(report::kharitonov_figures(st), o.out, "hevctl kharitonov");
+    if (draw) write_figures(study::kharitonov_figures(st), o.out, "hevctl kharitonov");
     batch.commit();
   }
   if (o.json) {

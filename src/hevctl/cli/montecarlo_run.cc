@@ -122,7 +122,7 @@ int run_lti(const MonteCarloRequest& r, const study::MonteCarloOptions& mc,
     report::FileBatch batch;
     batch.add(std::filesystem::path(r.out) / "samples.csv", report::lti_samples_csv(res));
     if (draw) {
-      write_figures(report::lti_monte_carlo_figures(res, r.run.controller), r.out,
+      write_figures(study::lti_monte_carlo_figures(res, r.run.controller), r.out,
                     "hevctl montecarlo");
     }
     batch.commit();
@@ -172,7 +172,7 @@ int run_nonlinear(const MonteCarloRequest& r, const study::MonteCarloOptions& mc
     report::FileBatch batch;
     batch.add(std::filesystem::path(r.out) / "samples.csv", report::nonlinear_samples_csv(res));
     if (draw) {
-      write_figures(report::nonlinear_monte_carlo_figures(res, scenario, nl.speed_times), r.out,
+      write_figures(study::nonlinear_monte_carlo_figures(res, scenario, nl.speed_times), r.out,
                     "hevctl montecarlo");
     }
     batch.commit();
@@ -235,8 +235,8 @@ int run_monte_carlo(const MonteCarloRequest& r, const study::MergedSamples* merg
   // nonlinear one keeps the speed traces for the merge's envelope): only then --out.
   const bool draw = !r.shard && figures_wanted(r.out, r.no_figures);
   if (check_only) return kExitOk;
-  if (scenario && (draw || r.shard) && mc.samples <= report::kMaxEnvelopeSamples) {
-    nl.speed_times = report::monte_carlo_speed_times(scenario->scenario());
+  if (scenario && (draw || r.shard) && mc.samples <= study::kMaxEnvelopeSamples) {
+    nl.speed_times = study::monte_carlo_speed_times(scenario->scenario());
   }
   if (!r.out.empty()) report::prepare_output_directory(r.out);
   Progress progress(r.progress || ::isatty(STDERR_FILENO) == 1);

@@ -162,7 +162,7 @@ int run_reduce(const ReduceOptions& o) {
     batch.add(std::filesystem::path(o.out) / "controller.json",
               report::reduce_controller_file_json(s).dump(2) + "\n");
     if (draw) {
-      write_figures(report::reduce_figures(s.full_loop, s.loop, o.method, s.query.order), o.out,
+      write_figures(study::reduce_figures(s.full_loop, s.loop, o.method, s.query.order), o.out,
                     "hevctl reduce");
     }
     batch.commit();

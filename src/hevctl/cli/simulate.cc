@@ -162,7 +162,7 @@ int run_simulate(const SimulateOptions& o) {
     batch.add(dir / "metrics.json", j.dump(2) + "\n");
     // Wall time only in timings.json: every other file is a function of the inputs alone.
     batch.add(dir / "timings.json", report::timings_json({{"integration", r.elapsed_s}}));
-    if (draw) write_figures(report::simulation_figures(p, r), o.out, "hevctl simulate");
+    if (draw) write_figures(study::simulation_figures(p, r), o.out, "hevctl simulate");
     batch.commit();
   }
   if (o.json) {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "hevctl/report/command_figures.h"
+#include "hevctl/study/command_figures.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,20 +12,14 @@
 #include "hevctl/lti/frequency.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/time_response.h"
-#include "hevctl/report/atomic_file.h"
-#include "hevctl/report/figures.h"
 #include "hevctl/study/hinf_figures.h"
 #include "hevctl/study/paper_figures.h"
 #include "hevctl/study/standard_cycles.h"
 
-namespace hevctl::report {
+namespace hevctl::study {
 
 namespace {
 
-using study::Figure;
-using study::FigurePanel;
-using study::FigureSeries;
-using study::SeriesStyle;
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 constexpr int kGrey = 7;   // the palette's slot for references
@@ -68,10 +62,10 @@ std::vector<double> pick(const std::vector<double>& column, const std::vector<st
   return out;
 }
 
-std::string scenario_text(const study::PreparedScenario& p) {
-  const study::Scenario& s = p.scenario();
+std::string scenario_text(const PreparedScenario& p) {
+  const Scenario& s = p.scenario();
   return "controller " + s.controller.text + " (" + std::string(sim::to_string(p.topology())) +
-         " loop, " + std::string(core::name_of(study::kRealizationNames, s.realization)) +
+         " loop, " + std::string(core::name_of(kRealizationNames, s.realization)) +
          "), profile " + s.profile.text() + ", grade " + s.grade.text() + ", parameters " +
          s.params.text() + ", " + core::format_value(s.t_final) + " s";
 }
@@ -109,23 +103,23 @@ void step_rows(const lti::TimeResponse& r, double window, std::vector<double>& t
 // ---------------------------------------------------------------------------------------------
 // simulate
 
-std::vector<Figure> simulation_figures(const study::PreparedScenario& scenario,
+std::vector<Figure> simulation_figures(const PreparedScenario& scenario,
                                        const sim::ClosedLoopResult& result) {
-  const study::Scenario& sc = scenario.scenario();
+  const Scenario& sc = scenario.scenario();
   const sim::Trajectory& tr = result.trajectory;
   const std::vector<std::size_t> rows = figure_rows(tr.size());
   const std::vector<double> t = pick(tr.t, rows);
   const std::string what = scenario_text(scenario);
-  const bool paper_profile = sc.profile.kind == study::ProfileSpec::Kind::kPaper;
-  const study::ControllerFamily family = sc.controller.family;
+  const bool paper_profile = sc.profile.kind == ProfileSpec::Kind::kPaper;
+  const ControllerFamily family = sc.controller.family;
   std::vector<Figure> out;
 
   Figure speed;
   speed.id = "fig-speed";
   speed.title = "Vehicle speed and its reference";
-  if (paper_profile && family == study::ControllerFamily::kPid) speed.paper_number = "8";
-  if (paper_profile && family == study::ControllerFamily::kStfPid) speed.paper_number = "9";
-  if (paper_profile && family == study::ControllerFamily::kSmMras) speed.paper_number = "11";
+  if (paper_profile && family == ControllerFamily::kPid) speed.paper_number = "8";
+  if (paper_profile && family == ControllerFamily::kStfPid) speed.paper_number = "9";
+  if (paper_profile && family == ControllerFamily::kSmMras) speed.paper_number = "11";
   speed.caption = "hevctl simulate: " + what +
                   ". The points are trajectory.csv's rows (every row up to " +
                   std::to_string(kMaxFigureRows) + ", else every k-th and the last).";
@@ -141,7 +135,7 @@ std::vector<Figure> simulation_figures(const study::PreparedScenario& scenario,
   Figure throttle;
   throttle.id = "fig-throttle";
   throttle.title = "Throttle angle and its reference";
-  if (sc.profile.kind == study::ProfileSpec::Kind::kThrottleSine) throttle.paper_number = "7";
+  if (sc.profile.kind == ProfileSpec::Kind::kThrottleSine) throttle.paper_number = "7";
   throttle.caption = "hevctl simulate: " + what +
                      ". theta and theta_ref of trajectory.csv (rad) in degrees; the single loop "
                      "has no throttle reference.";
@@ -170,7 +164,7 @@ std::vector<Figure> simulation_figures(const study::PreparedScenario& scenario,
   Figure grade;
   grade.id = "fig-grade";
   grade.title = "Road grade";
-  if (sc.grade.kind == study::GradeSpec::Kind::kRandom) grade.paper_number = "12";
+  if (sc.grade.kind == GradeSpec::Kind::kRandom) grade.paper_number = "12";
   {
     const bool by_distance = scenario.grade().domain() == sim::GradeDomain::kDistance;
     std::vector<double> x = t;
@@ -196,7 +190,7 @@ std::vector<Figure> simulation_figures(const study::PreparedScenario& scenario,
 
   if (const std::optional<sim::DriveCycle> cycle = sc.profile.drive_cycle()) {
     if (!tr.empty()) {
-      Figure f = study::cycle_tolerance_figure(*cycle, scenario.profile(), tr.t.back(),
+      Figure f = cycle_tolerance_figure(*cycle, scenario.profile(), tr.t.back(),
                                                {{"speed V (" + sc.controller.text + ")", &tr}});
       f.id = "fig-" + f.id;
       f.caption = "hevctl simulate: " + what +
@@ -450,7 +444,7 @@ Figure histogram_figure(const std::string& title, const std::string& caption,
     FigurePanel p = cmdfig_panel(s.title, s.xlabel, "samples (count)");
     std::size_t finite = 0;
     for (double v : s.values) finite += std::isfinite(v) ? 1 : 0;
-    FigureSeries h = study::histogram_series(s.values, histogram_bins(finite), "");
+    FigureSeries h = histogram_series(s.values, histogram_bins(finite), "");
     h.color = color++ % 6;
     double top = 1.0;
     for (double c : h.y) top = std::max(top, c);
@@ -466,7 +460,7 @@ Figure histogram_figure(const std::string& title, const std::string& caption,
 
 }  // namespace
 
-std::vector<Figure> lti_monte_carlo_figures(const study::LtiMonteCarloResult& r,
+std::vector<Figure> lti_monte_carlo_figures(const LtiMonteCarloResult& r,
                                             const std::string& controller) {
   std::vector<HistogramSpec> specs = {
       {"(a) overshoot", "overshoot OS (%)", " %", {}, r.nominal.overshoot_pct},
@@ -474,7 +468,7 @@ std::vector<Figure> lti_monte_carlo_figures(const study::LtiMonteCarloResult& r,
       {"(c) settling time", "settling time ST, 2 % (s)", " s", {}, r.nominal.settling_time_s},
       {"(d) gain margin", "gain margin GM (dB)", " dB", {}, r.nominal.gain_margin_db},
       {"(e) phase margin", "phase margin PM (deg)", " deg", {}, r.nominal.phase_margin_deg}};
-  for (const study::LtiSample& s : r.samples) {
+  for (const LtiSample& s : r.samples) {
     if (!s.figures.stable) continue;
     specs[0].values.push_back(s.figures.overshoot_pct);
     specs[1].values.push_back(s.figures.rise_time_s);
@@ -492,7 +486,7 @@ std::vector<Figure> lti_monte_carlo_figures(const study::LtiMonteCarloResult& r,
   return {histogram_figure("Monte Carlo over Table 1's box (" + controller + ")", caption, specs)};
 }
 
-std::vector<double> monte_carlo_speed_times(const study::Scenario& scenario) {
+std::vector<double> monte_carlo_speed_times(const Scenario& scenario) {
   const double t_final = scenario.t_final;
   const auto by_step = static_cast<int>(std::floor(t_final / 0.05)) + 1;
   const int n = std::clamp(by_step, 401, 2001);
@@ -501,8 +495,8 @@ std::vector<double> monte_carlo_speed_times(const study::Scenario& scenario) {
   return times;
 }
 
-std::vector<Figure> nonlinear_monte_carlo_figures(const study::NonlinearMonteCarloResult& r,
-                                                  const study::PreparedScenario& scenario,
+std::vector<Figure> nonlinear_monte_carlo_figures(const NonlinearMonteCarloResult& r,
+                                                  const PreparedScenario& scenario,
                                                   const std::vector<double>& speed_times) {
   const std::string controller = scenario.scenario().controller.text;
   std::vector<HistogramSpec> specs = {
@@ -512,7 +506,7 @@ std::vector<Figure> nonlinear_monte_carlo_figures(const study::NonlinearMonteCar
   HistogramSpec dr{"(d) DR (SAE J2951)", "drive rating DR (%)", " %", {}, r.nominal.dr_pct};
   HistogramSpec ascr{"(e) ASCR (SAE J2951)", "ASCR (%)", " %", {}, r.nominal.ascr_pct};
   bool drive_quality = false;
-  for (const study::NonlinearSample& s : r.samples) {
+  for (const NonlinearSample& s : r.samples) {
     if (!s.ok) continue;
     specs[0].values.push_back(s.iae);
     specs[1].values.push_back(s.ise);
@@ -540,7 +534,7 @@ std::vector<Figure> nonlinear_monte_carlo_figures(const study::NonlinearMonteCar
 
   bool traces = !speed_times.empty() && r.nominal.speed.size() == speed_times.size();
   std::size_t n_traces = 0;
-  for (const study::NonlinearSample& s : r.samples) {
+  for (const NonlinearSample& s : r.samples) {
     if (!s.ok) continue;
     traces = traces && s.speed.size() == speed_times.size();
     ++n_traces;
@@ -548,7 +542,7 @@ std::vector<Figure> nonlinear_monte_carlo_figures(const study::NonlinearMonteCar
   if (traces && n_traces > 0) {
     std::vector<double> lo(speed_times.size(), std::numeric_limits<double>::infinity());
     std::vector<double> hi(speed_times.size(), -std::numeric_limits<double>::infinity());
-    for (const study::NonlinearSample& s : r.samples) {
+    for (const NonlinearSample& s : r.samples) {
       if (!s.ok) continue;
       for (std::size_t k = 0; k < speed_times.size(); ++k) {
         lo[k] = std::min(lo[k], s.speed[k]);
@@ -585,9 +579,9 @@ std::vector<Figure> nonlinear_monte_carlo_figures(const study::NonlinearMonteCar
 // ---------------------------------------------------------------------------------------------
 // hinf
 
-std::vector<Figure> hinf_figures(const study::HinfProblem& problem,
-                                 const study::HinfDesign& design) {
-  const Eigen::VectorXd grid = study::hinf_figure_frequencies();
+std::vector<Figure> hinf_figures(const HinfProblem& problem,
+                                 const HinfDesign& design) {
+  const Eigen::VectorXd grid = hinf_figure_frequencies();
   const std::vector<double> w = eigen_to_vector(grid);
   const robust::MixsynWeights& weights = problem.weights;
   Figure sigma;
@@ -596,7 +590,7 @@ std::vector<Figure> hinf_figures(const study::HinfProblem& problem,
   sigma.caption =
       "hevctl hinf: G(s) = " + problem.g.to_string() + " (" + problem.plant_spec +
       "), weights W1 = " + problem.w1_spec + ", W2 = " + problem.w2_spec +
-      ", W3 = " + problem.w3_spec + ", method " + std::string(study::to_string(problem.method)) +
+      ", W3 = " + problem.w3_spec + ", method " + std::string(to_string(problem.method)) +
       "; the controller K of controller.json, S = 1/(1 + G K), T = G K/(1 + G K), on 401 "
       "frequencies from 1e-4 to 1e4 rad/s. The design bounds each channel by gamma (eq 53); "
       "the peaks are the certificate's channel norms. A dropped weight has no curve.";
@@ -626,7 +620,7 @@ std::vector<Figure> hinf_figures(const study::HinfProblem& problem,
   Figure trace;
   trace.id = "fig-hinf-iterations";
   trace.title = "The gamma iteration";
-  const bool hinfopt = problem.method == study::HinfMethod::kHinfopt;
+  const bool hinfopt = problem.method == HinfMethod::kHinfopt;
   trace.caption = std::string("hevctl hinf: every trial of ") +
                   (hinfopt ? "the hinfopt emulation (bisection on vartheta = 1/gamma, eq 54; "
                              "the paper: vartheta = 0.76563 at iteration 7 of 9)"
@@ -640,7 +634,7 @@ std::vector<Figure> hinf_figures(const study::HinfProblem& problem,
   FigureSeries bad = cmdfig_series("infeasible", {}, {}, SeriesStyle::kPoints, 1);
   FigureSeries best =
       cmdfig_series("best: gamma = " + num(design.gamma, 6), {}, {}, SeriesStyle::kPoints, kBlack);
-  for (const study::HinfTraceRow& row : design.trace) {
+  for (const HinfTraceRow& row : design.trace) {
     const double gamma = hinfopt ? 1.0 / row.value : row.value;
     all.x.push_back(row.iteration);
     all.y.push_back(gamma);
@@ -732,7 +726,7 @@ std::vector<Figure> reduce_figures(const lti::LoopAnalysis& full, const lti::Loo
 // ---------------------------------------------------------------------------------------------
 // kharitonov
 
-std::vector<lti::Polynomial> value_set_vertices(const study::KharitonovStudy& st) {
+std::vector<lti::Polynomial> value_set_vertices(const KharitonovStudy& st) {
   std::vector<lti::Polynomial> out;
   if (st.generalized) {
     for (const auto& row : st.generalized->vertices)
@@ -743,7 +737,7 @@ std::vector<lti::Polynomial> value_set_vertices(const study::KharitonovStudy& st
   return out;
 }
 
-std::vector<double> value_set_frequencies(const study::KharitonovStudy& st) {
+std::vector<double> value_set_frequencies(const KharitonovStudy& st) {
   const std::vector<lti::Polynomial> vertices = value_set_vertices(st);
   if (vertices.empty()) return {1.0};
   // The centre polynomial, coefficients by power (lowest first).
@@ -808,7 +802,7 @@ std::vector<std::pair<double, double>> convex_hull(std::vector<std::pair<double,
   return hull;
 }
 
-std::vector<Figure> kharitonov_figures(const study::KharitonovStudy& st) {
+std::vector<Figure> kharitonov_figures(const KharitonovStudy& st) {
   const std::vector<lti::Polynomial> vertices = value_set_vertices(st);
   if (vertices.empty()) return {};
   Figure f;
@@ -869,16 +863,4 @@ std::vector<Figure> kharitonov_figures(const study::KharitonovStudy& st) {
   return {std::move(f)};
 }
 
-// ---------------------------------------------------------------------------------------------
-
-std::vector<std::filesystem::path> write_command_figures(const std::vector<Figure>& figures,
-                                                         const std::filesystem::path& dir,
-                                                         const std::string& command) {
-  std::vector<std::filesystem::path> written = render_figures(figures, dir);
-  const std::filesystem::path page = dir / "figures.html";
-  write_file_atomic(page, figures_html(command + ": figures", figures, command));
-  written.push_back(page);
-  return written;
-}
-
-}  // namespace hevctl::report
+}  // namespace hevctl::study

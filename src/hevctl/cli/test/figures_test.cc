@@ -200,11 +200,11 @@ TEST(CliFigures, SimulateDrawsTheCycleBandAndTheGradeByDistance) {
     EXPECT_EQ(y, tr["v"][row]) << t;
   }
   // The grade by the distance travelled: the trapezoidal integral of trajectory.csv's v, at
-  // every 4th of its 6001 rows (at most report::kMaxFigureRows are drawn).
+  // every 4th of its 6001 rows (at most study::kMaxFigureRows are drawn).
   const FigureData grade_data = figure_data(dir / "fig-grade.csv");
   const Points& g = series(grade_data, 1, "road grade beta");
   const std::size_t n = tr["t"].size();
-  const std::size_t stride = (n + report::kMaxFigureRows - 1) / report::kMaxFigureRows;
+  const std::size_t stride = (n + study::kMaxFigureRows - 1) / study::kMaxFigureRows;
   ASSERT_EQ(n, 6001U);
   ASSERT_EQ(g.size(), (n - 1) / stride + 1);
   double x = 0.0;
@@ -418,7 +418,7 @@ TEST(CliFigures, KharitonovDrawsTheValueSetsOfTheJsonPolynomials) {
   const nlohmann::json j = nlohmann::json::parse(read_file(dir / "kharitonov.json"));
   study::KharitonovQuery q;
   q.paper_case = "paper:2";
-  const std::vector<double> freqs = report::value_set_frequencies(study::kharitonov_study(q));
+  const std::vector<double> freqs = study::value_set_frequencies(study::kharitonov_study(q));
   ASSERT_GE(freqs.size(), 2U);
   const FigureData d = figure_data(dir / "fig-value-sets.csv");
   for (std::size_t k = 0; k < freqs.size(); ++k) {

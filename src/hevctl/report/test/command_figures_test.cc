@@ -24,6 +24,19 @@ namespace hevctl::report {
 namespace {
 
 using ::testing::HasSubstr;
+// The builders are study's (study/command_figures.h); report renders them (figures_html).
+using study::convex_hull;
+using study::hinf_figures;
+using study::kharitonov_figures;
+using study::kMaxFigureRows;
+using study::loop_analysis_figures;
+using study::lti_monte_carlo_figures;
+using study::monte_carlo_speed_times;
+using study::nonlinear_monte_carlo_figures;
+using study::reduce_figures;
+using study::simulation_figures;
+using study::value_set_frequencies;
+using study::value_set_vertices;
 
 const study::FigureSeries* find_series(const study::Figure& f, std::size_t panel,
                                        const std::string& prefix) {
