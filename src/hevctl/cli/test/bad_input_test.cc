@@ -20,6 +20,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/files.h"
+
 #include "cli_runner.h"
 
 namespace {
@@ -29,6 +31,7 @@ namespace fs = std::filesystem;
 using hevctl::cli::testing::CommandResult;
 using hevctl::cli::testing::lines;
 using hevctl::cli::testing::run;
+using hevctl::test_support::read_file;
 
 // The input files the table refers to as {in}/NAME: each near a valid one, broken in one way.
 const std::vector<std::pair<std::string, std::string>>& input_files() {
@@ -313,17 +316,9 @@ std::string replace_all(std::string s, std::string_view from, const std::string&
   return s;
 }
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The suite's scratch directory: the input files under in/, the output paths out_NAME.
 const fs::path& scratch_dir() {
-  static const fs::path kDir =
-      fs::temp_directory_path() / ("hevctl_bad_input_" + std::to_string(::getpid()));
+  static const fs::path kDir = hevctl::test_support::fresh_path("bad_input");
   return kDir;
 }
 
@@ -353,7 +348,7 @@ TEST_P(BadInputTest, ExitsTwoWithOneLineNamingTheValueAndWritesNothing) {
       << "the error line does not quote '" << c.offending << "': " << r.err;
   EXPECT_EQ(r.out, "");
   EXPECT_FALSE(fs::exists(out)) << out << " was created";
-  EXPECT_EQ(read(dir / "in" / "a_file"), "keep me\n");
+  EXPECT_EQ(read_file(dir / "in" / "a_file"), "keep me\n");
   // The input directory holds the input files and nothing else (no stray temporaries).
   std::size_t entries = 0;
   for (const auto& e : fs::recursive_directory_iterator(dir / "in")) entries += e.exists();

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hevctl/test_support/files.h"
 #include "hevctl/test_support/test_name.h"
 
 #include "cli_runner.h"
@@ -27,20 +28,11 @@ namespace fs = std::filesystem;
 using hevctl::cli::testing::CommandResult;
 using hevctl::cli::testing::lines;
 using hevctl::cli::testing::run;
+using hevctl::test_support::read_file;
 using nlohmann::json;
 
 fs::path scratch(const std::string& tag) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("hevctl_cli_codegen_" + tag + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return hevctl::test_support::fresh_path("cli_codegen_" + tag);
 }
 
 // cc -std=c99 -Wall -Wextra -Werror -pedantic -Wconversion -c FILE.c; "" when it compiled.
@@ -49,7 +41,7 @@ std::string compile(const fs::path& c_file) {
   const std::string cmd = "cc -std=c99 -Wall -Wextra -Werror -pedantic -Wconversion -c '" +
                           c_file.string() + "' -o '" + c_file.string() + ".o' > '" + log.string() +
                           "' 2>&1";
-  return std::system(cmd.c_str()) == 0 ? std::string() : read(log);
+  return std::system(cmd.c_str()) == 0 ? std::string() : read_file(log);
 }
 
 TEST(CodegenCli, PaperHinfControllerAtOneMillisecond) {
@@ -62,7 +54,7 @@ TEST(CodegenCli, PaperHinfControllerAtOneMillisecond) {
        {"hevctl_controller.h", "hevctl_controller.c", "hevctl_controller_vectors.csv"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   EXPECT_EQ(compile(dir / "hevctl_controller.c"), "");
-  const std::string header = read(dir / "hevctl_controller.h");
+  const std::string header = read_file(dir / "hevctl_controller.h");
   for (const char* needle : {"typedef struct", "hevctl_controller_state;",
                              "void hevctl_controller_init(hevctl_controller_state *s, double u0);",
                              "double hevctl_controller_step(hevctl_controller_state *s, double e);",
@@ -70,10 +62,10 @@ TEST(CodegenCli, PaperHinfControllerAtOneMillisecond) {
     EXPECT_NE(header.find(needle), std::string::npos) << needle;
   }
   // The source is freestanding: its one include is its own header.
-  const std::string source = read(dir / "hevctl_controller.c");
+  const std::string source = read_file(dir / "hevctl_controller.c");
   EXPECT_EQ(source.find("#include <"), std::string::npos);
   EXPECT_EQ(source.find("static "), std::string::npos);
-  const std::string csv = read(dir / "hevctl_controller_vectors.csv");
+  const std::string csv = read_file(dir / "hevctl_controller_vectors.csv");
   EXPECT_NE(csv.find("\nk,t_s,e,u\n"), std::string::npos);
   EXPECT_EQ(lines(csv), 3 + 20001);  // two comments, the header, 20 s at 1 ms
   EXPECT_NE(r.out.find("realization  state-space (7 states)"), std::string::npos) << r.out;
@@ -88,14 +80,14 @@ TEST(CodegenCli, CascadeInFloatCompilesWithConversionWarnings) {
           dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(compile(dir / "ecu_speed.c"), "");
-  const std::string header = read(dir / "ecu_speed.h");
+  const std::string header = read_file(dir / "ecu_speed.h");
   EXPECT_NE(
       header.find("float ecu_speed_step(ecu_speed_state *s, float v_ref, float v, float theta);"),
       std::string::npos)
       << header;
   EXPECT_NE(header.find("void ecu_speed_init(ecu_speed_state *s, float theta_ref0, float e_a0);"),
             std::string::npos);
-  EXPECT_NE(read(dir / "ecu_speed_vectors.csv")
+  EXPECT_NE(read_file(dir / "ecu_speed_vectors.csv")
                 .find("\nk,t_s,v_ref_mps,v_mps,theta_rad,theta_ref_rad,e_a_V\n"),
             std::string::npos);
   fs::remove_all(dir);
@@ -119,7 +111,7 @@ TEST(CodegenCli, FromHinfToACompiledController) {
   EXPECT_LE(j.at("arithmetic").at("float_max_abs_error").get<double>(),
             j.at("arithmetic").at("float_bound").get<double>());
   // The file's design problem is recorded in the header comment.
-  EXPECT_NE(read(dir / "ecu" / "hevctl_controller.h")
+  EXPECT_NE(read_file(dir / "ecu" / "hevctl_controller.h")
                 .find("Designed by: mixed-sensitivity H-inf synthesis (hevctl hinf), plant = "),
             std::string::npos);
   fs::remove_all(dir);
@@ -133,7 +125,7 @@ TEST(CodegenCli, FromAReducedController) {
           " --sample-period 1e-3 --precision float --out " + (dir / "ecu").string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(compile(dir / "ecu" / "hevctl_controller.c"), "");
-  const std::string header = read(dir / "ecu" / "hevctl_controller.h");
+  const std::string header = read_file(dir / "ecu" / "hevctl_controller.h");
   EXPECT_NE(header.find("Designed by: order reduction (hevctl reduce)"), std::string::npos)
       << header;
   EXPECT_NE(header.find("Law: order 2"), std::string::npos) << header;

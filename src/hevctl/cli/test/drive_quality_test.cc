@@ -21,6 +21,7 @@
 #include "hevctl/core/format.h"
 #include "hevctl/sim/cycles.h"
 #include "hevctl/sim/profiles.h"
+#include "hevctl/test_support/files.h"
 
 #include "cli_runner.h"
 
@@ -35,12 +36,6 @@ namespace fs = std::filesystem;
 
 class DriveQualityCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hevctl_cli_dq_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // Writes `trace` as CSV with `header`, speeds scaled by `factor`; returns the path.
   std::string write(const std::string& name, const std::string& header,
                     const sim::SpeedTrace& trace, double factor = 1.0) const {
@@ -54,7 +49,8 @@ class DriveQualityCli : public ::testing::Test {
     return path.string();
   }
 
-  fs::path dir_;
+  hevctl::test_support::ScratchDir scratch_{"cli_dq"};
+  const fs::path dir_ = scratch_.path();
 };
 
 sim::SpeedTrace wltc3b() {

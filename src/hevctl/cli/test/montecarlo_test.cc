@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hevctl/test_support/files.h"
+
 #include "cli_runner.h"
 
 namespace {
@@ -74,8 +76,7 @@ TEST(MonteCarloCli, BadInputIsOneLineExitTwo) {
 }
 
 TEST(MonteCarloCli, OutWritesPerSampleCsv) {
-  const fs::path dir = fs::temp_directory_path() / "hevctl_mc_out_test";
-  fs::remove_all(dir);
+  const fs::path dir = hevctl::test_support::fresh_path("mc_out");
   const CommandResult r =
       run("montecarlo --controller gain:1e-4 -n 7 --seed 2 --no-figures --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/files.h"
+
 #include "cli_runner.h"
 
 namespace hevctl::cli {
@@ -43,9 +45,7 @@ class ReproducibleOutputs : public ::testing::TestWithParam<WritingCommand> {};
 
 TEST_P(ReproducibleOutputs, TwoRunsWriteTheSameBytes) {
   const WritingCommand& c = GetParam();
-  const fs::path root =
-      fs::temp_directory_path() / ("hevctl_repro_" + std::to_string(::getpid()) + "_" + c.name);
-  fs::remove_all(root);
+  const fs::path root = hevctl::test_support::fresh_path(std::string("repro_") + c.name);
   std::map<std::string, std::string> first;
   for (const char* run_name : {"one", "two"}) {
     const std::string args = std::string(c.args) + " --out " + (root / run_name).string();
