@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/common_options.h"
 #include "hevctl/cli/figure_options.h"
 #include "hevctl/report/atomic_file.h"
 #include "hevctl/report/command_figures.h"
@@ -74,10 +75,10 @@ void register_kharitonov(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--sweep-points", options->query.sweep_points,
                   "lambda grid points of the segment cross-check (dynamic controller)")
       ->capture_default_str();
-  cmd->add_flag("--json", options->json, "machine-readable JSON on stdout");
-  cmd->add_option("--out", options->out,
-                  "write kharitonov.json (the --json document) and the figure (fig-value-sets, "
-                  "figures.html) here; written also when the family is not robustly stable");
+  add_json_flag(*cmd, options->json);
+  add_out_option(*cmd, options->out,
+                 "kharitonov.json (the --json document; also when the family is not robustly "
+                 "stable) and the figure (fig-value-sets, figures.html)");
   add_no_figures_flag(*cmd, options->no_figures);
   cmd->callback([options, &run] { run = [options] { return run_kharitonov(*options); }; });
 }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/common_options.h"
 #include "hevctl/report/reproduce_output.h"
 #include "hevctl/report/reproduce_report.h"
 
@@ -114,9 +115,10 @@ void register_reproduce(CLI::App& app, std::function<int()>& run) {
       "Regenerate the paper's tables and figures: the paper's value beside ours with a status "
       "(reproduced / differs / not_comparable) and the reason where they differ; writes "
       "results.json, report.html, report.md, tables/*.csv and figures/ under --out");
-  cmd->add_option("--out", options->out, "output directory (created if needed)")
+  add_out_option(*cmd, options->out,
+                 "results.json, report.html, report.md, tables/*.csv, figures/ and timings.json")
       ->capture_default_str();
-  cmd->add_flag("--json", options->json, "print results.json to stdout instead of the summary");
+  add_json_flag(*cmd, options->json);
   cmd->add_option("--only", options->only,
                   "only the entries and figures whose id starts with this prefix (e.g. table7, "
                   "hinf., fig13)");
@@ -124,9 +126,7 @@ void register_reproduce(CLI::App& app, std::function<int()>& run) {
                 "the Monte Carlo beyond the paper with 10,000 samples instead of 1,000");
   cmd->add_flag("--no-figures", options->no_figures,
                 "skip the figures (no gnuplot needed): tables, results.json and reports only");
-  cmd->add_option("--threads", options->threads,
-                  "worker threads (0 = all cores; the results do not depend on it)")
-      ->capture_default_str();
+  add_threads_option(*cmd, options->threads);
   cmd->callback([options, &run] { run = [options] { return run_reproduce(*options); }; });
 }
 
