@@ -96,8 +96,8 @@ TEST(SimulateCli, InfeasibleEngineMapIsANumericalFailure) {
 }
 
 TEST(SimulateCli, TomlConfigSetsOptionsAndFlagsWin) {
-  const fs::path cfg =
-      fs::temp_directory_path() / ("hevctl_sim_cfg_" + std::to_string(::getpid()) + ".toml");
+  const hevctl::test_support::ScratchDir scratch("sim_cfg");
+  const fs::path cfg = scratch / "config.toml";
   {
     std::ofstream out(cfg);
     out << "solver = \"rk4\"\ngrade = \"const:5\"\nparams = \"upper\"\nt_final = 5.0\n";
@@ -125,15 +125,13 @@ TEST(SimulateCli, TomlConfigSetsOptionsAndFlagsWin) {
   const CommandResult unknown = run("simulate --config " + cfg.string());
   EXPECT_EQ(unknown.status, 2);
   EXPECT_NE(unknown.err.find("bogus"), std::string::npos) << unknown.err;
-  fs::remove(cfg);
 }
 
 TEST(SimulateCli, TomlBoundsAndDuplicateKeys) {
   // Issue 28: the bound is the scenario's, so it holds from --config too; a key spelled both
   // ways ('t-final', 't_final') is refused naming both instead of silently keeping one.
-  const fs::path dir =
-      fs::temp_directory_path() / ("hevctl_sim_toml_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const hevctl::test_support::ScratchDir scratch("sim_toml");
+  const fs::path& dir = scratch.path();
   std::ofstream(dir / "tiny.toml") << "sample_period = 1e-12\n";
   std::ofstream(dir / "twice.toml") << "t-final = 10\nt_final = 20\n";
   const CommandResult tiny = run("simulate --config " + (dir / "tiny.toml").string());
@@ -145,7 +143,6 @@ TEST(SimulateCli, TomlBoundsAndDuplicateKeys) {
   EXPECT_EQ(lines(twice.err), 1) << twice.err;
   EXPECT_NE(twice.err.find("'t-final' and 't_final' are the same key"), std::string::npos)
       << twice.err;
-  fs::remove_all(dir);
 }
 
 TEST(SimulateCli, LongValuesAreQuotedShortAndAreBadInput) {
