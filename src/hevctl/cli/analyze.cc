@@ -98,8 +98,9 @@ int run_analyze(AnalyzeOptions& o, const CLI::App& cmd) {
   if (!o.out.empty()) {
     report::FileBatch batch;
     const std::filesystem::path dir(o.out);
-    batch.add(dir / "step.csv", report::loop_step_csv(a));
-    batch.add(dir / "bode.csv", report::loop_bode_csv(a));
+    const study::LoopResponses responses = study::loop_responses(a);
+    batch.add(dir / "step.csv", report::loop_step_csv(responses));
+    batch.add(dir / "bode.csv", report::loop_bode_csv(responses));
     if (draw) write_figures(study::loop_analysis_figures(a), o.out, "hevctl analyze");
     batch.commit();
   }

@@ -85,20 +85,20 @@ nlohmann::json loop_analysis_json(const lti::LoopAnalysis& a) {
   return j;
 }
 
-std::string loop_step_csv(const lti::LoopAnalysis& a) {
+std::string loop_step_csv(const study::LoopResponses& r) {
   std::ostringstream os;
   os.precision(10);
   os << "t_s,y\n";
-  if (!a.stable) return os.str();
-  const lti::TimeResponse r = lti::step_response(lti::ss(a.closed_loop));
-  for (Eigen::Index k = 0; k < r.t.size(); ++k) os << r.t(k) << "," << r.y(k, 0) << "\n";
+  if (!r.step) return os.str();
+  for (Eigen::Index k = 0; k < r.step->t.size(); ++k)
+    os << r.step->t(k) << "," << r.step->y(k, 0) << "\n";
   return os.str();
 }
 
-std::string loop_bode_csv(const lti::LoopAnalysis& a) {
+std::string loop_bode_csv(const study::LoopResponses& r) {
   std::ostringstream os;
   os.precision(10);
-  const lti::Bode b = lti::bode(a.loop, lti::default_frequencies(a.loop, 1000));
+  const lti::Bode& b = r.bode;
   os << "omega_rad_s,magnitude_db,phase_deg\n";
   for (Eigen::Index k = 0; k < b.omega.size(); ++k)
     os << b.omega(k) << "," << b.magnitude_db(k) << "," << b.phase_deg(k) << "\n";

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hevctl/lti/loop_analysis.h"
+#include "hevctl/study/loop_query.h"
 
 namespace hevctl::report {
 
@@ -20,11 +21,11 @@ std::vector<std::complex<double>> sorted_poles(std::vector<std::complex<double>>
 /// H-inf norms, disk margin, gain limits, and the conventions).
 nlohmann::json loop_analysis_json(const lti::LoopAnalysis& a);
 
-/// `t_s,y`: the closed-loop unit-step response (lti::step_response's grid); only the header
-/// for an unstable loop.
-std::string loop_step_csv(const lti::LoopAnalysis& a);
+/// `t_s,y`: the closed-loop unit-step response (study::loop_responses); only the header for an
+/// unstable loop (no step).
+std::string loop_step_csv(const study::LoopResponses& r);
 
-/// `omega_rad_s,magnitude_db,phase_deg` of the loop L = C P on lti::default_frequencies (1000).
-std::string loop_bode_csv(const lti::LoopAnalysis& a);
+/// `omega_rad_s,magnitude_db,phase_deg` of the loop L = C P (study::loop_responses).
+std::string loop_bode_csv(const study::LoopResponses& r);
 
 }  // namespace hevctl::report

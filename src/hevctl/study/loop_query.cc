@@ -5,6 +5,8 @@
 #include <optional>
 #include <string_view>
 
+#include "hevctl/lti/state_space.h"
+
 namespace hevctl::study {
 
 namespace {
@@ -57,6 +59,13 @@ const core::FieldTable<LoopQuery>& loop_query_fields() {
       skew_field(),
   });
   return table;
+}
+
+LoopResponses loop_responses(const lti::LoopAnalysis& a) {
+  LoopResponses r;
+  if (a.stable) r.step = lti::step_response(lti::ss(a.closed_loop));
+  r.bode = lti::bode(a.loop, lti::default_frequencies(a.loop, 1000));
+  return r;
 }
 
 }  // namespace hevctl::study
