@@ -14,21 +14,18 @@ namespace {
 
 study::ReproduceResult small_result() {
   study::ReproduceResult r;
-  study::ReproduceEntry a;
-  a.id = "table7.P.nominal.GM";
-  a.paper = "29.9";
-  a.ours = 29.885;
-  a.unit = "dB";
-  a.status = study::ComparisonStatus::kReproduced;
-  a.note = "margin <of> L & co";
-  study::ReproduceEntry b;
-  b.id = "kharitonov.case2.margin";
-  b.paper = "0.139";
-  b.ours = 0.13838;
-  b.unit = "rad^2/s^2";
-  b.status = study::ComparisonStatus::kDiffers;
-  b.note = "a | pipe";
-  r.entries = {a, b};
+  r.entries = {{.id = "table7.P.nominal.GM",
+                .paper = "29.9",
+                .ours = 29.885,
+                .unit = "dB",
+                .status = study::ComparisonStatus::kReproduced,
+                .note = "margin <of> L & co"},
+               {.id = "kharitonov.case2.margin",
+                .paper = "0.139",
+                .ours = 0.13838,
+                .unit = "rad^2/s^2",
+                .status = study::ComparisonStatus::kDiffers,
+                .note = "a | pipe"}};
   study::Figure f;
   f.id = "fig13-uncertain-step-p";
   f.paper_number = "13";

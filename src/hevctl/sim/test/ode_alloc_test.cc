@@ -248,24 +248,25 @@ long relay_with_events(Integ& integ) {
   return switches;
 }
 
-TEST(NoAllocation, CvodeRootFindingAndRestartsAtEvents) {
-  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
+// relay_with_events on an Integrator (its event location and restarts) allocates nothing.
+template <typename Integrator>
+void expect_events_allocate_nothing() {
   const std::array<double, 2> x0 = {1.0, 0.0};
-  CvodeIntegrator cv(2, 0.0, x0, {.rtol = 1e-8, .atol = 1e-10, .root_count = 2});
+  Integrator integrator(2, 0.0, x0, {.rtol = 1e-8, .atol = 1e-10, .root_count = 2});
   CountAllocations count;
-  const long switches = relay_with_events(cv);
+  const long switches = relay_with_events(integrator);
   EXPECT_EQ(count.mallocs() + count.news(), 0);
   EXPECT_GT(switches, 5);
 }
 
+TEST(NoAllocation, CvodeRootFindingAndRestartsAtEvents) {
+  if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
+  expect_events_allocate_nothing<CvodeIntegrator>();
+}
+
 TEST(NoAllocation, ErkRootFindingAndRestartsAtEvents) {
   if (!kCountAllocations) GTEST_SKIP() << kNotCounting;
-  const std::array<double, 2> x0 = {1.0, 0.0};
-  ErkIntegrator erk(2, 0.0, x0, {.rtol = 1e-8, .atol = 1e-10, .root_count = 2});
-  CountAllocations count;
-  const long switches = relay_with_events(erk);
-  EXPECT_EQ(count.mallocs() + count.news(), 0);
-  EXPECT_GT(switches, 5);
+  expect_events_allocate_nothing<ErkIntegrator>();
 }
 
 TEST(NoAllocation, ContinuousClosedLoopAllocatesOnlyInItsSetUp) {
