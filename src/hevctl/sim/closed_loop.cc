@@ -58,19 +58,4 @@ ClosedLoopResult simulate(const plant::HevModel& model, const LoopLaws& laws,
              : detail::simulate_sampled(model, laws, reference, grade, options);
 }
 
-ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& laws,
-                               const ReferenceProfile& reference, const GradeProfile& grade,
-                               const ClosedLoopOptions& options) {
-  return detail::simulate_sampled(model, laws, reference, grade, options);
-}
-
-ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
-                                          const control::Controller* speed,
-                                          const control::Controller* throttle,
-                                          const ReferenceProfile& reference,
-                                          const GradeProfile& grade,
-                                          const ClosedLoopOptions& options) {
-  return detail::simulate_continuous(model, speed, throttle, reference, grade, options);
-}
-
 }  // namespace hevctl::sim

@@ -150,9 +150,9 @@ struct ClosedLoopResult {
   double elapsed_s = 0.0;        ///< wall time of the integration loop alone
   plant::TrimResult start_trim;  ///< the trim used for a steady start
   double t_end = 0.0;            ///< where the run stopped (t_final when ok)
-  /// Mode changes located as events (simulate_loop_continuous with locate_events).
+  /// Mode changes located as events (the continuous realization with locate_events).
   long events = 0;
-  /// Restarts at the knots of a grade by distance (simulate_loop_continuous with
+  /// Restarts at the knots of a grade by distance (the continuous realization with
   /// locate_events: the distance travelled reaching a knot is located as a root).
   long grade_restarts = 0;
   /// With ClosedLoopOptions::brake: how many times the standstill hold engaged, and the time
@@ -211,17 +211,5 @@ LoopTopology topology_of(const control::Controller* speed, const control::Contro
 ClosedLoopResult simulate(const plant::HevModel& model, const LoopLaws& laws,
                           const ReferenceProfile& reference, const GradeProfile& grade,
                           const ClosedLoopOptions& options);
-
-/// simulate() in the sampled and in the continuous realization whatever options.realization
-/// says: kept only for study/scenario.cc until it calls simulate().
-ClosedLoopResult simulate_loop(const plant::HevModel& model, const LoopLaws& laws,
-                               const ReferenceProfile& reference, const GradeProfile& grade,
-                               const ClosedLoopOptions& options);
-ClosedLoopResult simulate_loop_continuous(const plant::HevModel& model,
-                                          const control::Controller* speed,
-                                          const control::Controller* throttle,
-                                          const ReferenceProfile& reference,
-                                          const GradeProfile& grade,
-                                          const ClosedLoopOptions& options);
 
 }  // namespace hevctl::sim

@@ -273,7 +273,7 @@ namespace {
 std::string integrator_text(const PreparedScenario& scenario, bool random_grade) {
   const sim::IntegratorOptions& o = scenario.loop_options().integrator;
   if (scenario.loop_options().exponential_plant) {
-    // simulate_loop takes the exponential step on a constant grade only.
+    // sim::simulate takes the exponential step on a constant grade only.
     const std::string fallback =
         std::string(sim::to_string(o.method)) + " rtol " + core::format_value(o.erk.rtol);
     return random_grade ? fallback + " (the exponential step needs a constant grade)"

@@ -265,12 +265,14 @@ PreparedScenario::PreparedScenario(Scenario scenario, ScenarioOverrides override
       break;
   }
 
+  loop_.realization = s.realization == Realization::kContinuous ? sim::LoopRealization::kContinuous
+                                                                : sim::LoopRealization::kSampled;
   loop_.sample_period = s.sample_period;
   loop_.t_final = s.t_final;
   loop_.start = start;
   loop_.integrator = scenario_integrator(s);
   // The exponential step (Scenario::solver): sampled, a speed loop and a constant grade, the
-  // conditions under which simulate_loop takes it.
+  // conditions under which sim::simulate takes it.
   const bool exponential_fits = s.realization == Realization::kSampled &&
                                 topology_ != sim::LoopTopology::kThrottleOnly &&
                                 grade_.knots().size() == 1;
@@ -314,7 +316,7 @@ ScenarioRun PreparedScenario::run_with(const sim::LoopLaws& laws,
   sim::ClosedLoopOptions options = loop_;
   options.on_sample = observer;
   ScenarioRun run;
-  run.result = sim::simulate_loop(model, laws, profile_, grade_, options);
+  run.result = sim::simulate(model, laws, profile_, grade_, options);
   return run;
 }
 
@@ -333,7 +335,7 @@ ScenarioRun PreparedScenario::run(const plant::Parameters& parameters,
           "samples)");
     }
     run.result =
-        sim::simulate_loop_continuous(model, speed.get(), throttle.get(), profile_, g, loop_);
+        sim::simulate(model, sim::LoopLaws{speed.get(), throttle.get()}, profile_, g, loop_);
     return run;
   }
   sim::ClosedLoopOptions options = loop_;
@@ -350,7 +352,7 @@ ScenarioRun PreparedScenario::run(const plant::Parameters& parameters,
     options.on_sample = observer;
   }
   run.result =
-      sim::simulate_loop(model, sim::LoopLaws{speed.get(), throttle.get()}, profile_, g, options);
+      sim::simulate(model, sim::LoopLaws{speed.get(), throttle.get()}, profile_, g, options);
   if (mras) {
     run.iaae = adaptation.iaae();
     run.isae = adaptation.isae();
