@@ -2,61 +2,54 @@
 # Google Benchmark programs. Benchmarks are not tests: run them by hand, e.g.
 #   cmake --preset release && cmake --build --preset release -j2 --target hevctl_lti_bench
 #   build-release/bin/hevctl_lti_bench
-add_executable(hevctl_lti_bench lti_bench.cc)
-target_link_libraries(hevctl_lti_bench PRIVATE hevctl::lti benchmark::benchmark_main hevctl_warnings)
+# hevctl_add_bench(NAME LIBS ... [SOURCES ...]): bin/hevctl_NAME_bench from NAME_bench.cc (and
+# SOURCES), linked with LIBS and Google Benchmark's main.
+function(hevctl_add_bench name)
+  cmake_parse_arguments(B "" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(hevctl_${name}_bench ${name}_bench.cc ${B_SOURCES})
+  target_link_libraries(hevctl_${name}_bench
+    PRIVATE ${B_LIBS} benchmark::benchmark_main hevctl_warnings)
+endfunction()
+
+hevctl_add_bench(lti LIBS hevctl::lti)
 
 # The sim core's integrators (CVODE BDF, RK4, Dormand-Prince and Bogacki-Shampine) on a
 # 5-state stiff test system, 20 s at 1 ms, and the same pairs from SUNDIALS ARKODE (measured to
 # choose between Boost.Odeint and ARKODE; docs/simulator.md).
 if(TARGET hevctl_sim)
   find_package(SUNDIALS 6 QUIET COMPONENTS arkode nvecserial)
-  add_executable(hevctl_sim_bench sim_bench.cc)
-  target_link_libraries(hevctl_sim_bench
-    PRIVATE hevctl::sim hevctl::lti SUNDIALS::arkode SUNDIALS::nvecserial
-            benchmark::benchmark_main hevctl_warnings)
+  hevctl_add_bench(sim LIBS hevctl::sim hevctl::lti SUNDIALS::arkode SUNDIALS::nvecserial)
 endif()
 
 # The nonlinear closed loop of the paper's scenario (issue 3's performance figure).
 if(TARGET hevctl_sim)
-  add_executable(hevctl_closed_loop_bench closed_loop_bench.cc)
-  target_link_libraries(hevctl_closed_loop_bench
-    PRIVATE hevctl::sim benchmark::benchmark_main hevctl_warnings)
+  hevctl_add_bench(closed_loop LIBS hevctl::sim)
 endif()
 
 # The LTI Monte Carlo of the P loop: 10,000 samples of Table 1's box, margins + step info each
 # (the Monte Carlo issue's performance figure; docs/montecarlo.md).
 if(TARGET hevctl_study)
-  add_executable(hevctl_montecarlo_bench montecarlo_bench.cc)
-  target_link_libraries(hevctl_montecarlo_bench
-    PRIVATE hevctl::study benchmark::benchmark_main hevctl_warnings)
+  hevctl_add_bench(montecarlo LIBS hevctl::study)
 endif()
 
 # Kharitonov analysis, the λ-margin, the robust gain and the 16-plant test (robust module).
-add_executable(hevctl_robust_bench robust_bench.cc)
-target_link_libraries(hevctl_robust_bench
-  PRIVATE hevctl::robust benchmark::benchmark_main hevctl_warnings)
+hevctl_add_bench(robust LIBS hevctl::robust)
 
 # The paper's H-infinity synthesis (hinfopt, tol 0.01; mixsyn bisection, tol 1e-3 and 1e-4) and
 # its certificate, against Octave's mixsyn (92 ms; docs/hinf.md).
-add_executable(hevctl_hinf_bench hinf_bench.cc)
-target_link_libraries(hevctl_hinf_bench
-  PRIVATE hevctl::robust hevctl::plant benchmark::benchmark_main hevctl_warnings)
+hevctl_add_bench(hinf LIBS hevctl::robust hevctl::plant)
 
 # The self-tuning fuzzy PID: a 20-s paper run against the PID's (issue 6: at most 4x), with the
 # surface from the precomputed table and from fuzzylite's engine, and the per-sample costs of
 # the fuzzy evaluation and of one controller update (docs/fuzzy_pid.md).
 if(TARGET hevctl_sim)
-  add_executable(hevctl_fuzzy_bench fuzzy_bench.cc)
-  target_link_libraries(hevctl_fuzzy_bench
-    PRIVATE hevctl::sim hevctl::control benchmark::benchmark_main hevctl_warnings)
+  hevctl_add_bench(fuzzy LIBS hevctl::sim hevctl::control)
 endif()
 
 # The sliding-mode MRAS: a 20-s paper run (RM-1, RM-2) beside the PID's, and one controller
 # update (docs/sm_mras.md).
 if(TARGET hevctl_study)
-  add_executable(hevctl_mras_bench mras_bench.cc)
-  target_link_libraries(hevctl_mras_bench
-    PRIVATE hevctl::study benchmark::benchmark_main hevctl_warnings)
+  hevctl_add_bench(mras LIBS hevctl::study)
 endif()
 
 # One sample of the eq (56) controller at 1 kHz: control::LtiController::update (Eigen) against
@@ -83,18 +76,15 @@ if(TARGET hevctl_codegen)
       VERBATIM)
     list(APPEND hevctl_bench_generated_sources "${hevctl_bench_generated}/bench_${name}.c")
   endforeach()
-  add_executable(hevctl_codegen_bench codegen_bench.cc ${hevctl_bench_generated_sources})
+  hevctl_add_bench(codegen LIBS hevctl::control hevctl::plant
+                   SOURCES ${hevctl_bench_generated_sources})
   set_source_files_properties(${hevctl_bench_generated_sources} PROPERTIES
     COMPILE_OPTIONS "-std=c99;-O2")
   target_include_directories(hevctl_codegen_bench PRIVATE "${hevctl_bench_generated}")
-  target_link_libraries(hevctl_codegen_bench
-    PRIVATE hevctl::control hevctl::plant benchmark::benchmark_main hevctl_warnings)
 endif()
 
 # The C++ side of the Python module's cost: stability_margins on G_N * 1e-4 and an in-process
 # simulate of the paper's scenario, which tools/python_bench.py times through the binding.
 if(TARGET hevctl_report)
-  add_executable(hevctl_python_bench python_bench.cc)
-  target_link_libraries(hevctl_python_bench
-    PRIVATE hevctl::report hevctl::study benchmark::benchmark_main hevctl_warnings)
+  hevctl_add_bench(python LIBS hevctl::report hevctl::study)
 endif()
