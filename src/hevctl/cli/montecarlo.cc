@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `hevctl montecarlo`: Table 7's "Uncertain" rows by sampling Table 1's box (LTI mode), the
 // IAE/ISE of the nonlinear closed loop over the same samples (nonlinear mode), and the
-// physical-box worst case (--worst-case). Parses the flags into a MonteCarloRequest, run by
-// cli/montecarlo_run.cc; the work is in study/monte_carlo.h, study/campaign.h and
-// study/physical_box.h. See docs/montecarlo.md.
+// physical-box worst case (--worst-case). Parses the flags into a MonteCarloRequest (run by
+// cli/montecarlo_run.cc; the work is in study/). See docs/montecarlo.md.
 #include "hevctl/cli/montecarlo.h"
 
 #include <algorithm>
@@ -15,6 +14,7 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/common_options.h"
+#include "hevctl/cli/config_file.h"
 #include "hevctl/cli/figure_options.h"
 #include "hevctl/cli/scenario_options.h"
 #include "hevctl/report/montecarlo_output.h"
@@ -34,7 +34,8 @@ struct MonteCarloFlags {
   std::string samples = "20";
   std::string seed = "1";
   std::string sampling = "uniform";
-  std::string shard;  // "I/N"
+  std::string shard;   // "I/N"
+  std::string config;  // --config FILE: the nonlinear mode's scenario keys
   bool worst_case = false;
   std::string box = "derived";
   std::string box_samples = "4096";
@@ -141,6 +142,21 @@ int run_flags(const MonteCarloFlags& f, bool check_only = false) {
   return run_monte_carlo(r, nullptr, check_only);
 }
 
+// --config FILE: the nonlinear mode's scenario by study::scenario_fields()' keys, a flag beside
+// it winning; its grade is --grade's (when --grade is not given), and params, which the Monte
+// Carlo varies, is refused.
+void apply_config(MonteCarloFlags& f, const CLI::App& cmd) {
+  study::Scenario& s = f.request.run.scenario;
+  apply_config_file(study::scenario_fields(), s, f.config, cmd);
+  const study::Scenario defaults;
+  if (s.params.text() != defaults.params.text()) {
+    throw std::invalid_argument("--config " + f.config +
+                                ": 'params' is not montecarlo's (it varies the parameters)");
+  }
+  if (!(s.grade == defaults.grade)) f.request.run.grade = s.grade.text();
+  s.grade = defaults.grade;  // the run's grade is --grade's, as without --config
+}
+
 // montecarlo's flags on a new subcommand of `app`, into `f`.
 CLI::App* add_montecarlo_command(CLI::App& app, MonteCarloFlags& f) {
   MonteCarloRequest& r = f.request;
@@ -162,6 +178,7 @@ CLI::App* add_montecarlo_command(CLI::App& app, MonteCarloFlags& f) {
                   "nonlinear mode: none | const:DEG | DEG | random:SEED | random:per-sample (a "
                   "random grade per sample, seeded from the sample) | FILE.csv")
       ->capture_default_str();
+  add_config_option(*cmd, f.config);
   add_renamed_flag(*cmd, "--integrator", "--solver");  // removed (issue 29): exit 2
   // The nonlinear mode takes every simulate option (the scenario); it varies the parameters.
   add_scenario_options(*cmd, r.run.scenario, {"--controller", "--grade", "--params"});
@@ -196,8 +213,12 @@ CLI::App* add_montecarlo_command(CLI::App& app, MonteCarloFlags& f) {
 
 void register_montecarlo(CLI::App& app, std::function<int()>& run) {
   auto flags = std::make_shared<MonteCarloFlags>();
-  add_montecarlo_command(app, *flags)->callback([flags, &run] {
-    run = [flags] { return run_flags(*flags); };
+  CLI::App* cmd = add_montecarlo_command(app, *flags);
+  cmd->callback([flags, cmd, &run] {
+    run = [flags, cmd] {
+      apply_config(*flags, *cmd);
+      return run_flags(*flags);
+    };
   });
 }
 
@@ -205,7 +226,7 @@ void check_montecarlo_shards(const std::vector<std::string>& args, std::size_t s
                              const std::string& out) {
   CLI::App app;
   MonteCarloFlags flags;
-  add_montecarlo_command(app, flags);
+  const CLI::App* cmd = add_montecarlo_command(app, flags);
   std::vector<std::string> argv = {"montecarlo"};
   argv.insert(argv.end(), args.begin(), args.end());
   std::reverse(argv.begin(), argv.end());  // CLI11 parses a reversed vector
@@ -218,6 +239,7 @@ void check_montecarlo_shards(const std::vector<std::string>& args, std::size_t s
   flags.shard = std::to_string(shards - 1) + "/" + std::to_string(shards);
   flags.request.out = out;
   try {
+    apply_config(flags, *cmd);
     run_flags(flags, /*check_only=*/true);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("campaign --shards " + std::to_string(shards) +

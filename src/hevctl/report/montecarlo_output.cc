@@ -40,11 +40,9 @@ nlohmann::json tf_json(const lti::TransferFunction& tf) {
 }
 
 /// Table 7's printed rows for the two controllers it reports, else null.
-nlohmann::json paper_table7(const std::string& controller) {
-  std::string key;
-  if (controller == "gain:1e-4" || controller == "gain:0.0001") key = "P";
-  if (controller == "paper:C_hinf") key = "Hinf";
-  if (key.empty()) return nullptr;
+nlohmann::json paper_table7(const std::optional<study::Table7Controller>& controller) {
+  if (!controller) return nullptr;
+  const std::string key = *controller == study::Table7Controller::kP ? "P" : "Hinf";
   nlohmann::json j;
   for (const char* m : {"OS", "RT", "ST", "GM", "PM"}) {
     const std::string base = "table7." + key;
@@ -92,7 +90,7 @@ nlohmann::json lti_monte_carlo_json(const std::string& controller,
         {{"column", c.column}, {"plant", tf_json(c.plant)}, {"figures", figures_json(c.figures)}});
   }
   j["table1_columns"] = columns;
-  j["paper"] = paper_table7(controller);
+  j["paper"] = paper_table7(result.paper_rows);
   j["assumptions"] = result.assumptions;
   return j;
 }

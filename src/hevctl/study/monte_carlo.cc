@@ -172,6 +172,15 @@ LtiMonteCarloResult lti_monte_carlo(const lti::TransferFunction& controller,
                                  lti_monte_carlo_samples(controller, options, 0, options.samples));
 }
 
+std::optional<Table7Controller> table7_controller(const lti::TransferFunction& controller) {
+  const auto is = [&controller](const lti::TransferFunction& g) {
+    return controller.num() == g.num() && controller.den() == g.den();
+  };
+  if (is(lti::TransferFunction(1e-4))) return Table7Controller::kP;
+  if (is(plant::paper_transfer_function("C_hinf"))) return Table7Controller::kHinf;
+  return std::nullopt;
+}
+
 LtiMonteCarloResult lti_monte_carlo_summary(const lti::TransferFunction& controller,
                                             const MonteCarloOptions& options,
                                             std::vector<LtiSample> samples) {
@@ -200,6 +209,7 @@ LtiMonteCarloResult lti_monte_carlo_summary(const lti::TransferFunction& control
   r.phase_margin_deg = robust::summarize(pm);
   r.spectral_abscissa = robust::summarize(sa);
   r.nominal = loop_figures(sampled_plant(plant::nominal_parameters()), controller);
+  r.paper_rows = table7_controller(controller);
   const std::pair<const char*, plant::TableColumn> columns[] = {
       {"lower", plant::TableColumn::kLower},
       {"nominal", plant::TableColumn::kNominal},
@@ -376,9 +386,8 @@ NonlinearMonteCarloResult nonlinear_monte_carlo_summary(const PreparedScenario& 
       "profile " + scenario.profile().name() + ", " + core::format_value(sc.t_final) + " s" +
           ", start " + std::string(sim::to_string(sc.start.value_or(sim::StartMode::kSteady))) +
           ", " + std::string(core::name_of(kRealizationNames, sc.realization)) +
-          " realization, sample period " +
-          core::format_value(sc.sample_period) + " s" + ", solver " +
-          integrator_text(scenario, nonlinear.random_grade_per_sample),
+          " realization, sample period " + core::format_value(sc.sample_period) + " s" +
+          ", solver " + integrator_text(scenario, nonlinear.random_grade_per_sample),
       nonlinear.random_grade_per_sample
           ? "grade: a random grade per sample (the paper's spectrum), seeded from (seed, index)"
           : "grade: " + scenario.grade().description() + " for every sample",

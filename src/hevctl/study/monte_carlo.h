@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -82,6 +83,15 @@ struct LtiSample {
   LoopFigures figures;
 };
 
+/// The two controllers whose Monte Carlo rows Table 7 prints.
+enum class Table7Controller {
+  kP,     ///< the static gain 1e-4 (gain:1e-4)
+  kHinf,  ///< eq (56)'s C_hinf (paper:C_hinf)
+};
+/// Which of them `controller` is, by value (its numerator and denominator); nullopt for any
+/// other controller.
+std::optional<Table7Controller> table7_controller(const lti::TransferFunction& controller);
+
 /// The LTI Monte Carlo: Table 7's "Uncertain" rows.
 struct LtiMonteCarloResult {
   robust::ParameterBox box = table1_box();
@@ -102,6 +112,8 @@ struct LtiMonteCarloResult {
   std::vector<ColumnFigures> columns;
   /// The modelling choices, for the JSON "assumptions".
   std::vector<std::string> assumptions;
+  /// table7_controller() of the run's controller: the paper's rows to print beside ours.
+  std::optional<Table7Controller> paper_rows;
 };
 
 /// Samples table1_box(), maps each sample through sampled_plant() under `controller`, and

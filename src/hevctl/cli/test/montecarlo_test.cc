@@ -101,4 +101,34 @@ TEST(MonteCarloCli, WorstCaseJson) {
             j["nominal_spectral_abscissa"].get<double>());
 }
 
+// --config FILE gives the nonlinear mode what the flags give (issue 29 item 6): the same JSON
+// and the same shard file, byte for byte; a flag beside the file wins; params, which the Monte
+// Carlo varies, is refused (exit 2). The reference is the same run spelled with flags.
+TEST(MonteCarloCli, ConfigFileGivesWhatTheFlagsGive) {
+  const hevctl::test_support::ScratchDir dir("mc_config");
+  {
+    std::ofstream(dir / "run.toml") << "t-final = 2.0\nsolver = \"rk4\"\ngrade = \"const:5\"\n";
+    std::ofstream(dir / "params.toml") << "params = \"upper\"\n";
+  }
+  const std::string base = "montecarlo --controller pid --mode nonlinear -n 2 --seed 3 ";
+  const CommandResult flags = run(base + "--t-final 2 --solver rk4 --grade const:5 --json");
+  ASSERT_EQ(flags.status, 0) << flags.err;
+  const CommandResult config = run(base + "--config " + (dir / "run.toml").string() + " --json");
+  ASSERT_EQ(config.status, 0) << config.err;
+  EXPECT_EQ(config.out, flags.out);
+  const CommandResult beside =
+      run(base + "--config " + (dir / "run.toml").string() + " --grade const:5 --t-final 2 --json");
+  EXPECT_EQ(beside.out, flags.out);
+  for (const std::string& spelled : {std::string("--t-final 2 --solver rk4 --grade const:5"),
+                                     "--config " + (dir / "run.toml").string()}) {
+    const fs::path out = dir / (spelled[2] == 't' ? "flags" : "config");
+    ASSERT_EQ(run(base + spelled + " --shard 0/2 --out " + out.string()).status, 0);
+  }
+  EXPECT_EQ(hevctl::test_support::read_file(dir / "config" / "shard-0-of-2.json"),
+            hevctl::test_support::read_file(dir / "flags" / "shard-0-of-2.json"));
+  const CommandResult params = run(base + "--config " + (dir / "params.toml").string());
+  EXPECT_EQ(params.status, 2);
+  EXPECT_NE(params.err.find("'params' is not montecarlo's"), std::string::npos) << params.err;
+}
+
 }  // namespace
