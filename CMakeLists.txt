@@ -123,6 +123,24 @@ function(hevctl_add_test)
   endif()
 endfunction()
 
+# hevctl_add_module_tests(MODULE [DIRS dir...] LIBS lib...): every DIR/<unit>_test.cc (DIRS
+# relative to the calling CMakeLists.txt; default test) is the test MODULE_<unit>_test.
+function(hevctl_add_module_tests module)
+  cmake_parse_arguments(M "" "" "DIRS;LIBS" ${ARGN})
+  if(NOT M_DIRS)
+    set(M_DIRS test)
+  endif()
+  set(patterns "")
+  foreach(dir ${M_DIRS})
+    list(APPEND patterns "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc")
+  endforeach()
+  file(GLOB tests CONFIGURE_DEPENDS ${patterns})
+  foreach(test_source ${tests})
+    get_filename_component(unit ${test_source} NAME_WE)
+    hevctl_add_test(NAME ${module}_${unit} SOURCES ${test_source} LIBS ${M_LIBS})
+  endforeach()
+endfunction()
+
 # What the tests share (source-tree paths, the reference-JSON loader, golden text, test names,
 # gmock), linked into every test by hevctl_add_test.
 if(HEVCTL_BUILD_TESTS)

@@ -12,8 +12,4 @@ target_link_libraries(hevctl_codegen
   PUBLIC hevctl::study hevctl::control hevctl::lti
   PRIVATE nlohmann_json::nlohmann_json hevctl_warnings)
 
-file(GLOB HEVCTL_CODEGEN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cc)
-foreach(test_source ${HEVCTL_CODEGEN_TESTS})
-  get_filename_component(unit ${test_source} NAME_WE)
-  hevctl_add_test(NAME codegen_${unit} SOURCES ${test_source} LIBS hevctl::codegen ${CMAKE_DL_LIBS})
-endforeach()
+hevctl_add_module_tests(codegen LIBS hevctl::codegen ${CMAKE_DL_LIBS})

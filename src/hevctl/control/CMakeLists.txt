@@ -29,8 +29,4 @@ target_link_libraries(hevctl_control
   PUBLIC hevctl::lti hevctl::plant
   PRIVATE PkgConfig::fuzzylite Boost::headers hevctl_warnings)
 
-file(GLOB HEVCTL_CONTROL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cc)
-foreach(test_source ${HEVCTL_CONTROL_TESTS})
-  get_filename_component(unit ${test_source} NAME_WE)
-  hevctl_add_test(NAME control_${unit} SOURCES ${test_source} LIBS hevctl::control hevctl::plant)
-endforeach()
+hevctl_add_module_tests(control LIBS hevctl::control hevctl::plant)

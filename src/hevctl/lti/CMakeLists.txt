@@ -9,8 +9,4 @@ target_link_libraries(hevctl_lti
   PUBLIC hevctl::core Eigen3::Eigen
   PRIVATE ${HEVCTL_SLICOT_LIBRARY} LAPACK::LAPACK Boost::headers hevctl_warnings)
 
-file(GLOB HEVCTL_LTI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cc)
-foreach(test_source ${HEVCTL_LTI_TESTS})
-  get_filename_component(unit ${test_source} NAME_WE)
-  hevctl_add_test(NAME lti_${unit} SOURCES ${test_source} LIBS hevctl::lti)
-endforeach()
+hevctl_add_module_tests(lti LIBS hevctl::lti)

@@ -16,9 +16,4 @@ target_include_directories(hevctl_robust SYSTEM PRIVATE ${HEVCTL_RANDOM123_INCLU
 target_link_libraries(hevctl_robust PUBLIC hevctl::lti Threads::Threads
                       PRIVATE ${HEVCTL_SLICOT_LIBRARY} hevctl_warnings)
 
-file(GLOB HEVCTL_ROBUST_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cc)
-foreach(test_source ${HEVCTL_ROBUST_TESTS})
-  get_filename_component(unit ${test_source} NAME_WE)
-  hevctl_add_test(NAME robust_${unit} SOURCES ${test_source}
-                  LIBS hevctl::robust hevctl::lti nlohmann_json::nlohmann_json)
-endforeach()
+hevctl_add_module_tests(robust LIBS hevctl::robust hevctl::lti nlohmann_json::nlohmann_json)

@@ -41,12 +41,7 @@ target_link_libraries(hevctl_sim
           SUNDIALS::sunmatrixdense Boost::headers hevctl_warnings)
 
 # The internal dense_quadrature.h includes Boost.Math (through core/scalar_search.h).
-file(GLOB HEVCTL_SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cc
-     ${CMAKE_CURRENT_SOURCE_DIR}/ode/test/*_test.cc)
-foreach(test_source ${HEVCTL_SIM_TESTS})
-  get_filename_component(unit ${test_source} NAME_WE)
-  hevctl_add_test(NAME sim_${unit} SOURCES ${test_source} LIBS hevctl::sim hevctl::lti Boost::headers)
-endforeach()
+hevctl_add_module_tests(sim DIRS test ode/test LIBS hevctl::sim hevctl::lti Boost::headers)
 
 # The loops and the integrator at -O3: 3-8 % faster runs than at the preset's -O2 (measured
 # with `hevctl simulate --repeat 21`, docs/simulator.md); Odeint's stage algebra itself stays
