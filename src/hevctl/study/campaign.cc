@@ -11,12 +11,12 @@ namespace hevctl::study {
 namespace {
 
 const std::vector<std::string>& figure_names(MonteCarloMode mode) {
-  static const std::vector<std::string> lti = {"overshoot_pct",    "rise_time_s",
-                                               "settling_time_s",  "gain_margin_db",
-                                               "phase_margin_deg", "spectral_abscissa"};
-  static const std::vector<std::string> nonlinear = {"iae",    "ise",      "rmsse_mps",
-                                                     "dr_pct", "ascr_pct", "trace_violations"};
-  return mode == MonteCarloMode::kLti ? lti : nonlinear;
+  static const std::vector<std::string> kLtiFigures = {"overshoot_pct",    "rise_time_s",
+                                                       "settling_time_s",  "gain_margin_db",
+                                                       "phase_margin_deg", "spectral_abscissa"};
+  static const std::vector<std::string> kNonlinearFigures = {
+      "iae", "ise", "rmsse_mps", "dr_pct", "ascr_pct", "trace_violations"};
+  return mode == MonteCarloMode::kLti ? kLtiFigures : kNonlinearFigures;
 }
 
 }  // namespace
