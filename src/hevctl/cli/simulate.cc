@@ -114,7 +114,8 @@ void print_summary(const study::SimulationResult& res) {
               << " excursions under 2 s\n"
               << "closed throttle   reference decelerates beyond it for "
               << num(res.drive->closed_throttle.unreachable_time_s) << " s"
-              << (res.brake ? " (the friction brake's work)\n" : " (no friction brake in this run)\n");
+              << (res.brake ? " (the friction brake's work)\n"
+                            : " (no friction brake in this run)\n");
   }
   if (res.brake) {
     std::cout << "brake             applied for " << core::format_number(r.braking_time_s, 4)

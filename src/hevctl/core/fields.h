@@ -3,13 +3,13 @@
 
 #include <algorithm>
 #include <charconv>
-#include <system_error>
 #include <cmath>
 #include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -75,11 +75,11 @@ enum class FieldType { kNumber, kName, kText };
 /// DRAKE_NVP serialize(): each field visited once), so that adding a knob is one entry.
 template <typename Options>
 struct Field {
-  std::string_view key;    ///< "sample-period": the TOML key, and the flag with "--"
+  std::string_view key;  ///< "sample-period": the TOML key, and the flag with "--"
   FieldType type = FieldType::kText;
-  std::string_view unit;   ///< "s", "rad/s", or empty
-  std::string values;      ///< the accepted values in words, for the docs ("(0, 0.1]", "a | b")
-  std::string_view help;   ///< one line for --help and the docs
+  std::string_view unit;  ///< "s", "rad/s", or empty
+  std::string values;     ///< the accepted values in words, for the docs ("(0, 0.1]", "a | b")
+  std::string_view help;  ///< one line for --help and the docs
   /// Sets the field from text (a flag's value, a TOML string, a Python str). Throws
   /// OptionError naming the key.
   std::function<void(Options&, std::string_view)> parse;

@@ -51,7 +51,8 @@ void apply_options(study::Scenario& s, const py::dict& options, const std::strin
     const core::Field<study::Scenario>* field = table.find(name);
     if (field == nullptr) {
       std::string known;
-      for (const auto& f : table.fields()) known += (known.empty() ? "" : ", ") + std::string(f.key);
+      for (const auto& f : table.fields())
+        known += (known.empty() ? "" : ", ") + std::string(f.key);
       throw std::invalid_argument(where + ": unknown option '" + name +
                                   "' (the scenario's options: " + known + ")");
     }
@@ -196,7 +197,9 @@ document (solver.elapsed_s included).)doc");
           "the controller as named")
       .def_property_readonly(
           "loop",
-          [](const Simulation& s) { return std::string(sim::to_string(s.result.assumptions.loop)); },
+          [](const Simulation& s) {
+            return std::string(sim::to_string(s.result.assumptions.loop));
+          },
           "cascade | single | throttle-only")
       .def_property_readonly(
           "solver", [](const Simulation& s) { return s.result.solver.name; },

@@ -69,32 +69,30 @@ nlohmann::json simulation_json(const study::SimulationResult& result) {
                              {"braking_time_s", number(r.braking_time_s)}};
   }
   const study::SolverReport& s = result.solver;
-  j["solver"] = {
-      {"name", s.name},
-      {"fallback", s.fallback ? nlohmann::json(std::string(sim::to_string(*s.fallback)))
-                              : nlohmann::json(nullptr)},
-      {"exponential_steps", s.exponential_steps},
-      {"rtol", s.rtol ? number(*s.rtol) : nlohmann::json(nullptr)},
-      {"rk4_step_s", s.rk4_step_s ? number(*s.rk4_step_s) : nlohmann::json(nullptr)},
-      {"rhs_evals", s.counters.rhs_evals},
-      {"steps", s.counters.steps},
-      {"restarts", s.counters.restarts},
-      {"events", s.events}};
-  nlohmann::json assumptions = {
-      {"controller", assumptions_json(a.controller)},
-      {"controller_name", a.controller_name},
-      {"loop", std::string(sim::to_string(a.loop))},
-      {"loop_description", a.loop_description},
-      {"sample_period_s", a.sample_period_s},
-      {"realization", study::realization_description(a.realization)},
-      {"params", a.params},
-      {"engine_map", std::string(plant::to_string(a.engine_map))},
-      {"brake", study::brake_description(a.brake_decel_mps2)},
-      {"grade", a.grade},
-      {"profile", a.profile},
-      {"start", std::string(sim::to_string(a.start))},
-      {"t_final_s", a.t_final_s},
-      {"metrics", std::string(study::simulation_metrics_description())}};
+  j["solver"] = {{"name", s.name},
+                 {"fallback", s.fallback ? nlohmann::json(std::string(sim::to_string(*s.fallback)))
+                                         : nlohmann::json(nullptr)},
+                 {"exponential_steps", s.exponential_steps},
+                 {"rtol", s.rtol ? number(*s.rtol) : nlohmann::json(nullptr)},
+                 {"rk4_step_s", s.rk4_step_s ? number(*s.rk4_step_s) : nlohmann::json(nullptr)},
+                 {"rhs_evals", s.counters.rhs_evals},
+                 {"steps", s.counters.steps},
+                 {"restarts", s.counters.restarts},
+                 {"events", s.events}};
+  nlohmann::json assumptions = {{"controller", assumptions_json(a.controller)},
+                                {"controller_name", a.controller_name},
+                                {"loop", std::string(sim::to_string(a.loop))},
+                                {"loop_description", a.loop_description},
+                                {"sample_period_s", a.sample_period_s},
+                                {"realization", study::realization_description(a.realization)},
+                                {"params", a.params},
+                                {"engine_map", std::string(plant::to_string(a.engine_map))},
+                                {"brake", study::brake_description(a.brake_decel_mps2)},
+                                {"grade", a.grade},
+                                {"profile", a.profile},
+                                {"start", std::string(sim::to_string(a.start))},
+                                {"t_final_s", a.t_final_s},
+                                {"metrics", std::string(study::simulation_metrics_description())}};
   if (a.inner_pi) {
     const control::PiTuning& pi = *a.inner_pi;
     assumptions["inner_pi"] = {{"kp", pi.gains.kp},

@@ -20,7 +20,6 @@ namespace hevctl::study {
 
 namespace {
 
-
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 constexpr int kGrey = 7;   // the palette's slot for references
 constexpr int kBlack = 6;  // marks
@@ -65,9 +64,9 @@ std::vector<double> pick(const std::vector<double>& column, const std::vector<st
 std::string scenario_text(const PreparedScenario& p) {
   const Scenario& s = p.scenario();
   return "controller " + s.controller.text + " (" + std::string(sim::to_string(p.topology())) +
-         " loop, " + std::string(core::name_of(kRealizationNames, s.realization)) +
-         "), profile " + s.profile.text() + ", grade " + s.grade.text() + ", parameters " +
-         s.params.text() + ", " + core::format_value(s.t_final) + " s";
+         " loop, " + std::string(core::name_of(kRealizationNames, s.realization)) + "), profile " +
+         s.profile.text() + ", grade " + s.grade.text() + ", parameters " + s.params.text() + ", " +
+         core::format_value(s.t_final) + " s";
 }
 
 // A vertical mark at x from y0 to y1 (two points).
@@ -191,7 +190,7 @@ std::vector<Figure> simulation_figures(const PreparedScenario& scenario,
   if (const std::optional<sim::DriveCycle> cycle = sc.profile.drive_cycle()) {
     if (!tr.empty()) {
       Figure f = cycle_tolerance_figure(*cycle, scenario.profile(), tr.t.back(),
-                                               {{"speed V (" + sc.controller.text + ")", &tr}});
+                                        {{"speed V (" + sc.controller.text + ")", &tr}});
       f.id = "fig-" + f.id;
       f.caption = "hevctl simulate: " + what +
                   ". The band is EPA's: 2 mph (0.894 m/s) beyond the target's highest and "
@@ -579,8 +578,7 @@ std::vector<Figure> nonlinear_monte_carlo_figures(const NonlinearMonteCarloResul
 // ---------------------------------------------------------------------------------------------
 // hinf
 
-std::vector<Figure> hinf_figures(const HinfProblem& problem,
-                                 const HinfDesign& design) {
+std::vector<Figure> hinf_figures(const HinfProblem& problem, const HinfDesign& design) {
   const Eigen::VectorXd grid = hinf_figure_frequencies();
   const std::vector<double> w = eigen_to_vector(grid);
   const robust::MixsynWeights& weights = problem.weights;

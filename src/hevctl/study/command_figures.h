@@ -29,7 +29,7 @@ inline constexpr std::size_t kMaxFigureRows = 2000;
 /// paper's number where the scenario is the paper's: Fig. 8/9/11 (pid/stf-pid/sm-mras on the
 /// paper's profile), Fig. 7 (throttle-sine), Fig. 12 (a random grade).
 std::vector<Figure> simulation_figures(const PreparedScenario& scenario,
-                                              const sim::ClosedLoopResult& result);
+                                       const sim::ClosedLoopResult& result);
 
 /// `hevctl analyze`: fig-step (T's unit step as in step.csv, with the 10 % and 90 % crossings
 /// of the rise time, the 2 % settling band and time, and the peak marked), fig-bode (|L| in dB
@@ -42,7 +42,7 @@ std::vector<Figure> loop_analysis_figures(const lti::LoopAnalysis& analysis);
 /// PM over the stable samples, as samples.csv) with the nominal value marked; ceil(sqrt(n))
 /// bins, between 5 and 30.
 std::vector<Figure> lti_monte_carlo_figures(const LtiMonteCarloResult& result,
-                                                   const std::string& controller);
+                                            const std::string& controller);
 
 /// The most samples whose speed traces the nonlinear Monte Carlo keeps for its envelope figure
 /// (at most 2001 doubles each, 160 MB at this many); larger runs draw the histograms only.
@@ -56,21 +56,19 @@ std::vector<double> monte_carlo_speed_times(const Scenario& scenario);
 /// RMSSE, DR, ASCR over the runs that finished, as samples.csv, the nominal marked) and, when the
 /// samples carry speed traces at `speed_times`, fig-mc-speed-envelope (the reference, the
 /// nominal run and the pointwise minimum and maximum of V over the samples).
-std::vector<Figure> nonlinear_monte_carlo_figures(
-    const NonlinearMonteCarloResult& result, const PreparedScenario& scenario,
-    const std::vector<double>& speed_times);
+std::vector<Figure> nonlinear_monte_carlo_figures(const NonlinearMonteCarloResult& result,
+                                                  const PreparedScenario& scenario,
+                                                  const std::vector<double>& speed_times);
 
 /// `hevctl hinf`: fig-hinf-sigma (σ(W1 S), σ(W2 K S), σ(W3 T) in dB of the designed controller,
 /// S = 1/(1 + G K), with γ) and fig-hinf-iterations (the trial γ of every iteration, feasible and
 /// infeasible, as iterations.csv, the best marked). Needs a design with status ok.
-std::vector<Figure> hinf_figures(const HinfProblem& problem,
-                                        const HinfDesign& design);
+std::vector<Figure> hinf_figures(const HinfProblem& problem, const HinfDesign& design);
 
 /// `hevctl reduce`: fig-reduce-bode (|C|, arg C of the full and the reduced controller) and
 /// fig-reduce-step (the closed-loop unit steps with each).
-std::vector<Figure> reduce_figures(const lti::LoopAnalysis& full,
-                                          const lti::LoopAnalysis& reduced,
-                                          const std::string& method, int order);
+std::vector<Figure> reduce_figures(const lti::LoopAnalysis& full, const lti::LoopAnalysis& reduced,
+                                   const std::string& method, int order);
 
 /// The frequencies (rad/s, ascending, at most 4) of kharitonov_figures' panels: where the
 /// centre of the family (the mean of its vertex polynomials) crosses the real or imaginary

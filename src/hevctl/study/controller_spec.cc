@@ -23,10 +23,9 @@ namespace {
 // A static gain needs no realization; anything else is balanced (polynomial coefficients of
 // high-order controllers span many decades: docs/discretize.md).
 lti::StateSpace realization_of(const lti::TransferFunction& g) {
-  return g.den().degree() == 0
-             ? lti::StateSpace(Eigen::MatrixXd::Constant(
-                   1, 1, g.num().coefficients()[0] / g.den().coefficients()[0]))
-             : lti::balanced_realization(g);
+  return g.den().degree() == 0 ? lti::StateSpace(Eigen::MatrixXd::Constant(
+                                     1, 1, g.num().coefficients()[0] / g.den().coefficients()[0]))
+                               : lti::balanced_realization(g);
 }
 
 }  // namespace

@@ -7,15 +7,28 @@
 #include <stdexcept>
 #include <string>
 
+#include "hevctl/core/fields.h"
+#include "hevctl/core/name_table.h"
 #include "hevctl/plant/trim.h"
 #include "hevctl/study/scenario.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::study {
 
+namespace {
+
+// The spellings of --at: the keyword and the keys of trim:KEY=V,...
+enum class AtKeyword { kOrigin };
+constexpr core::NameTable<AtKeyword, 1> kAtKeywords = {{{AtKeyword::kOrigin, "origin"}}};
+enum class TrimKey { kSpeed, kGrade };
+constexpr core::NameTable<TrimKey, 2> kTrimKeys = {
+    {{TrimKey::kSpeed, "speed"}, {TrimKey::kGrade, "grade"}}};
+
+}  // namespace
+
 plant::OperatingPoint operating_point_from_spec(const plant::HevModel& model,
                                                 std::string_view spec) {
-  if (spec == "origin") return plant::origin_point();
+  if (core::lookup_name(kAtKeywords, spec)) return plant::origin_point();
   if (!spec.starts_with("trim:")) {
     throw std::invalid_argument("--at '" + std::string(spec) +
                                 "': expected origin or trim:speed=V,grade=DEG");
@@ -37,9 +50,10 @@ plant::OperatingPoint operating_point_from_spec(const plant::HevModel& model,
                                   "' is not key=number");
     }
     const double value = *parsed;
-    if (key == "speed") {
+    const std::optional<TrimKey> which = core::lookup_name(kTrimKeys, key);
+    if (which == TrimKey::kSpeed) {
       speed = value;
-    } else if (key == "grade") {
+    } else if (which == TrimKey::kGrade) {
       grade_deg = value;
     } else {
       throw std::invalid_argument("--at '" + std::string(spec) + "': unknown key '" +

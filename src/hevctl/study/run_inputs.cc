@@ -91,10 +91,9 @@ ProfileSpec parse_profile(std::string_view text) {
     return p;
   }
   if (!path_exists(text)) {
-    throw core::OptionError("profile", quoted(text) +
-                                           ": expected paper, throttle-sine, cycle:NAME (" +
-                                           core::joined_names(sim::kDriveCycleNames) +
-                                           ") or a CSV file (t,v_ref)");
+    throw core::OptionError(
+        "profile", quoted(text) + ": expected paper, throttle-sine, cycle:NAME (" +
+                       core::joined_names(sim::kDriveCycleNames) + ") or a CSV file (t,v_ref)");
   }
   p.kind = ProfileSpec::Kind::kFile;
   p.file = std::filesystem::path(std::string(text));
@@ -147,8 +146,8 @@ GradeSpec parse_grade(std::string_view text) {
                               "const:DEG: " + quoted(text.substr(6)) + " is not a finite number");
     }
     if (!(std::abs(*deg) < 90.0)) {
-      throw core::OptionError("grade", quoted(text) +
-                                           ": a grade must lie strictly between -90 and 90 degrees");
+      throw core::OptionError(
+          "grade", quoted(text) + ": a grade must lie strictly between -90 and 90 degrees");
     }
     g.kind = GradeSpec::Kind::kConstant;
     g.degrees = *deg;

@@ -26,7 +26,7 @@ struct ProfileSpec {
   };
   Kind kind = Kind::kPaper;
   sim::DriveCycle cycle = sim::DriveCycle::kNedc;  ///< kCycle
-  std::filesystem::path file;                        ///< kFile
+  std::filesystem::path file;                      ///< kFile
 
   /// The drive cycle, or nullopt unless kind is kCycle.
   std::optional<sim::DriveCycle> drive_cycle() const {

@@ -57,8 +57,8 @@ PreparedScenario::PreparedScenario(Scenario scenario, ScenarioOverrides override
     scenario_.start = at_rest ? sim::StartMode::kStanding : sim::StartMode::kSteady;
   }
   if (!s.brake) {
-    scenario_.brake =
-        cycle && s.realization == Realization::kSampled ? BrakeChoice::kFriction : BrakeChoice::kNone;
+    scenario_.brake = cycle && s.realization == Realization::kSampled ? BrakeChoice::kFriction
+                                                                      : BrakeChoice::kNone;
   }
   validate(s);
   const bool brake = s.brake == BrakeChoice::kFriction;
@@ -70,8 +70,8 @@ PreparedScenario::PreparedScenario(Scenario scenario, ScenarioOverrides override
   } else if (!s.loop) {
     topology_ = lti_law ? sim::LoopTopology::kSingle : sim::LoopTopology::kCascade;
   } else {
-    topology_ = *s.loop == LoopChoice::kSingle ? sim::LoopTopology::kSingle
-                                               : sim::LoopTopology::kCascade;
+    topology_ =
+        *s.loop == LoopChoice::kSingle ? sim::LoopTopology::kSingle : sim::LoopTopology::kCascade;
   }
   if (topology_ == sim::LoopTopology::kSingle && sampled_only) {
     throw core::OptionError("loop", "single: the " + label +
@@ -84,7 +84,8 @@ PreparedScenario::PreparedScenario(Scenario scenario, ScenarioOverrides override
                             "realization; " +
                                 label + " runs sampled");
   }
-  if (!lti_law && (s.anti_windup || s.discretization != lti::C2dMethod::kTustin || s.prewarp > 0.0)) {
+  if (!lti_law &&
+      (s.anti_windup || s.discretization != lti::C2dMethod::kTustin || s.prewarp > 0.0)) {
     throw core::OptionError("anti-windup",
                             "/{discretization}/{prewarp} apply to LTI controllers only; " + label +
                                 " has its own (see its assumptions)");
@@ -179,9 +180,9 @@ PreparedScenario::PreparedScenario(Scenario scenario, ScenarioOverrides override
              "f2 by its numerical value k1 of eq (28); output theta_ref in " +
                  std::string(brake_demand ? "[-pi/2, pi/2] (below 0: the brake's demand)"
                                           : "[0, pi/2]")},
-            {"reference_model",
-             spec.sm_mras ? mo.reference_model.name
-                           : std::string(core::name_of(kReferenceModelChoiceNames, s.reference_model))},
+            {"reference_model", spec.sm_mras ? mo.reference_model.name
+                                             : std::string(core::name_of(kReferenceModelChoiceNames,
+                                                                         s.reference_model))},
             {"k", mo.k},
             {"M", mo.hitting_gain},
             {"switching", std::string(control::to_string(mo.switching))},
@@ -236,7 +237,8 @@ PreparedScenario::PreparedScenario(Scenario scenario, ScenarioOverrides override
             {"dcgain", p.law.dcgain()(0, 0)},
             {"realization",
              s.realization == Realization::kSampled
-                 ? "discretized in state space by " + std::string(lti::to_string(s.discretization)) +
+                 ? "discretized in state space by " +
+                       std::string(lti::to_string(s.discretization)) +
                        (s.prewarp > 0.0
                             ? " prewarped at " + core::format_number(s.prewarp) + " rad/s"
                             : std::string()) +

@@ -24,7 +24,8 @@ core::FieldTable<Scenario> make_fields() {
   using S = Scenario;
   std::vector<core::Field<S>> f;
   f.push_back(core::text_field<S>(
-      "controller", "pid | stf-pid | sm-mras | gain:K | paper:NAME | a transfer function | FILE.json",
+      "controller",
+      "pid | stf-pid | sm-mras | gain:K | paper:NAME | a transfer function | FILE.json",
       "pid | stf-pid | sm-mras | gain:K | paper:NAME (e.g. paper:C_hinf, paper:C_hinf_r2) | a "
       "transfer function | FILE.json from hinf/reduce --out",
       [](S& s, std::string_view text) {
@@ -48,7 +49,8 @@ core::FieldTable<Scenario> make_fields() {
   f.push_back(core::number_field<S>("boundary-layer", &S::boundary_layer, "", ">= 0",
                                     "sm-mras with sat: layer width phi"));
   f.push_back(core::text_field<S>(
-      "fuzzy-rules", "an FLL or FIS file", "stf-pid: FLL or FIS rule base (default "
+      "fuzzy-rules", "an FLL or FIS file",
+      "stf-pid: FLL or FIS rule base (default "
       "data/fuzzy/stf_pid.fll)",
       [](S& s, std::string_view text) { s.fuzzy_rules = std::filesystem::path(std::string(text)); },
       [](const S& s) { return s.fuzzy_rules.string(); }));
@@ -101,11 +103,12 @@ core::FieldTable<Scenario> make_fields() {
       "auto | none | friction (a friction brake commanded by theta_ref below 0, and a "
       "standstill hold; sampled only); auto: friction for a drive cycle, none otherwise",
       "expected auto, none or friction"));
-  f.push_back(core::number_field<S>(
-      "brake-decel", &S::brake_decel, "m/s^2", "(0, 20]",
-      "the friction brake's full deceleration, m/s^2", [](double x) {
-        return x > 0.0 && x <= 20.0 ? std::string() : std::string("expected 0 < a_b <= 20 m/s^2");
-      }));
+  f.push_back(core::number_field<S>("brake-decel", &S::brake_decel, "m/s^2", "(0, 20]",
+                                    "the friction brake's full deceleration, m/s^2", [](double x) {
+                                      return x > 0.0 && x <= 20.0
+                                                 ? std::string()
+                                                 : std::string("expected 0 < a_b <= 20 m/s^2");
+                                    }));
   f.push_back(core::optional_name_field<S>(
       "solver", &S::solver, kSolverChoiceNames, "auto",
       "auto (exponential for a drive cycle where it applies, else bs32 sampled; dopri5 "
@@ -183,12 +186,11 @@ void validate(const Scenario& s) {
                           " ({max-steps} N lifts it; core::kMaxRunSteps, docs/cli.md)");
   }
   if (s.solver == SolverChoice::kRk4 && s.rk4_step > 0.0 && s.t_final / s.rk4_step > s.max_steps) {
-    throw OptionError("rk4-step", format_value(s.rk4_step) + " with {t-final} " +
-                                      format_value(s.t_final) + ": " +
-                                      format_value(std::ceil(s.t_final / s.rk4_step)) +
-                                      " RK4 steps, beyond the limit of " +
-                                      format_value(s.max_steps) +
-                                      " ({max-steps} N lifts it; core::kMaxRunSteps, docs/cli.md)");
+    throw OptionError(
+        "rk4-step", format_value(s.rk4_step) + " with {t-final} " + format_value(s.t_final) + ": " +
+                        format_value(std::ceil(s.t_final / s.rk4_step)) +
+                        " RK4 steps, beyond the limit of " + format_value(s.max_steps) +
+                        " ({max-steps} N lifts it; core::kMaxRunSteps, docs/cli.md)");
   }
   table.at("brake-decel").check(s);
   table.at("prewarp").check(s);
@@ -223,8 +225,8 @@ sim::IntegratorOptions scenario_integrator(const Scenario& s) {
   // exponential: its fallback is the sampled loop's own default (bs32 at rtol 1e-3).
   if (s.solver && *s.solver != SolverChoice::kExponential) {
     const sim::IntegratorMethod method =
-        *s.solver == SolverChoice::kDopri5 ? sim::IntegratorMethod::kDopri5
-        : *s.solver == SolverChoice::kBs32 ? sim::IntegratorMethod::kBs32
+        *s.solver == SolverChoice::kDopri5  ? sim::IntegratorMethod::kDopri5
+        : *s.solver == SolverChoice::kBs32  ? sim::IntegratorMethod::kBs32
         : *s.solver == SolverChoice::kCvode ? sim::IntegratorMethod::kCvodeBdf
                                             : sim::IntegratorMethod::kRk4;
     if (method != o.method) {
@@ -243,8 +245,6 @@ std::vector<std::string> apply_scenario_toml(Scenario& scenario, std::string_vie
   return apply_toml(scenario_fields(), scenario, toml_text, source, given);
 }
 
-std::string scenario_toml(const Scenario& scenario) {
-  return to_toml(scenario_fields(), scenario);
-}
+std::string scenario_toml(const Scenario& scenario) { return to_toml(scenario_fields(), scenario); }
 
 }  // namespace hevctl::study

@@ -81,10 +81,10 @@ inline constexpr core::NameTable<ReferenceModelChoice, 2> kReferenceModelChoiceN
 struct Scenario {
   /// pid | stf-pid | sm-mras | gain:K | paper:NAME | a TF string | FILE.json (ControllerSpec).
   ControllerSpec controller = pid_controller_spec();
-  std::optional<LoopChoice> loop;  ///< nullopt: auto
-  ReferenceModelChoice reference_model = ReferenceModelChoice::kRm1;  ///< sm-mras
+  std::optional<LoopChoice> loop;                                            ///< nullopt: auto
+  ReferenceModelChoice reference_model = ReferenceModelChoice::kRm1;         ///< sm-mras
   control::SwitchingFunction switching = control::SwitchingFunction::kSign;  ///< sm-mras
-  double boundary_layer = 0.0;  ///< sm-mras with sat: the layer width φ
+  double boundary_layer = 0.0;        ///< sm-mras with sat: the layer width φ
   std::filesystem::path fuzzy_rules;  ///< stf-pid: FLL/FIS file (empty: data/fuzzy/stf_pid.fll)
   /// LTI controllers: how the sampled law is formed, and the Tustin prewarp frequency (rad/s;
   /// 0 = none).
@@ -103,7 +103,7 @@ struct Scenario {
   /// nullopt: auto (friction for a drive cycle in the sampled realization, none otherwise);
   /// sampled realization only. PreparedScenario resolves it.
   std::optional<BrakeChoice> brake;
-  double brake_decel = 8.0;         ///< the brake's full deceleration a_b, m/s², (0, 20]
+  double brake_decel = 8.0;            ///< the brake's full deceleration a_b, m/s², (0, 20]
   std::optional<SolverChoice> solver;  ///< nullopt: auto
   Realization realization = Realization::kSampled;
   /// Relative tolerance of dopri5, bs32 and cvode, [core::kMinRtol, 1); 0: the default of the

@@ -42,7 +42,8 @@ SolverReport solver_report(const PreparedScenario& p, const sim::ClosedLoopResul
   const sim::IntegratorMethod method = loop.integrator.method;
   SolverReport s;
   // The exponential step (Scenario::solver) with the integrator as its fallback.
-  s.name = loop.exponential_plant ? std::string("exponential") : std::string(sim::to_string(method));
+  s.name =
+      loop.exponential_plant ? std::string("exponential") : std::string(sim::to_string(method));
   if (loop.exponential_plant) s.fallback = method;
   s.exponential_steps = r.exponential_steps;
   if (method == sim::IntegratorMethod::kRk4) {

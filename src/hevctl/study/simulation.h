@@ -23,8 +23,8 @@ struct SolverReport {
   std::string name;
   std::optional<sim::IntegratorMethod> fallback;
   long exponential_steps = 0;
-  std::optional<double> rtol;         ///< none for rk4
-  std::optional<double> rk4_step_s;   ///< rk4 only
+  std::optional<double> rtol;        ///< none for rk4
+  std::optional<double> rk4_step_s;  ///< rk4 only
   sim::OdeCounters counters;
   long events = 0;
 };

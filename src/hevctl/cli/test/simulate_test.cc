@@ -4,20 +4,19 @@
 #include <unistd.h>
 
 #include <array>
-#include <cstdlib>
-#include <optional>
-#include <vector>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+#include <vector>
 
 #include <CLI/CLI.hpp>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "hevctl/cli/field_options.h"
 #include "hevctl/control/sm_mras.h"
@@ -337,8 +336,8 @@ TEST(FieldTable, DuplicateAndAliasedKeysAreRefused) {
   // bad input ('t-final' and 't_final'), as are unknown names.
   std::vector<hevctl::core::Field<ScratchOptions>> twice;
   for (int i = 0; i < 2; ++i) {
-    twice.push_back(hevctl::core::number_field<ScratchOptions>("gain", &ScratchOptions::gain, "",
-                                                               "", "g"));
+    twice.push_back(
+        hevctl::core::number_field<ScratchOptions>("gain", &ScratchOptions::gain, "", "", "g"));
   }
   EXPECT_THROW(hevctl::core::FieldTable<ScratchOptions>{std::move(twice)}, std::logic_error);
   hevctl::study::Scenario s;
@@ -350,7 +349,8 @@ TEST(FieldTable, DuplicateAndAliasedKeysAreRefused) {
 TEST(FieldTable, TheDocsTableIsTheScenarioTable) {
   // docs/cli.md's simulate option table is generated from study::scenario_fields(): regenerate
   // it with HEVCTL_UPDATE_GOLDEN=1 (this test writes it between the markers).
-  const std::string begin = "<!-- scenario-options:begin (generated from study::scenario_fields()) -->\n";
+  const std::string begin =
+      "<!-- scenario-options:begin (generated from study::scenario_fields()) -->\n";
   const std::string end = "<!-- scenario-options:end -->";
   const fs::path path = hevctl::test_support::source_path("docs/cli.md");
   std::string doc = hevctl::test_support::read_source_file("docs/cli.md");
