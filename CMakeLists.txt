@@ -123,6 +123,30 @@ function(hevctl_add_test)
   endif()
 endfunction()
 
+# hevctl_add_module(MODULE [DIRS dir...] [SOURCES file...]): the library hevctl_MODULE (alias
+# hevctl::MODULE) of every .cc in DIRS (relative to the calling CMakeLists.txt; default the
+# directory itself) and SOURCES, its headers found as "hevctl/MODULE/..." from the build tree and
+# the install prefix.
+function(hevctl_add_module module)
+  cmake_parse_arguments(M "" "" "DIRS;SOURCES" ${ARGN})
+  if(NOT M_DIRS)
+    set(M_DIRS .)
+  endif()
+  set(patterns "")
+  foreach(dir ${M_DIRS})
+    if(dir STREQUAL ".")
+      list(APPEND patterns "${CMAKE_CURRENT_SOURCE_DIR}/*.cc")
+    else()
+      list(APPEND patterns "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc")
+    endif()
+  endforeach()
+  file(GLOB sources CONFIGURE_DEPENDS ${patterns})
+  add_library(hevctl_${module} ${sources} ${M_SOURCES})
+  add_library(hevctl::${module} ALIAS hevctl_${module})
+  target_include_directories(hevctl_${module} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
+endfunction()
+
 # hevctl_add_module_tests(MODULE [DIRS dir...] LIBS lib...): every DIR/<unit>_test.cc (DIRS
 # relative to the calling CMakeLists.txt; default test) is the test MODULE_<unit>_test.
 function(hevctl_add_module_tests module)

@@ -3,7 +3,6 @@
 # privately: no public header includes a fuzzylite header), the sliding-mode MRAS, tuning
 # (Boost.Math's TOMS 748 through core/scalar_search.h, also private).
 # Every .cc here is part of the library; every test/<unit>_test.cc is the test control_<unit>_test.
-file(GLOB HEVCTL_CONTROL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 # The shipped rule base data/fuzzy/stf_pid.fll is compiled into the library, as data/paper.toml
 # is into plant, so that an installed hevctl needs no source tree.
 set(HEVCTL_FUZZY_RULES "${PROJECT_SOURCE_DIR}/data/fuzzy/stf_pid.fll")
@@ -19,10 +18,7 @@ add_custom_command(
   DEPENDS "${HEVCTL_FUZZY_RULES}" "${PROJECT_SOURCE_DIR}/cmake/embed_data.cmake"
   COMMENT "Embedding data/fuzzy/stf_pid.fll"
   VERBATIM)
-add_library(hevctl_control ${HEVCTL_CONTROL_SOURCES} "${hevctl_fuzzy_rules_cc}")
-add_library(hevctl::control ALIAS hevctl_control)
-target_include_directories(hevctl_control PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
+hevctl_add_module(control SOURCES "${hevctl_fuzzy_rules_cc}")
 # plant: tune_throttle_pi() takes plant::Parameters (eq 16) and paper_pid_gains() reads
 # data/paper.toml; DESIGN.md's layering has control above plant.
 target_link_libraries(hevctl_control

@@ -3,11 +3,7 @@
 # parameter boxes, sampling and box searches (generic: a callable maps a parameter vector to a
 # system), H-inf synthesis. Links only lti (and SLICOT through it): no plant, no ODE solver.
 # Every .cc here is part of the library; every test/<unit>_test.cc is the test robust_<unit>_test.
-file(GLOB HEVCTL_ROBUST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(hevctl_robust ${HEVCTL_ROBUST_SOURCES})
-add_library(hevctl::robust ALIAS hevctl_robust)
-target_include_directories(hevctl_robust PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
+hevctl_add_module(robust)
 find_package(Threads REQUIRED)
 # Random123 (Debian librandom123-dev), header-only: Philox4x64-10 for the Monte Carlo samples
 # (sampling.cc; no public header includes it).

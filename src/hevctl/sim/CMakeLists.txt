@@ -29,12 +29,7 @@ endforeach()
 
 # Every .cc here and in ode/ is part of the library; every test/<unit>_test.cc and
 # ode/test/<unit>_test.cc is the test sim_<unit>_test.
-file(GLOB HEVCTL_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
-     ${CMAKE_CURRENT_SOURCE_DIR}/ode/*.cc)
-add_library(hevctl_sim ${HEVCTL_SIM_SOURCES} ${hevctl_cycle_sources})
-add_library(hevctl::sim ALIAS hevctl_sim)
-target_include_directories(hevctl_sim PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
+hevctl_add_module(sim DIRS . ode SOURCES ${hevctl_cycle_sources})
 target_link_libraries(hevctl_sim
   PUBLIC hevctl::plant hevctl::control
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense

@@ -2,11 +2,7 @@
 # The paper's experiments and the studies beyond it: each a function returning data (rows with
 # the paper's value and ours). A study never prints or writes files; report and cli do.
 # Every .cc here is part of the library; every test/<unit>_test.cc is the test study_<unit>_test.
-file(GLOB HEVCTL_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(hevctl_study ${HEVCTL_STUDY_SOURCES})
-add_library(hevctl::study ALIAS hevctl_study)
-target_include_directories(hevctl_study PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
+hevctl_add_module(study)
 target_link_libraries(hevctl_study
   PUBLIC hevctl::robust hevctl::sim hevctl::control hevctl::plant hevctl::lti
   PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus hevctl_warnings)
