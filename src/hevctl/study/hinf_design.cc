@@ -84,7 +84,7 @@ core::Field<HinfQuery> optional_number_field(std::string_view key,
 }  // namespace
 
 const core::FieldTable<HinfQuery>& hinf_query_fields() {
-  static const core::FieldTable<HinfQuery> table({
+  static const core::FieldTable<HinfQuery> kTable({
       spec_field("plant", &HinfQuery::plant, "a system spec",
                  "plant: paper:G_N|G_L|G_U, gain:K, or a transfer function string"),
       spec_field("w1", &HinfQuery::w1, "a system spec or none",
@@ -106,7 +106,7 @@ const core::FieldTable<HinfQuery>& hinf_query_fields() {
                             "upper end of the gamma range (bisection: default doubled from 1 "
                             "until feasible; hinfopt: vartheta >= 1/gamma_max, default 0)"),
   });
-  return table;
+  return kTable;
 }
 
 HinfProblem hinf_problem(const HinfQuery& o) {

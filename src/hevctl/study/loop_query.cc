@@ -50,7 +50,7 @@ core::Field<LoopQuery> skew_field() {
 }  // namespace
 
 const core::FieldTable<LoopQuery>& loop_query_fields() {
-  static const core::FieldTable<LoopQuery> table({
+  static const core::FieldTable<LoopQuery> kTable({
       spec_field("plant", &LoopQuery::plant, "a system spec",
                  "plant: paper:G_N|G_L|G_U|G_ETCS|G_vehicle, gain:K, or a transfer function "
                  "string such as \"2/(s^2+s+0.01)\" (required)"),
@@ -58,7 +58,7 @@ const core::FieldTable<LoopQuery>& loop_query_fields() {
                  "controller: paper:C_hinf, gain:K, or a transfer function string"),
       skew_field(),
   });
-  return table;
+  return kTable;
 }
 
 LoopResponses loop_responses(const lti::LoopAnalysis& a) {
