@@ -136,7 +136,7 @@ void bm_rk4(benchmark::State& state, double step, Input kind) {
   report(state, *first, worst);
 }
 
-// The embedded explicit pairs of sim/erk.h (Boost.Odeint's stages) on the same sampled loop.
+// The embedded explicit pairs of sim/ode/erk.h (Boost.Odeint's stages) on the same sampled loop.
 void bm_erk(benchmark::State& state, ErkPair pair, double rtol) {
   const std::array<double, 5> x0{};
   reference(Input::kMoving);
