@@ -197,13 +197,13 @@ inline std::optional<double> parse_double(std::string_view text) {
 /// read as a number (nan and inf are numbers here, for the range check to name).
 template <typename Options>
 Field<Options> number_field(std::string_view key, double Options::*member, std::string_view unit,
-                            std::string values, std::string_view help,
+                            const std::string& values, std::string_view help,
                             std::function<std::string(double)> check = {}) {
   Field<Options> f;
   f.key = key;
   f.type = FieldType::kNumber;
   f.unit = unit;
-  f.values = std::move(values);
+  f.values = values;
   f.help = help;
   f.assign = [member](Options& o, double x) { o.*member = x; };
   f.parse = [member, key](Options& o, std::string_view text) {
@@ -287,13 +287,13 @@ Field<Options> optional_name_field(std::string_view key, std::optional<Enum> Opt
 /// A text field of any type: `parse` sets it from text (throwing OptionError or
 /// std::invalid_argument with the key in its message), `print` gives it back as text.
 template <typename Options>
-Field<Options> text_field(std::string_view key, std::string values, std::string_view help,
+Field<Options> text_field(std::string_view key, const std::string& values, std::string_view help,
                           std::function<void(Options&, std::string_view)> parse,
                           std::function<std::string(const Options&)> print) {
   Field<Options> f;
   f.key = key;
   f.type = FieldType::kText;
-  f.values = std::move(values);
+  f.values = values;
   f.help = help;
   f.parse = std::move(parse);
   f.print = std::move(print);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hevctl/core/fields.h"
 #include "hevctl/study/system_spec.h"
 
 namespace hevctl::study {
@@ -20,8 +21,8 @@ Scenario nonlinear_monte_carlo_scenario(Scenario base, std::string_view controll
     s.grade.kind = GradeSpec::Kind::kNone;  // replaced sample by sample
   } else if (const std::optional<double> deg = finite_number(grade)) {
     if (!(std::abs(*deg) < 90.0)) {
-      throw std::invalid_argument("--grade " + std::string(grade) +
-                                  ": a grade must lie strictly between -90 and 90 degrees");
+      throw core::OptionError(
+          "grade", std::string(grade) + ": a grade must lie strictly between -90 and 90 degrees");
     }
     s.grade.kind = GradeSpec::Kind::kConstant;
     s.grade.degrees = *deg;

@@ -30,8 +30,8 @@ plant::OperatingPoint operating_point_from_spec(const plant::HevModel& model,
                                                 std::string_view spec) {
   if (core::lookup_name(kAtKeywords, spec)) return plant::origin_point();
   if (!spec.starts_with("trim:")) {
-    throw std::invalid_argument("--at '" + std::string(spec) +
-                                "': expected origin or trim:speed=V,grade=DEG");
+    throw core::OptionError(
+        "at", "'" + core::excerpt(spec) + "': expected origin or trim:speed=V,grade=DEG");
   }
   double speed = NAN;
   double grade_deg = 0.0;
@@ -46,8 +46,8 @@ plant::OperatingPoint operating_point_from_spec(const plant::HevModel& model,
         eq == std::string_view::npos ? std::string_view{} : item.substr(eq + 1);
     const std::optional<double> parsed = finite_number(text);
     if (eq == std::string_view::npos || !parsed) {
-      throw std::invalid_argument("--at '" + std::string(spec) + "': '" + std::string(item) +
-                                  "' is not key=number");
+      throw core::OptionError(
+          "at", "'" + core::excerpt(spec) + "': '" + std::string(item) + "' is not key=number");
     }
     const double value = *parsed;
     const std::optional<TrimKey> which = core::lookup_name(kTrimKeys, key);
@@ -56,12 +56,12 @@ plant::OperatingPoint operating_point_from_spec(const plant::HevModel& model,
     } else if (which == TrimKey::kGrade) {
       grade_deg = value;
     } else {
-      throw std::invalid_argument("--at '" + std::string(spec) + "': unknown key '" +
-                                  std::string(key) + "' (expected speed, grade)");
+      throw core::OptionError("at", "'" + core::excerpt(spec) + "': unknown key '" +
+                                        std::string(key) + "' (expected speed, grade)");
     }
   }
   if (std::isnan(speed)) {
-    throw std::invalid_argument("--at '" + std::string(spec) + "': speed=V is required");
+    throw core::OptionError("at", "'" + core::excerpt(spec) + "': speed=V is required");
   }
   const plant::TrimResult t = plant::trim(model, speed, grade_deg * std::numbers::pi / 180.0);
   if (!t.feasible()) throw NumericalSetupError("no trim point: " + t.message);
