@@ -25,9 +25,17 @@ std::filesystem::path fresh_path(std::string_view tag) {
   return path;
 }
 
-ScratchDir::ScratchDir(std::string_view tag) {
+namespace {
+
+// fresh_path(<tag>_<n>), n counting the calls of this process.
+std::filesystem::path next_scratch_path(std::string_view tag) {
   static std::atomic<int> made{0};
-  path_ = fresh_path(std::string(tag) + "_" + std::to_string(made++));
+  return fresh_path(std::string(tag) + "_" + std::to_string(made++));
+}
+
+}  // namespace
+
+ScratchDir::ScratchDir(std::string_view tag) : path_(next_scratch_path(tag)) {
   std::filesystem::create_directories(path_);
 }
 
