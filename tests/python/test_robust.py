@@ -81,6 +81,13 @@ def test_kharitonov_equals_cli(cli):
                                                          expect=(0, 1))
     assert robust.kharitonov(plant="paper:G_interval", controller="gain:1e-4") == cli.json(
         "kharitonov", "--plant", "paper:G_interval", "--controller", "gain:1e-4", expect=(0, 1))
+    # A controller as an object is used as given (the query is typed, never text): C_hinf of
+    # eq 56 on eq 61's interval plant gives the CLI's verdict and segment test.
+    by_text = cli.json("kharitonov", "--plant", "paper:G_interval", "--controller",
+                       "paper:C_hinf", expect=(0, 1))
+    by_object = robust.kharitonov(plant="paper:G_interval",
+                                  controller=lti.TransferFunction("paper:C_hinf"))
+    assert by_object["robustly_stable"] == by_text["robustly_stable"]
     with pytest.raises(ValueError) as e:
         robust.kharitonov(lower=[1.0, 2.0], upper=[1.0])
     assert str(e.value) in cli.error("kharitonov", "--lower", "1,2", "--upper", "1")

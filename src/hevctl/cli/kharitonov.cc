@@ -22,13 +22,29 @@ namespace {
 
 struct KharitonovOptions {
   study::KharitonovQuery query;
+  // The flags' text, parsed into query by typed_query (text ends here).
+  std::string paper_case;
+  std::string lower;
+  std::string upper;
+  std::string plant;
+  std::string controller;
   bool json = false;
   std::string out;
   bool no_figures = false;
 };
 
+study::KharitonovQuery typed_query(const KharitonovOptions& o) {
+  study::KharitonovQuery q = o.query;
+  if (!o.paper_case.empty()) q.paper_case = study::parse_kharitonov_case(o.paper_case);
+  if (!o.lower.empty()) q.lower = study::parse_coefficients(o.lower, "lower");
+  if (!o.upper.empty()) q.upper = study::parse_coefficients(o.upper, "upper");
+  if (!o.plant.empty()) q.plant = study::parse_kharitonov_plant(o.plant);
+  if (!o.controller.empty()) q.controller = study::parse_controller_spec(o.controller);
+  return q;
+}
+
 int run_kharitonov(const KharitonovOptions& o) {
-  const study::KharitonovStudy st = study::kharitonov_study(o.query);
+  const study::KharitonovStudy st = study::kharitonov_study(typed_query(o));
   const report::KharitonovDocuments d = report::kharitonov_documents(st);
   // Every input is valid by now (and gnuplot there when it draws): only then --out.
   const bool draw = figures_wanted(o.out, o.no_figures);
@@ -59,15 +75,15 @@ void register_kharitonov(CLI::App& app, std::function<int()>& run) {
       "kharitonov",
       "Interval-polynomial robust stability (Kharitonov), the paper's lambda margin (eqs 59-60) "
       "and robust gains; exit 1 when the family is not robustly stable");
-  cmd->add_option("--case", options->query.paper_case,
+  cmd->add_option("--case", options->paper_case,
                   "a case of the paper's Sec. 5.3: paper:1 (eq 63), paper:2 (eq 65), paper:3 "
                   "(eq 67)");
-  cmd->add_option("--lower", options->query.lower, "lower coefficient bounds a_n,...,a_0");
-  cmd->add_option("--upper", options->query.upper, "upper coefficient bounds a_n,...,a_0");
-  cmd->add_option("--plant", options->query.plant,
+  cmd->add_option("--lower", options->lower, "lower coefficient bounds a_n,...,a_0");
+  cmd->add_option("--upper", options->upper, "upper coefficient bounds a_n,...,a_0");
+  cmd->add_option("--plant", options->plant,
                   "interval plant: paper:G_interval (eq 61), or a fixed plant (paper:G_N, "
                   "transfer function string)");
-  cmd->add_option("--controller", options->query.controller,
+  cmd->add_option("--controller", options->controller,
                   "controller with --plant: gain:K (default gain:1), paper:C_hinf, or a transfer "
                   "function string (dynamic: 16-plant/segment test)");
   cmd->add_flag("--max-gain", options->query.max_gain,

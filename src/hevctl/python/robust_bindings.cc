@@ -43,17 +43,6 @@ std::optional<double> optional_number(const py::handle& x) {
   return x.cast<double>();
 }
 
-std::string list_text(const std::vector<double>& values) {
-  std::string out;
-  for (double v : values) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    if (!out.empty()) out += ",";
-    out += buf;
-  }
-  return out;
-}
-
 py::dict certificate_dict(const robust::HinfCertificate& c) {
   py::dict d;
   d["closed_loop_stable"] = c.closed_loop_stable;
@@ -241,14 +230,32 @@ void register_kharitonov(py::module_& m) {
   m.def(
       "kharitonov",
       [](const std::string& paper_case, const std::vector<double>& lower,
-         const std::vector<double>& upper, const std::string& plant, const std::string& controller,
+         const std::vector<double>& upper, const py::object& plant, const py::object& controller,
          bool max_gain, int sweep_points) {
         study::KharitonovQuery q;
-        q.paper_case = paper_case;
-        q.lower = list_text(lower);
-        q.upper = list_text(upper);
-        q.plant = plant;
-        q.controller = controller;
+        if (!paper_case.empty()) q.paper_case = study::parse_kharitonov_case(paper_case);
+        if (!lower.empty()) q.lower = lower;
+        if (!upper.empty()) q.upper = upper;
+        // A plant or controller as text (the CLI's grammar) or as a TransferFunction object.
+        if (py::isinstance<py::str>(plant)) {
+          if (!plant.cast<std::string>().empty()) {
+            q.plant = study::parse_kharitonov_plant(plant.cast<std::string>());
+          }
+        } else if (!plant.is_none()) {
+          const auto g = plant.cast<lti::TransferFunction>();
+          q.plant = study::KharitonovPlant{
+              robust::IntervalPlant(robust::IntervalPolynomial::point(g.num()),
+                                    robust::IntervalPolynomial::point(g.den())),
+              false};
+        }
+        if (py::isinstance<py::str>(controller)) {
+          if (!controller.cast<std::string>().empty()) {
+            q.controller = study::parse_controller_spec(controller.cast<std::string>());
+          }
+        } else if (!controller.is_none()) {
+          const auto c = controller.cast<lti::TransferFunction>();
+          q.controller = study::lti_controller_spec(c, c.to_string());
+        }
         q.max_gain = max_gain;
         q.sweep_points = sweep_points;
         nlohmann::json j;
@@ -259,8 +266,9 @@ void register_kharitonov(py::module_& m) {
         return to_python(j);
       },
       py::kw_only(), py::arg("case") = "", py::arg("lower") = std::vector<double>{},
-      py::arg("upper") = std::vector<double>{}, py::arg("plant") = "", py::arg("controller") = "",
-      py::arg("max_gain") = false, py::arg("sweep_points") = 101,
+      py::arg("upper") = std::vector<double>{}, py::arg("plant") = py::none(),
+      py::arg("controller") = py::none(), py::arg("max_gain") = false,
+      py::arg("sweep_points") = 101,
       "Interval-polynomial robust stability (hevctl kharitonov): exactly one of case "
       "('paper:1', 'paper:2', 'paper:3': the paper's Sec. 5.3), lower/upper (coefficient "
       "bounds a_n..a_0), or plant ('paper:G_interval' or a fixed plant) with a controller "

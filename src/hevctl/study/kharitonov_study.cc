@@ -5,6 +5,9 @@
 #include <string_view>
 #include <vector>
 
+#include "hevctl/core/fields.h"
+#include "hevctl/core/limits.h"
+#include "hevctl/core/name_table.h"
 #include "hevctl/study/controller_spec.h"
 #include "hevctl/study/system_spec.h"
 
@@ -12,17 +15,34 @@ namespace hevctl::study {
 
 namespace {
 
-std::vector<double> parse_list(const std::string& text, const char* option) {
+// The spellings of --case.
+constexpr core::NameTable<int, 3> kPaperCases = {{{1, "paper:1"}, {2, "paper:2"}, {3, "paper:3"}}};
+// The interval plant of eq (61) among --plant's spellings.
+enum class NamedPlant { kPaperInterval };
+constexpr core::NameTable<NamedPlant, 1> kNamedPlants = {
+    {{NamedPlant::kPaperInterval, "paper:G_interval"}}};
+
+}  // namespace
+
+int parse_kharitonov_case(std::string_view text) {
+  if (const std::optional<int> n = core::lookup_name(kPaperCases, text)) return *n;
+  throw core::OptionError("case",
+                          "'" + core::excerpt(text) + "': expected paper:1, paper:2 or paper:3");
+}
+
+std::vector<double> parse_coefficients(std::string_view text, std::string_view key) {
   std::vector<double> out;
   std::string_view rest(text);
-  if (rest.empty()) throw std::invalid_argument(std::string(option) + ": empty coefficient list");
+  if (rest.empty()) throw core::OptionError(std::string(key), ": empty coefficient list");
   while (true) {
     const auto comma = rest.find(',');
     const std::string_view item = rest.substr(0, comma);
     const std::optional<double> x = finite_number(item);
     if (!x) {
-      throw std::invalid_argument(std::string(option) + " '" + text + "': '" + std::string(item) +
-                                  "' is not a finite number (expected a_n,...,a_0)");
+      throw core::OptionError(std::string(key), "'" + core::excerpt(text) + "': '" +
+                                                    core::excerpt(item) +
+                                                    "' is not a finite number (expected "
+                                                    "a_n,...,a_0)");
     }
     out.push_back(*x);
     if (comma == std::string_view::npos) break;
@@ -31,74 +51,68 @@ std::vector<double> parse_list(const std::string& text, const char* option) {
   return out;
 }
 
-robust::IntervalPlant resolve_interval_plant(const std::string& spec) {
-  if (spec == "paper:G_interval") return paper_interval_plant();
-  const lti::TransferFunction g = resolve_system(spec, "--plant");
-  return robust::IntervalPlant(robust::IntervalPolynomial::point(g.num()),
-                               robust::IntervalPolynomial::point(g.den()));
+KharitonovPlant parse_kharitonov_plant(std::string_view text) {
+  if (core::lookup_name(kNamedPlants, text)) return {paper_interval_plant(), true};
+  const lti::TransferFunction g = resolve_system(text, "--plant");
+  return {robust::IntervalPlant(robust::IntervalPolynomial::point(g.num()),
+                                robust::IntervalPolynomial::point(g.den())),
+          false};
 }
 
-}  // namespace
-
 KharitonovProblem kharitonov_problem(const KharitonovQuery& o) {
-  const int modes = (o.paper_case.empty() ? 0 : 1) + (o.lower.empty() && o.upper.empty() ? 0 : 1) +
-                    (o.plant.empty() ? 0 : 1);
+  const bool bounds = o.lower || o.upper;
+  const int modes = (o.paper_case ? 1 : 0) + (bounds ? 1 : 0) + (o.plant ? 1 : 0);
   if (modes != 1) {
     throw std::invalid_argument(
         "hevctl kharitonov: give exactly one of --case, --lower/--upper, --plant (got " +
         std::to_string(modes) + ")");
   }
-  if (!o.controller.empty() && o.plant.empty()) {
-    throw std::invalid_argument("--controller '" + o.controller + "' needs --plant");
+  if (o.controller && !o.plant) {
+    throw core::OptionError("controller",
+                            "'" + core::excerpt(o.controller->text) + "' needs {plant}");
   }
   if (o.sweep_points < 2) {
-    throw std::invalid_argument("--sweep-points " + std::to_string(o.sweep_points) +
-                                ": need at least 2");
+    throw core::OptionError("sweep-points", std::to_string(o.sweep_points) + ": need at least 2");
   }
   KharitonovProblem p;
-  if (!o.paper_case.empty()) {
-    const std::string_view spec(o.paper_case);
-    if (spec != "paper:1" && spec != "paper:2" && spec != "paper:3") {
-      throw std::invalid_argument("--case '" + o.paper_case +
-                                  "': expected paper:1, paper:2 or paper:3");
+  if (o.paper_case) {
+    if (!core::is_valid(kPaperCases, *o.paper_case)) {
+      throw core::OptionError("case", std::to_string(*o.paper_case) + ": expected 1, 2 or 3");
     }
-    const int number = spec.back() - '0';
-    p.source = o.paper_case;
-    p.paper_case = kharitonov_case(number);
+    p.source = std::string(core::name_of(kPaperCases, *o.paper_case));
+    p.paper_case = kharitonov_case(*o.paper_case);
     p.equation = p.paper_case->equation;
     p.gain = p.paper_case->gain;
     p.characteristic = p.paper_case->characteristic;
     if (o.max_gain) p.plant = paper_interval_plant();
     return p;
   }
-  if (!o.lower.empty() || !o.upper.empty()) {
-    if (o.lower.empty() || o.upper.empty()) {
-      throw std::invalid_argument(std::string("--lower and --upper go together (missing ") +
-                                  (o.lower.empty() ? "--lower" : "--upper") + ")");
+  if (bounds) {
+    if (!o.lower || !o.upper) {
+      throw core::OptionError(o.lower ? "upper" : "lower",
+                              "is missing: {lower} and {upper} go together");
     }
     if (o.max_gain) {
-      throw std::invalid_argument("--max-gain needs an interval plant: --plant or --case");
+      throw core::OptionError("max-gain", "needs an interval plant: {plant} or {case}");
     }
     p.source = "intervals";
-    p.characteristic =
-        robust::IntervalPolynomial(parse_list(o.lower, "--lower"), parse_list(o.upper, "--upper"));
+    p.characteristic = robust::IntervalPolynomial(*o.lower, *o.upper);
     return p;
   }
   p.source = "plant";
-  if (o.plant == "paper:G_interval") p.plant_equation = "61";
-  p.plant = resolve_interval_plant(o.plant);
-  const std::string cspec = o.controller.empty() ? "gain:1" : o.controller;
-  p.controller =
-      controller_transfer_function(parse_controller_spec(cspec, "--controller"), "--controller");
+  if (o.plant->paper_interval) p.plant_equation = "61";
+  p.plant = o.plant->plant;
+  const ControllerSpec cspec = o.controller ? *o.controller : parse_controller_spec("gain:1");
+  p.controller = controller_transfer_function(cspec, "--controller");
   if (p.controller->num().degree() <= 0 && p.controller->den().degree() == 0) {
     p.gain = p.controller->num().is_zero()
                  ? 0.0
                  : p.controller->num().leading() / p.controller->den().leading();
     p.characteristic = robust::closed_loop_interval(*p.plant, *p.gain);
   } else if (o.max_gain) {
-    throw std::invalid_argument("--max-gain: the controller '" + cspec +
-                                "' is dynamic; the robust gain search is for C = K (give "
-                                "gain:K or no --controller)");
+    throw core::OptionError("max-gain", ": the controller '" + core::excerpt(cspec.text) +
+                                            "' is dynamic; the robust gain search is for C = K "
+                                            "(give gain:K or no {controller})");
   }
   return p;
 }

@@ -8,27 +8,46 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "hevctl/lti/transfer_function.h"
 #include "hevctl/robust/interval_plant.h"
 #include "hevctl/robust/interval_polynomial.h"
 #include "hevctl/robust/lambda_margin.h"
+#include "hevctl/study/controller_spec.h"
 #include "hevctl/study/kharitonov_cases.h"
 
 namespace hevctl::study {
 
-/// What to analyse, as the command's options spell it: exactly one of `paper_case`
-/// (paper:1|2|3), `lower`/`upper` (coefficient bounds a_n,...,a_0), `plant` (paper:G_interval
-/// or a fixed plant spec, with `controller`, default gain:1).
+/// An interval plant as named by `--plant`: the paper's eq (61) or a fixed plant as a
+/// degenerate interval plant.
+struct KharitonovPlant {
+  robust::IntervalPlant plant;
+  bool paper_interval = false;  ///< paper:G_interval (eq 61)
+};
+
+/// What to analyse, typed: exactly one of `paper_case` (1, 2 or 3: the paper's Sec. 5.3),
+/// `lower`/`upper` (coefficient bounds a_n,...,a_0), `plant` (with `controller`, default
+/// gain:1). The edges parse text into it (parse_kharitonov_case, parse_coefficients,
+/// parse_kharitonov_plant, parse_controller_spec) or build it from objects (Python).
 struct KharitonovQuery {
-  std::string paper_case;
-  std::string lower;
-  std::string upper;
-  std::string plant;
-  std::string controller;
+  std::optional<int> paper_case;
+  std::optional<std::vector<double>> lower;
+  std::optional<std::vector<double>> upper;
+  std::optional<KharitonovPlant> plant;
+  std::optional<ControllerSpec> controller;
   bool max_gain = false;   ///< also the largest robust proportional gain
   int sweep_points = 101;  ///< lambda grid of the segment cross-check (>= 2)
 };
+
+/// `--case`: paper:1 | paper:2 | paper:3. Throws core::OptionError for key "case".
+int parse_kharitonov_case(std::string_view text);
+/// A coefficient list a_n,...,a_0 of finite numbers. Throws core::OptionError for `key`.
+std::vector<double> parse_coefficients(std::string_view text, std::string_view key);
+/// `--plant`: paper:G_interval or a fixed plant spec (resolve_system's grammar). Throws
+/// std::invalid_argument naming --plant.
+KharitonovPlant parse_kharitonov_plant(std::string_view text);
 
 /// The problem after resolution.
 struct KharitonovProblem {

@@ -417,7 +417,7 @@ TEST(CliFigures, KharitonovDrawsTheValueSetsOfTheJsonPolynomials) {
   expect_figures_render(dir, 1);
   const nlohmann::json j = nlohmann::json::parse(read_file(dir / "kharitonov.json"));
   study::KharitonovQuery q;
-  q.paper_case = "paper:2";
+  q.paper_case = 2;  // --case paper:2
   const std::vector<double> freqs = study::value_set_frequencies(study::kharitonov_study(q));
   ASSERT_GE(freqs.size(), 2U);
   const FigureData d = figure_data(dir / "fig-value-sets.csv");

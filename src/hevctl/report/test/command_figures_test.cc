@@ -90,7 +90,7 @@ TEST(CommandFigures, ReduceDrawsBothControllers) {
 
 TEST(CommandFigures, ValueSetsAreKharitonovRectangles) {
   study::KharitonovQuery q;
-  q.paper_case = "paper:2";
+  q.paper_case = 2;  // --case paper:2
   const study::KharitonovStudy st = study::kharitonov_study(q);
   const std::vector<double> w = value_set_frequencies(st);
   ASSERT_GE(w.size(), 2U);
