@@ -292,7 +292,7 @@ CodegenResult generate(const CodegenRequest& req) {
   }
   const bool lti = result.kind == ModuleKind::kLti;
   if (!lti && (req.method || req.prewarp || req.realization)) {
-    bad("--method/--prewarp/--realization apply to LTI controllers; " + req.controller +
+    bad("--discretization/--prewarp/--realization apply to LTI controllers; " + req.controller +
         " keeps its own discretization (integral forward-euler, derivative backward-euler)");
   }
   if (result.kind == ModuleKind::kCascade && (req.limits || req.anti_windup)) {
