@@ -7,7 +7,6 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <unsupported/Eigen/MatrixFunctions>
@@ -40,20 +39,27 @@ std::string lower_name(std::string_view name) {
 
 }  // namespace
 
-ReferenceModelSpec paper_reference_model(std::string_view name) {
-  // Table 3's models: the option's name and the paper model's (plant::paper_transfer_function).
-  static constexpr std::array<std::pair<std::string_view, std::string_view>, 2> kModels = {{
-      {"rm1", "RM1"},
-      {"rm2", "RM2"},
+const ReferenceModelNames& paper_reference_model_names(std::string_view name) {
+  // Table 3's models: the option's name, the paper model's (plant::paper_transfer_function)
+  // and the figures' label.
+  static constexpr std::array<ReferenceModelNames, 2> kModels = {{
+      {"rm1", "RM1", "RM-1"},
+      {"rm2", "RM2", "RM-2"},
   }};
   const std::string key = lower_name(name);
   const auto* model = std::find_if(kModels.begin(), kModels.end(),
-                                   [&key](const auto& m) { return m.first == key; });
+                                   [&key](const ReferenceModelNames& m) { return m.name == key; });
   if (model == kModels.end()) {
     throw std::invalid_argument("unknown reference model '" + std::string(name) +
                                 "'; expected rm1 or rm2 (paper Table 3)");
   }
-  const lti::TransferFunction tf = plant::paper_transfer_function(model->second);
+  return *model;
+}
+
+ReferenceModelSpec paper_reference_model(std::string_view name) {
+  const std::string key = lower_name(name);
+  const lti::TransferFunction tf =
+      plant::paper_transfer_function(paper_reference_model_names(name).key);
   const std::vector<double>& den = tf.den().coefficients();
   // Monic s² + a1 s + a0 with numerator a0 (unity DC gain), as Table 3 prints both.
   const double omega_n = std::sqrt(den[2] / den[0]);

@@ -27,6 +27,16 @@ struct ReferenceModelSpec {
 /// [tf.RM2] (ωn = √a0, ξ = a1/(2ωn)). Throws std::invalid_argument listing the valid names.
 ReferenceModelSpec paper_reference_model(std::string_view name);
 
+/// The names of Table 3's reference model `name` ("rm1" or "rm2", as paper_reference_model
+/// reads it): the paper's model key ("RM1", data/paper.toml's [tf.RM1] and the reproduce keys)
+/// and the figures' label ("RM-1"). Throws std::invalid_argument as paper_reference_model.
+struct ReferenceModelNames {
+  std::string_view name;   ///< "rm1"
+  std::string_view key;    ///< "RM1"
+  std::string_view label;  ///< "RM-1"
+};
+const ReferenceModelNames& paper_reference_model_names(std::string_view name);
+
 /// G_m(s) = ωn²/(s² + 2ξωn s + ωn²). Throws std::invalid_argument for ξ <= 0 or ωn <= 0.
 lti::TransferFunction reference_model_transfer_function(const ReferenceModelSpec& spec);
 

@@ -37,7 +37,8 @@ std::optional<double> checked(const std::optional<double>& x, const char* flag) 
 }
 
 std::optional<lti::TransferFunction> resolve_weight(const std::string& spec, const char* flag) {
-  if (spec == "none") return std::nullopt;
+  constexpr std::string_view kNoWeight = "none";  // the weight left out (augw's empty entry)
+  if (spec == kNoWeight) return std::nullopt;
   return resolve_system(spec, flag);
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "hevctl/control/reference_model.h"
 #include "hevctl/lti/step_info.h"
 #include "hevctl/plant/hev_model.h"
 #include "hevctl/plant/paper_data.h"
@@ -45,7 +46,8 @@ std::vector<Table3Row> table3_reference_models() {
   std::vector<Table3Row> rows;
   for (const char* name : kModels) {
     const control::ReferenceModelSpec spec = control::paper_reference_model(name);
-    const std::string key = std::string("table3.") + (spec.name == "rm1" ? "RM1" : "RM2");
+    const std::string key =
+        std::string("table3.") + std::string(control::paper_reference_model_names(spec.name).key);
     const double z = spec.zeta;
     const double w = spec.omega_n;
     const lti::TransferFunction g = control::reference_model_transfer_function(spec);
@@ -165,7 +167,8 @@ std::vector<Table6Row> table6_sm_mras(const MrasScenario& scenario,
   for (const char* name : kModels) {
     control::SmMrasOptions options = control::paper_sm_mras_options(name, scenario.sample_period);
     if (configure != nullptr) configure(options);
-    const std::string key = std::string("table6.") + (std::string(name) == "rm1" ? "RM1" : "RM2");
+    const std::string key =
+        std::string("table6.") + std::string(control::paper_reference_model_names(name).key);
     for (plant::TableColumn column : kColumns) {
       const std::string col = std::string(plant::to_string(column));
       const MrasRun run = run_sm_mras(plant::table1_parameters(column), options, scenario);
@@ -215,7 +218,8 @@ std::vector<MrasFigureRun> sm_mras_column_runs(const MrasScenario& scenario, uns
 std::vector<Table6Row> table6_sm_mras(const std::vector<MrasFigureRun>& runs) {
   std::vector<Table6Row> rows;
   for (const MrasFigureRun& r : runs) {
-    const std::string key = std::string("table6.") + (r.model == "rm1" ? "RM1" : "RM2");
+    const std::string key =
+        std::string("table6.") + std::string(control::paper_reference_model_names(r.model).key);
     Table6Row row;
     row.model = r.model;
     row.column = r.column;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "hevctl/control/fuzzy_pid.h"
+#include "hevctl/control/reference_model.h"
 #include "hevctl/control/sm_mras.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/lti/time_response.h"
@@ -222,13 +223,15 @@ Figure fig11_figure(const std::vector<MrasFigureRun>& runs) {
               " y_m is the reference model's output (Table 3), V the vehicle speed at Table 1's "
               "lower, nominal and upper columns.";
   for (const char* model : {"rm1", "rm2"}) {
-    FigurePanel p = panel(std::string(model) == "rm1" ? "(a) RM-1" : "(b) RM-2", kTime, kSpeed);
+    FigurePanel p = panel(std::string(model == std::string_view("rm1") ? "(a) " : "(b) ") +
+                              std::string(control::paper_reference_model_names(model).label),
+                          kTime, kSpeed);
     bool first = true;
     int color = 0;
     for (const MrasFigureRun& r : runs) {
       if (r.model != model) continue;
       const MrasSeries& s = r.run.series;
-      if (first && r.column == "nominal") {
+      if (first && r.column == plant::to_string(plant::TableColumn::kNominal)) {
         p.series.push_back(series("reference r", s.t, s.reference, SeriesStyle::kDashed, 7));
         p.series.push_back(series("model output y_m", s.t, s.model_output, SeriesStyle::kLine, 6));
         first = false;
@@ -272,14 +275,14 @@ Figure fig12_figure(const std::vector<MrasFigureRun>& runs,
   for (const MrasFigureRun& r : runs) {
     if (r.column != "nominal") continue;
     const MrasSeries& s = r.run.series;
-    const std::string name = r.model == "rm1" ? "RM-1" : "RM-2";
+    const std::string name(control::paper_reference_model_names(r.model).label);
     e.series.push_back(series(name + status_suffix(r.run.loop), s.t, s.adaptation_error,
                               SeriesStyle::kLine, color++));
   }
   color = 0;
   for (const MrasFigureRun& r : random_grade_runs) {
     const MrasSeries& s = r.run.series;
-    const std::string name = r.model == "rm1" ? "RM-1" : "RM-2";
+    const std::string name(control::paper_reference_model_names(r.model).label);
     er.series.push_back(series(name + status_suffix(r.run.loop), s.t, s.adaptation_error,
                                SeriesStyle::kLine, color));
     if (color == 0) g.series.push_back(series("beta", s.t, scaled(s.grade, kDegPerRad)));

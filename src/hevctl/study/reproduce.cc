@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "hevctl/control/reference_model.h"
 #include "hevctl/core/format.h"
 #include "hevctl/lti/frequency.h"
 #include "hevctl/lti/loop_analysis.h"
@@ -210,7 +211,7 @@ void transfer_functions(Entries& out) {
 void table3(Entries& out) {
   for (const Table3Row& row : table3_reference_models()) {
     if (row.quantity != "OS" && row.quantity != "ST" && row.quantity != "RT") continue;
-    const std::string model = row.model == "rm1" ? "RM1" : "RM2";
+    const std::string model(control::paper_reference_model_names(row.model).key);
     std::string note =
         "Exact step metrics of the continuous reference model (lti::step_info, "
         "MATLAB stepinfo definitions); textbook estimate " +
@@ -539,7 +540,8 @@ void table6(StageOutput& stage, const ReproduceOptions& options) {
     stage.figures.push_back(fig12_figure(runs, fig12_random_grade_runs(1, options.threads)));
   }
   for (const Table6Row& row : table6_sm_mras(runs)) {
-    const std::string base = "table6." + std::string(row.model == "rm1" ? "RM1" : "RM2") + ".";
+    const std::string base =
+        "table6." + std::string(control::paper_reference_model_names(row.model).key) + ".";
     const bool ok = row.status == sim::RunStatus::kOk;
     std::string note =
         "SM-MRAS run (study::table6_sm_mras: paper options k = 2e10, M = 0.01, paper drive "
@@ -639,7 +641,7 @@ void nonlinear_table7_stage(StageOutput& stage, const ReproduceOptions& options)
       "reference; the same weights on the trim linearization give the hinf_trim controller.";
   for (const NonlinearControllerStudy& c : r.controllers) {
     const std::string base =
-        "nonlinear." + std::string(c.id == "hinf_trim" ? "hinf_trim" : "table7." + c.id) + ".";
+        "nonlinear." + (c.id == kTrimHinfId ? std::string(kTrimHinfId) : "table7." + c.id) + ".";
     for (const NonlinearColumnRun& run : c.columns) {
       const sim::ClosedLoopResult& res = run.result;
       const std::string what =
@@ -728,7 +730,7 @@ void standard_cycles_stage(StageOutput& stage, const ReproduceOptions& options) 
           (res.message.empty() ? "" : ": " + res.message) + "; brake applied for " +
           format_g(res.braking_time_s, 4) + " s, " + std::to_string(res.brake_holds) +
           " standstill holds" +
-          (run.controller == "hinf_trim" ? ". " + r.lti_note +
+          (run.controller == kTrimHinfId ? ". " + r.lti_note +
                                                " (the single loop commands "
                                                "no brake: only the hold brakes)"
                                          : std::string()) +

@@ -51,10 +51,6 @@ std::pair<double, double> tolerance_band(const sim::ReferenceProfile& target, do
 
 }  // namespace
 
-// The id of the trim H-infinity controller among the study's controllers (designed here, not
-// a controller spec).
-constexpr std::string_view kTrimHinfId = "hinf_trim";
-
 StandardCyclesResult standard_cycles(const StandardCyclesOptions& options) {
   StandardCyclesResult out;
   out.scenario.grade.kind = GradeSpec::Kind::kNone;

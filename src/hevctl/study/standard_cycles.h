@@ -11,6 +11,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hevctl/sim/cycles.h"
@@ -19,6 +20,10 @@
 #include "hevctl/study/scenario.h"
 
 namespace hevctl::study {
+
+/// The id of the trim H-infinity controller among the studies' controllers (designed in
+/// study, not a controller spec): standard_cycles' and nonlinear_table7's `hinf_trim`.
+inline constexpr std::string_view kTrimHinfId = "hinf_trim";
 
 struct StandardCyclesOptions {
   unsigned threads = 0;  ///< 0 = all cores; results do not depend on it
