@@ -70,7 +70,7 @@ void BM_PidRun(benchmark::State& state) {
 // A prepared controller copied per run (how Table 4 and Monte Carlo use it).
 void BM_StfPidRunTable(benchmark::State& state) {
   const control::FuzzyPidController prototype(fuzzy(control::FuzzySurfaceEvaluation::kTable));
-  run_loop(state, [&prototype] { return prototype; });
+  run_loop(state, [&prototype] { return control::FuzzyPidController(prototype); });
 }
 
 // The same with the table built inside every run (101 x 101 fuzzylite evaluations).
@@ -83,7 +83,7 @@ void BM_StfPidRunTableWithConstruction(benchmark::State& state) {
 // fuzzylite's Mamdani engine at every one of the 20,000 samples.
 void BM_StfPidRunEngine(benchmark::State& state) {
   const control::FuzzyPidController prototype(fuzzy(control::FuzzySurfaceEvaluation::kEngine));
-  run_loop(state, [&prototype] { return prototype; });
+  run_loop(state, [&prototype] { return control::FuzzyPidController(prototype); });
 }
 
 // One evaluation of the surface K'(x_e, x_de), inputs swept over the universe.

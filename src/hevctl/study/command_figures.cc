@@ -20,7 +20,6 @@ namespace hevctl::study {
 
 namespace {
 
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 constexpr int kGrey = 7;   // the palette's slot for references
 constexpr int kBlack = 6;  // marks
 

@@ -5,12 +5,16 @@
 // paper's figure number. Studies fill these; report renders them (gnuplot, CSV, HTML). Data
 // only: nothing here knows about files or plotting programs.
 
+#include <numbers>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace hevctl::study {
+
+/// Degrees per radian: the figures draw angles (θ, β, phases) in degrees.
+inline constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 enum class SeriesStyle {
   kLine,    ///< solid line

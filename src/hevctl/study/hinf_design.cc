@@ -43,9 +43,9 @@ std::optional<lti::TransferFunction> resolve_weight(const std::string& spec, con
 }
 
 core::Field<HinfQuery> spec_field(std::string_view key, std::string HinfQuery::*member,
-                                  std::string values, std::string_view help) {
+                                  const std::string& values, std::string_view help) {
   return core::text_field<HinfQuery>(
-      key, std::move(values), help,
+      key, values, help,
       [member](HinfQuery& q, std::string_view text) { q.*member = std::string(text); },
       [member](const HinfQuery& q) { return q.*member; });
 }
@@ -54,11 +54,11 @@ core::Field<HinfQuery> spec_field(std::string_view key, std::string HinfQuery::*
 // number for the TOML writer, which then reads it back as not finite: leave such keys out).
 core::Field<HinfQuery> optional_number_field(std::string_view key,
                                              std::optional<double> HinfQuery::*member,
-                                             std::string values, std::string_view help) {
+                                             const std::string& values, std::string_view help) {
   core::Field<HinfQuery> f;
   f.key = key;
   f.type = core::FieldType::kNumber;
-  f.values = std::move(values);
+  f.values = values;
   f.help = help;
   f.assign = [member](HinfQuery& q, double x) { q.*member = x; };
   f.parse = [member, key](HinfQuery& q, std::string_view text) {

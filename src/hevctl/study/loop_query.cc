@@ -12,9 +12,9 @@ namespace hevctl::study {
 namespace {
 
 core::Field<LoopQuery> spec_field(std::string_view key, std::string LoopQuery::*member,
-                                  std::string values, std::string_view help) {
+                                  const std::string& values, std::string_view help) {
   return core::text_field<LoopQuery>(
-      key, std::move(values), help,
+      key, values, help,
       [member](LoopQuery& q, std::string_view text) { q.*member = std::string(text); },
       [member](const LoopQuery& q) { return q.*member; });
 }

@@ -30,7 +30,6 @@ namespace hevctl::study {
 namespace {
 
 constexpr const char* kParameterSetLabels[] = {"lower", "nominal", "upper"};
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 FigureSeries series(std::string label, std::vector<double> x, std::vector<double> y,
                     SeriesStyle style = SeriesStyle::kLine, int color = -1) {
