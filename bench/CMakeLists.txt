@@ -4,9 +4,16 @@
 #   build-release/bin/hevctl_lti_bench
 # hevctl_add_bench(NAME LIBS ... [SOURCES ...]): bin/hevctl_NAME_bench from NAME_bench.cc (and
 # SOURCES), linked with LIBS and Google Benchmark's main.
+# The benchmarks are not part of `all` (CI's test stage does not spend ~35 s of compilation on
+# programs it never runs; clang-tidy still checks their sources from compile_commands.json):
+# build one by its target, or all of them with `--target benchmarks`.
+if(NOT TARGET benchmarks)
+  add_custom_target(benchmarks)
+endif()
 function(hevctl_add_bench name)
   cmake_parse_arguments(B "" "" "LIBS;SOURCES" ${ARGN})
-  add_executable(hevctl_${name}_bench ${name}_bench.cc ${B_SOURCES})
+  add_executable(hevctl_${name}_bench EXCLUDE_FROM_ALL ${name}_bench.cc ${B_SOURCES})
+  add_dependencies(benchmarks hevctl_${name}_bench)
   target_link_libraries(hevctl_${name}_bench
     PRIVATE ${B_LIBS} benchmark::benchmark_main hevctl_warnings)
 endfunction()
