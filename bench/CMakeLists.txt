@@ -83,6 +83,12 @@ if(TARGET hevctl_codegen)
       VERBATIM)
     list(APPEND hevctl_bench_generated_sources "${hevctl_bench_generated}/bench_${name}.c")
   endforeach()
+  # The generated C is part of `all` though the benchmark is not: clang-tidy checks
+  # codegen_bench.cc against the header it includes (three codegen runs, well under a second).
+  set(hevctl_bench_generated_headers ${hevctl_bench_generated_sources})
+  list(TRANSFORM hevctl_bench_generated_headers REPLACE "\\.c$" ".h")
+  add_custom_target(hevctl_bench_generated_c ALL
+                    DEPENDS ${hevctl_bench_generated_sources} ${hevctl_bench_generated_headers})
   hevctl_add_bench(codegen LIBS hevctl::control hevctl::plant
                    SOURCES ${hevctl_bench_generated_sources})
   set_source_files_properties(${hevctl_bench_generated_sources} PROPERTIES

@@ -30,12 +30,13 @@ namespace hevctl::python {
 
 namespace {
 
-// A system given as a spec string (the CLI's grammar) or a TransferFunction; "none" is kept.
-std::string spec_of(const py::handle& sys, std::optional<lti::TransferFunction>& tf_out) {
-  if (sys.is_none()) return "none";
-  if (py::isinstance<py::str>(sys)) return sys.cast<std::string>();
-  tf_out = sys.cast<lti::TransferFunction>();
-  return tf_out->to_string();
+// A system given as a spec string (the CLI's grammar), a TransferFunction (used as it is,
+// labelled by its text: never printed and parsed back) or None (a weight left out).
+study::SystemChoice system_of(const py::handle& sys) {
+  if (sys.is_none()) return {"none", std::nullopt};
+  if (py::isinstance<py::str>(sys)) return {sys.cast<std::string>(), std::nullopt};
+  const auto g = sys.cast<lti::TransferFunction>();
+  return {g.to_string(), g};
 }
 
 std::optional<double> optional_number(const py::handle& x) {
@@ -115,21 +116,15 @@ bisection on gamma), the independent certificate, and `json`, the document `hevc
          const std::string& method, const py::object& tol, const py::object& gamma_min,
          const py::object& gamma_max) {
         study::HinfQuery q;
-        std::optional<lti::TransferFunction> gt, w1t, w2t, w3t;
-        q.plant = spec_of(g, gt);
-        q.w1 = spec_of(w1, w1t);
-        q.w2 = spec_of(w2, w2t);
-        q.w3 = spec_of(w3, w3t);
+        q.plant = system_of(g);
+        q.w1 = system_of(w1);
+        q.w2 = system_of(w2);
+        q.w3 = system_of(w3);
         q.method = study::hinf_method_from_string(method);
         q.tol = optional_number(tol);
         q.gamma_min = optional_number(gamma_min);
         q.gamma_max = optional_number(gamma_max);
-        study::HinfProblem p = study::hinf_problem(q);
-        // Systems given as objects are used as given (their spec is only their label).
-        if (gt) p.g = *gt;
-        if (w1t) p.weights.w1 = *w1t;
-        if (w2t) p.weights.w2 = *w2t;
-        if (w3t) p.weights.w3 = *w3t;
+        const study::HinfProblem p = study::hinf_problem(q);
         MixsynResult out;
         study::PaperHinfCheck paper;
         {

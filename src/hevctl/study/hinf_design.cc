@@ -36,18 +36,21 @@ std::optional<double> checked(const std::optional<double>& x, const char* flag) 
   return x;
 }
 
-std::optional<lti::TransferFunction> resolve_weight(const std::string& spec, const char* flag) {
+std::optional<lti::TransferFunction> resolve_weight(const SystemChoice& w, const char* flag) {
+  if (w.given) return w.given;
   constexpr std::string_view kNoWeight = "none";  // the weight left out (augw's empty entry)
-  if (spec == kNoWeight) return std::nullopt;
-  return resolve_system(spec, flag);
+  if (w.text == kNoWeight) return std::nullopt;
+  return resolve_system(w.text, flag);
 }
 
-core::Field<HinfQuery> spec_field(std::string_view key, std::string HinfQuery::*member,
+core::Field<HinfQuery> spec_field(std::string_view key, SystemChoice HinfQuery::*member,
                                   const std::string& values, std::string_view help) {
   return core::text_field<HinfQuery>(
       key, values, help,
-      [member](HinfQuery& q, std::string_view text) { q.*member = std::string(text); },
-      [member](const HinfQuery& q) { return q.*member; });
+      [member](HinfQuery& q, std::string_view text) {
+        q.*member = SystemChoice{std::string(text), std::nullopt};
+      },
+      [member](const HinfQuery& q) { return (q.*member).text; });
 }
 
 // A number that may be left to the method's default (std::nullopt; "" as text, NaN as a
@@ -113,11 +116,11 @@ const core::FieldTable<HinfQuery>& hinf_query_fields() {
 HinfProblem hinf_problem(const HinfQuery& o) {
   HinfProblem p;
   p.method = o.method;
-  p.plant_spec = o.plant;
-  p.w1_spec = o.w1;
-  p.w2_spec = o.w2;
-  p.w3_spec = o.w3;
-  p.g = resolve_system(o.plant, "--plant");
+  p.plant_spec = o.plant.text;
+  p.w1_spec = o.w1.text;
+  p.w2_spec = o.w2.text;
+  p.w3_spec = o.w3.text;
+  p.g = o.plant.given ? *o.plant.given : resolve_system(o.plant.text, "--plant");
   p.weights.w1 = resolve_weight(o.w1, "--w1");
   p.weights.w2 = resolve_weight(o.w2, "--w2");
   p.weights.w3 = resolve_weight(o.w3, "--w3");

@@ -58,14 +58,22 @@ struct HinfProblem {
   robust::HinfoptOptions hinfopt;
 };
 
+/// A system of a query: named by text (study::resolve_system's grammar; "none" leaves a weight
+/// out) or given as an object (Python's TransferFunction, a design in memory), which is used as
+/// it is and labelled by `text`.
+struct SystemChoice {
+  std::string text;
+  std::optional<lti::TransferFunction> given;
+};
+
 /// A mixed-sensitivity problem as `hevctl hinf` and the Python hevctl.robust.mixsyn give it:
-/// systems as specs (study::resolve_system; "none" drops a weight), the method and the numbers
-/// typed (std::nullopt leaves the method's default).
+/// the systems as SystemChoice, the method and the numbers typed (std::nullopt leaves the
+/// method's default).
 struct HinfQuery {
-  std::string plant = "paper:G_N";
-  std::string w1 = "paper:W1";
-  std::string w2 = "paper:W2";
-  std::string w3 = "paper:W3";
+  SystemChoice plant{"paper:G_N", std::nullopt};
+  SystemChoice w1{"paper:W1", std::nullopt};
+  SystemChoice w2{"paper:W2", std::nullopt};
+  SystemChoice w3{"paper:W3", std::nullopt};
   HinfMethod method = HinfMethod::kHinfopt;
   std::optional<double> tol;        ///< relative tolerance (default_hinf_tolerance), > 0
   std::optional<double> gamma_min;  ///< bisection: lower γ (>= 0); hinfopt: ϑ ≤ 1/gamma_min
