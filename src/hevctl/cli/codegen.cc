@@ -110,7 +110,8 @@ int run_codegen(const CodegenOptions& o) {
                 << res.choice->chosen.nstates() << " states); coefficient sensitivity in float:";
       for (const codegen::Sensitivity& s : res.float_sensitivity) {
         std::cout << " " << codegen::to_string(s.kind) << " "
-                  << (s.available ? core::format_number(s.relative_error, 3) : std::string("n/a"));
+                  << (s.available ? core::format_number(s.relative_error, 3)
+                                  : std::string(core::kUndefinedText));
       }
       std::cout << "\n             float error over the vectors:";
       for (std::size_t i = 0; i < res.float_sensitivity.size(); ++i) {
