@@ -240,13 +240,9 @@ Field<Options> name_field(std::string_view key, Enum Options::*member,
   f.values = joined_names(table);
   f.help = help;
   f.parse = [member, &table, key, expected](Options& o, std::string_view text) {
-    for (const auto& [value, name] : table) {
-      if (name == text) {
-        o.*member = value;
-        return;
-      }
-    }
-    throw OptionError(std::string(key), "'" + excerpt(text) + "': " + expected);
+    const std::optional<Enum> value = lookup_name(table, text);
+    if (!value) throw OptionError(std::string(key), "'" + excerpt(text) + "': " + expected);
+    o.*member = *value;
   };
   f.print = [member, &table](const Options& o) { return std::string(name_of(table, o.*member)); };
   return f;
@@ -269,13 +265,9 @@ Field<Options> optional_name_field(std::string_view key, std::optional<Enum> Opt
       o.*member = std::nullopt;
       return;
     }
-    for (const auto& [value, name] : table) {
-      if (name == text) {
-        o.*member = value;
-        return;
-      }
-    }
-    throw OptionError(std::string(key), "'" + excerpt(text) + "': " + expected);
+    const std::optional<Enum> value = lookup_name(table, text);
+    if (!value) throw OptionError(std::string(key), "'" + excerpt(text) + "': " + expected);
+    o.*member = value;
   };
   f.print = [member, &table, auto_name](const Options& o) {
     const std::optional<Enum>& v = o.*member;

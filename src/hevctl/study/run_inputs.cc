@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hevctl/study/run_inputs.h"
 
-#include <charconv>
 #include <cmath>
 #include <system_error>
 
@@ -10,17 +9,11 @@
 #include "hevctl/core/limits.h"
 #include "hevctl/core/name_table.h"
 #include "hevctl/plant/parameter_sets.h"
+#include "hevctl/study/system_spec.h"
 
 namespace hevctl::study {
 
 namespace {
-
-std::optional<std::uint64_t> parse_seed(std::string_view text) {
-  std::uint64_t n = 0;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
-  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size()) return std::nullopt;
-  return n;
-}
 
 // Whether `spec` names an existing file system entry; false, not an exception, for a name
 // the file system refuses (ENAMETOOLONG was exit 1, "filesystem error").
@@ -154,7 +147,7 @@ GradeSpec parse_grade(std::string_view text) {
     return g;
   }
   if (text.starts_with("random:")) {
-    const std::optional<std::uint64_t> seed = parse_seed(text.substr(7));
+    const std::optional<std::uint64_t> seed = unsigned_number(text.substr(7));
     if (!seed) {
       throw core::OptionError(
           "grade", quoted(text) + ": expected random:SEED with SEED a non-negative integer");
@@ -207,7 +200,7 @@ ParameterChoice parse_parameter_choice(std::string_view text) {
     return c;
   }
   if (text.starts_with("sample:")) {
-    const std::optional<std::uint64_t> seed = parse_seed(text.substr(7));
+    const std::optional<std::uint64_t> seed = unsigned_number(text.substr(7));
     if (!seed) {
       throw core::OptionError(
           "params", quoted(text) + ": expected sample:SEED with SEED a non-negative integer");
