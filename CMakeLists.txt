@@ -65,6 +65,26 @@ find_package(Boost 1.74 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(fuzzylite REQUIRED IMPORTED_TARGET fuzzylite)
 
+# The linker: LLVM's lld where the compiler driver accepts it (Debian lld, which
+# tools/setup-deps.sh installs), else the system's default (GNU ld). A clean build links about
+# 120 executables with static libraries and line tables; lld takes a third of GNU ld's time for
+# the g++ test executables (0.24 s against 0.80 s for cli_simulate_test) and a quarter for the
+# clang ASan ones (0.55 s against 1.9 s, 47 MB each). HEVCTL_LINKER=default keeps the driver's.
+set(HEVCTL_LINKER "auto" CACHE STRING "Linker for every target: auto (lld if usable) | lld | default")
+set_property(CACHE HEVCTL_LINKER PROPERTY STRINGS auto lld default)
+if(HEVCTL_LINKER STREQUAL "auto" OR HEVCTL_LINKER STREQUAL "lld")
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX "-fuse-ld=lld" HEVCTL_HAVE_LLD)
+  if(HEVCTL_HAVE_LLD)
+    add_link_options("-fuse-ld=lld")
+  elseif(HEVCTL_LINKER STREQUAL "lld")
+    message(FATAL_ERROR "HEVCTL_LINKER=lld but ${CMAKE_CXX_COMPILER} does not link with "
+                        "-fuse-ld=lld (Debian: lld)")
+  endif()
+elseif(NOT HEVCTL_LINKER STREQUAL "default")
+  message(FATAL_ERROR "HEVCTL_LINKER is '${HEVCTL_LINKER}'; it is auto, lld or default")
+endif()
+
 add_library(hevctl_warnings INTERFACE)
 target_compile_options(hevctl_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs every build, test and report dependency of hevctl from Debian packages (chromium:
 # the test that loads report.html headless; ninja-build: the presets' generator; clang and its
-# sanitizer runtimes, libclang-rt-14-dev: the asan preset and the libFuzzer targets; parallel,
+# sanitizer runtimes, libclang-rt-14-dev: the asan preset and the libFuzzer targets; lld: the
+# linker of every preset (a third of GNU ld's time, CMakeLists.txt HEVCTL_LINKER); parallel,
 # slurm-wlm and munge: the campaign tests, which run GNU parallel and a private single-node
 # Slurm, tools/slurm-single-node.sh; pybind11-dev, python3-dev, python3-numpy: the Python module,
 # python3-pytest and python3-matplotlib: its tests and docs/python.md's example;
@@ -16,7 +17,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config gfortran
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev lld
   libeigen3-dev
   libslicot-dev liblapack-dev libblas-dev
   libsundials-dev
