@@ -33,6 +33,13 @@ void check_controller_init(const ControllerInit& init, double u_min, double u_ma
   }
 }
 
+void reject_controller_input(const ControllerInput& input, std::string_view who) {
+  throw std::invalid_argument(std::string(who) + ": at t = " + format_ten_digits(input.t) +
+                              " s, reference = " + format_ten_digits(input.reference) +
+                              ", measurement = " + format_ten_digits(input.measurement) +
+                              "; both must be finite");
+}
+
 Controller::~Controller() = default;
 ContinuousLaw::~ContinuousLaw() = default;
 

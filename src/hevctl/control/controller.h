@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -50,6 +51,19 @@ struct ControllerInit {
 /// output, or a bumpless output outside [u_min, u_max].
 void check_controller_init(const ControllerInit& init, double u_min, double u_max,
                            std::string_view who);
+
+/// Throws std::invalid_argument "WHO: at t = T s, reference = R, measurement = Y; both must be
+/// finite"; check_controller_input's failure, out of line.
+[[noreturn]] void reject_controller_input(const ControllerInput& input, std::string_view who);
+
+/// The check an update() makes before its law runs, named after `who`
+/// ("PidController::update"): the reference and measurement must be finite
+/// (reject_controller_input's message otherwise). Inline: it runs at every sample.
+inline void check_controller_input(const ControllerInput& input, std::string_view who) {
+  if (!std::isfinite(input.reference) || !std::isfinite(input.measurement)) [[unlikely]] {
+    reject_controller_input(input, who);
+  }
+}
 
 /// A fixed-size snapshot of a controller's internals after its last update(), for logging
 /// (gains over time for the self-tuning fuzzy PID, the sliding variable and the reference-model

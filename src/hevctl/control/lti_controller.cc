@@ -110,13 +110,9 @@ void LtiController::reset(const ControllerInit& init) {
 }
 
 double LtiController::update(const ControllerInput& input) {
+  check_controller_input(input, "LtiController::update");
   const double r = input.reference;
   const double y = input.measurement;
-  if (!std::isfinite(r) || !std::isfinite(y)) {
-    throw std::invalid_argument("LtiController::update: at t = " + format_ten_digits(input.t) +
-                                " s, reference = " + format_ten_digits(r) + ", measurement = " +
-                                format_ten_digits(y) + "; both must be finite");
-  }
   const double e = r - y;
   const double v = cd_.dot(x_) + dd_ * e + bias_;
   const double u = clamp_output(v, parameters_.u_min, parameters_.u_max);

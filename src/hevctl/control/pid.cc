@@ -195,13 +195,9 @@ void PidController::reset(const ControllerInit& init) {
 }
 
 double PidController::update(const ControllerInput& input) {
+  check_controller_input(input, "PidController::update");
   const double r = input.reference;
   const double y = input.measurement;
-  if (!std::isfinite(r) || !std::isfinite(y)) {
-    throw std::invalid_argument("PidController::update: at t = " + format_ten_digits(input.t) +
-                                " s, reference = " + format_ten_digits(r) + ", measurement = " +
-                                format_ten_digits(y) + "; both must be finite");
-  }
   const PidParameters& p = parameters_;
   const PidGains& g = p.gains;
   const double h = p.sample_period;

@@ -3,10 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "hevctl/core/format.h"
 #include "hevctl/core/scalar_search.h"
@@ -30,6 +33,17 @@ double unwrapped_phase_deg(const lti::TransferFunction& g, double omega) {
   for (const auto& z : g.zeros()) phase += std::arg(jw - z);
   for (const auto& p : g.poles()) phase -= std::arg(jw - p);
   return phase * kDeg;
+}
+
+// The first of `roots` not in the open left half plane, written "a + bj"; none when all are.
+std::optional<std::string> first_root_outside_lhp(const std::vector<std::complex<double>>& roots) {
+  for (const auto& r : roots) {
+    if (!(r.real() < 0.0)) {
+      return format_ten_digits(r.real()) + (r.imag() >= 0 ? " + " : " - ") +
+             format_ten_digits(std::abs(r.imag())) + "j";
+    }
+  }
+  return std::nullopt;
 }
 
 PiTuning failure(PiTuning t, TuningStatus status, std::string message) {
@@ -137,23 +151,15 @@ PiTuning tune_pi(const lti::TransferFunction& plant, const PiTuningSpec& spec) {
     return failure(t, TuningStatus::kUnsupportedPlant,
                    "the plant " + plant.to_string() + " is a static gain");
   }
-  for (const auto& p : poles) {
-    if (!(p.real() < 0.0)) {
-      return failure(t, TuningStatus::kUnsupportedPlant,
-                     "the plant " + plant.to_string() + " has a pole at " +
-                         format_ten_digits(p.real()) + (p.imag() >= 0 ? " + " : " - ") +
-                         format_ten_digits(std::abs(p.imag())) +
-                         "j; the rule needs a stable plant");
-    }
+  if (const auto p = first_root_outside_lhp(poles)) {
+    return failure(t, TuningStatus::kUnsupportedPlant,
+                   "the plant " + plant.to_string() + " has a pole at " + *p +
+                       "; the rule needs a stable plant");
   }
-  for (const auto& z : zeros) {
-    if (!(z.real() < 0.0)) {
-      return failure(t, TuningStatus::kUnsupportedPlant,
-                     "the plant " + plant.to_string() + " has a zero at " +
-                         format_ten_digits(z.real()) + (z.imag() >= 0 ? " + " : " - ") +
-                         format_ten_digits(std::abs(z.imag())) +
-                         "j; the rule needs a minimum-phase plant");
-    }
+  if (const auto z = first_root_outside_lhp(zeros)) {
+    return failure(t, TuningStatus::kUnsupportedPlant,
+                   "the plant " + plant.to_string() + " has a zero at " + *z +
+                       "; the rule needs a minimum-phase plant");
   }
   const double dc = plant.dcgain();
   if (!(dc > 0.0)) {

@@ -244,39 +244,30 @@ StabilityMargins stability_margins(const TransferFunction& loop) {
     on_grid[static_cast<std::size_t>(k)] = loop_at(grid(k));
   bool phase_failed = false;  // a crossover refinement did not converge: its margin is unknown
   bool gain_failed = false;
+  // A sign change of f between grid points a and b: its refined root joins `crossings`, or the
+  // crossover (`what`) is recorded as failed.
+  const auto scan = [&m](const auto& f, double a, double fa, double b, double fb,
+                         std::vector<double>& crossings, bool& failed, const char* what) {
+    if ((fa > 0) == (fb > 0) || !std::isfinite(fa) || !std::isfinite(fb)) return;
+    const core::SearchResult r = refine_root(f, a, fa, b, fb);
+    if (r.converged()) {
+      merge_frequency(crossings, r.x);
+    } else {
+      failed = true;
+      add_failure(m,
+                  std::string(what) + " in [" + core::format_value(a) + ", " +
+                      core::format_value(b) + "] rad/s",
+                  r);
+    }
+  };
   for (Eigen::Index k = 0; k + 1 < grid.size(); ++k) {
     const double a = grid(k);
     const double b = grid(k + 1);
     const std::complex<double> la = on_grid[static_cast<std::size_t>(k)];
     const std::complex<double> lb = on_grid[static_cast<std::size_t>(k + 1)];
-    const double ima = la.imag();
-    const double imb = lb.imag();
-    if ((ima > 0) != (imb > 0) && std::isfinite(ima) && std::isfinite(imb)) {
-      const core::SearchResult r = refine_root(im_of, a, ima, b, imb);
-      if (r.converged()) {
-        merge_frequency(phase_cross, r.x);
-      } else {
-        phase_failed = true;
-        add_failure(m,
-                    "a phase crossover in [" + core::format_value(a) + ", " +
-                        core::format_value(b) + "] rad/s",
-                    r);
-      }
-    }
-    const double ma = magnitude(la) - 1.0;
-    const double mb = magnitude(lb) - 1.0;
-    if ((ma > 0) != (mb > 0) && std::isfinite(ma) && std::isfinite(mb)) {
-      const core::SearchResult r = refine_root(mag_of, a, ma, b, mb);
-      if (r.converged()) {
-        merge_frequency(gain_cross, r.x);
-      } else {
-        gain_failed = true;
-        add_failure(m,
-                    "a gain crossover in [" + core::format_value(a) + ", " + core::format_value(b) +
-                        "] rad/s",
-                    r);
-      }
-    }
+    scan(im_of, a, la.imag(), b, lb.imag(), phase_cross, phase_failed, "a phase crossover");
+    scan(mag_of, a, magnitude(la) - 1.0, b, magnitude(lb) - 1.0, gain_cross, gain_failed,
+         "a gain crossover");
   }
   std::sort(phase_cross.begin(), phase_cross.end());
   std::sort(gain_cross.begin(), gain_cross.end());

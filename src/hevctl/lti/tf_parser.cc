@@ -35,6 +35,7 @@
 //   error), so byte and character columns agree wherever an error is reported.
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
@@ -74,6 +75,17 @@ enum class Kind {
   kRParen,
   kEnd
 };
+
+// The one-character tokens.
+constexpr std::array<std::pair<char, Kind>, 7> kOperators = {{
+    {'+', Kind::kPlus},
+    {'-', Kind::kMinus},
+    {'*', Kind::kStar},
+    {'/', Kind::kSlash},
+    {'^', Kind::kCaret},
+    {'(', Kind::kLParen},
+    {')', Kind::kRParen},
+}};
 
 struct Token {
   Kind kind = Kind::kEnd;
@@ -213,36 +225,16 @@ class Parser {
       return;
     }
     const char c = text_[p];
-    switch (c) {
-      case '+':
-        t.kind = Kind::kPlus;
-        break;
-      case '-':
-        t.kind = Kind::kMinus;
-        break;
-      case '*':
-        t.kind = Kind::kStar;
-        break;
-      case '/':
-        t.kind = Kind::kSlash;
-        break;
-      case '^':
-        t.kind = Kind::kCaret;
-        break;
-      case '(':
-        t.kind = Kind::kLParen;
-        break;
-      case ')':
-        t.kind = Kind::kRParen;
-        break;
-      default:
-        if (is_digit(c) || c == '.') {
-          t = lex_number(p);
-        } else if (is_alpha(c)) {
-          t = lex_name(p);
-        } else {
-          fail_character(p);
-        }
+    const auto* const op = std::find_if(kOperators.begin(), kOperators.end(),
+                                        [c](const auto& entry) { return entry.first == c; });
+    if (op != kOperators.end()) {
+      t.kind = op->second;
+    } else if (is_digit(c) || c == '.') {
+      t = lex_number(p);
+    } else if (is_alpha(c)) {
+      t = lex_name(p);
+    } else {
+      fail_character(p);
     }
     tok_ = t;
   }

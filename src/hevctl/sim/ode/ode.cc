@@ -18,20 +18,25 @@ std::string_view to_string(RestartPolicy policy) {
   return core::name_of(kRestartPolicyNames, policy);
 }
 
-IntegratorOptions sampled_loop_integrator() {
+namespace {
+
+// An error-controlled explicit pair at the given tolerances, the other options their defaults.
+IntegratorOptions erk_integrator(IntegratorMethod method, double rtol, double atol) {
   IntegratorOptions o;
-  o.method = IntegratorMethod::kBs32;
-  o.erk.rtol = 1e-3;
-  o.erk.atol = 1e-9;
+  o.method = method;
+  o.erk.rtol = rtol;
+  o.erk.atol = atol;
   return o;
 }
 
+}  // namespace
+
+IntegratorOptions sampled_loop_integrator() {
+  return erk_integrator(IntegratorMethod::kBs32, 1e-3, 1e-9);
+}
+
 IntegratorOptions continuous_loop_integrator() {
-  IntegratorOptions o;
-  o.method = IntegratorMethod::kDopri5;
-  o.erk.rtol = 1e-7;
-  o.erk.atol = 1e-9;
-  return o;
+  return erk_integrator(IntegratorMethod::kDopri5, 1e-7, 1e-9);
 }
 
 namespace {
