@@ -23,24 +23,7 @@ namespace {
 constexpr int kGrey = 7;   // the palette's slot for references
 constexpr int kBlack = 6;  // marks
 
-FigurePanel cmdfig_panel(std::string title, std::string xlabel, std::string ylabel,
-                         bool log_x = false) {
-  FigurePanel p;
-  p.title = std::move(title);
-  p.xlabel = std::move(xlabel);
-  p.ylabel = std::move(ylabel);
-  p.log_x = log_x;
-  return p;
-}
-
-FigureSeries cmdfig_series(std::string label, std::vector<double> x, std::vector<double> y,
-                           SeriesStyle style, int color) {
-  return {std::move(label), std::move(x), std::move(y), style, color};
-}
-
 std::string num(double x, int digits = 4) { return core::format_number(x, digits); }
-
-std::vector<double> eigen_to_vector(const Eigen::VectorXd& v) { return {v.begin(), v.end()}; }
 
 // The logged rows a time-series figure draws (kMaxFigureRows).
 std::vector<std::size_t> figure_rows(std::size_t n) {
@@ -68,10 +51,30 @@ std::string scenario_text(const PreparedScenario& p) {
          core::format_value(s.t_final) + " s";
 }
 
+// A curve of simulate's time figures: a column of trajectory.csv at the figure's rows, scaled
+// (rad to deg) by `scale`.
+struct TrajectoryCurve {
+  const char* label;
+  std::vector<double> sim::Trajectory::*column;
+  double scale;
+  SeriesStyle style;
+  int color;
+};
+
+// One of simulate's figures of trajectory columns over time (one panel).
+struct TrajectoryFigure {
+  const char* id;
+  const char* title;
+  std::string paper_number;
+  std::string caption_tail;  // after "hevctl simulate: <the scenario>"
+  const char* ylabel;
+  std::vector<TrajectoryCurve> curves;
+};
+
 // A vertical mark at x from y0 to y1 (two points).
 FigureSeries vertical(std::string label, double x, double y0, double y1, SeriesStyle style,
                       int color) {
-  return cmdfig_series(std::move(label), {x, x}, {y0, y1}, style, color);
+  return make_series(std::move(label), {x, x}, {y0, y1}, style, color);
 }
 
 // The span a step figure shows: to three settling times (or 1.5 peak times, 5 rise times),
@@ -108,56 +111,51 @@ std::vector<Figure> simulation_figures(const PreparedScenario& scenario,
   const std::vector<std::size_t> rows = figure_rows(tr.size());
   const std::vector<double> t = pick(tr.t, rows);
   const std::string what = scenario_text(scenario);
-  const bool paper_profile = sc.profile.kind == ProfileSpec::Kind::kPaper;
-  const ControllerFamily family = sc.controller.family;
+  std::string speed_number;  // the paper's Figs 8, 9 and 11 draw its profile
+  if (sc.profile.kind == ProfileSpec::Kind::kPaper) {
+    if (sc.controller.family == ControllerFamily::kPid) speed_number = "8";
+    if (sc.controller.family == ControllerFamily::kStfPid) speed_number = "9";
+    if (sc.controller.family == ControllerFamily::kSmMras) speed_number = "11";
+  }
+  const TrajectoryFigure time_figures[] = {
+      {"fig-speed",
+       "Vehicle speed and its reference",
+       speed_number,
+       ". The points are trajectory.csv's rows (every row up to " + std::to_string(kMaxFigureRows) +
+           ", else every k-th and the last).",
+       "speed V (m/s)",
+       {{"reference v_ref", &sim::Trajectory::v_ref, 1.0, SeriesStyle::kDashed, kGrey},
+        {"speed V", &sim::Trajectory::v, 1.0, SeriesStyle::kLine, 0}}},
+      {"fig-throttle",
+       "Throttle angle and its reference",
+       sc.profile.kind == ProfileSpec::Kind::kThrottleSine ? "7" : "",
+       ". theta and theta_ref of trajectory.csv (rad) in degrees; the single loop has no "
+       "throttle reference.",
+       "throttle angle theta (deg)",
+       {{"reference theta_ref", &sim::Trajectory::theta_ref, kDegPerRad, SeriesStyle::kDashed,
+         kGrey},
+        {"throttle angle theta", &sim::Trajectory::theta, kDegPerRad, SeriesStyle::kLine, 1}}},
+      {"fig-armature-voltage",
+       "Armature voltage of the throttle's DC motor",
+       "",
+       ". e_a of trajectory.csv.",
+       "armature voltage e_a (V)",
+       {{"armature voltage e_a", &sim::Trajectory::e_a, 1.0, SeriesStyle::kLine, 2}}}};
   std::vector<Figure> out;
-
-  Figure speed;
-  speed.id = "fig-speed";
-  speed.title = "Vehicle speed and its reference";
-  if (paper_profile && family == ControllerFamily::kPid) speed.paper_number = "8";
-  if (paper_profile && family == ControllerFamily::kStfPid) speed.paper_number = "9";
-  if (paper_profile && family == ControllerFamily::kSmMras) speed.paper_number = "11";
-  speed.caption = "hevctl simulate: " + what +
-                  ". The points are trajectory.csv's rows (every row up to " +
-                  std::to_string(kMaxFigureRows) + ", else every k-th and the last).";
-  {
-    FigurePanel p = cmdfig_panel("", "time t (s)", "speed V (m/s)");
-    p.series.push_back(
-        cmdfig_series("reference v_ref", t, pick(tr.v_ref, rows), SeriesStyle::kDashed, kGrey));
-    p.series.push_back(cmdfig_series("speed V", t, pick(tr.v, rows), SeriesStyle::kLine, 0));
-    speed.panels.push_back(std::move(p));
+  for (const TrajectoryFigure& spec : time_figures) {
+    Figure f;
+    f.id = spec.id;
+    f.title = spec.title;
+    f.paper_number = spec.paper_number;
+    f.caption = "hevctl simulate: " + what + spec.caption_tail;
+    FigurePanel p = make_panel("", "time t (s)", spec.ylabel);
+    for (const TrajectoryCurve& c : spec.curves) {
+      p.series.push_back(
+          make_series(c.label, t, pick(tr.*c.column, rows, c.scale), c.style, c.color));
+    }
+    f.panels.push_back(std::move(p));
+    out.push_back(std::move(f));
   }
-  out.push_back(std::move(speed));
-
-  Figure throttle;
-  throttle.id = "fig-throttle";
-  throttle.title = "Throttle angle and its reference";
-  if (sc.profile.kind == ProfileSpec::Kind::kThrottleSine) throttle.paper_number = "7";
-  throttle.caption = "hevctl simulate: " + what +
-                     ". theta and theta_ref of trajectory.csv (rad) in degrees; the single loop "
-                     "has no throttle reference.";
-  {
-    FigurePanel p = cmdfig_panel("", "time t (s)", "throttle angle theta (deg)");
-    p.series.push_back(cmdfig_series("reference theta_ref", t, pick(tr.theta_ref, rows, kDegPerRad),
-                                     SeriesStyle::kDashed, kGrey));
-    p.series.push_back(cmdfig_series("throttle angle theta", t, pick(tr.theta, rows, kDegPerRad),
-                                     SeriesStyle::kLine, 1));
-    throttle.panels.push_back(std::move(p));
-  }
-  out.push_back(std::move(throttle));
-
-  Figure voltage;
-  voltage.id = "fig-armature-voltage";
-  voltage.title = "Armature voltage of the throttle's DC motor";
-  voltage.caption = "hevctl simulate: " + what + ". e_a of trajectory.csv.";
-  {
-    FigurePanel p = cmdfig_panel("", "time t (s)", "armature voltage e_a (V)");
-    p.series.push_back(
-        cmdfig_series("armature voltage e_a", t, pick(tr.e_a, rows), SeriesStyle::kLine, 2));
-    voltage.panels.push_back(std::move(p));
-  }
-  out.push_back(std::move(voltage));
 
   Figure grade;
   grade.id = "fig-grade";
@@ -178,10 +176,10 @@ std::vector<Figure> simulation_figures(const PreparedScenario& scenario,
                                                "integral of trajectory.csv's v)")
                                  : std::string(", by time")) +
                     "; " + scenario.grade().description() + ".";
-    FigurePanel p = cmdfig_panel("", by_distance ? "distance travelled x (m)" : "time t (s)",
-                                 "road grade beta (deg)");
-    p.series.push_back(cmdfig_series("road grade beta", x, pick(tr.beta, rows, kDegPerRad),
-                                     SeriesStyle::kLine, 4));
+    FigurePanel p = make_panel("", by_distance ? "distance travelled x (m)" : "time t (s)",
+                               "road grade beta (deg)");
+    p.series.push_back(
+        make_series("road grade beta", x, pick(tr.beta, rows, kDegPerRad), SeriesStyle::kLine, 4));
     grade.panels.push_back(std::move(p));
   }
   out.push_back(std::move(grade));
@@ -219,7 +217,7 @@ Figure loop_step_figure(const lti::LoopAnalysis& a, const std::string& id,
               "10 %-90 % of the final value, settling within 2 % (MATLAB stepinfo), overshoot "
               "relative to the final value. The paper's Figs 13 and 15 draw the same for G_N, "
               "G_L and G_U (hevctl reproduce).";
-  FigurePanel p = cmdfig_panel("", "time t (s)", "output y (per unit step)");
+  FigurePanel p = make_panel("", "time t (s)", "output y (per unit step)");
   if (!a.stable) {
     p.title = "unstable closed loop: no step response";
     f.panels.push_back(std::move(p));
@@ -230,15 +228,15 @@ Figure loop_step_figure(const lti::LoopAnalysis& a, const std::string& id,
   std::vector<double> y;
   step_rows(r, step_window(s, r.t.size() > 0 ? r.t(r.t.size() - 1) : 1.0), t, y);
   const double t_end = t.empty() ? 1.0 : t.back();
-  p.series.push_back(cmdfig_series("step response y", t, y, SeriesStyle::kLine, 0));
+  p.series.push_back(make_series("step response y", t, y, SeriesStyle::kLine, 0));
   if (s.status == lti::StepStatus::kOk && std::isfinite(s.final_value)) {
     const double yf = s.final_value;
-    p.series.push_back(cmdfig_series("final value " + num(yf), {0.0, t_end}, {yf, yf},
-                                     SeriesStyle::kDashed, kGrey));
     p.series.push_back(
-        cmdfig_series("2 % band", {0.0, t_end}, {0.98 * yf, 0.98 * yf}, SeriesStyle::kDashed, 5));
+        make_series("final value " + num(yf), {0.0, t_end}, {yf, yf}, SeriesStyle::kDashed, kGrey));
     p.series.push_back(
-        cmdfig_series("", {0.0, t_end}, {1.02 * yf, 1.02 * yf}, SeriesStyle::kDashed, 5));
+        make_series("2 % band", {0.0, t_end}, {0.98 * yf, 0.98 * yf}, SeriesStyle::kDashed, 5));
+    p.series.push_back(
+        make_series("", {0.0, t_end}, {1.02 * yf, 1.02 * yf}, SeriesStyle::kDashed, 5));
     // The 10 % crossing on the grid (linear between samples); the 90 % one is RT later.
     double t10 = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t k = 1; k < t.size(); ++k) {
@@ -249,9 +247,9 @@ Figure loop_step_figure(const lti::LoopAnalysis& a, const std::string& id,
       }
     }
     if (std::isfinite(t10) && std::isfinite(s.rise_time)) {
-      p.series.push_back(cmdfig_series("rise 10-90 %: RT = " + num(s.rise_time) + " s",
-                                       {t10, t10 + s.rise_time}, {0.1 * yf, 0.9 * yf},
-                                       SeriesStyle::kPoints, 2));
+      p.series.push_back(make_series("rise 10-90 %: RT = " + num(s.rise_time) + " s",
+                                     {t10, t10 + s.rise_time}, {0.1 * yf, 0.9 * yf},
+                                     SeriesStyle::kPoints, 2));
     }
     if (std::isfinite(s.settling_time)) {
       const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
@@ -260,8 +258,8 @@ Figure loop_step_figure(const lti::LoopAnalysis& a, const std::string& id,
                                   SeriesStyle::kDashed, 3));
     }
     if (std::isfinite(s.peak_time) && std::isfinite(s.peak)) {
-      p.series.push_back(cmdfig_series("peak: OS = " + num(s.overshoot) + " %", {s.peak_time},
-                                       {s.peak}, SeriesStyle::kPoints, 1));
+      p.series.push_back(make_series("peak: OS = " + num(s.overshoot) + " %", {s.peak_time},
+                                     {s.peak}, SeriesStyle::kPoints, 1));
     }
   }
   f.panels.push_back(std::move(p));
@@ -279,7 +277,7 @@ std::vector<Figure> loop_analysis_figures(const lti::LoopAnalysis& a) {
 
   // Bode of L on bode.csv's grid, the margins at their crossovers.
   const lti::Bode b = lti::bode(a.loop, lti::default_frequencies(a.loop, 1000));
-  const std::vector<double> w = eigen_to_vector(b.omega);
+  const std::vector<double> w = to_std_vector(b.omega);
   Figure bode;
   bode.id = "fig-bode";
   bode.title = "Bode diagram of the loop L = C P with its stability margins";
@@ -290,18 +288,17 @@ std::vector<Figure> loop_analysis_figures(const lti::LoopAnalysis& a) {
                  "crossover (|L| = 0 dB) from -180 deg to arg L, as MATLAB margin. The paper's "
                  "Figs 14 and 16 draw the same for G_N, G_L and G_U (hevctl reproduce).";
   FigurePanel mag =
-      cmdfig_panel("(a) magnitude", "frequency omega (rad/s)", "|L(j omega)| (dB)", true);
+      make_panel("(a) magnitude", "frequency omega (rad/s)", "|L(j omega)| (dB)", true);
   FigurePanel phase =
-      cmdfig_panel("(b) phase", "frequency omega (rad/s)", "arg L(j omega) (deg)", true);
+      make_panel("(b) phase", "frequency omega (rad/s)", "arg L(j omega) (deg)", true);
   mag.key_position = "bottom left";
   phase.key_position = "bottom left";
-  mag.series.push_back(
-      cmdfig_series("|L|", w, eigen_to_vector(b.magnitude_db), SeriesStyle::kLine, 0));
+  mag.series.push_back(make_series("|L|", w, to_std_vector(b.magnitude_db), SeriesStyle::kLine, 0));
   phase.series.push_back(
-      cmdfig_series("arg L", w, eigen_to_vector(b.phase_deg), SeriesStyle::kLine, 0));
+      make_series("arg L", w, to_std_vector(b.phase_deg), SeriesStyle::kLine, 0));
   if (!w.empty()) {
     mag.series.push_back(
-        cmdfig_series("0 dB", {w.front(), w.back()}, {0.0, 0.0}, SeriesStyle::kDashed, kGrey));
+        make_series("0 dB", {w.front(), w.back()}, {0.0, 0.0}, SeriesStyle::kDashed, kGrey));
   }
   // The phase at a crossover on the curve's own branch (bode's unwrapping) at that frequency.
   auto phase_at = [&](double omega) {
@@ -319,8 +316,8 @@ std::vector<Figure> loop_analysis_figures(const lti::LoopAnalysis& a) {
     const std::string label =
         "GM = " + num(m.gain_margin_db) + " dB at " + num(m.phase_crossover) + " rad/s";
     mag.series.push_back(vertical(label, m.phase_crossover, mag_db, 0.0, SeriesStyle::kLine, 1));
-    phase.series.push_back(cmdfig_series("phase crossover", {m.phase_crossover}, {branch_180(ph)},
-                                         SeriesStyle::kPoints, 1));
+    phase.series.push_back(make_series("phase crossover", {m.phase_crossover}, {branch_180(ph)},
+                                       SeriesStyle::kPoints, 1));
   }
   if (std::isfinite(m.gain_crossover) && m.gain_crossover > 0.0 && !w.empty()) {
     const double ph = phase_at(m.gain_crossover);
@@ -329,7 +326,7 @@ std::vector<Figure> loop_analysis_figures(const lti::LoopAnalysis& a) {
     phase.series.push_back(
         vertical(label, m.gain_crossover, branch_180(ph), ph, SeriesStyle::kLine, 2));
     mag.series.push_back(
-        cmdfig_series("gain crossover", {m.gain_crossover}, {0.0}, SeriesStyle::kPoints, 2));
+        make_series("gain crossover", {m.gain_crossover}, {0.0}, SeriesStyle::kPoints, 2));
   }
   if (!w.empty()) {
     // The -180 deg line on the branch of the phase crossover (or the gain crossover's).
@@ -339,8 +336,8 @@ std::vector<Figure> loop_analysis_figures(const lti::LoopAnalysis& a) {
     } else if (std::isfinite(m.gain_crossover) && m.gain_crossover > 0.0) {
       ref = branch_180(phase_at(m.gain_crossover));
     }
-    phase.series.push_back(cmdfig_series(num(ref) + " deg", {w.front(), w.back()}, {ref, ref},
-                                         SeriesStyle::kDashed, kGrey));
+    phase.series.push_back(make_series(num(ref) + " deg", {w.front(), w.back()}, {ref, ref},
+                                       SeriesStyle::kDashed, kGrey));
   }
   bode.panels.push_back(std::move(mag));
   bode.panels.push_back(std::move(phase));
@@ -358,7 +355,7 @@ std::vector<Figure> loop_analysis_figures(const lti::LoopAnalysis& a) {
       "(sigma-1)/2||inf: the boundary drawn is |S + (sigma-1)/2| = 1/alpha mapped into the L "
       "plane, which the curve touches at the disk margin's frequency; loop gain and phase "
       "variations inside the disk [gain_min, gain_max] x +-phase_margin are tolerated.";
-  FigurePanel np = cmdfig_panel("", "Re L(j omega)", "Im L(j omega)");
+  FigurePanel np = make_panel("", "Re L(j omega)", "Im L(j omega)");
   std::vector<double> re(w.size());
   std::vector<double> im(w.size());
   std::vector<double> im_mirror(w.size());
@@ -368,8 +365,8 @@ std::vector<Figure> loop_analysis_figures(const lti::LoopAnalysis& a) {
     im[k] = l.imag();
     im_mirror[k] = -l.imag();
   }
-  np.series.push_back(cmdfig_series("L(j omega), omega > 0", re, im, SeriesStyle::kLine, 0));
-  np.series.push_back(cmdfig_series("omega < 0", re, im_mirror, SeriesStyle::kDashed, 0));
+  np.series.push_back(make_series("L(j omega), omega > 0", re, im, SeriesStyle::kLine, 0));
+  np.series.push_back(make_series("omega < 0", re, im_mirror, SeriesStyle::kDashed, 0));
   double radius = 2.0;
   if (dm.closed_loop_stable && dm.alpha > 0.0 && std::isfinite(dm.alpha)) {
     const double c = (1.0 - dm.skew) / 2.0;
@@ -383,14 +380,14 @@ std::vector<Figure> loop_analysis_figures(const lti::LoopAnalysis& a) {
       bx.push_back(l.real());
       by.push_back(l.imag());
     }
-    np.series.push_back(cmdfig_series("disk margin boundary: alpha = " + num(dm.alpha) +
-                                          ", gain [" + num(dm.gain_min) + ", " + num(dm.gain_max) +
-                                          "], phase +-" + num(dm.phase_margin_deg) + " deg",
-                                      bx, by, SeriesStyle::kDashed, 1));
+    np.series.push_back(make_series("disk margin boundary: alpha = " + num(dm.alpha) + ", gain [" +
+                                        num(dm.gain_min) + ", " + num(dm.gain_max) + "], phase +-" +
+                                        num(dm.phase_margin_deg) + " deg",
+                                    bx, by, SeriesStyle::kDashed, 1));
     if (std::isfinite(dm.frequency_rad_s) && dm.frequency_rad_s > 0.0) {
       const std::complex<double> l = a.loop(std::complex<double>(0.0, dm.frequency_rad_s));
-      np.series.push_back(cmdfig_series("touches at " + num(dm.frequency_rad_s) + " rad/s",
-                                        {l.real()}, {l.imag()}, SeriesStyle::kPoints, 1));
+      np.series.push_back(make_series("touches at " + num(dm.frequency_rad_s) + " rad/s",
+                                      {l.real()}, {l.imag()}, SeriesStyle::kPoints, 1));
       radius = std::max(radius, 1.3 * std::abs(l + 1.0));
     }
     // The whole boundary where it is a circle of moderate size (it is the outside of a circle or
@@ -404,7 +401,7 @@ std::vector<Figure> loop_analysis_figures(const lti::LoopAnalysis& a) {
   }
   radius = std::min(radius, 20.0);
   np.series.push_back(
-      cmdfig_series("critical point -1", {-1.0}, {0.0}, SeriesStyle::kPoints, kBlack));
+      make_series("critical point -1", {-1.0}, {0.0}, SeriesStyle::kPoints, kBlack));
   np.key_position = "top left";
   np.x_range = std::pair{-1.0 - radius, -1.0 + radius};
   np.y_range = std::pair{-radius, radius};
@@ -439,7 +436,7 @@ Figure histogram_figure(const std::string& title, const std::string& caption,
   f.caption = caption;
   int color = 0;
   for (const HistogramSpec& s : specs) {
-    FigurePanel p = cmdfig_panel(s.title, s.xlabel, "samples (count)");
+    FigurePanel p = make_panel(s.title, s.xlabel, "samples (count)");
     std::size_t finite = 0;
     for (double v : s.values) finite += std::isfinite(v) ? 1 : 0;
     FigureSeries h = histogram_series(s.values, histogram_bins(finite), "");
@@ -560,14 +557,13 @@ std::vector<Figure> nonlinear_monte_carlo_figures(const NonlinearMonteCarloResul
                   " runs that finished, each run's logged trajectory interpolated linearly at " +
                   std::to_string(speed_times.size()) +
                   " equally spaced times, and the nominal run.";
-    FigurePanel p = cmdfig_panel("", "time t (s)", "speed V (m/s)");
+    FigurePanel p = make_panel("", "time t (s)", "speed V (m/s)");
     p.series.push_back(
-        cmdfig_series("reference v_ref", speed_times, ref, SeriesStyle::kDashed, kGrey));
-    p.series.push_back(cmdfig_series("envelope of the samples (min, max)", speed_times, lo,
-                                     SeriesStyle::kLine, 5));
-    p.series.push_back(cmdfig_series("", speed_times, hi, SeriesStyle::kLine, 5));
+        make_series("reference v_ref", speed_times, ref, SeriesStyle::kDashed, kGrey));
     p.series.push_back(
-        cmdfig_series("nominal", speed_times, r.nominal.speed, SeriesStyle::kLine, 0));
+        make_series("envelope of the samples (min, max)", speed_times, lo, SeriesStyle::kLine, 5));
+    p.series.push_back(make_series("", speed_times, hi, SeriesStyle::kLine, 5));
+    p.series.push_back(make_series("nominal", speed_times, r.nominal.speed, SeriesStyle::kLine, 0));
     env.panels.push_back(std::move(p));
     out.push_back(std::move(env));
   }
@@ -579,7 +575,7 @@ std::vector<Figure> nonlinear_monte_carlo_figures(const NonlinearMonteCarloResul
 
 std::vector<Figure> hinf_figures(const HinfProblem& problem, const HinfDesign& design) {
   const Eigen::VectorXd grid = hinf_figure_frequencies();
-  const std::vector<double> w = eigen_to_vector(grid);
+  const std::vector<double> w = to_std_vector(grid);
   const robust::MixsynWeights& weights = problem.weights;
   Figure sigma;
   sigma.id = "fig-hinf-sigma";
@@ -591,7 +587,7 @@ std::vector<Figure> hinf_figures(const HinfProblem& problem, const HinfDesign& d
       "; the controller K of controller.json, S = 1/(1 + G K), T = G K/(1 + G K), on 401 "
       "frequencies from 1e-4 to 1e4 rad/s. The design bounds each channel by gamma (eq 53); "
       "the peaks are the certificate's channel norms. A dropped weight has no curve.";
-  FigurePanel p = cmdfig_panel("", "frequency omega (rad/s)", "singular value (dB)", true);
+  FigurePanel p = make_panel("", "frequency omega (rad/s)", "singular value (dB)", true);
   p.key_position = "bottom left";
   std::vector<double> ws(w.size());
   std::vector<double> wks(w.size());
@@ -606,12 +602,12 @@ std::vector<Figure> hinf_figures(const HinfProblem& problem, const HinfDesign& d
     if (weights.w2) wks[k] = db((*weights.w2)(s)*kk * sens);
     if (weights.w3) wt[k] = db((*weights.w3)(s)*g * kk * sens);
   }
-  if (weights.w1) p.series.push_back(cmdfig_series("sigma(W1 S)", w, ws, SeriesStyle::kLine, 0));
-  if (weights.w2) p.series.push_back(cmdfig_series("sigma(W2 K S)", w, wks, SeriesStyle::kLine, 1));
-  if (weights.w3) p.series.push_back(cmdfig_series("sigma(W3 T)", w, wt, SeriesStyle::kLine, 2));
+  if (weights.w1) p.series.push_back(make_series("sigma(W1 S)", w, ws, SeriesStyle::kLine, 0));
+  if (weights.w2) p.series.push_back(make_series("sigma(W2 K S)", w, wks, SeriesStyle::kLine, 1));
+  if (weights.w3) p.series.push_back(make_series("sigma(W3 T)", w, wt, SeriesStyle::kLine, 2));
   const double gamma_db = 20.0 * std::log10(design.gamma);
-  p.series.push_back(cmdfig_series("gamma = " + num(design.gamma, 6), {w.front(), w.back()},
-                                   {gamma_db, gamma_db}, SeriesStyle::kDashed, kBlack));
+  p.series.push_back(make_series("gamma = " + num(design.gamma, 6), {w.front(), w.back()},
+                                 {gamma_db, gamma_db}, SeriesStyle::kDashed, kBlack));
   sigma.panels.push_back(std::move(p));
 
   Figure trace;
@@ -625,12 +621,12 @@ std::vector<Figure> hinf_figures(const HinfProblem& problem, const HinfDesign& d
                   ", as iterations.csv: gamma = 1/vartheta for hinfopt; feasible trials "
                   "(SB10FD, closed-loop stability, bounded-real test) and infeasible ones, the "
                   "best marked.";
-  FigurePanel tp = cmdfig_panel("", "iteration", "trial gamma (1)");
-  FigureSeries all = cmdfig_series("trial", {}, {}, SeriesStyle::kLine, kGrey);
-  FigureSeries ok = cmdfig_series("feasible", {}, {}, SeriesStyle::kPoints, 2);
-  FigureSeries bad = cmdfig_series("infeasible", {}, {}, SeriesStyle::kPoints, 1);
+  FigurePanel tp = make_panel("", "iteration", "trial gamma (1)");
+  FigureSeries all = make_series("trial", {}, {}, SeriesStyle::kLine, kGrey);
+  FigureSeries ok = make_series("feasible", {}, {}, SeriesStyle::kPoints, 2);
+  FigureSeries bad = make_series("infeasible", {}, {}, SeriesStyle::kPoints, 1);
   FigureSeries best =
-      cmdfig_series("best: gamma = " + num(design.gamma, 6), {}, {}, SeriesStyle::kPoints, kBlack);
+      make_series("best: gamma = " + num(design.gamma, 6), {}, {}, SeriesStyle::kPoints, kBlack);
   for (const HinfTraceRow& row : design.trace) {
     const double gamma = hinfopt ? 1.0 / row.value : row.value;
     all.x.push_back(row.iteration);
@@ -661,7 +657,7 @@ std::vector<Figure> reduce_figures(const lti::LoopAnalysis& full, const lti::Loo
       ": C(s) = " + full.controller.to_string() + ", C_r(s) = " + reduced.controller.to_string() +
       " (controller.json's num/den), plant P(s) = " + full.plant.to_string() + ".";
   const Eigen::VectorXd grid = lti::default_frequencies(full.controller, 500);
-  const std::vector<double> w = eigen_to_vector(grid);
+  const std::vector<double> w = to_std_vector(grid);
   const lti::Bode bf = lti::bode(full.controller, grid);
   const lti::Bode br = lti::bode(reduced.controller, grid);
   Figure bode;
@@ -671,20 +667,19 @@ std::vector<Figure> reduce_figures(const lti::LoopAnalysis& full, const lti::Loo
                  " The paper's Fig. 17 compares the singular values of eq (56) and its Routh "
                  "reductions (hevctl reproduce).";
   FigurePanel mag =
-      cmdfig_panel("(a) magnitude", "frequency omega (rad/s)", "|C(j omega)| (dB)", true);
-  FigurePanel ph =
-      cmdfig_panel("(b) phase", "frequency omega (rad/s)", "arg C(j omega) (deg)", true);
+      make_panel("(a) magnitude", "frequency omega (rad/s)", "|C(j omega)| (dB)", true);
+  FigurePanel ph = make_panel("(b) phase", "frequency omega (rad/s)", "arg C(j omega) (deg)", true);
   const std::string full_label =
       "full C (order " + std::to_string(full.controller.den().degree()) + ")";
   const std::string red_label = "reduced C_r (order " + std::to_string(order) + ")";
   mag.series.push_back(
-      cmdfig_series(full_label, w, eigen_to_vector(bf.magnitude_db), SeriesStyle::kLine, 0));
+      make_series(full_label, w, to_std_vector(bf.magnitude_db), SeriesStyle::kLine, 0));
   mag.series.push_back(
-      cmdfig_series(red_label, w, eigen_to_vector(br.magnitude_db), SeriesStyle::kDashed, 1));
+      make_series(red_label, w, to_std_vector(br.magnitude_db), SeriesStyle::kDashed, 1));
   ph.series.push_back(
-      cmdfig_series(full_label, w, eigen_to_vector(bf.phase_deg), SeriesStyle::kLine, 0));
+      make_series(full_label, w, to_std_vector(bf.phase_deg), SeriesStyle::kLine, 0));
   ph.series.push_back(
-      cmdfig_series(red_label, w, eigen_to_vector(br.phase_deg), SeriesStyle::kDashed, 1));
+      make_series(red_label, w, to_std_vector(br.phase_deg), SeriesStyle::kDashed, 1));
   bode.panels.push_back(std::move(mag));
   bode.panels.push_back(std::move(ph));
 
@@ -694,7 +689,7 @@ std::vector<Figure> reduce_figures(const lti::LoopAnalysis& full, const lti::Loo
   step.caption = what +
                  " Unity negative feedback of C P and of C_r P (lti::step_response), drawn to "
                  "three settling times of the slower.";
-  FigurePanel sp = cmdfig_panel("", "time t (s)", "output y (per unit step)");
+  FigurePanel sp = make_panel("", "time t (s)", "output y (per unit step)");
   const lti::LoopAnalysis* loops[] = {&full, &reduced};
   double window = 0.0;
   for (const lti::LoopAnalysis* a : loops) {
@@ -705,14 +700,14 @@ std::vector<Figure> reduce_figures(const lti::LoopAnalysis& full, const lti::Loo
     const lti::LoopAnalysis& a = *loops[k];
     const std::string label = k == 0 ? full_label : red_label;
     if (!a.stable) {
-      sp.series.push_back(cmdfig_series(label + ": unstable", {}, {}, SeriesStyle::kLine, k));
+      sp.series.push_back(make_series(label + ": unstable", {}, {}, SeriesStyle::kLine, k));
       continue;
     }
     const lti::TimeResponse r = lti::step_response(lti::ss(a.closed_loop));
     std::vector<double> t;
     std::vector<double> y;
     step_rows(r, std::isfinite(window) && window > 0.0 ? window : r.t(r.t.size() - 1), t, y);
-    sp.series.push_back(cmdfig_series(
+    sp.series.push_back(make_series(
         label + ": OS " + num(a.step.overshoot) + " %, ST " + num(a.step.settling_time) + " s", t,
         y, k == 0 ? SeriesStyle::kLine : SeriesStyle::kDashed, k));
   }
@@ -840,21 +835,21 @@ std::vector<Figure> kharitonov_figures(const KharitonovStudy& st) {
     }
     std::string title = std::string("(") + letter++ + ") omega = " + num(w, 6) + " rad/s: origin " +
                         (inside ? "inside the value set" : "excluded");
-    FigurePanel p = cmdfig_panel(std::move(title), "Re p(j omega) (1)", "Im p(j omega) (1)");
-    FigureSeries set = cmdfig_series("value set", {}, {}, SeriesStyle::kLine, inside ? 1 : 0);
+    FigurePanel p = make_panel(std::move(title), "Re p(j omega) (1)", "Im p(j omega) (1)");
+    FigureSeries set = make_series("value set", {}, {}, SeriesStyle::kLine, inside ? 1 : 0);
     for (const auto& [x, y] : hull) {
       set.x.push_back(x);
       set.y.push_back(y);
     }
-    FigureSeries vert = cmdfig_series(generalized ? "16 vertex polynomials" : "p1..p4 (eq 58)", {},
-                                      {}, SeriesStyle::kPoints, inside ? 1 : 0);
+    FigureSeries vert = make_series(generalized ? "16 vertex polynomials" : "p1..p4 (eq 58)", {},
+                                    {}, SeriesStyle::kPoints, inside ? 1 : 0);
     for (const auto& [x, y] : points) {
       vert.x.push_back(x);
       vert.y.push_back(y);
     }
     p.series.push_back(std::move(set));
     p.series.push_back(std::move(vert));
-    p.series.push_back(cmdfig_series("origin", {0.0}, {0.0}, SeriesStyle::kPoints, kBlack));
+    p.series.push_back(make_series("origin", {0.0}, {0.0}, SeriesStyle::kPoints, kBlack));
     f.panels.push_back(std::move(p));
   }
   return {std::move(f)};

@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Core>
+
 namespace hevctl::study {
 
 /// Degrees per radian: the figures draw angles (θ, β, phases) in degrees.
@@ -59,5 +61,25 @@ struct Figure {
   std::string caption;
   std::vector<FigurePanel> panels;
 };
+
+/// A curve (see FigureSeries for the colour slot).
+inline FigureSeries make_series(std::string label, std::vector<double> x, std::vector<double> y,
+                                SeriesStyle style = SeriesStyle::kLine, int color = -1) {
+  return {std::move(label), std::move(x), std::move(y), style, color};
+}
+
+/// Axes with a title (may be empty) and labels with their units; log_x for a frequency axis.
+inline FigurePanel make_panel(std::string title, std::string xlabel, std::string ylabel,
+                              bool log_x = false) {
+  FigurePanel p;
+  p.title = std::move(title);
+  p.xlabel = std::move(xlabel);
+  p.ylabel = std::move(ylabel);
+  p.log_x = log_x;
+  return p;
+}
+
+/// The values of a grid or a response (Eigen) as a series' x or y.
+inline std::vector<double> to_std_vector(const Eigen::VectorXd& v) { return {v.begin(), v.end()}; }
 
 }  // namespace hevctl::study

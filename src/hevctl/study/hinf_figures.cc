@@ -12,6 +12,7 @@
 #include "hevctl/lti/reduction.h"
 #include "hevctl/plant/paper_models.h"
 #include "hevctl/robust/hinf.h"
+#include "hevctl/study/figure.h"
 
 namespace hevctl::study {
 
@@ -27,8 +28,6 @@ void check_grid(const Eigen::VectorXd& omega) {
     }
   }
 }
-
-std::vector<double> to_std_vector(const Eigen::VectorXd& v) { return {v.begin(), v.end()}; }
 
 // 20 log10 |G(jω)| (the only singular value of a SISO system), by polynomial evaluation.
 std::vector<double> magnitude_db(const lti::TransferFunction& g, const Eigen::VectorXd& omega) {

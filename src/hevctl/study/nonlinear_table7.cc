@@ -138,14 +138,9 @@ Figure nonlinear_table7_figure(const NonlinearTable7Result& result) {
       "at 1 ms. At the trim the plant's gain near crossover is hundreds of times smaller than "
       "G_N's, so these gains barely move the vehicle; the H-infinity design with the same "
       "weights on the trim linearization is shown beside them. Beyond the paper.";
-  FigurePanel speed;
-  speed.title = "(a) speed";
-  speed.xlabel = "time t (s)";
-  speed.ylabel = "speed V (m/s)";
-  FigurePanel voltage;
-  voltage.title = "(b) armature voltage";
-  voltage.xlabel = "time t (s)";
-  voltage.ylabel = "armature voltage e_a (V)";
+  FigurePanel speed = make_panel("(a) speed", "time t (s)", "speed V (m/s)");
+  FigurePanel voltage =
+      make_panel("(b) armature voltage", "time t (s)", "armature voltage e_a (V)");
   bool reference = false;
   int color = 1;
   for (const NonlinearControllerStudy& c : result.controllers) {
@@ -182,10 +177,7 @@ Figure nonlinear_table7_monte_carlo_figure(const NonlinearTable7Result& result) 
     std::vector<double> iae;
     for (const NonlinearSample& s : c.monte_carlo.samples)
       if (s.ok) iae.push_back(s.iae);
-    FigurePanel p;
-    p.title = c.label;
-    p.xlabel = "IAE (m)";
-    p.ylabel = "samples (count)";
+    FigurePanel p = make_panel(c.label, "IAE (m)", "samples (count)");
     FigureSeries h = histogram_series(iae, 30, "");
     h.color = color++;
     p.series.push_back(std::move(h));

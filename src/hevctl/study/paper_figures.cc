@@ -31,31 +31,10 @@ namespace {
 
 constexpr const char* kParameterSetLabels[] = {"lower", "nominal", "upper"};
 
-FigureSeries series(std::string label, std::vector<double> x, std::vector<double> y,
-                    SeriesStyle style = SeriesStyle::kLine, int color = -1) {
-  FigureSeries s;
-  s.label = std::move(label);
-  s.x = std::move(x);
-  s.y = std::move(y);
-  s.style = style;
-  s.color = color;
-  return s;
-}
-
-std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-
 std::vector<double> scaled(const std::vector<double>& v, double factor) {
   std::vector<double> out(v);
   for (double& x : out) x *= factor;
   return out;
-}
-
-FigurePanel panel(std::string title, std::string xlabel, std::string ylabel) {
-  FigurePanel p;
-  p.title = std::move(title);
-  p.xlabel = std::move(xlabel);
-  p.ylabel = std::move(ylabel);
-  return p;
 }
 
 constexpr const char* kTime = "time t (s)";
@@ -92,13 +71,12 @@ Figure fig6c_figure(const FrequencyFigure& data) {
   f.caption =
       "sigma_max of G_N (eq 28), G_L (eq 29), G_U (eq 30) and of 1/W1, 1/W3 (eq 55) in dB. "
       "The sensitivity must lie below 1/W1 and the complementary sensitivity below 1/W3.";
-  FigurePanel p = panel("", "frequency w (rad/s)", "singular value (dB)");
-  p.log_x = true;
+  FigurePanel p = make_panel("", "frequency w (rad/s)", "singular value (dB)", true);
   int color = 0;
   for (const FrequencySeries& s : data.series) {
     const bool weight = s.name.rfind("1/", 0) == 0;
-    p.series.push_back(series(s.name, data.omega, s.magnitude_db,
-                              weight ? SeriesStyle::kDashed : SeriesStyle::kLine, color++));
+    p.series.push_back(make_series(s.name, data.omega, s.magnitude_db,
+                                   weight ? SeriesStyle::kDashed : SeriesStyle::kLine, color++));
   }
   f.panels.push_back(std::move(p));
   return f;
@@ -114,11 +92,12 @@ Figure fig7_figure(const sim::ClosedLoopResult& run) {
       "sampling) tracking hevctl's sinusoidal reference 0.75 + 0.7 sin(pi t - pi/2) rad; the "
       "paper does not give its sinusoid or its PI gains (docs/paper-notes.md).";
   const sim::Trajectory& tr = run.trajectory;
-  FigurePanel a = panel("(a) throttle angle", kTime, "throttle angle (rad)");
-  a.series.push_back(series("reference theta_ref", tr.t, tr.theta_ref, SeriesStyle::kDashed, 0));
-  a.series.push_back(series("throttle theta", tr.t, tr.theta, SeriesStyle::kLine, 1));
-  FigurePanel b = panel("(b) armature voltage", kTime, "armature voltage e_a (V)");
-  b.series.push_back(series("e_a", tr.t, tr.e_a, SeriesStyle::kLine, 2));
+  FigurePanel a = make_panel("(a) throttle angle", kTime, "throttle angle (rad)");
+  a.series.push_back(
+      make_series("reference theta_ref", tr.t, tr.theta_ref, SeriesStyle::kDashed, 0));
+  a.series.push_back(make_series("throttle theta", tr.t, tr.theta, SeriesStyle::kLine, 1));
+  FigurePanel b = make_panel("(b) armature voltage", kTime, "armature voltage e_a (V)");
+  b.series.push_back(make_series("e_a", tr.t, tr.e_a, SeriesStyle::kLine, 2));
   f.panels.push_back(std::move(a));
   f.panels.push_back(std::move(b));
   return f;
@@ -127,15 +106,16 @@ Figure fig7_figure(const sim::ClosedLoopResult& run) {
 namespace {
 
 FigurePanel speed_panel(const std::string& title, const std::vector<FuzzyRun>& runs) {
-  FigurePanel p = panel(title, kTime, kSpeed);
+  FigurePanel p = make_panel(title, kTime, kSpeed);
   if (!runs.empty()) {
     const sim::Trajectory& tr = runs[1].result.trajectory;
-    p.series.push_back(series("reference", tr.t, tr.v_ref, SeriesStyle::kDashed, 7));
+    p.series.push_back(make_series("reference", tr.t, tr.v_ref, SeriesStyle::kDashed, 7));
   }
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const sim::Trajectory& tr = runs[i].result.trajectory;
-    p.series.push_back(series(std::string(kParameterSetLabels[i]) + status_suffix(runs[i].result),
-                              tr.t, tr.v, SeriesStyle::kLine, static_cast<int>(i)));
+    p.series.push_back(
+        make_series(std::string(kParameterSetLabels[i]) + status_suffix(runs[i].result), tr.t, tr.v,
+                    SeriesStyle::kLine, static_cast<int>(i)));
   }
   return p;
 }
@@ -155,10 +135,10 @@ Figure fig8_figure(const FuzzyColumnRuns& runs) {
   f.title = "Speed response with the paper's PID (Kp 9, Ki 0.1, Kd 0.3)";
   f.caption = std::string(kFuzzyScenario) + " The numbers are Table 4's PID row.";
   f.panels.push_back(speed_panel("", runs.pid));
-  FigurePanel th = panel("throttle angle (nominal)", kTime, "throttle angle theta (rad)");
+  FigurePanel th = make_panel("throttle angle (nominal)", kTime, "throttle angle theta (rad)");
   const sim::Trajectory& tr = runs.pid[1].result.trajectory;
-  th.series.push_back(series("theta_ref", tr.t, tr.theta_ref, SeriesStyle::kDashed, 0));
-  th.series.push_back(series("theta", tr.t, tr.theta, SeriesStyle::kLine, 1));
+  th.series.push_back(make_series("theta_ref", tr.t, tr.theta_ref, SeriesStyle::kDashed, 0));
+  th.series.push_back(make_series("theta", tr.t, tr.theta, SeriesStyle::kLine, 1));
   f.panels.push_back(std::move(th));
   return f;
 }
@@ -171,11 +151,11 @@ Figure fig9_figure(const FuzzyColumnRuns& runs) {
   f.caption = std::string(kFuzzyScenario) +
               " Lower panel: the normalized gains K'_p, K'_i, K'_d (eq 32) of the nominal run.";
   f.panels.push_back(speed_panel("", runs.stf_pid));
-  FigurePanel g = panel("fuzzy gains (nominal)", kTime, "normalized gain K' (1)");
+  FigurePanel g = make_panel("fuzzy gains (nominal)", kTime, "normalized gain K' (1)");
   const FuzzyRun& n = runs.stf_pid[1];
-  g.series.push_back(series("K'_p", n.t, n.kp_normalized, SeriesStyle::kLine, 0));
-  g.series.push_back(series("K'_i", n.t, n.ki_normalized, SeriesStyle::kLine, 1));
-  g.series.push_back(series("K'_d", n.t, n.kd_normalized, SeriesStyle::kDashed, 2));
+  g.series.push_back(make_series("K'_p", n.t, n.kp_normalized, SeriesStyle::kLine, 0));
+  g.series.push_back(make_series("K'_i", n.t, n.ki_normalized, SeriesStyle::kLine, 1));
+  g.series.push_back(make_series("K'_d", n.t, n.kd_normalized, SeriesStyle::kDashed, 2));
   g.y_range = std::pair{-0.05, 1.05};
   f.panels.push_back(std::move(g));
   return f;
@@ -189,17 +169,17 @@ Figure fig10_figure(const FuzzyColumnRuns& runs) {
   f.caption = std::string(kFuzzyScenario) + " Nominal column only; lower panel: speed error.";
   const sim::Trajectory& pid = runs.pid[1].result.trajectory;
   const sim::Trajectory& stf = runs.stf_pid[1].result.trajectory;
-  FigurePanel p = panel("", kTime, kSpeed);
-  p.series.push_back(series("reference", pid.t, pid.v_ref, SeriesStyle::kDashed, 7));
-  p.series.push_back(series("PID", pid.t, pid.v, SeriesStyle::kLine, 0));
-  p.series.push_back(series("STF-PID", stf.t, stf.v, SeriesStyle::kLine, 1));
-  FigurePanel e = panel("", kTime, "speed error v_ref - V (m/s)");
+  FigurePanel p = make_panel("", kTime, kSpeed);
+  p.series.push_back(make_series("reference", pid.t, pid.v_ref, SeriesStyle::kDashed, 7));
+  p.series.push_back(make_series("PID", pid.t, pid.v, SeriesStyle::kLine, 0));
+  p.series.push_back(make_series("STF-PID", stf.t, stf.v, SeriesStyle::kLine, 1));
+  FigurePanel e = make_panel("", kTime, "speed error v_ref - V (m/s)");
   std::vector<double> e_pid(pid.t.size());
   std::vector<double> e_stf(stf.t.size());
   for (std::size_t i = 0; i < pid.t.size(); ++i) e_pid[i] = pid.v_ref[i] - pid.v[i];
   for (std::size_t i = 0; i < stf.t.size(); ++i) e_stf[i] = stf.v_ref[i] - stf.v[i];
-  e.series.push_back(series("PID", pid.t, e_pid, SeriesStyle::kLine, 0));
-  e.series.push_back(series("STF-PID", stf.t, e_stf, SeriesStyle::kLine, 1));
+  e.series.push_back(make_series("PID", pid.t, e_pid, SeriesStyle::kLine, 0));
+  e.series.push_back(make_series("STF-PID", stf.t, e_stf, SeriesStyle::kLine, 1));
   f.panels.push_back(std::move(p));
   f.panels.push_back(std::move(e));
   return f;
@@ -222,21 +202,22 @@ Figure fig11_figure(const std::vector<MrasFigureRun>& runs) {
               " y_m is the reference model's output (Table 3), V the vehicle speed at Table 1's "
               "lower, nominal and upper columns.";
   for (const char* model : {"rm1", "rm2"}) {
-    FigurePanel p = panel(std::string(model == std::string_view("rm1") ? "(a) " : "(b) ") +
-                              std::string(control::paper_reference_model_names(model).label),
-                          kTime, kSpeed);
+    FigurePanel p = make_panel(std::string(model == std::string_view("rm1") ? "(a) " : "(b) ") +
+                                   std::string(control::paper_reference_model_names(model).label),
+                               kTime, kSpeed);
     bool first = true;
     int color = 0;
     for (const MrasFigureRun& r : runs) {
       if (r.model != model) continue;
       const MrasSeries& s = r.run.series;
       if (first && r.column == plant::to_string(plant::TableColumn::kNominal)) {
-        p.series.push_back(series("reference r", s.t, s.reference, SeriesStyle::kDashed, 7));
-        p.series.push_back(series("model output y_m", s.t, s.model_output, SeriesStyle::kLine, 6));
+        p.series.push_back(make_series("reference r", s.t, s.reference, SeriesStyle::kDashed, 7));
+        p.series.push_back(
+            make_series("model output y_m", s.t, s.model_output, SeriesStyle::kLine, 6));
         first = false;
       }
-      p.series.push_back(series("V, " + r.column + status_suffix(r.run.loop), s.t, s.speed,
-                                SeriesStyle::kLine, color++));
+      p.series.push_back(make_series("V, " + r.column + status_suffix(r.run.loop), s.t, s.speed,
+                                     SeriesStyle::kLine, color++));
     }
     f.panels.push_back(std::move(p));
   }
@@ -267,24 +248,24 @@ Figure fig12_figure(const std::vector<MrasFigureRun>& runs,
               " Nominal parameters. (a) under the constant 10 deg grade of Tables 4-6; (b) under "
               "the paper's random grade (variance pi/10 rad^2, clipped to Table 1's +-30 deg, "
               "seed 1; its spectrum is hevctl's choice, sim/profiles.h), shown in (c).";
-  FigurePanel e = panel("(a) adaptation error, constant 10 deg grade", kTime, "y_m - V (m/s)");
-  FigurePanel er = panel("(b) adaptation error, random grade", kTime, "y_m - V (m/s)");
-  FigurePanel g = panel("(c) random road grade", kTime, "grade beta (deg)");
+  FigurePanel e = make_panel("(a) adaptation error, constant 10 deg grade", kTime, "y_m - V (m/s)");
+  FigurePanel er = make_panel("(b) adaptation error, random grade", kTime, "y_m - V (m/s)");
+  FigurePanel g = make_panel("(c) random road grade", kTime, "grade beta (deg)");
   int color = 0;
   for (const MrasFigureRun& r : runs) {
     if (r.column != "nominal") continue;
     const MrasSeries& s = r.run.series;
     const std::string name(control::paper_reference_model_names(r.model).label);
-    e.series.push_back(series(name + status_suffix(r.run.loop), s.t, s.adaptation_error,
-                              SeriesStyle::kLine, color++));
+    e.series.push_back(make_series(name + status_suffix(r.run.loop), s.t, s.adaptation_error,
+                                   SeriesStyle::kLine, color++));
   }
   color = 0;
   for (const MrasFigureRun& r : random_grade_runs) {
     const MrasSeries& s = r.run.series;
     const std::string name(control::paper_reference_model_names(r.model).label);
-    er.series.push_back(series(name + status_suffix(r.run.loop), s.t, s.adaptation_error,
-                               SeriesStyle::kLine, color));
-    if (color == 0) g.series.push_back(series("beta", s.t, scaled(s.grade, kDegPerRad)));
+    er.series.push_back(make_series(name + status_suffix(r.run.loop), s.t, s.adaptation_error,
+                                    SeriesStyle::kLine, color));
+    if (color == 0) g.series.push_back(make_series("beta", s.t, scaled(s.grade, kDegPerRad)));
     ++color;
   }
   f.panels.push_back(std::move(e));
@@ -303,11 +284,11 @@ Figure uncertain_step_figure(const UncertainLoopCurves& curves, const std::strin
               " uniform samples of Table 1's box (seed 1; the samples of Table 7 'Uncertain'), "
               "plant eq (16) x eq (27) with J, B from eq (6); closed-loop unit step of "
               "C P/(1 + C P).";
-  FigurePanel p = panel("", kTime, "speed V (m/s per m/s)");
-  const std::vector<double> t = to_vector(curves.t);
+  FigurePanel p = make_panel("", kTime, "speed V (m/s per m/s)");
+  const std::vector<double> t = to_std_vector(curves.t);
   for (std::size_t i = 0; i < curves.step.size(); ++i) {
-    p.series.push_back(
-        series(i == 0 ? "samples" : "", t, to_vector(curves.step[i]), SeriesStyle::kLine, 0));
+    p.series.push_back(make_series(i == 0 ? "samples" : "", t, to_std_vector(curves.step[i]),
+                                   SeriesStyle::kLine, 0));
   }
   f.panels.push_back(std::move(p));
   return f;
@@ -321,15 +302,15 @@ Figure uncertain_bode_figure(const UncertainLoopCurves& curves, const std::strin
   f.title = "Bode plot of the uncertain loop with " + controller_label;
   f.caption = "Open loop L = C P over the same " + std::to_string(curves.step.size()) +
               " samples as the step figure (phase unwrapped).";
-  FigurePanel m = panel("(a) magnitude", "frequency w (rad/s)", "|L(jw)| (dB)");
-  FigurePanel ph = panel("(b) phase", "frequency w (rad/s)", "arg L(jw) (deg)");
-  m.log_x = true;
-  ph.log_x = true;
-  const std::vector<double> w = to_vector(curves.omega);
+  FigurePanel m = make_panel("(a) magnitude", "frequency w (rad/s)", "|L(jw)| (dB)", true);
+  FigurePanel ph = make_panel("(b) phase", "frequency w (rad/s)", "arg L(jw) (deg)", true);
+  const std::vector<double> w = to_std_vector(curves.omega);
   for (std::size_t i = 0; i < curves.magnitude_db.size(); ++i) {
     const std::string label = i == 0 ? "samples" : "";
-    m.series.push_back(series(label, w, to_vector(curves.magnitude_db[i]), SeriesStyle::kLine, 0));
-    ph.series.push_back(series(label, w, to_vector(curves.phase_deg[i]), SeriesStyle::kLine, 0));
+    m.series.push_back(
+        make_series(label, w, to_std_vector(curves.magnitude_db[i]), SeriesStyle::kLine, 0));
+    ph.series.push_back(
+        make_series(label, w, to_std_vector(curves.phase_deg[i]), SeriesStyle::kLine, 0));
   }
   f.panels.push_back(std::move(m));
   f.panels.push_back(std::move(ph));
@@ -344,10 +325,8 @@ Figure fig17_figure(const Fig17Data& data) {
   f.caption =
       "C56 is eq (56); C_ours our hinfopt controller on eqs (28), (55); C_r2, C_r1, C_r0 the "
       "Routh-table reductions of eq (56) (Appendix). Lower panel: the loops with G_N.";
-  FigurePanel c = panel("(a) controllers", "frequency w (rad/s)", "singular value (dB)");
-  FigurePanel l = panel("(b) loops G_N C", "frequency w (rad/s)", "singular value (dB)");
-  c.log_x = true;
-  l.log_x = true;
+  FigurePanel c = make_panel("(a) controllers", "frequency w (rad/s)", "singular value (dB)", true);
+  FigurePanel l = make_panel("(b) loops G_N C", "frequency w (rad/s)", "singular value (dB)", true);
   int cc = 0;
   int lc = 0;
   for (const FrequencySeries& s : data.figure.series) {
@@ -355,8 +334,8 @@ Figure fig17_figure(const Fig17Data& data) {
     const bool reduced = s.name.find("_r") != std::string::npos;
     FigurePanel& p = loop ? l : c;
     int& color = loop ? lc : cc;
-    p.series.push_back(series(s.name, data.figure.omega, s.magnitude_db,
-                              reduced ? SeriesStyle::kDashed : SeriesStyle::kLine, color++));
+    p.series.push_back(make_series(s.name, data.figure.omega, s.magnitude_db,
+                                   reduced ? SeriesStyle::kDashed : SeriesStyle::kLine, color++));
   }
   f.panels.push_back(std::move(c));
   f.panels.push_back(std::move(l));
@@ -417,7 +396,7 @@ Figure monte_carlo_histogram_figure(const LtiMonteCarloResult& result, const std
     v.reserve(result.samples.size());
     for (const LtiSample& s : result.samples)
       if (s.figures.stable) v.push_back(s.figures.*spec.field);
-    FigurePanel p = panel(spec.title, spec.xlabel, "samples (count)");
+    FigurePanel p = make_panel(spec.title, spec.xlabel, "samples (count)");
     FigureSeries h = histogram_series(v, 30, "");
     h.color = color++;
     p.series.push_back(std::move(h));
@@ -444,7 +423,7 @@ Figure physical_box_figure(const std::vector<PhysicalBoxResult>& cases) {
     std::snprintf(title, sizeof title, "%s: worst spectral abscissa %.4g 1/s (nominal %.4g 1/s)",
                   c.controller_label.c_str(), c.worst_spectral_abscissa,
                   c.nominal_spectral_abscissa);
-    FigurePanel p = panel(title, kTime, "speed V (m/s per m/s)");
+    FigurePanel p = make_panel(title, kTime, "speed V (m/s per m/s)");
     const lti::TransferFunction* plants[] = {&nominal_plant, &c.worst_plant};
     for (int which = 0; which < 2; ++which) {
       const lti::StateSpace closed =
@@ -452,8 +431,9 @@ Figure physical_box_figure(const std::vector<PhysicalBoxResult>& cases) {
       std::vector<double> y(static_cast<std::size_t>(t.size()));
       for (Eigen::Index k = 0; k < t.size(); ++k)
         y[static_cast<std::size_t>(k)] = lti::step_value(closed, t(k));
-      p.series.push_back(series(which == 0 ? "nominal" : "worst point", to_vector(t), y,
-                                which == 0 ? SeriesStyle::kDashed : SeriesStyle::kLine, which));
+      p.series.push_back(make_series(which == 0 ? "nominal" : "worst point", to_std_vector(t), y,
+                                     which == 0 ? SeriesStyle::kDashed : SeriesStyle::kLine,
+                                     which));
     }
     f.panels.push_back(std::move(p));
   }
@@ -468,10 +448,10 @@ Figure hinfopt_trace_figure(const robust::HinfoptResult& result) {
       "Each iteration of the hinfopt emulation (SB10FD at gamma = 1/vartheta, then the "
       "closed-loop stability and bounded-real-lemma checks) on eqs (28), (55). The paper "
       "reports vartheta = 0.76563 at iteration 7 of 9.";
-  FigurePanel p = panel("", "iteration", "vartheta = 1/gamma (1)");
-  FigureSeries ok = series("feasible", {}, {}, SeriesStyle::kPoints, 2);
-  FigureSeries bad = series("infeasible", {}, {}, SeriesStyle::kPoints, 1);
-  FigureSeries all = series("trial", {}, {}, SeriesStyle::kLine, 7);
+  FigurePanel p = make_panel("", "iteration", "vartheta = 1/gamma (1)");
+  FigureSeries ok = make_series("feasible", {}, {}, SeriesStyle::kPoints, 2);
+  FigureSeries bad = make_series("infeasible", {}, {}, SeriesStyle::kPoints, 1);
+  FigureSeries all = make_series("trial", {}, {}, SeriesStyle::kLine, 7);
   for (const robust::HinfoptIterate& it : result.iterations) {
     FigureSeries& s = it.feasible ? ok : bad;
     s.x.push_back(it.iteration);

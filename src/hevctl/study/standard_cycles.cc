@@ -142,19 +142,14 @@ Figure cycle_tolerance_figure(sim::DriveCycle cycle, const sim::ReferenceProfile
     lo_offset.push_back(l - r);
     hi_offset.push_back(h - r);
   }
-  FigurePanel speed;
-  speed.title = "(a) speed";
-  speed.xlabel = "time t (s)";
-  speed.ylabel = "speed V (m/s)";
+  FigurePanel speed = make_panel("(a) speed", "time t (s)", "speed V (m/s)");
   // The cycle's range: a controller that runs away leaves through the top.
   speed.y_range = std::pair{-2.0, 1.15 * info.max_speed_mps};
   speed.series.push_back({"target v_ref", t, v_ref, SeriesStyle::kLine, 0});
   speed.series.push_back({"EPA band", t, lo, SeriesStyle::kDashed, 0});
   speed.series.push_back({"", t, hi, SeriesStyle::kDashed, 0});
-  FigurePanel error;
-  error.title = "(b) speed error and the band (dots: outside the band)";
-  error.xlabel = "time t (s)";
-  error.ylabel = "v - v_ref (m/s)";
+  FigurePanel error = make_panel("(b) speed error and the band (dots: outside the band)",
+                                 "time t (s)", "v - v_ref (m/s)");
   error.y_range = std::pair{-3.0, 3.0};  // ±3 m/s: the band is ±0.89 m/s and more on ramps
   error.series.push_back({"EPA band - v_ref", t, lo_offset, SeriesStyle::kDashed, 0});
   error.series.push_back({"", t, hi_offset, SeriesStyle::kDashed, 0});
