@@ -307,44 +307,37 @@ struct CompiledCascade {
   double v_ref = 0.0, v = 0.0, theta_ref0 = 0.0;
 };
 
-class CascadeSpeedLaw final : public control::Controller {
+// One half of the compiled cascade as a control::Controller; the halves share its state. The
+// outer (speed) half hands its sample to the inner half, which steps the compiled law.
+class CascadeHalf final : public control::Controller {
  public:
-  CascadeSpeedLaw(CompiledCascade& c, double h) : c_(c), h_(h) {}
-  void reset(const control::ControllerInit& init) override { c_.theta_ref0 = init.output; }
+  enum class Half { kOuter, kInner };
+  CascadeHalf(CompiledCascade& c, double h, Half half) : c_(c), h_(h), half_(half) {}
+  void reset(const control::ControllerInit& init) override {
+    if (half_ == Half::kOuter) {
+      c_.theta_ref0 = init.output;
+    } else {
+      c_.init(c_.state.get(), c_.theta_ref0, init.output);
+    }
+  }
   double update(const control::ControllerInput& in) override {
+    if (half_ == Half::kInner) return c_.step(c_.state.get(), c_.v_ref, c_.v, in.measurement);
     c_.v_ref = in.reference;
     c_.v = in.measurement;
     return c_.theta_ref(c_.state.get());  // the previous sample's θ_ref (only logged)
   }
   double sample_period() const override { return h_; }
-  std::string name() const override { return "compiled-outer"; }
+  std::string name() const override {
+    return half_ == Half::kOuter ? "compiled-outer" : "compiled-inner";
+  }
   std::unique_ptr<control::Controller> clone() const override {
-    return std::make_unique<CascadeSpeedLaw>(*this);
+    return std::make_unique<CascadeHalf>(*this);
   }
 
  private:
   CompiledCascade& c_;
   double h_;
-};
-
-class CascadeThrottleLaw final : public control::Controller {
- public:
-  CascadeThrottleLaw(CompiledCascade& c, double h) : c_(c), h_(h) {}
-  void reset(const control::ControllerInit& init) override {
-    c_.init(c_.state.get(), c_.theta_ref0, init.output);
-  }
-  double update(const control::ControllerInput& in) override {
-    return c_.step(c_.state.get(), c_.v_ref, c_.v, in.measurement);
-  }
-  double sample_period() const override { return h_; }
-  std::string name() const override { return "compiled-inner"; }
-  std::unique_ptr<control::Controller> clone() const override {
-    return std::make_unique<CascadeThrottleLaw>(*this);
-  }
-
- private:
-  CompiledCascade& c_;
-  double h_;
+  Half half_;
 };
 
 void expect_same_run(const study::ScenarioRun& in_process, const study::ScenarioRun& compiled) {
@@ -379,8 +372,8 @@ TEST(SoftwareInTheLoop, CompiledCascadeRunsTheNonlinearLoop) {
   ASSERT_NE(compiled.theta_ref, nullptr);
   study::Scenario s;  // the paper's PID cascade
   const study::PreparedScenario prepared(s);
-  CascadeSpeedLaw outer(compiled, s.sample_period);
-  CascadeThrottleLaw inner(compiled, s.sample_period);
+  CascadeHalf outer(compiled, s.sample_period, CascadeHalf::Half::kOuter);
+  CascadeHalf inner(compiled, s.sample_period, CascadeHalf::Half::kInner);
   expect_same_run(prepared.run(), prepared.run_with({&outer, &inner}));
 }
 

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,6 +14,7 @@
 
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
+#include "hevctl/plant/test/printed_digits.h"
 
 namespace hevctl::plant {
 namespace {
@@ -26,50 +26,16 @@ using ::testing::ThrowsMessage;
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
-// Half a unit in the last place of a number printed with `sig` significant figures (0 for exact
-// entries): the tolerance "to the printed digits".
-double half_unit(double printed, int sig) {
-  if (sig == 0 || printed == 0.0) return 0.0;
-  const int exponent = static_cast<int>(std::floor(std::log10(std::abs(printed))));
-  return 0.5 * std::pow(10.0, exponent - sig + 1);
-}
+using testing::Comparison;
 
-// Indices (highest power first) of the coefficients of `ours` that do not round to the
-// published ones of tf.<name>.<part> in data/paper.toml; {-1} on a size mismatch.
-std::vector<int> mismatches(const std::vector<double>& ours, const std::string& name,
-                            const std::string& part, std::ostream& log) {
-  const std::vector<double> printed = paper_array("tf." + name + "." + part);
-  const std::vector<double> sig = paper_array("tf." + name + "." + part + "_sig");
-  if (ours.size() != printed.size()) return {-1};
-  std::vector<int> bad;
-  for (std::size_t k = 0; k < printed.size(); ++k) {
-    const double tol = half_unit(printed[k], static_cast<int>(sig[k]));
-    const bool ok = std::abs(ours[k] - printed[k]) <= tol + 1e-12 * std::abs(printed[k]);
-    log << "  " << part << "[" << k << "] ours " << ours[k] << " printed " << printed[k] << " +- "
-        << tol << (ok ? "" : "   MISMATCH") << "\n";
-    if (!ok) bad.push_back(static_cast<int>(k));
-  }
-  return bad;
-}
-
-struct Comparison {
-  std::vector<int> num, den;
-  std::string log;
-};
-
+// Compares `g` with the published transfer function `name`, both polynomials divided by the
+// leading coefficient of the denominator first: the published ones are monic.
 Comparison compare_with_paper(const lti::TransferFunction& g, const std::string& name) {
-  std::ostringstream log;
-  log.precision(8);
-  Comparison c;
-  // Published transfer functions are monic in the denominator.
   const double scale = g.den().leading();
   std::vector<double> num = g.num().coefficients(), den = g.den().coefficients();
   for (double& x : num) x /= scale;
   for (double& x : den) x /= scale;
-  c.num = mismatches(num, name, "num", log);
-  c.den = mismatches(den, name, "den", log);
-  c.log = name + ":\n" + log.str();
-  return c;
+  return testing::compare_with_paper(num, den, name);
 }
 
 using Indices = std::vector<int>;
