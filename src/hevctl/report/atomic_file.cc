@@ -285,6 +285,25 @@ void forget_temporary(Ledger& l, const fs::path& path) {
   if (it != l.temporaries.end()) l.temporaries.erase(it);
 }
 
+// Writes all of `bytes` to `fd` (again after a short write or EINTR), flushes it to the device
+// (fsync) and closes it, whatever the write and fsync said; returns the first errno of the
+// three, 0 when all succeeded.
+int write_sync_close(int fd, std::string_view bytes) {
+  int error = 0;
+  std::size_t written = 0;
+  while (written < bytes.size() && error == 0) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n >= 0) {
+      written += static_cast<std::size_t>(n);
+    } else if (errno != EINTR) {
+      error = errno;
+    }
+  }
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  return error;
+}
+
 // Writes `contents` to a new temporary beside `path`, flushed to the device (fsync) and closed,
 // and records it in the ledger; returns its name. On failure the temporary is gone and
 // OutputError/OutputIoError names `path`. The caller holds the ledger's lock.
@@ -294,18 +313,7 @@ fs::path write_temporary(const fs::path& path, std::string_view contents) {
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) throw_cannot_write(path, errno);
   l.temporaries.insert(fs::absolute(tmp).lexically_normal());
-  int error = 0;
-  std::size_t written = 0;
-  while (written < contents.size() && error == 0) {
-    const ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
-    if (n >= 0) {
-      written += static_cast<std::size_t>(n);
-    } else if (errno != EINTR) {
-      error = errno;
-    }
-  }
-  if (error == 0 && ::fsync(fd) != 0) error = errno;
-  if (::close(fd) != 0 && error == 0) error = errno;  // always closed, whatever fsync said
+  const int error = write_sync_close(fd, contents);
   if (error != 0) {
     ::unlink(tmp.c_str());
     forget_temporary(l, tmp);
@@ -378,18 +386,7 @@ void throw_if_no_room(const fs::path& dir, const fs::path& file, std::size_t byt
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
   int error = fd < 0 ? errno : 0;
   if (fd >= 0) {
-    const std::string zeros(bytes, '\0');
-    std::size_t written = 0;
-    while (written < zeros.size() && error == 0) {
-      const ssize_t n = ::write(fd, zeros.data() + written, zeros.size() - written);
-      if (n >= 0) {
-        written += static_cast<std::size_t>(n);
-      } else if (errno != EINTR) {
-        error = errno;
-      }
-    }
-    if (error == 0 && ::fsync(fd) != 0) error = errno;
-    if (::close(fd) != 0 && error == 0) error = errno;
+    error = write_sync_close(fd, std::string(bytes, '\0'));
     ::unlink(probe.c_str());
   }
   if (error != 0 && !is_bad_destination(error)) throw_cannot_write(file, error);

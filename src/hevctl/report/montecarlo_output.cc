@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <optional>
+#include <ostream>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -24,19 +25,23 @@ nlohmann::json parameters_json(const robust::ParameterBox& box, const robust::Pa
 }
 
 nlohmann::json figures_json(const study::LoopFigures& f) {
-  return {{"stable", f.stable},
-          {"spectral_abscissa", number(f.spectral_abscissa)},
-          {"overshoot_pct", number(f.overshoot_pct)},
-          {"rise_time_s", number(f.rise_time_s)},
-          {"settling_time_s", number(f.settling_time_s)},
-          {"gain_margin_db", number(f.gain_margin_db)},
-          {"phase_crossover_rad_s", number(f.phase_crossover_rad_s)},
-          {"phase_margin_deg", number(f.phase_margin_deg)},
-          {"gain_crossover_rad_s", number(f.gain_crossover_rad_s)}};
+  nlohmann::json j = {{"stable", f.stable}};
+  for (const auto& [key, member] : kLoopFigureFields) j[key] = number(f.*member);
+  return j;
 }
 
 nlohmann::json tf_json(const lti::TransferFunction& tf) {
   return {{"num", tf.num().coefficients()}, {"den", tf.den().coefficients()}};
+}
+
+// What opens both modes' monte_carlo.json: the mode, the controller and the sampling.
+nlohmann::json campaign_json(const char* mode, const std::string& controller, std::size_t samples,
+                             const study::MonteCarloOptions& options) {
+  return {{"mode", mode},
+          {"controller", controller},
+          {"samples", samples},
+          {"seed", options.seed},
+          {"sampling", std::string(robust::to_string(options.scheme))}};
 }
 
 /// Table 7's printed rows for the two controllers it reports, else null.
@@ -53,6 +58,25 @@ nlohmann::json paper_table7(const std::optional<study::Table7Controller>& contro
   return j;
 }
 
+// samples.csv: the index, the sample's point (a column per parameter of the box), then the
+// figures `write_figures` appends (each after a comma), one row a sample.
+template <class Sample, class WriteFigures>
+std::string samples_csv(const robust::ParameterBox& box, const std::vector<Sample>& samples,
+                        const char* figure_columns, WriteFigures write_figures) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "index";
+  for (const std::string& n : box.names()) os << "," << n;
+  os << "," << figure_columns << "\n";
+  for (const Sample& s : samples) {
+    os << s.index;
+    for (double x : s.x) os << "," << x;
+    write_figures(os, s);
+    os << "\n";
+  }
+  return os.str();
+}
+
 }  // namespace
 
 nlohmann::json statistics_json(const robust::Statistics& s) {
@@ -65,12 +89,7 @@ nlohmann::json lti_monte_carlo_json(const std::string& controller,
                                     const study::MonteCarloOptions& options,
                                     const study::LtiMonteCarloResult& result) {
   const study::LtiSample& worst = result.samples[result.worst_index];
-  nlohmann::json j;
-  j["mode"] = "lti";
-  j["controller"] = controller;
-  j["samples"] = result.samples.size();
-  j["seed"] = options.seed;
-  j["sampling"] = std::string(robust::to_string(options.scheme));
+  nlohmann::json j = campaign_json("lti", controller, result.samples.size(), options);
   j["stable_count"] = result.stable_count;
   j["stable_fraction"] = result.stable_fraction;
   j["stats"] = {{"overshoot_pct", statistics_json(result.overshoot_pct)},
@@ -99,12 +118,7 @@ nlohmann::json nonlinear_monte_carlo_json(const std::string& controller, const s
                                           const study::MonteCarloOptions& options,
                                           const study::PreparedScenario& scenario,
                                           const study::NonlinearMonteCarloResult& result) {
-  nlohmann::json j;
-  j["mode"] = "nonlinear";
-  j["controller"] = controller;
-  j["samples"] = result.samples.size();
-  j["seed"] = options.seed;
-  j["sampling"] = std::string(robust::to_string(options.scheme));
+  nlohmann::json j = campaign_json("nonlinear", controller, result.samples.size(), options);
   j["ok_count"] = result.ok_count;
   j["ok_fraction"] = result.ok_fraction;
   j["loop"] = std::string(sim::to_string(scenario.topology()));
@@ -172,38 +186,23 @@ nlohmann::json worst_case_json(const study::PhysicalBoxResult& r,
 }
 
 std::string lti_samples_csv(const study::LtiMonteCarloResult& r) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "index";
-  for (const std::string& n : r.box.names()) os << "," << n;
-  os << ",stable,spectral_abscissa,overshoot_pct,rise_time_s,settling_time_s,gain_margin_db,"
-        "phase_margin_deg\n";
-  for (std::size_t i = 0; i < r.samples.size(); ++i) {
-    const study::LtiSample& s = r.samples[i];
-    os << s.index;
-    for (double x : s.x) os << "," << x;
-    const study::LoopFigures& f = s.figures;
-    os << "," << (f.stable ? 1 : 0) << "," << f.spectral_abscissa << "," << f.overshoot_pct << ","
-       << f.rise_time_s << "," << f.settling_time_s << "," << f.gain_margin_db << ","
-       << f.phase_margin_deg << "\n";
-  }
-  return os.str();
+  return samples_csv(r.box, r.samples,
+                     "stable,spectral_abscissa,overshoot_pct,rise_time_s,settling_time_s,"
+                     "gain_margin_db,phase_margin_deg",
+                     [](std::ostream& os, const study::LtiSample& s) {
+                       const study::LoopFigures& f = s.figures;
+                       os << "," << (f.stable ? 1 : 0) << "," << f.spectral_abscissa << ","
+                          << f.overshoot_pct << "," << f.rise_time_s << "," << f.settling_time_s
+                          << "," << f.gain_margin_db << "," << f.phase_margin_deg;
+                     });
 }
 
 std::string nonlinear_samples_csv(const study::NonlinearMonteCarloResult& r) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "index";
-  for (const std::string& n : r.box.names()) os << "," << n;
-  os << ",status,iae,ise,rmsse_mps,dr_pct,ascr_pct,trace_violations\n";
-  for (std::size_t i = 0; i < r.samples.size(); ++i) {
-    const study::NonlinearSample& s = r.samples[i];
-    os << s.index;
-    for (double x : s.x) os << "," << x;
-    os << "," << s.status << "," << s.iae << "," << s.ise << "," << s.rmsse_mps << "," << s.dr_pct
-       << "," << s.ascr_pct << "," << s.trace_violations << "\n";
-  }
-  return os.str();
+  return samples_csv(r.box, r.samples, "status,iae,ise,rmsse_mps,dr_pct,ascr_pct,trace_violations",
+                     [](std::ostream& os, const study::NonlinearSample& s) {
+                       os << "," << s.status << "," << s.iae << "," << s.ise << "," << s.rmsse_mps
+                          << "," << s.dr_pct << "," << s.ascr_pct << "," << s.trace_violations;
+                     });
 }
 
 std::string worst_case_csv(const study::PhysicalBoxResult& r) {

@@ -135,38 +135,56 @@ std::string document(const ShardHeader& h, nlohmann::json samples, const std::st
   return j.dump(1) + "\n";
 }
 
+// The nonlinear samples' doubles, in the order they are read (kLoopFigureFields: the LTI ones).
+constexpr std::pair<const char*, double study::NonlinearSample::*> kNonlinearFields[] = {
+    {"iae", &study::NonlinearSample::iae},
+    {"ise", &study::NonlinearSample::ise},
+    {"overshoot_pct", &study::NonlinearSample::overshoot_pct},
+    {"rise_time_s", &study::NonlinearSample::rise_time_s},
+    {"settling_time_s", &study::NonlinearSample::settling_time_s},
+    {"rmsse_mps", &study::NonlinearSample::rmsse_mps},
+    {"dr_pct", &study::NonlinearSample::dr_pct},
+    {"ascr_pct", &study::NonlinearSample::ascr_pct},
+    {"trace_violations", &study::NonlinearSample::trace_violations}};
+
+// Each of `fields` (key, member) of `figures` into j, exactly.
+template <class Figures, class Fields>
+void put_exact(nlohmann::json& j, const Figures& figures, const Fields& fields) {
+  for (const auto& [key, member] : fields) j[key] = exact(figures.*member);
+}
+
+template <class Figures, class Fields>
+void read_exact_fields(const nlohmann::json& j, Figures& figures, const Fields& fields) {
+  for (const auto& [key, member] : fields) figures.*member = number_field(j, key);
+}
+
 nlohmann::json lti_sample_json(const study::LtiSample& s) {
-  const study::LoopFigures& f = s.figures;
-  return {{"index", s.index},
-          {"x", vector_json(s.x)},
-          {"stable", f.stable},
-          {"spectral_abscissa", exact(f.spectral_abscissa)},
-          {"overshoot_pct", exact(f.overshoot_pct)},
-          {"rise_time_s", exact(f.rise_time_s)},
-          {"settling_time_s", exact(f.settling_time_s)},
-          {"gain_margin_db", exact(f.gain_margin_db)},
-          {"phase_crossover_rad_s", exact(f.phase_crossover_rad_s)},
-          {"phase_margin_deg", exact(f.phase_margin_deg)},
-          {"gain_crossover_rad_s", exact(f.gain_crossover_rad_s)},
-          {"step_status", std::string(lti::to_string(f.step_status))}};
+  nlohmann::json j = {{"index", s.index},
+                      {"x", vector_json(s.x)},
+                      {"stable", s.figures.stable},
+                      {"step_status", std::string(lti::to_string(s.figures.step_status))}};
+  put_exact(j, s.figures, kLoopFigureFields);
+  return j;
 }
 
 nlohmann::json nonlinear_sample_json(const study::NonlinearSample& s) {
-  return {{"index", s.index},
-          {"x", vector_json(s.x)},
-          {"ok", s.ok},
-          {"status", s.status},
-          {"iae", exact(s.iae)},
-          {"ise", exact(s.ise)},
-          {"overshoot_pct", exact(s.overshoot_pct)},
-          {"rise_time_s", exact(s.rise_time_s)},
-          {"settling_time_s", exact(s.settling_time_s)},
-          {"grade_seed", s.grade_seed},
-          {"rmsse_mps", exact(s.rmsse_mps)},
-          {"dr_pct", exact(s.dr_pct)},
-          {"ascr_pct", exact(s.ascr_pct)},
-          {"trace_violations", exact(s.trace_violations)},
-          {"speed", vector_json(s.speed)}};
+  nlohmann::json j = {
+      {"index", s.index},   {"x", vector_json(s.x)},      {"ok", s.ok},
+      {"status", s.status}, {"grade_seed", s.grade_seed}, {"speed", vector_json(s.speed)}};
+  put_exact(j, s, kNonlinearFields);
+  return j;
+}
+
+template <class Sample>
+std::string shard_text(const ShardHeader& header, const std::vector<Sample>& samples,
+                       nlohmann::json (*sample_json)(const Sample&)) {
+  nlohmann::json a = nlohmann::json::array();
+  SampleChecksum sum(header);
+  for (const Sample& s : samples) {
+    a.push_back(sample_json(s));
+    sum.add(a.back());
+  }
+  return document(header, std::move(a), sum.hex());
 }
 
 // The library that defines `symbol` in this process, by its real path.
@@ -266,24 +284,12 @@ std::string shard_file_name(std::size_t shard, std::size_t shards) {
 
 std::string lti_shard_text(const ShardHeader& header,
                            const std::vector<study::LtiSample>& samples) {
-  nlohmann::json a = nlohmann::json::array();
-  SampleChecksum sum(header);
-  for (const study::LtiSample& s : samples) {
-    a.push_back(lti_sample_json(s));
-    sum.add(a.back());
-  }
-  return document(header, std::move(a), sum.hex());
+  return shard_text(header, samples, &lti_sample_json);
 }
 
 std::string nonlinear_shard_text(const ShardHeader& header,
                                  const std::vector<study::NonlinearSample>& samples) {
-  nlohmann::json a = nlohmann::json::array();
-  SampleChecksum sum(header);
-  for (const study::NonlinearSample& s : samples) {
-    a.push_back(nonlinear_sample_json(s));
-    sum.add(a.back());
-  }
-  return document(header, std::move(a), sum.hex());
+  return shard_text(header, samples, &nonlinear_sample_json);
 }
 
 namespace {
@@ -354,24 +360,24 @@ ShardHeader parse_header(const nlohmann::json& h, const ShardLimits& limits) {
   return r;
 }
 
-study::LtiSample lti_sample(const nlohmann::json& s, std::size_t index, std::size_t dimension) {
-  study::LtiSample x;
+// A sample's index and point x (with `dimension` parameters).
+template <class Sample>
+Sample sample_point(const nlohmann::json& s, std::size_t index, std::size_t dimension) {
+  Sample x;
   x.index = index;
   x.x = read_vector(s, "x");
   if (x.x.size() != dimension) {
     throw bad("sample " + std::to_string(index) + " has " + std::to_string(x.x.size()) +
               " parameters, expected " + std::to_string(dimension));
   }
+  return x;
+}
+
+study::LtiSample lti_sample(const nlohmann::json& s, std::size_t index, std::size_t dimension) {
+  auto x = sample_point<study::LtiSample>(s, index, dimension);
   study::LoopFigures& fig = x.figures;
   fig.stable = bool_field(s, "stable");
-  fig.spectral_abscissa = number_field(s, "spectral_abscissa");
-  fig.overshoot_pct = number_field(s, "overshoot_pct");
-  fig.rise_time_s = number_field(s, "rise_time_s");
-  fig.settling_time_s = number_field(s, "settling_time_s");
-  fig.gain_margin_db = number_field(s, "gain_margin_db");
-  fig.phase_crossover_rad_s = number_field(s, "phase_crossover_rad_s");
-  fig.phase_margin_deg = number_field(s, "phase_margin_deg");
-  fig.gain_crossover_rad_s = number_field(s, "gain_crossover_rad_s");
+  read_exact_fields(s, fig, kLoopFigureFields);
   const std::string status = string_field(s, "step_status");
   if (!core::is_name(lti::kStepStatusNames, status)) {
     throw bad("step_status '" + clipped(status) + "': expected " +
@@ -383,29 +389,15 @@ study::LtiSample lti_sample(const nlohmann::json& s, std::size_t index, std::siz
 
 study::NonlinearSample nonlinear_sample(const nlohmann::json& s, std::size_t index,
                                         std::size_t dimension) {
-  study::NonlinearSample x;
-  x.index = index;
-  x.x = read_vector(s, "x");
-  if (x.x.size() != dimension) {
-    throw bad("sample " + std::to_string(index) + " has " + std::to_string(x.x.size()) +
-              " parameters, expected " + std::to_string(dimension));
-  }
+  auto x = sample_point<study::NonlinearSample>(s, index, dimension);
   x.ok = bool_field(s, "ok");
   x.status = string_field(s, "status");
   if (x.status.empty() || x.status.size() > 64 ||
       x.status.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_") != std::string::npos) {
     throw bad("status '" + clipped(x.status) + "': expected a status name");
   }
-  x.iae = number_field(s, "iae");
-  x.ise = number_field(s, "ise");
-  x.overshoot_pct = number_field(s, "overshoot_pct");
-  x.rise_time_s = number_field(s, "rise_time_s");
-  x.settling_time_s = number_field(s, "settling_time_s");
+  read_exact_fields(s, x, kNonlinearFields);
   x.grade_seed = unsigned_field(s, "grade_seed");
-  x.rmsse_mps = number_field(s, "rmsse_mps");
-  x.dr_pct = number_field(s, "dr_pct");
-  x.ascr_pct = number_field(s, "ascr_pct");
-  x.trace_violations = number_field(s, "trace_violations");
   x.speed = read_vector(s, "speed");
   return x;
 }

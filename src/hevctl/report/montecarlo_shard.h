@@ -6,6 +6,7 @@
 // doubles in shortest round-trip form, non-finite ones as "nan", "inf", "-inf"), so that
 // `hevctl merge` rebuilds the samples bit for bit and writes the unsharded run's files.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "hevctl/study/campaign.h"
@@ -25,6 +27,18 @@ inline constexpr std::size_t kMaxShards = study::kMaxShards;
 inline constexpr std::size_t kMaxCampaignSamples = study::kMaxCampaignSamples;
 /// The nesting a shard file may have (its samples' x is at depth 3).
 inline constexpr int kMaxShardDepth = 8;
+
+/// The doubles of study::LoopFigures by their JSON key, in declaration order: monte_carlo.json's
+/// "figures" and the shard files' LTI samples write (and the reader reads) them by this list.
+inline constexpr std::array<std::pair<const char*, double study::LoopFigures::*>, 8>
+    kLoopFigureFields = {{{"spectral_abscissa", &study::LoopFigures::spectral_abscissa},
+                          {"overshoot_pct", &study::LoopFigures::overshoot_pct},
+                          {"rise_time_s", &study::LoopFigures::rise_time_s},
+                          {"settling_time_s", &study::LoopFigures::settling_time_s},
+                          {"gain_margin_db", &study::LoopFigures::gain_margin_db},
+                          {"phase_crossover_rad_s", &study::LoopFigures::phase_crossover_rad_s},
+                          {"phase_margin_deg", &study::LoopFigures::phase_margin_deg},
+                          {"gain_crossover_rad_s", &study::LoopFigures::gain_crossover_rad_s}}};
 
 /// A shard file's header and its contents: study's types, this file their text.
 using ShardHeader = study::ShardHeader;

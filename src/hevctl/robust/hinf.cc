@@ -2,6 +2,7 @@
 #include "hevctl/robust/hinf.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <complex>
@@ -80,29 +81,20 @@ int sb10fd_ldwork(int n, int m, int np, int m2, int np2) {
   return max(minwrk, upper);
 }
 
+// SB10FD's INFO 0 to 8 in order; 9 (and any other code) is a singular I + Tu D11hat Ty D22.
 HinfInfo info_from_sb10fd(int info) {
-  switch (info) {
-    case 0:
-      return HinfInfo::kOk;
-    case 1:
-      return HinfInfo::kP12JwAxisZero;
-    case 2:
-      return HinfInfo::kP21JwAxisZero;
-    case 3:
-      return HinfInfo::kD12RankDeficient;
-    case 4:
-      return HinfInfo::kD21RankDeficient;
-    case 5:
-      return HinfInfo::kSvdFailed;
-    case 6:
-      return HinfInfo::kNotAdmissible;
-    case 7:
-      return HinfInfo::kXRiccatiFailed;
-    case 8:
-      return HinfInfo::kYRiccatiFailed;
-    default:
-      return HinfInfo::kSingularD;
-  }
+  constexpr std::array kByInfo = {HinfInfo::kOk,
+                                  HinfInfo::kP12JwAxisZero,
+                                  HinfInfo::kP21JwAxisZero,
+                                  HinfInfo::kD12RankDeficient,
+                                  HinfInfo::kD21RankDeficient,
+                                  HinfInfo::kSvdFailed,
+                                  HinfInfo::kNotAdmissible,
+                                  HinfInfo::kXRiccatiFailed,
+                                  HinfInfo::kYRiccatiFailed};
+  return info >= 0 && info < static_cast<int>(kByInfo.size())
+             ? kByInfo[static_cast<std::size_t>(info)]
+             : HinfInfo::kSingularD;
 }
 
 double spectral_abscissa(const MatrixXd& a) {
