@@ -14,35 +14,10 @@ namespace {
 
 using nlohmann::json;
 
-// The twelve numbers of eqs (59)-(60), in one list for the JSON keys and the table rows, for
-// both robust::LambdaMargin and the paper's printed study::PaperLambda (the same member names).
-template <typename T>
-struct LambdaField {
-  const char* key;  // JSON
-  const char* row;  // the table
-  double T::*value;
-};
-
-template <typename T>
-constexpr std::array<LambdaField<T>, 12> lambda_fields() {
-  return {{{"r1", "lambda_r1", &T::r1},
-           {"r2", "lambda_r2", &T::r2},
-           {"r3", "lambda_r3", &T::r3},
-           {"r4", "lambda_r4", &T::r4},
-           {"q1", "lambda_q1", &T::q1},
-           {"q2", "lambda_q2", &T::q2},
-           {"q3", "lambda_q3", &T::q3},
-           {"q4", "lambda_q4", &T::q4},
-           {"lambda1", "lambda_1", &T::lambda1},
-           {"lambda2", "lambda_2", &T::lambda2},
-           {"lambda3", "lambda_3", &T::lambda3},
-           {"margin", "margin", &T::margin}}};
-}
-
 template <typename T>
 json lambda_values_json(const T& m) {
   json j = json::object();
-  for (const LambdaField<T>& f : lambda_fields<T>()) j[f.key] = number(m.*f.value);
+  for (const study::LambdaField<T>& f : study::lambda_fields<T>()) j[f.key] = number(m.*f.value);
   return j;
 }
 
@@ -127,8 +102,8 @@ KharitonovDocuments kharitonov_documents(const study::KharitonovStudy& st) {
            << (paper ? "    paper" : "") << "\n";
       const study::PaperLambda none{};
       const study::PaperLambda& pp = paper ? *paper : none;
-      const auto printed_fields = lambda_fields<robust::LambdaMargin>();
-      const auto paper_fields = lambda_fields<study::PaperLambda>();
+      const auto printed_fields = study::lambda_fields<robust::LambdaMargin>();
+      const auto paper_fields = study::lambda_fields<study::PaperLambda>();
       for (std::size_t i = 0; i < printed_fields.size(); ++i) {
         const auto& f = printed_fields[i];
         char buf[160];

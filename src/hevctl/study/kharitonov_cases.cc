@@ -30,20 +30,11 @@ robust::IntervalPolynomial interval_from_rows(const std::vector<std::vector<doub
 }
 
 PaperLambda paper_lambda(const std::string& prefix) {
-  auto v = [&](const char* name) { return plant::paper_value(prefix + name); };
   PaperLambda p;
-  p.r1 = v("r1");
-  p.r2 = v("r2");
-  p.r3 = v("r3");
-  p.r4 = v("r4");
-  p.q1 = v("q1");
-  p.q2 = v("q2");
-  p.q3 = v("q3");
-  p.q4 = v("q4");
-  p.lambda1 = v("lambda1");
-  p.lambda2 = v("lambda2");
-  p.lambda3 = v("lambda3");
-  p.margin = v("stability_margin");
+  for (const LambdaField<PaperLambda>& f : lambda_fields<PaperLambda>()) {
+    const std::string key = f.value == &PaperLambda::margin ? "stability_margin" : f.key;
+    p.*f.value = plant::paper_value(prefix + key);
+  }
   return p;
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,32 @@ struct PaperLambda {
   double lambda1 = 0, lambda2 = 0, lambda3 = 0;
   double margin = 0;
 };
+
+/// The twelve numbers of eqs (59)-(60) in one list, for robust::LambdaMargin and PaperLambda
+/// alike (the same member names): `key` names the number in JSON and in data/paper.toml (where
+/// the margin is "stability_margin"), `row` in hevctl kharitonov's table.
+template <typename T>
+struct LambdaField {
+  const char* key;
+  const char* row;
+  double T::*value;
+};
+
+template <typename T>
+constexpr std::array<LambdaField<T>, 12> lambda_fields() {
+  return {{{"r1", "lambda_r1", &T::r1},
+           {"r2", "lambda_r2", &T::r2},
+           {"r3", "lambda_r3", &T::r3},
+           {"r4", "lambda_r4", &T::r4},
+           {"q1", "lambda_q1", &T::q1},
+           {"q2", "lambda_q2", &T::q2},
+           {"q3", "lambda_q3", &T::q3},
+           {"q4", "lambda_q4", &T::q4},
+           {"lambda1", "lambda_1", &T::lambda1},
+           {"lambda2", "lambda_2", &T::lambda2},
+           {"lambda3", "lambda_3", &T::lambda3},
+           {"margin", "margin", &T::margin}}};
+}
 
 /// One of the paper's Kharitonov cases (Sec. 5.3): the characteristic interval polynomial AS
 /// PRINTED, our analysis of it, and the same loop recomputed from eq (61).
