@@ -363,12 +363,7 @@ Eigen::VectorXcd frequency_response(const DiscreteStateSpace& g, const Eigen::Ve
 }
 
 StateSpace balanced_realization(const TransferFunction& g) {
-  if (!g.is_proper()) {
-    throw std::invalid_argument("balanced_realization: the system " + g.to_string() +
-                                " is improper (numerator degree " +
-                                std::to_string(g.num().degree()) + " > denominator degree " +
-                                std::to_string(g.den().degree()) + ")");
-  }
+  g.check_proper("balanced_realization: the system");
   return balanced_realization(ss(g));
 }
 

@@ -35,12 +35,7 @@ Polynomial interleave_rows(const std::vector<double>& even, const std::vector<do
 }
 
 void check_order(const TransferFunction& g, int order, const char* method) {
-  if (!g.is_proper()) {
-    throw std::invalid_argument(std::string(method) + ": the system " + g.to_string() +
-                                " is improper (numerator degree " +
-                                std::to_string(g.num().degree()) + " > denominator degree " +
-                                std::to_string(g.den().degree()) + ")");
-  }
+  g.check_proper(std::string(method) + ": the system");
   const int n = g.den().degree();
   if (order < 0 || order >= n) {
     throw std::invalid_argument(std::string(method) + ": order " + std::to_string(order) +

@@ -218,12 +218,7 @@ bool StateSpace::is_stable() const {
 }
 
 StateSpace ss(const TransferFunction& g) {
-  if (!g.is_proper()) {
-    throw std::invalid_argument("ss: the transfer function " + g.to_string() +
-                                " is improper (numerator degree " +
-                                std::to_string(g.num().degree()) + " > denominator degree " +
-                                std::to_string(g.den().degree()) + ")");
-  }
+  g.check_proper("ss: the transfer function");
   const int n = g.den().degree();
   const double lead = g.den().leading();
   // Monic denominator s^n + a1 s^(n-1) + ... + an; numerator b0 s^n + ... + bn.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace hevctl::lti {
 
@@ -30,6 +31,13 @@ double TransferFunction::dcgain() const {
   if (kn == kd) return num_.coefficient(kn) / den_.coefficient(kd);
   const double sign = (num_.coefficient(kn) > 0) == (den_.coefficient(kd) > 0) ? 1.0 : -1.0;
   return sign * std::numeric_limits<double>::infinity();
+}
+
+void TransferFunction::check_proper(std::string_view context) const {
+  if (is_proper()) return;
+  throw std::invalid_argument(std::string(context) + " " + to_string() +
+                              " is improper (numerator degree " + std::to_string(num_.degree()) +
+                              " > denominator degree " + std::to_string(den_.degree()) + ")");
 }
 
 TransferFunction TransferFunction::normalized() const {

@@ -47,6 +47,10 @@ class TransferFunction {
   /// deg num <= deg den.
   bool is_proper() const { return num_.degree() <= den_.degree(); }
   bool is_strictly_proper() const { return num_.degree() < den_.degree(); }
+  /// Throws std::invalid_argument "CONTEXT G is improper (numerator degree n > denominator
+  /// degree d)" unless is_proper(); `context` names the caller and the system ("ss: the
+  /// transfer function").
+  void check_proper(std::string_view context) const;
   /// Relative degree deg den - deg num.
   int relative_degree() const { return den_.degree() - num_.degree(); }
   /// Same G with a monic denominator.

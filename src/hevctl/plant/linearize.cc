@@ -146,18 +146,12 @@ std::string to_string(Subsystem subsystem) {
   return std::string(core::name_of(kSubsystemNames, subsystem));
 }
 
-std::vector<std::string> subsystem_names() { return core::names_of(kSubsystemNames); }
-
 Subsystem subsystem_from_string(std::string_view name) {
   return core::parse_name(kSubsystemNames, name, "subsystem");
 }
 
 std::string to_string(LinearizationMethod method) {
   return std::string(core::name_of(kLinearizationMethodNames, method));
-}
-
-std::vector<std::string> linearization_method_names() {
-  return core::names_of(kLinearizationMethodNames);
 }
 
 LinearizationMethod linearization_method_from_string(std::string_view name) {

@@ -34,7 +34,6 @@ inline constexpr core::NameTable<Subsystem, 3> kSubsystemNames = {{
 std::string to_string(Subsystem subsystem);
 /// The inverse of to_string(); throws std::invalid_argument listing the valid names.
 Subsystem subsystem_from_string(std::string_view name);
-std::vector<std::string> subsystem_names();
 
 /// How the Jacobian is obtained.
 enum class LinearizationMethod {
@@ -61,7 +60,6 @@ inline constexpr core::NameTable<LinearizationMethod, 3> kLinearizationMethodNam
 std::string to_string(LinearizationMethod method);
 /// The inverse of to_string(); throws std::invalid_argument listing the valid names.
 LinearizationMethod linearization_method_from_string(std::string_view name);
-std::vector<std::string> linearization_method_names();
 
 /// Where to linearize: a full HevModel state and input. A subsystem uses its own states, and
 /// the vehicle takes its input θ from x[kAngle].

@@ -25,10 +25,6 @@ std::string to_string(ManifoldPressureModel model) {
   return std::string(core::name_of(kManifoldPressureModelNames, model));
 }
 
-std::vector<std::string> manifold_pressure_model_names() {
-  return core::names_of(kManifoldPressureModelNames);
-}
-
 ManifoldPressureModel manifold_pressure_model_from_string(std::string_view name) {
   return core::parse_name(kManifoldPressureModelNames, name, "manifold-pressure model");
 }

@@ -7,7 +7,6 @@
 #include <optional>
 #include <string>
 #include <string_view>
-#include <vector>
 
 #include "hevctl/core/name_table.h"
 #include "hevctl/plant/parameters.h"
@@ -40,8 +39,6 @@ inline constexpr core::NameTable<ManifoldPressureModel, 2> kManifoldPressureMode
 std::string to_string(ManifoldPressureModel model);
 /// The inverse of to_string(); throws std::invalid_argument listing the valid names.
 ManifoldPressureModel manifold_pressure_model_from_string(std::string_view name);
-/// The names manifold_pressure_model_from_string() accepts.
-std::vector<std::string> manifold_pressure_model_names();
 
 /// The throttle model's modelling choices that the paper leaves open. Every field is named and
 /// has a documented default; validate() checks them.

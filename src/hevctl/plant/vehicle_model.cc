@@ -20,18 +20,12 @@ constexpr double kOpenAngle = std::numbers::pi / 2.0;
 
 std::string to_string(EngineMap map) { return std::string(core::name_of(kEngineMapNames, map)); }
 
-std::vector<std::string> engine_map_names() { return core::names_of(kEngineMapNames); }
-
 EngineMap engine_map_from_string(std::string_view name) {
   return core::parse_name(kEngineMapNames, name, "engine map");
 }
 
 std::string to_string(RollingResistance model) {
   return std::string(core::name_of(kRollingResistanceNames, model));
-}
-
-std::vector<std::string> rolling_resistance_names() {
-  return core::names_of(kRollingResistanceNames);
 }
 
 RollingResistance rolling_resistance_from_string(std::string_view name) {

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <string>
 #include <string_view>
-#include <vector>
 
 #include "hevctl/core/name_table.h"
 #include "hevctl/plant/parameters.h"
@@ -56,8 +55,6 @@ inline constexpr core::NameTable<EngineMap, 3> kEngineMapNames = {{
 std::string to_string(EngineMap map);
 /// The inverse of to_string(); throws std::invalid_argument listing the valid names.
 EngineMap engine_map_from_string(std::string_view name);
-/// The names engine_map_from_string() accepts, in enum order.
-std::vector<std::string> engine_map_names();
 
 /// Rolling resistance F_roll(V, β) (eq 23).
 enum class RollingResistance {
@@ -79,8 +76,6 @@ inline constexpr core::NameTable<RollingResistance, 2> kRollingResistanceNames =
 std::string to_string(RollingResistance model);
 /// The inverse of to_string(); throws std::invalid_argument listing the valid names.
 RollingResistance rolling_resistance_from_string(std::string_view name);
-/// The names rolling_resistance_from_string() accepts.
-std::vector<std::string> rolling_resistance_names();
 
 /// The vehicle model's modelling choices that the paper leaves open.
 struct VehicleOptions {

@@ -251,10 +251,10 @@ TEST(Linearize, ExactAtClosedThrottleThrows) {
 }
 
 TEST(Linearize, NamesAndBadPoints) {
-  for (const std::string& name : subsystem_names()) {
+  for (const std::string& name : core::names_of(kSubsystemNames)) {
     EXPECT_EQ(to_string(subsystem_from_string(name)), name);
   }
-  for (const std::string& name : linearization_method_names()) {
+  for (const std::string& name : core::names_of(kLinearizationMethodNames)) {
     EXPECT_EQ(to_string(linearization_method_from_string(name)), name);
   }
   EXPECT_THROW((void)subsystem_from_string("engine"), std::invalid_argument);

@@ -274,7 +274,7 @@ TEST(ThrottleModel, InvalidInputsNameTheParameter) {
 }
 
 TEST(ThrottleModel, ManifoldModelNames) {
-  for (const std::string& name : manifold_pressure_model_names()) {
+  for (const std::string& name : core::names_of(kManifoldPressureModelNames)) {
     EXPECT_EQ(to_string(manifold_pressure_model_from_string(name)), name);
   }
   EXPECT_EQ(to_string(ThrottleOptions{}.manifold), "sine-ratio");

@@ -161,10 +161,10 @@ TEST(VehicleModel, SlopesMatchDifferences) {
 }
 
 TEST(VehicleModel, NamesAndOptions) {
-  for (const std::string& name : engine_map_names()) {
+  for (const std::string& name : core::names_of(kEngineMapNames)) {
     EXPECT_EQ(to_string(engine_map_from_string(name)), name);
   }
-  for (const std::string& name : rolling_resistance_names()) {
+  for (const std::string& name : core::names_of(kRollingResistanceNames)) {
     EXPECT_EQ(to_string(rolling_resistance_from_string(name)), name);
   }
   EXPECT_EQ(to_string(VehicleOptions{}.engine_map), "idle-as-braking");
