@@ -97,13 +97,12 @@ ClosedLoopResult detail::simulate_continuous(const plant::HevModel& model,
   }
   std::array<double, kMaxStates> x0{};
   for (int i = 0; i < HevModel::kStateSize; ++i) x0[i] = start.plant[static_cast<std::size_t>(i)];
-  const detail::LawInits inits = detail::law_inits(topology, reference, start, options.start);
   try {
     for (int i = 0; i < chain.count; ++i) {
       const auto k = static_cast<std::size_t>(i);
       const bool is_speed = speed_loop && i == 0;
       chain.law[k]->continuous_initial_state(
-          is_speed ? inits.speed : inits.throttle,
+          is_speed ? start.inits.speed : start.inits.throttle,
           std::span<double>(x0.data() + chain.offset[k],
                             static_cast<std::size_t>(chain.law[k]->continuous_state_size())));
     }

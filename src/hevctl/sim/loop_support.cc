@@ -40,32 +40,7 @@ void check_options(const ClosedLoopOptions& options) {
   if (options.brake.enabled) validate(options.brake);
 }
 
-bool initial_state(const HevModel& model, const ReferenceProfile& reference,
-                   const GradeProfile& grade, StartMode start, LoopTopology topology,
-                   LoopStart& out, ClosedLoopResult& result) {
-  const double r0 = reference.value(0.0);
-  out = LoopStart{};
-  if (start != StartMode::kSteady) return true;
-  if (topology != LoopTopology::kThrottleOnly) {
-    result.start_trim = plant::trim(model, r0, grade.beta(0.0, 0.0));
-    if (!result.start_trim.feasible()) {
-      result.status = RunStatus::kInfeasibleStart;
-      result.message = "no steady state to start from: " + result.start_trim.message;
-      return false;
-    }
-    for (int i = 0; i < HevModel::kStateSize; ++i)
-      out.plant[static_cast<std::size_t>(i)] = result.start_trim.state[static_cast<std::size_t>(i)];
-    out.theta = result.start_trim.state[HevModel::kAngle];
-    out.e_a = result.start_trim.input.e_a;
-  } else {
-    const auto hold = model.throttle().hold(r0);
-    out.plant[HevModel::kAngle] = r0;
-    out.plant[HevModel::kCurrent] = hold.i_a;
-    out.theta = r0;
-    out.e_a = hold.e_a;
-  }
-  return true;
-}
+namespace {
 
 LawInits law_inits(LoopTopology topology, const ReferenceProfile& reference, const LoopStart& start,
                    StartMode mode) {
@@ -87,6 +62,35 @@ LawInits law_inits(LoopTopology topology, const ReferenceProfile& reference, con
       break;
   }
   return inits;
+}
+
+}  // namespace
+
+bool initial_state(const HevModel& model, const ReferenceProfile& reference,
+                   const GradeProfile& grade, StartMode start, LoopTopology topology,
+                   LoopStart& out, ClosedLoopResult& result) {
+  const double r0 = reference.value(0.0);
+  out = LoopStart{};  // rest, unless a steady start
+  if (start == StartMode::kSteady && topology != LoopTopology::kThrottleOnly) {
+    result.start_trim = plant::trim(model, r0, grade.beta(0.0, 0.0));
+    if (!result.start_trim.feasible()) {
+      result.status = RunStatus::kInfeasibleStart;
+      result.message = "no steady state to start from: " + result.start_trim.message;
+      return false;
+    }
+    for (int i = 0; i < HevModel::kStateSize; ++i)
+      out.plant[static_cast<std::size_t>(i)] = result.start_trim.state[static_cast<std::size_t>(i)];
+    out.theta = result.start_trim.state[HevModel::kAngle];
+    out.e_a = result.start_trim.input.e_a;
+  } else if (start == StartMode::kSteady) {
+    const auto hold = model.throttle().hold(r0);
+    out.plant[HevModel::kAngle] = r0;
+    out.plant[HevModel::kCurrent] = hold.i_a;
+    out.theta = r0;
+    out.e_a = hold.e_a;
+  }
+  out.inits = law_inits(topology, reference, out, start);
+  return true;
 }
 
 void solver_failed(const OdeResult& step, ClosedLoopResult& result) {

@@ -25,29 +25,28 @@ ClosedLoopResult simulate_continuous(const plant::HevModel& model, const control
 /// log_every < 1.
 void check_options(const ClosedLoopOptions& options);
 
-/// The start of a run: the plant states, and the signals the laws are reset to.
-struct LoopStart {
-  std::array<double, plant::HevModel::kStateSize> plant{};
-  double theta = 0.0;  ///< θ held at the start, rad
-  double e_a = 0.0;    ///< e_a held at the start, V
-};
-
-/// The plant part of the initial state and the θ, e_a a steady start holds: the trim of the
-/// reference's initial speed at the initial grade (speed loops), the throttle hold of the
-/// initial angle (throttle only), or rest (a standing start). Returns false, with the status
-/// set to kInfeasibleStart, when a steady start has no trim.
-bool initial_state(const plant::HevModel& model, const ReferenceProfile& reference,
-                   const GradeProfile& grade, StartMode start, LoopTopology topology,
-                   LoopStart& out, ClosedLoopResult& result);
-
-/// The resets of the laws for `start` (bumpless for a steady start): the speed law to θ (the
+/// The resets of the laws for a start (bumpless for a steady start): the speed law to θ (the
 /// cascade) or to e_a (the single loop), the throttle law to e_a. Made through `reset` so that
 /// the same values serve Controller::reset and ContinuousLaw::continuous_initial_state.
 struct LawInits {
   control::ControllerInit speed, throttle;
 };
-LawInits law_inits(LoopTopology topology, const ReferenceProfile& reference, const LoopStart& start,
-                   StartMode mode);
+
+/// The start of a run: the plant states, the signals the laws are reset to, and their resets.
+struct LoopStart {
+  std::array<double, plant::HevModel::kStateSize> plant{};
+  double theta = 0.0;  ///< θ held at the start, rad
+  double e_a = 0.0;    ///< e_a held at the start, V
+  LawInits inits{};
+};
+
+/// The plant part of the initial state and the θ, e_a a steady start holds: the trim of the
+/// reference's initial speed at the initial grade (speed loops), the throttle hold of the
+/// initial angle (throttle only), or rest (a standing start); and the laws' resets for it.
+/// Returns false, with the status set to kInfeasibleStart, when a steady start has no trim.
+bool initial_state(const plant::HevModel& model, const ReferenceProfile& reference,
+                   const GradeProfile& grade, StartMode start, LoopTopology topology,
+                   LoopStart& out, ClosedLoopResult& result);
 
 /// Sets a solver-failure status with the time and state where it happened.
 void solver_failed(const OdeResult& step, ClosedLoopResult& result);

@@ -165,10 +165,9 @@ ClosedLoopResult detail::simulate_sampled(const plant::HevModel& model, const Lo
   }
   std::array<double, kStates> x0{};
   for (int i = 0; i < HevModel::kStateSize; ++i) x0[i] = start.plant[static_cast<std::size_t>(i)];
-  const detail::LawInits inits = detail::law_inits(topology, reference, start, options.start);
   try {
-    if (laws.speed != nullptr) laws.speed->reset(inits.speed);
-    if (laws.throttle != nullptr) laws.throttle->reset(inits.throttle);
+    if (laws.speed != nullptr) laws.speed->reset(start.inits.speed);
+    if (laws.throttle != nullptr) laws.throttle->reset(start.inits.throttle);
   } catch (const std::invalid_argument& e) {
     // A bumpless start at a trim whose control lies beyond a law's limits (a Table 1 corner
     // that needs more than the supply voltage to hold the speed): the run cannot start there.
