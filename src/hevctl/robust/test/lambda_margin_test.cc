@@ -43,21 +43,24 @@ void expect_printed(const LambdaMargin& m, const PrintedLambda& p) {
   EXPECT_NEAR(m.q4, p.q4, 0.5);     // "21"
 }
 
-TEST(LambdaMargin, PaperCase2PrintedVariantReproducesEq66Numbers) {
-  const LambdaMargin m =
-      fifth_order_lambda_margin(paper_case(1705.5, 18900.0), LambdaFormula::kPrinted);
-  expect_printed(
-      m, {138.9, 0.0187, 58.97, 0.571, 2.2e4, 0.71, 11879.0, 21.0, 0.05, 0.00005, 0.005, 0.0005});
-  EXPECT_EQ(m.status, LambdaStatus::kConditionHolds);
-  EXPECT_TRUE(m.condition_holds());
-}
-
-TEST(LambdaMargin, PaperCase3PrintedVariantReproducesEq67Numbers) {
-  const LambdaMargin m =
-      fifth_order_lambda_margin(paper_case(1164.9, 12953.0), LambdaFormula::kPrinted);
-  expect_printed(
-      m, {138.9, 0.0128, 59.152, 0.39, 2.2e4, 0.71, 11879.0, 21.0, 0.05, 0.00005, 0.0005, 0.005});
-  EXPECT_EQ(m.status, LambdaStatus::kConditionHolds);
+TEST(LambdaMargin, PaperCases2And3PrintedVariantReproduceEqs66And67Numbers) {
+  const struct {
+    double a0_lo, a0_hi;  // the case's α0, β0
+    PrintedLambda printed;
+  } cases[] = {
+      {1705.5,
+       18900.0,  // case 2, eq (66)
+       {138.9, 0.0187, 58.97, 0.571, 2.2e4, 0.71, 11879.0, 21.0, 0.05, 0.00005, 0.005, 0.0005}},
+      {1164.9,
+       12953.0,  // case 3, eq (67)
+       {138.9, 0.0128, 59.152, 0.39, 2.2e4, 0.71, 11879.0, 21.0, 0.05, 0.00005, 0.0005, 0.005}}};
+  for (const auto& c : cases) {
+    const LambdaMargin m =
+        fifth_order_lambda_margin(paper_case(c.a0_lo, c.a0_hi), LambdaFormula::kPrinted);
+    expect_printed(m, c.printed);
+    EXPECT_EQ(m.status, LambdaStatus::kConditionHolds);
+    EXPECT_TRUE(m.condition_holds());
+  }
 }
 
 TEST(LambdaMargin, PaperArithmetic) {

@@ -19,6 +19,15 @@
 namespace hevctl::study {
 namespace {
 
+// `samples` uniform samples of seed `seed` on `threads` threads.
+MonteCarloOptions options(std::size_t samples, std::uint64_t seed, unsigned threads) {
+  MonteCarloOptions o;
+  o.samples = samples;
+  o.seed = seed;
+  o.threads = threads;
+  return o;
+}
+
 // tools/reference/analyze_reference.json, loop "G_N*1e-4" (GNU Octave 7.3 + control 3.4):
 // GM 29.885145 dB at 1.6141488 rad/s, PM 83.466678 deg at 0.098148943 rad/s, rise 19.426347 s,
 // settling 35.666573 s, overshoot 0. Tolerance: the 4 significant digits of `hevctl analyze`'s
@@ -63,13 +72,8 @@ TEST(LoopFigures, SampledFamilyAtNominalIsEq28) {
 }
 
 TEST(MonteCarlo, IdenticalForAnyThreadCount) {
-  MonteCarloOptions o;
-  o.samples = 24;
-  o.seed = 7;
-  o.threads = 1;
-  const LtiMonteCarloResult one = lti_monte_carlo(lti::TransferFunction(1e-4), o);
-  o.threads = 2;
-  const LtiMonteCarloResult two = lti_monte_carlo(lti::TransferFunction(1e-4), o);
+  const LtiMonteCarloResult one = lti_monte_carlo(lti::TransferFunction(1e-4), options(24, 7, 1));
+  const LtiMonteCarloResult two = lti_monte_carlo(lti::TransferFunction(1e-4), options(24, 7, 2));
   ASSERT_EQ(one.samples.size(), two.samples.size());
   for (std::size_t i = 0; i < one.samples.size(); ++i) {
     EXPECT_EQ(one.samples[i].x, two.samples[i].x);
@@ -109,14 +113,9 @@ TEST(MonteCarlo, BadInputThrows) {
 // The nominal nonlinear run finishes and its IAE is positive and finite (the paper's
 // profile, 10° grade). Two samples with 1 and 2 threads give identical numbers.
 TEST(NonlinearMonteCarlo, DeterministicAndFinite) {
-  MonteCarloOptions o;
-  o.samples = 2;
-  o.seed = 3;
-  o.threads = 1;
   const PreparedScenario scenario(fast_scenario("pid"));
-  const NonlinearMonteCarloResult one = nonlinear_monte_carlo(scenario, o);
-  o.threads = 2;
-  const NonlinearMonteCarloResult two = nonlinear_monte_carlo(scenario, o);
+  const NonlinearMonteCarloResult one = nonlinear_monte_carlo(scenario, options(2, 3, 1));
+  const NonlinearMonteCarloResult two = nonlinear_monte_carlo(scenario, options(2, 3, 2));
   EXPECT_TRUE(one.nominal.ok) << one.nominal.status;
   EXPECT_GT(one.nominal.iae, 0.0);
   EXPECT_TRUE(std::isfinite(one.nominal.ise));
@@ -140,14 +139,10 @@ TEST(NonlinearMonteCarlo, DeterministicAndFinite) {
 // gives statistics of its own (not the PID's), deterministic for 1 and 2 threads, and a random
 // grade per sample gives each sample its own seed.
 TEST(NonlinearMonteCarlo, RunsTheScenariosController) {
-  MonteCarloOptions o;
-  o.samples = 3;
-  o.seed = 5;
-  o.threads = 1;
   const PreparedScenario hinf(fast_scenario("paper:C_hinf"));
   EXPECT_EQ(hinf.topology(), sim::LoopTopology::kSingle);
-  const NonlinearMonteCarloResult one = nonlinear_monte_carlo(hinf, o);
-  o.threads = 2;
+  const MonteCarloOptions o = options(3, 5, 2);
+  const NonlinearMonteCarloResult one = nonlinear_monte_carlo(hinf, options(3, 5, 1));
   const NonlinearMonteCarloResult two = nonlinear_monte_carlo(hinf, o);
   const NonlinearMonteCarloResult pid =
       nonlinear_monte_carlo(PreparedScenario(fast_scenario("pid")), o);

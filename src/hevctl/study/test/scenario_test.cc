@@ -99,24 +99,27 @@ TEST(Scenario, AntiWindupChoiceIsRecorded) {
 }
 
 TEST(Scenario, BadInputThrowsNamingTheFlag) {
-  Scenario s = short_run("stf-pid");
-  set_option(s, "realization", "continuous");
-  throws_with(s, "--realization continuous");
-  s = short_run("sm-mras");
-  set_option(s, "loop", "single");
-  throws_with(s, "--loop single");
-  parse_throws_with("controller", "paper:C_nosuch", "--controller 'paper:C_nosuch'");
-  s = short_run("pid");
-  set_option(s, "anti-windup", "hanus");
-  throws_with(s, "LTI controllers only");
-  parse_throws_with("discretization", "bilinear", "--discretization 'bilinear'");
-  s = short_run("gain:1");
+  // An option that does not fit the controller: {controller, key, value, the error's words}.
+  const struct {
+    const char* controller;
+    const char* key;
+    const char* value;
+    const char* message;
+  } misfits[] = {{"stf-pid", "realization", "continuous", "--realization continuous"},
+                 {"sm-mras", "loop", "single", "--loop single"},
+                 {"pid", "anti-windup", "hanus", "LTI controllers only"},
+                 {"1/(s+1)", "anti-windup", "hanus", "hanus"}};
+  for (const auto& m : misfits) {
+    Scenario s = short_run(m.controller);
+    set_option(s, m.key, m.value);
+    throws_with(s, m.message);
+  }
+  Scenario s = short_run("gain:1");
   s.prewarp = 10.0;
   set_option(s, "discretization", "zoh");
   throws_with(s, "--prewarp");
-  s = short_run("1/(s+1)");
-  set_option(s, "anti-windup", "hanus");
-  throws_with(s, "hanus");
+  parse_throws_with("controller", "paper:C_nosuch", "--controller 'paper:C_nosuch'");
+  parse_throws_with("discretization", "bilinear", "--discretization 'bilinear'");
   parse_throws_with("controller", "nosuch.json", "nosuch.json");
 }
 
