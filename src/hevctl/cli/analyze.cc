@@ -2,15 +2,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <memory>
 #include <optional>
 #include <string>
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/common_options.h"
-#include "hevctl/cli/config_file.h"
-#include "hevctl/cli/field_options.h"
 #include "hevctl/cli/figure_options.h"
+#include "hevctl/cli/query_command.h"
 #include "hevctl/core/format.h"
 #include "hevctl/lti/loop_analysis.h"
 #include "hevctl/report/atomic_file.h"
@@ -23,14 +21,6 @@
 namespace hevctl::cli {
 
 namespace {
-
-struct AnalyzeOptions {
-  study::LoopQuery query;  // set by its fields' flags (study::loop_query_fields), then --config
-  std::string config;
-  bool json = false;
-  std::string out;
-  bool no_figures = false;
-};
 
 std::string poles_text(const std::vector<std::complex<double>>& poles) {
   std::string out;
@@ -84,9 +74,8 @@ void print_summary(const lti::LoopAnalysis& a, std::ostream& os) {
      << core::format_number(a.max_gain_multiplier) << "\n";
 }
 
-int run_analyze(AnalyzeOptions& o, const CLI::App& cmd) {
-  apply_config_file(study::loop_query_fields(), o.query, o.config, cmd);
-  const study::LoopQuery& q = o.query;
+// `q` is set by its fields' flags (study::loop_query_fields), then --config.
+int run_analyze(const study::LoopQuery& q, const OutputOptions& o) {
   if (q.plant.empty()) throw std::invalid_argument("--plant is required (or plant in --config)");
   const lti::TransferFunction plant = study::resolve_system(q.plant, "--plant");
   const lti::TransferFunction controller = study::controller_transfer_function(
@@ -130,18 +119,14 @@ int run_analyze(AnalyzeOptions& o, const CLI::App& cmd) {
 }  // namespace
 
 void register_analyze(CLI::App& app, std::function<int()>& run) {
-  auto options = std::make_shared<AnalyzeOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "analyze", "Margins, step info, poles and H-inf norms of the unity-feedback loop C*P");
-  add_field_options(*cmd, study::loop_query_fields(), options->query);
-  add_config_option(*cmd, options->config);
-  add_json_flag(*cmd, options->json);
-  add_out_option(*cmd, options->out,
-                 "step.csv, bode.csv and the figures (fig-step, fig-bode, fig-nyquist, "
-                 "figures.html)");
-  add_no_figures_flag(*cmd, options->no_figures);
-  cmd->callback(
-      [options, cmd, &run] { run = [options, cmd] { return run_analyze(*options, *cmd); }; });
+  add_query_command<study::LoopQuery>(
+      app, run,
+      {.name = "analyze",
+       .description = "Margins, step info, poles and H-inf norms of the unity-feedback loop C*P",
+       .files = "step.csv, bode.csv and the figures (fig-step, fig-bode, fig-nyquist, "
+                "figures.html)",
+       .figures = Figures::kUnlessNoFigures},
+      study::loop_query_fields(), run_analyze);
 }
 
 }  // namespace hevctl::cli

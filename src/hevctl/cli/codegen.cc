@@ -3,78 +3,115 @@
 // NAME_vectors.csv under --out, written together or not at all.
 #include "hevctl/codegen/codegen.h"
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
-#include <memory>
-#include <numbers>
 #include <optional>
-#include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/common_options.h"
+#include "hevctl/cli/field_options.h"
+#include "hevctl/cli/query_command.h"
+#include "hevctl/core/fields.h"
 #include "hevctl/core/format.h"
 #include "hevctl/core/limits.h"
 #include "hevctl/report/atomic_file.h"
 #include "hevctl/report/codegen_output.h"
-#include "hevctl/study/scenario.h"
-#include "hevctl/study/system_spec.h"
 
 namespace hevctl::cli {
 namespace {
 
+// What to generate, by the table below: the flags, the --config FILE keys.
 struct CodegenOptions {
-  std::string controller;
-  std::string sample_period;
-  std::string method;  // empty: not given
-  std::string prewarp;
-  std::string precision = "double";
-  std::string realization = "auto";
-  std::string limits;
-  std::string anti_windup;
+  std::string controller;                // required
+  std::optional<double> sample_period;   // required
+  std::optional<lti::C2dMethod> method;  // LTI controllers; default tustin
+  std::optional<double> prewarp;
+  codegen::Precision precision = codegen::Precision::kDouble;
+  std::optional<codegen::RealizationKind> realization;  // auto: the least sensitive
+  std::optional<std::pair<double, double>> limits;      // the loop's
+  std::string anti_windup;                              // "": the controller's own
   std::string name = "hevctl_controller";
-  std::string out;
   double max_samples = core::kMaxCodegenVectorSamples;
-  bool json = false;
 };
 
-double number_of(const std::string& text, const std::string& flag) {
-  const std::optional<double> x = study::finite_number(text);
-  if (!x) throw std::invalid_argument(flag + " '" + text + "': expected a finite number");
-  return *x;
+constexpr std::string_view kFiniteNumber = "expected a finite number";
+
+// --limits LO,HI: two finite numbers.
+core::Field<CodegenOptions> limits_field() {
+  return core::text_field<CodegenOptions>(
+      "limits", "LO,HI", "LO,HI output limits in place of the loop's (not for cascade)",
+      [](CodegenOptions& o, std::string_view text) {
+        const std::size_t comma = text.find(',');
+        if (comma == std::string_view::npos) {
+          throw core::OptionError("limits", "'" + core::excerpt(text) + "': expected LO,HI");
+        }
+        auto bound = [&text](std::string_view part, const char* which) {
+          const std::optional<double> x = core::parse_double(part);
+          if (!x || !std::isfinite(*x)) {
+            throw core::OptionError("limits", std::string(which) + " '" + core::excerpt(part) +
+                                                  "': " + std::string(kFiniteNumber));
+          }
+          return *x;
+        };
+        o.limits =
+            std::make_pair(bound(text.substr(0, comma), "LO"), bound(text.substr(comma + 1), "HI"));
+      },
+      [](const CodegenOptions& o) {
+        return o.limits ? core::format_value(o.limits->first) + "," +
+                              core::format_value(o.limits->second)
+                        : std::string();
+      });
+}
+
+const core::FieldTable<CodegenOptions>& codegen_fields() {
+  static const core::FieldTable<CodegenOptions> kTable({
+      string_field("controller", &CodegenOptions::controller, "a controller spec",
+                   "gain:K | paper:NAME | a transfer function | FILE.json from hinf/reduce --out "
+                   "| pid | throttle-pi | cascade (required)"),
+      optional_number_field<CodegenOptions>("sample-period", &CodegenOptions::sample_period, "s",
+                                            "(0, 0.1]", "T, s, in (0, 0.1] (required)",
+                                            std::string(kFiniteNumber)),
+      discretization_field(&CodegenOptions::method,
+                           "c2d method: zoh | foh | tustin | matched | backward-euler (LTI "
+                           "controllers; default tustin)"),
+      optional_number_field<CodegenOptions>(
+          "prewarp", &CodegenOptions::prewarp, "rad/s", "0 < W < pi/T",
+          "tustin: prewarp frequency W, rad/s, 0 < W < pi/T", std::string(kFiniteNumber)),
+      core::name_field("precision", &CodegenOptions::precision, codegen::kPrecisionNames,
+                       "double | float"),
+      core::optional_name_field(
+          "realization", &CodegenOptions::realization, codegen::kRealizationKindNames, "auto",
+          "LTI controllers: auto (the least coefficient-sensitive) | state-space | modal | sos"),
+      limits_field(),
+      string_field("anti-windup", &CodegenOptions::anti_windup, "a law's anti-windup",
+                   "LTI: auto | none | hanus | clamping; pid, throttle-pi: none | clamping | "
+                   "back-calculation (not for cascade)"),
+      string_field("name", &CodegenOptions::name, "a C identifier",
+                   "C prefix of the files, the type and the functions"),
+      core::number_field<CodegenOptions>(
+          "max-samples", &CodegenOptions::max_samples, "", "> 0",
+          "the most test-vector samples (20 s / T + 1, about 50 bytes each; docs/cli.md, Limits)",
+          [](double n) { return n > 0.0 ? std::string() : std::string("expected a number > 0"); }),
+  });
+  return kTable;
 }
 
 codegen::CodegenRequest request_of(const CodegenOptions& o) {
+  require_option(!o.controller.empty(), "controller");
+  require_option(o.sample_period.has_value(), "sample-period");
+  codegen_fields().check(o);
   codegen::CodegenRequest r;
   r.controller = o.controller;
-  r.sample_period = number_of(o.sample_period, "--sample-period");
-  if (!o.method.empty()) {
-    lti::parse_c2d_method(o.method);  // the one error message for a bad name
-    r.method = o.method;
-  }
-  if (!o.prewarp.empty()) {
-    const double w = number_of(o.prewarp, "--prewarp");
-    const double nyquist = std::numbers::pi / r.sample_period;
-    if (!(w > 0.0) || !(w < nyquist)) {
-      throw std::invalid_argument("--prewarp '" + o.prewarp + "': must be in (0, pi/T) = (0, " +
-                                  core::format_number(nyquist, 9) + ") rad/s");
-    }
-    if (r.method.value_or("tustin") != "tustin") {
-      throw std::invalid_argument("--prewarp " + o.prewarp +
-                                  ": prewarping needs --discretization tustin, not " + *r.method);
-    }
-    r.prewarp = w;
-  }
-  r.precision = codegen::parse_precision(o.precision);
-  if (o.realization != "auto") r.realization = codegen::parse_realization_kind(o.realization);
-  if (!o.limits.empty()) {
-    const std::size_t comma = o.limits.find(',');
-    if (comma == std::string::npos) {
-      throw std::invalid_argument("--limits '" + o.limits + "': expected LO,HI");
-    }
-    r.limits = std::make_pair(number_of(o.limits.substr(0, comma), "--limits LO"),
-                              number_of(o.limits.substr(comma + 1), "--limits HI"));
-  }
+  r.sample_period = *o.sample_period;
+  if (o.method) r.method = std::string(lti::to_string(*o.method));
+  if (o.prewarp) r.prewarp = checked_prewarp(*o.prewarp, o.method, r.sample_period);
+  r.precision = o.precision;
+  r.realization = o.realization;
+  r.limits = o.limits;
   if (!o.anti_windup.empty()) r.anti_windup = o.anti_windup;
   r.name = o.name;
   r.version = HEVCTL_VERSION;
@@ -82,8 +119,8 @@ codegen::CodegenRequest request_of(const CodegenOptions& o) {
   return r;
 }
 
-int run_codegen(const CodegenOptions& o) {
-  const codegen::CodegenRequest req = request_of(o);
+int run_codegen(const CodegenOptions& query, const OutputOptions& o) {
+  const codegen::CodegenRequest req = request_of(query);
   const codegen::CodegenResult res = codegen::generate(req);
   report::prepare_output_directory(o.out);
   const std::filesystem::path dir(o.out);
@@ -135,48 +172,16 @@ int run_codegen(const CodegenOptions& o) {
 }  // namespace
 
 void register_codegen(CLI::App& app, std::function<int()>& run) {
-  auto o = std::make_shared<CodegenOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "codegen",
-      "The controller as C99 for an ECU (NAME.h, NAME.c, NAME_vectors.csv): LTI controllers, the "
-      "paper's PID, the throttle PI or the whole cascade, with test vectors from the paper's "
-      "scenario");
-  cmd->add_option("--controller", o->controller,
-                  "gain:K | paper:NAME | a transfer function | FILE.json from hinf/reduce --out | "
-                  "pid | throttle-pi | cascade")
-      ->required();
-  cmd->add_option("--sample-period", o->sample_period, "T, s, in (0, 0.1]")->required();
-  add_discretization_option(*cmd, o->method, "LTI controllers; default tustin");
+  CLI::App* cmd = add_query_command<CodegenOptions>(
+      app, run,
+      {.name = "codegen",
+       .description = "The controller as C99 for an ECU (NAME.h, NAME.c, NAME_vectors.csv): LTI "
+                      "controllers, the paper's PID, the throttle PI or the whole cascade, with "
+                      "test vectors from the paper's scenario",
+       .files = "NAME.h, NAME.c and NAME_vectors.csv"},
+      codegen_fields(), run_codegen);
+  cmd->get_option("--out")->required();
   add_renamed_flag(*cmd, "--method", "--discretization");
-  cmd->add_option("--prewarp", o->prewarp, "tustin: prewarp frequency W, rad/s, 0 < W < pi/T");
-  cmd->add_option("--precision", o->precision, "double | float")->capture_default_str();
-  cmd->add_option(
-         "--realization", o->realization,
-         "LTI controllers: auto (the least coefficient-sensitive) | state-space | modal | sos")
-      ->capture_default_str();
-  cmd->add_option("--limits", o->limits,
-                  "LO,HI output limits in place of the loop's (not for cascade)");
-  cmd->add_option("--anti-windup", o->anti_windup,
-                  "LTI: auto | none | hanus | clamping; pid, throttle-pi: none | clamping | "
-                  "back-calculation (not for cascade)");
-  cmd->add_option("--name", o->name, "C prefix of the files, the type and the functions")
-      ->capture_default_str();
-  add_out_option(*cmd, o->out, "NAME.h, NAME.c and NAME_vectors.csv")->required();
-  cmd->add_option("--max-samples", o->max_samples,
-                  "the most test-vector samples (20 s / T + 1, about 50 bytes each; docs/cli.md, "
-                  "Limits)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  add_json_flag(*cmd, o->json);
-  cmd->callback([o, &run] {
-    run = [o] {
-      try {
-        return run_codegen(*o);
-      } catch (const study::NumericalSetupError& e) {
-        throw NumericalFailure(e.what());
-      }
-    };
-  });
 }
 
 }  // namespace hevctl::cli

@@ -1,17 +1,44 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// The flags that mean one thing in every subcommand (docs/cli.md, "One vocabulary"), each
-// registered here with one help text: --json, --out DIR, --threads, --seed, --discretization,
-// --config FILE, and the refusal of a renamed flag's old spelling.
+// A subcommand and the flags that mean one thing in every subcommand (docs/cli.md, "One
+// vocabulary"), each registered here with one help text: --json, --out DIR, --no-figures,
+// --threads, --seed, --config FILE, and the refusal of a renamed flag's old
+// spelling.
 
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "hevctl/lti/discretize.h"
+
 namespace hevctl::cli {
+
+/// Adds the subcommand `name` (`description` in --help) to `app`. When the command line chooses
+/// it, `run` becomes `action(subcommand)`, in which study::NumericalSetupError (an inner PI that
+/// cannot be tuned, a model with no trim point there) is a NumericalFailure (exit 1). Returns
+/// the subcommand, for its flags.
+CLI::App* add_command(CLI::App& app, std::function<int()>& run, const std::string& name,
+                      const std::string& description, std::function<int(const CLI::App&)> action);
+
+/// Whether a command draws figures under --out (and so takes --no-figures).
+enum class Figures { kNone, kUnlessNoFigures };
+
+/// Where a command's data goes: --json, --out DIR and, for a command that draws, --no-figures.
+struct OutputOptions {
+  bool json = false;
+  std::string out;
+  bool no_figures = false;
+};
+
+/// --json, --out DIR (writing `files`, as add_out_option says) and, with
+/// Figures::kUnlessNoFigures, --no-figures, into `output`. Returns --out.
+CLI::Option* add_output_options(CLI::App& cmd, OutputOptions& output, const std::string& files,
+                                Figures figures);
 
 /// --json: the command's JSON document on stdout in place of the summary.
 void add_json_flag(CLI::App& cmd, bool& json);
@@ -32,9 +59,9 @@ CLI::Option* add_threads_option(CLI::App& cmd, unsigned& threads);
 /// --seed S: the seed of every random draw of the command (a 64-bit unsigned integer).
 CLI::Option* add_seed_option(CLI::App& cmd, std::uint64_t& seed);
 
-/// --discretization M: a c2d method (lti::parse_c2d_method's names). `note` is what the
-/// command does without it ("default tustin").
-CLI::Option* add_discretization_option(CLI::App& cmd, std::string& method, const std::string& note);
+/// --prewarp W of a c2d by `method` (nullopt: tustin) at `sample_period` T: W itself when the
+/// method is tustin and 0 < W < pi/T; std::invalid_argument naming --prewarp otherwise.
+double checked_prewarp(double prewarp, std::optional<lti::C2dMethod> method, double sample_period);
 
 /// --config FILE: a TOML file of the command's options; flags given beside it override it.
 CLI::Option* add_config_option(CLI::App& cmd, std::string& config);

@@ -9,7 +9,6 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
-#include <memory>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -17,6 +16,9 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/common_options.h"
+#include "hevctl/cli/field_options.h"
+#include "hevctl/cli/query_command.h"
+#include "hevctl/core/fields.h"
 #include "hevctl/core/format.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/report/discretize_output.h"
@@ -28,14 +30,33 @@ namespace hevctl::cli {
 
 namespace {
 
+// What to discretize, by the table below: the flags, the --config FILE keys.
 struct DiscretizeOptions {
-  std::string controller;
-  std::string sample_period;
-  std::string method = "tustin";
-  std::string prewarp;  // empty: none
-  bool json = false;
-  std::string out;
+  std::string controller;                // required
+  std::optional<double> sample_period;   // required
+  std::optional<lti::C2dMethod> method;  // default tustin
+  std::optional<double> prewarp;         // default none
 };
+
+const core::FieldTable<DiscretizeOptions>& discretize_fields() {
+  static const core::FieldTable<DiscretizeOptions> kTable({
+      string_field("controller", &DiscretizeOptions::controller, "a controller spec",
+                   "controller: paper:C_hinf, gain:K, or a transfer function string (required)"),
+      optional_number_field<DiscretizeOptions>(
+          "sample-period", &DiscretizeOptions::sample_period, "s", "> 0",
+          "sample period T in seconds (> 0; required)", "must be a finite number of seconds > 0",
+          [](double t) { return t > 0.0; }),
+      discretization_field(&DiscretizeOptions::method,
+                           "c2d method: zoh | foh | tustin | matched | backward-euler (default "
+                           "tustin)"),
+      optional_number_field<DiscretizeOptions>(
+          "prewarp", &DiscretizeOptions::prewarp, "rad/s", "0 < W < pi/T",
+          "tustin only: match the continuous response exactly at this frequency (rad/s, 0 < W "
+          "< pi/T)",
+          "must be a finite number of rad/s"),
+  });
+  return kTable;
+}
 
 // The request after validation, in the order the flags are checked.
 struct Request {
@@ -55,13 +76,14 @@ struct Request {
 // DC gain, D + C (I - Ad)^-1 Bd, is computed from that separation).
 constexpr double kMinPoleStep = 1e6 * std::numeric_limits<double>::epsilon();
 
-void check_resolution(const DiscretizeOptions& o, const Request& r) {
+void check_resolution(const Request& r) {
   double slowest = std::numeric_limits<double>::infinity();
   for (const auto& p : r.law.poles())
     if (std::abs(p) > 0.0) slowest = std::min(slowest, std::abs(p));
   if (std::isfinite(slowest) && !(slowest * r.sample_period >= kMinPoleStep)) {
     throw std::invalid_argument(
-        "--sample-period " + o.sample_period + ": too short for the controller's slowest pole (|" +
+        "--sample-period " + core::format_value(r.sample_period) +
+        ": too short for the controller's slowest pole (|" +
         "p| = " + core::format_number(slowest, 6) +
         " rad/s): |p| T = " + core::format_number(slowest * r.sample_period, 3) + " < " +
         core::format_number(kMinPoleStep, 3) + ", the discrete pole would keep fewer than 6 " +
@@ -71,33 +93,19 @@ void check_resolution(const DiscretizeOptions& o, const Request& r) {
 }
 
 Request parse_request(const DiscretizeOptions& o) {
+  require_option(!o.controller.empty(), "controller");
+  require_option(o.sample_period.has_value(), "sample-period");
   Request r;
-  r.options.method = lti::parse_c2d_method(o.method);
-  const std::optional<double> t = study::finite_number(o.sample_period);
-  if (!t || !(*t > 0.0)) {
-    throw std::invalid_argument("--sample-period '" + o.sample_period +
-                                "': must be a finite number of seconds > 0");
-  }
-  r.sample_period = *t;
-  if (!o.prewarp.empty()) {
-    if (r.options.method != lti::C2dMethod::kTustin) {
-      throw std::invalid_argument("--prewarp " + o.prewarp +
-                                  ": prewarping needs --discretization tustin, not " + o.method);
-    }
-    const std::optional<double> w = study::finite_number(o.prewarp);
-    const double nyquist = std::numbers::pi / r.sample_period;
-    if (!w || !(*w > 0.0) || !(*w < nyquist)) {
-      throw std::invalid_argument("--prewarp '" + o.prewarp + "': must be in (0, pi/T) = (0, " +
-                                  core::format_number(nyquist, 9) + ") rad/s for --sample-period " +
-                                  o.sample_period);
-    }
-    r.options.prewarp_rad_s = *w;
+  r.options.method = o.method.value_or(lti::C2dMethod::kTustin);
+  r.sample_period = *o.sample_period;
+  if (o.prewarp) {
+    r.options.prewarp_rad_s = checked_prewarp(*o.prewarp, o.method, r.sample_period);
   }
   // One grammar with simulate and analyze; improper controllers are refused there.
   const study::ControllerSpec spec = study::parse_controller_spec(o.controller, "--controller");
   r.controller = study::controller_transfer_function(spec, "--controller");
   r.law = *spec.law;
-  check_resolution(o, r);
+  check_resolution(r);
   return r;
 }
 
@@ -132,10 +140,10 @@ void print_summary(const study::ControllerDiscretization& r) {
   print_matrix("  D", d.d());
 }
 
-int run_discretize(const DiscretizeOptions& o) {
-  const Request req = parse_request(o);
+int run_discretize(const DiscretizeOptions& query, const OutputOptions& o) {
+  const Request req = parse_request(query);
   const study::ControllerDiscretization r = study::discretize_controller(
-      o.controller, req.controller, req.law, req.sample_period, req.options);
+      query.controller, req.controller, req.law, req.sample_period, req.options);
   // A result that lost what every method keeps is a numerical failure (exit 1), never printed
   // as if it were right.
   if (!r.ok) throw NumericalFailure(r.message);
@@ -152,24 +160,14 @@ int run_discretize(const DiscretizeOptions& o) {
 }  // namespace
 
 void register_discretize(CLI::App& app, std::function<int()>& run) {
-  auto options = std::make_shared<DiscretizeOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "discretize",
-      "c2d of a controller in state space (balanced realization; zoh, foh, tustin with optional "
-      "prewarp, matched, backward-euler)");
-  cmd->add_option("--controller", options->controller,
-                  "controller: paper:C_hinf, gain:K, or a transfer function string")
-      ->required();
-  cmd->add_option("--sample-period", options->sample_period, "sample period T in seconds (> 0)")
-      ->required();
-  add_discretization_option(*cmd, options->method, "default tustin");
+  CLI::App* cmd = add_query_command<DiscretizeOptions>(
+      app, run,
+      {.name = "discretize",
+       .description = "c2d of a controller in state space (balanced realization; zoh, foh, tustin "
+                      "with optional prewarp, matched, backward-euler)",
+       .files = "discretize.json (the --json document)"},
+      discretize_fields(), run_discretize);
   add_renamed_flag(*cmd, "--method", "--discretization");
-  cmd->add_option("--prewarp", options->prewarp,
-                  "tustin only: match the continuous response exactly at this frequency "
-                  "(rad/s, 0 < W < pi/T)");
-  add_json_flag(*cmd, options->json);
-  add_out_option(*cmd, options->out, "discretize.json (the --json document)");
-  cmd->callback([options, &run] { run = [options] { return run_discretize(*options); }; });
 }
 
 }  // namespace hevctl::cli

@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
-#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -20,9 +19,8 @@
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/common_options.h"
-#include "hevctl/cli/config_file.h"
-#include "hevctl/cli/field_options.h"
 #include "hevctl/cli/figure_options.h"
+#include "hevctl/cli/query_command.h"
 #include "hevctl/core/format.h"
 #include "hevctl/lti/state_space.h"
 #include "hevctl/report/atomic_file.h"
@@ -35,14 +33,6 @@
 namespace hevctl::cli {
 
 namespace {
-
-struct HinfCliOptions {
-  study::HinfQuery query;  // set by its fields' flags (study::hinf_query_fields), then --config
-  std::string config;
-  bool json = false;
-  std::string out;
-  bool no_figures = false;
-};
 
 void print_summary(std::ostream& os, const study::HinfProblem& p, const study::HinfDesign& r,
                    const std::vector<std::string>& z_names, const study::PaperHinfCheck& paper) {
@@ -110,9 +100,9 @@ void print_summary(std::ostream& os, const study::HinfProblem& p, const study::H
      << core::format_number(1e3 * r.certify_elapsed_s, 3) << " ms\n";
 }
 
-int run_hinf(HinfCliOptions& o, const CLI::App& cmd) {
-  apply_config_file(study::hinf_query_fields(), o.query, o.config, cmd);
-  const study::HinfProblem p = study::hinf_problem(o.query);
+// `query` is set by its fields' flags (study::hinf_query_fields), then --config.
+int run_hinf(const study::HinfQuery& query, const OutputOptions& o) {
+  const study::HinfProblem p = study::hinf_problem(query);
   // augw validates the weights (all none, improper W3 G) before any output is prepared.
   const std::vector<std::string> z_names = robust::augw(p.g, p.weights).z_names;
   const bool draw = figures_wanted(o.out, o.no_figures);
@@ -144,21 +134,16 @@ int run_hinf(HinfCliOptions& o, const CLI::App& cmd) {
 }  // namespace
 
 void register_hinf(CLI::App& app, std::function<int()>& run) {
-  auto options = std::make_shared<HinfCliOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "hinf",
-      "Mixed-sensitivity H-inf synthesis min ||[W1 S; W2 K S; W3 T]||inf (Section 5.1): legacy "
-      "hinfopt emulation or gamma bisection, with an independent certificate; exit 1 when an "
-      "assumption fails or no controller is found");
-  add_field_options(*cmd, study::hinf_query_fields(), options->query);
-  add_config_option(*cmd, options->config);
-  add_json_flag(*cmd, options->json);
-  add_out_option(*cmd, options->out,
-                 "controller.json, iterations.csv, timings.json and the figures (fig-hinf-sigma, "
-                 "fig-hinf-iterations, figures.html)");
-  add_no_figures_flag(*cmd, options->no_figures);
-  cmd->callback(
-      [options, cmd, &run] { run = [options, cmd] { return run_hinf(*options, *cmd); }; });
+  add_query_command<study::HinfQuery>(
+      app, run,
+      {.name = "hinf",
+       .description = "Mixed-sensitivity H-inf synthesis min ||[W1 S; W2 K S; W3 T]||inf (Section "
+                      "5.1): legacy hinfopt emulation or gamma bisection, with an independent "
+                      "certificate; exit 1 when an assumption fails or no controller is found",
+       .files = "controller.json, iterations.csv, timings.json and the figures (fig-hinf-sigma, "
+                "fig-hinf-iterations, figures.html)",
+       .figures = Figures::kUnlessNoFigures},
+      study::hinf_query_fields(), run_hinf);
 }
 
 }  // namespace hevctl::cli

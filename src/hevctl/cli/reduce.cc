@@ -3,18 +3,23 @@
 // truncation) and closed-loop re-verification of the reduced controller (docs/reduction.md):
 // study::reduction_study, serialized by report/reduce_output.h.
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <system_error>
 #include <vector>
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/cli/common_options.h"
 #include "hevctl/cli/figure_options.h"
+#include "hevctl/cli/query_command.h"
+#include "hevctl/core/fields.h"
 #include "hevctl/core/format.h"
 #include "hevctl/report/atomic_file.h"
 #include "hevctl/report/command_figures.h"
@@ -27,37 +32,69 @@ namespace hevctl::cli {
 
 namespace {
 
+// What to reduce, by the table below: the flags, the --config FILE keys.
 struct ReduceOptions {
   std::string controller = "paper:C_hinf";
   std::string plant = "paper:G_N";
-  std::string method = "routh";
-  std::string order;
-  bool json = false;
-  std::string out;
-  bool no_figures = false;
+  study::ReductionMethod method = study::ReductionMethod::kRouth;
+  std::optional<int> order;  // required
 };
 
-int parse_order(const std::string& text, int controller_order) {
-  int k = 0;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), k);
-  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size()) {
-    throw std::invalid_argument("--order '" + text + "': not an integer");
-  }
-  if (k < 0) throw std::invalid_argument("--order " + text + ": the order must be >= 0");
-  if (k >= controller_order) {
-    throw std::invalid_argument("--order " + text + ": must be below the controller's order " +
-                                std::to_string(controller_order));
-  }
-  return k;
+// --order K: an integer >= 0 (below the controller's order: checked once it is resolved).
+core::Field<ReduceOptions> order_field() {
+  core::Field<ReduceOptions> f;
+  f.key = "order";
+  f.type = core::FieldType::kNumber;
+  f.values = "0 <= K < n";
+  f.help = "order of the reduced controller (0 <= K < n; required)";
+  f.parse = [](ReduceOptions& o, std::string_view text) {
+    int k = 0;
+    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), k);
+    if (text.empty() || ec != std::errc() || ptr != text.data() + text.size()) {
+      throw core::OptionError("order", "'" + core::excerpt(text) + "': not an integer");
+    }
+    if (k < 0) throw core::OptionError("order", std::string(text) + ": the order must be >= 0");
+    o.order = k;
+  };
+  f.assign = [parse = f.parse](ReduceOptions& o, double x) { parse(o, core::format_value(x)); };
+  f.print = [](const ReduceOptions& o) { return o.order ? std::to_string(*o.order) : ""; };
+  f.number = [](const ReduceOptions& o) { return o.order ? *o.order : std::nan(""); };
+  return f;
+}
+
+// --method M: study::reduction_method_from_string's error, word for word (Python's reductions
+// say the same).
+core::Field<ReduceOptions> method_field() {
+  return core::text_field<ReduceOptions>(
+      "method", core::joined_names(study::kReductionMethodNames),
+      "routh | hutton-friedland | balanced",
+      [](ReduceOptions& o, std::string_view text) {
+        try {
+          o.method = study::reduction_method_from_string(text);
+        } catch (const std::invalid_argument& e) {
+          throw core::OptionError("method", "--method: " + std::string(e.what()),
+                                  core::OptionError::Verbatim{});
+        }
+      },
+      [](const ReduceOptions& o) { return std::string(study::to_string(o.method)); });
+}
+
+const core::FieldTable<ReduceOptions>& reduce_fields() {
+  static const core::FieldTable<ReduceOptions> kTable({
+      string_field("controller", &ReduceOptions::controller, "a controller spec",
+                   "controller to reduce: paper:C_hinf, or a transfer function string"),
+      method_field(),
+      order_field(),
+      string_field("plant", &ReduceOptions::plant, "a system spec",
+                   "plant for the closed-loop check"),
+  });
+  return kTable;
 }
 
 study::ReductionQuery parse_query(const ReduceOptions& o) {
+  require_option(o.order.has_value(), "order");
   study::ReductionQuery q;
-  try {
-    q.method = study::reduction_method_from_string(o.method);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("--method: " + std::string(e.what()));
-  }
+  q.method = o.method;
   q.controller_spec = o.controller;
   q.plant_spec = o.plant;
   q.controller = study::controller_transfer_function(
@@ -68,7 +105,11 @@ study::ReductionQuery parse_query(const ReduceOptions& o) {
     throw std::invalid_argument("--controller '" + o.controller +
                                 "': a static gain has no order to reduce");
   }
-  q.order = parse_order(o.order, n);
+  if (*o.order >= n) {
+    throw std::invalid_argument("--order " + std::to_string(*o.order) +
+                                ": must be below the controller's order " + std::to_string(n));
+  }
+  q.order = *o.order;
   q.paper_controller = o.controller == "paper:C_hinf";
   return q;
 }
@@ -144,8 +185,8 @@ void print_summary(std::ostream& os, const study::ReductionStudy& s) {
      << (s.kharitonov.robustly_stable ? "robustly stable" : "not robustly stable") << "\n";
 }
 
-int run_reduce(const ReduceOptions& o) {
-  const study::ReductionStudy s = study::reduction_study(parse_query(o));
+int run_reduce(const ReduceOptions& query, const OutputOptions& o) {
+  const study::ReductionStudy s = study::reduction_study(parse_query(query));
   // Every input is validated (an ill-posed loop throws above): only now the directory.
   const bool draw = figures_wanted(o.out, o.no_figures);
   if (!o.out.empty()) report::prepare_output_directory(o.out);
@@ -162,8 +203,10 @@ int run_reduce(const ReduceOptions& o) {
     batch.add(std::filesystem::path(o.out) / "controller.json",
               report::reduce_controller_file_json(s).dump(2) + "\n");
     if (draw) {
-      write_figures(study::reduce_figures(s.full_loop, s.loop, o.method, s.query.order), o.out,
-                    "hevctl reduce");
+      write_figures(
+          study::reduce_figures(s.full_loop, s.loop, std::string(study::to_string(query.method)),
+                                s.query.order),
+          o.out, "hevctl reduce");
     }
     batch.commit();
   }
@@ -173,26 +216,16 @@ int run_reduce(const ReduceOptions& o) {
 }  // namespace
 
 void register_reduce(CLI::App& app, std::function<int()>& run) {
-  auto options = std::make_shared<ReduceOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "reduce",
-      "Controller order reduction (Routh table, Hutton-Friedland, balanced truncation) and "
-      "closed-loop re-verification with the plant; exit 1 if that closed loop is unstable");
-  cmd->add_option("--controller", options->controller,
-                  "controller to reduce: paper:C_hinf, or a transfer function string")
-      ->capture_default_str();
-  cmd->add_option("--method", options->method, "routh | hutton-friedland | balanced")
-      ->capture_default_str();
-  cmd->add_option("--order", options->order, "order of the reduced controller (0 <= K < n)")
-      ->required();
-  cmd->add_option("--plant", options->plant, "plant for the closed-loop check")
-      ->capture_default_str();
-  add_json_flag(*cmd, options->json);
-  add_out_option(*cmd, options->out,
-                 "controller.json (the --json document plus the reduced controller's state-space "
-                 "realization) and the figures (fig-reduce-bode, fig-reduce-step, figures.html)");
-  add_no_figures_flag(*cmd, options->no_figures);
-  cmd->callback([options, &run] { run = [options] { return run_reduce(*options); }; });
+  add_query_command<ReduceOptions>(
+      app, run,
+      {.name = "reduce",
+       .description = "Controller order reduction (Routh table, Hutton-Friedland, balanced "
+                      "truncation) and closed-loop re-verification with the plant; exit 1 if "
+                      "that closed loop is unstable",
+       .files = "controller.json (the --json document plus the reduced controller's state-space "
+                "realization) and the figures (fig-reduce-bode, fig-reduce-step, figures.html)",
+       .figures = Figures::kUnlessNoFigures},
+      reduce_fields(), run_reduce);
 }
 
 }  // namespace hevctl::cli

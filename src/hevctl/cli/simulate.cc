@@ -18,6 +18,7 @@
 #include <toml++/toml.h>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/config_file.h"
 #include "hevctl/cli/figure_options.h"
 #include "hevctl/cli/scenario_options.h"
 #include "hevctl/core/format.h"
@@ -45,16 +46,13 @@ struct SimulateOptions {
 // Applies a TOML config (the scenario's keys, plus out and json; '-' or '_'): values given on
 // the command line win. Unknown keys, wrong types and unreadable files are bad input.
 void apply_config(SimulateOptions& o, const CLI::App& cmd) {
-  std::stringstream text(core::read_text_file(o.config, "--config"));
-  std::set<std::string> given;
-  for (const CLI::Option* flag : cmd.get_options()) {
-    if (flag->count() > 0 && !flag->get_lnames().empty()) given.insert(flag->get_lnames()[0]);
-  }
+  const std::string text = core::read_text_file(o.config, "--config");
+  const std::set<std::string> given = given_flags(cmd);
   const std::vector<std::string> others =
-      study::apply_scenario_toml(o.scenario, text.str(), o.config, given);
+      apply_config_text(study::scenario_fields(), o.scenario, text, o.config, given);
   if (others.empty()) return;
   // out and json are the command's own keys; anything else is unknown.
-  const toml::table doc = toml::parse(text.str(), o.config);
+  const toml::table doc = toml::parse(text, o.config);
   for (const std::string& key : others) {
     const toml::node* node = doc.get(key);
     if (node == nullptr) {

@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// A command whose options are one field table (core/fields.h): analyze, hinf, reduce,
+// discretize and codegen. The table gives its flags (--KEY) and the keys of its --config FILE;
+// the command adds --json, --out DIR and, when it draws, --no-figures.
+
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "hevctl/cli/common_options.h"
+#include "hevctl/cli/config_file.h"
+#include "hevctl/cli/field_options.h"
+#include "hevctl/core/fields.h"
+
+namespace hevctl::cli {
+
+/// What a command says of itself in --help.
+struct CommandHelp {
+  std::string name;         ///< "reduce"
+  std::string description;  ///< the subcommand's line in `hevctl --help`
+  std::string files;        ///< what --out DIR holds (add_out_option)
+  Figures figures = Figures::kNone;
+};
+
+/// Adds the command `help.name` (add_command) with a flag for every field of `table`,
+/// --config FILE, and add_output_options. When it runs, the file is applied to the flags'
+/// `Query` (apply_config_file: a flag given beside it wins), and then `action(query, output)`.
+/// Returns the subcommand, for the command's other flags.
+template <typename Query>
+CLI::App* add_query_command(CLI::App& app, std::function<int()>& run, const CommandHelp& help,
+                            const core::FieldTable<Query>& table,
+                            std::function<int(const Query&, const OutputOptions&)> action) {
+  struct State {
+    Query query;
+    std::string config;
+    OutputOptions output;
+  };
+  auto state = std::make_shared<State>();
+  CLI::App* cmd = add_command(app, run, help.name, help.description,
+                              [state, &table, action = std::move(action)](const CLI::App& c) {
+                                apply_config_file(table, state->query, state->config, c);
+                                return action(state->query, state->output);
+                              });
+  add_field_options(*cmd, table, state->query);
+  add_config_option(*cmd, state->config);
+  add_output_options(*cmd, state->output, help.files, help.figures);
+  return cmd;
+}
+
+/// Refuses a required option that neither the command line nor --config gave:
+/// std::invalid_argument "--KEY is required (or KEY in --config)".
+inline void require_option(bool given, const std::string& key) {
+  if (!given) throw std::invalid_argument("--" + key + " is required (or " + key + " in --config)");
+}
+
+}  // namespace hevctl::cli
