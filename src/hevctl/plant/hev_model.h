@@ -40,13 +40,14 @@ struct HevInput {
 /// derivatives() allocates nothing, throws nothing and is safe to call concurrently.
 class HevModel {
  public:
-  static constexpr int kStateSize = 5;
+  static constexpr int kStateSize = ThrottleModel::kStateSize + VehicleModel::kStateSize;
   static constexpr int kInputSize = 2;
-  static constexpr int kCurrent = 0;
-  static constexpr int kAngle = 1;
-  static constexpr int kRate = 2;
-  static constexpr int kSpeed = 3;
-  static constexpr int kForce = 4;
+  /// The throttle's states first, at ThrottleModel's indices, then the vehicle's.
+  static constexpr int kCurrent = ThrottleModel::kCurrent;
+  static constexpr int kAngle = ThrottleModel::kAngle;
+  static constexpr int kRate = ThrottleModel::kRate;
+  static constexpr int kSpeed = ThrottleModel::kStateSize + VehicleModel::kSpeed;
+  static constexpr int kForce = ThrottleModel::kStateSize + VehicleModel::kForce;
   /// Input indices in jacobian()'s B.
   static constexpr int kVoltageInput = 0;
   static constexpr int kGradeInput = 1;

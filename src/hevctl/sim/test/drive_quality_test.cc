@@ -163,25 +163,27 @@ TEST(DriveQuality, ToleranceBandUsesTheTargetExtremesWithinOneSecond) {
   EXPECT_NEAR(t.violation_time_s, 31.61, 1e-9);
 }
 
+// A 30 s trace at 20 m/s but for `speed` at the grid points 10.00 s ... `last` (back at 20 m/s at
+// `back`, the next grid point), for the 20 m/s target kSteadyTarget.
+const SpeedTrace kSteadyTarget{{0.0, 30.0}, {20.0, 20.0}};
+SpeedTrace excursion(double last, double back, double speed) {
+  return {{0.0, 9.99, 10.0, last, back, 30.0}, {20.0, 20.0, speed, speed, 20.0, 20.0}};
+}
+
 TEST(DriveQuality, ThreeSecondExcursionIsOneViolation) {
-  // 20 m/s target; the trace is 1.5 m/s fast (outside the 0.894 m/s band) at the grid points
-  // 10.00 ... 12.99 s: 300 points of 0.01 s = 3 s.
-  const SpeedTrace target{{0.0, 30.0}, {20.0, 20.0}};
-  const SpeedTrace driven{{0.0, 9.99, 10.0, 12.99, 13.0, 30.0},
-                          {20.0, 20.0, 21.5, 21.5, 20.0, 20.0}};
-  const TraceTolerance t = trace_tolerance(target, driven);
+  // The trace is 1.5 m/s fast (outside the 0.894 m/s band) at the grid points 10.00 ... 12.99 s:
+  // 300 points of 0.01 s = 3 s.
+  const SpeedTrace driven = excursion(12.99, 13.0, 21.5);
+  const TraceTolerance t = trace_tolerance(kSteadyTarget, driven);
   EXPECT_EQ(t.violations, 1);
   EXPECT_NEAR(t.violation_time_s, 3.0, 1e-9);
   EXPECT_EQ(t.short_excursions, 0);
-  EXPECT_EQ(drive_quality(target, driven, nominal_road_load()).tolerance.violations, 1);
+  EXPECT_EQ(drive_quality(kSteadyTarget, driven, nominal_road_load()).tolerance.violations, 1);
 }
 
 TEST(DriveQuality, OneSecondExcursionIsShort) {
   // 100 points (10.00 ... 10.99 s) 1.5 m/s slow: an excursion of 1 s < 2 s, the allowance.
-  const SpeedTrace target{{0.0, 30.0}, {20.0, 20.0}};
-  const SpeedTrace driven{{0.0, 9.99, 10.0, 10.99, 11.0, 30.0},
-                          {20.0, 20.0, 18.5, 18.5, 20.0, 20.0}};
-  const TraceTolerance t = trace_tolerance(target, driven);
+  const TraceTolerance t = trace_tolerance(kSteadyTarget, excursion(10.99, 11.0, 18.5));
   EXPECT_EQ(t.violations, 0);
   EXPECT_EQ(t.violation_time_s, 0.0);
   EXPECT_EQ(t.short_excursions, 1);
