@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "hevctl/core/fields.h"
 #include "hevctl/study/system_spec.h"
@@ -13,8 +14,14 @@ namespace hevctl::study {
 
 Scenario nonlinear_monte_carlo_scenario(Scenario base, std::string_view controller,
                                         std::string_view grade, bool& per_sample_grade) {
+  return nonlinear_monte_carlo_scenario(std::move(base), parse_controller_spec(controller), grade,
+                                        per_sample_grade);
+}
+
+Scenario nonlinear_monte_carlo_scenario(Scenario base, ControllerSpec controller,
+                                        std::string_view grade, bool& per_sample_grade) {
   Scenario s = std::move(base);
-  s.controller = parse_controller_spec(controller);
+  s.controller = std::move(controller);
   constexpr std::string_view kPerSample = "random:per-sample";
   per_sample_grade = grade.starts_with(kPerSample) && grade.size() == kPerSample.size();
   if (per_sample_grade) {
