@@ -4,7 +4,8 @@
 # package is <build>/python/hevctl (PYTHONPATH=<build>/python); it installs under
 # HEVCTL_PYTHON_INSTALL_DIR of the prefix.
 pybind11_add_module(hevctl_python MODULE NO_EXTRAS
-  module.cc lti_bindings.cc robust_bindings.cc plant_bindings.cc study_bindings.cc)
+  module.cc lti_bindings.cc robust_bindings.cc plant_bindings.cc analysis_bindings.cc
+  study_bindings.cc)
 set(hevctl_python_package_dir "${PROJECT_BINARY_DIR}/python/hevctl")
 set_target_properties(hevctl_python PROPERTIES
   OUTPUT_NAME _core

@@ -31,45 +31,63 @@
 
 namespace hevctl::python {
 
-namespace {
-
-using lti::StateSpace;
-using lti::TransferFunction;
-
-// A vector as a new 1-D numpy array that owns its data (moved, not copied).
-template <typename T>
-py::array_t<T> to_numpy(std::vector<T>&& v) {
-  auto* owner = new std::vector<T>(std::move(v));
-  py::capsule free_when_done(owner, [](void* p) { delete static_cast<std::vector<T>*>(p); });
-  return py::array_t<T>({owner->size()}, {sizeof(T)}, owner->data(), free_when_done);
-}
-
-py::array_t<double> coefficients(const lti::Polynomial& p) {
-  std::vector<double> c = p.coefficients();
-  return to_numpy(std::move(c));
-}
-
 py::array_t<std::complex<double>> complex_array(std::vector<std::complex<double>> v) {
   return to_numpy(std::move(v));
 }
 
-// A system argument: a TransferFunction, a StateSpace, a number (a static gain) or a string
-// (the CLI's grammar: paper:NAME, gain:K, a transfer function).
-TransferFunction as_tf(const py::handle& sys, const char* what = "sys") {
-  if (py::isinstance<TransferFunction>(sys)) return sys.cast<TransferFunction>();
-  if (py::isinstance<StateSpace>(sys)) return lti::tf(sys.cast<const StateSpace&>());
+lti::TransferFunction transfer_function_of(const py::handle& sys, const char* what) {
+  if (py::isinstance<lti::TransferFunction>(sys)) return sys.cast<lti::TransferFunction>();
+  if (py::isinstance<lti::StateSpace>(sys)) return lti::tf(sys.cast<const lti::StateSpace&>());
   if (py::isinstance<py::str>(sys)) return study::resolve_system(sys.cast<std::string>(), what);
   if (py::isinstance<py::float_>(sys) || py::isinstance<py::int_>(sys)) {
-    return TransferFunction(sys.cast<double>());
+    return lti::TransferFunction(sys.cast<double>());
   }
   throw py::type_error(std::string(what) +
                        ": expected a TransferFunction, a StateSpace, a number or a string");
 }
 
-StateSpace as_ss(const py::handle& sys, const char* what = "sys") {
-  if (py::isinstance<StateSpace>(sys)) return sys.cast<StateSpace>();
-  return lti::ss(as_tf(sys, what));
+lti::StateSpace state_space_of(const py::handle& sys, const char* what) {
+  if (py::isinstance<lti::StateSpace>(sys)) return sys.cast<lti::StateSpace>();
+  return lti::ss(transfer_function_of(sys, what));
 }
+
+study::ControllerSpec controller_spec_of(const py::handle& controller, const char* what) {
+  if (py::isinstance<py::str>(controller)) {
+    return study::parse_controller_spec(controller.cast<std::string>(), what);
+  }
+  const lti::TransferFunction c = transfer_function_of(controller, what);
+  return study::lti_controller_spec(c, c.to_string());
+}
+
+lti::TransferFunction controller_transfer_function_of(const py::handle& controller,
+                                                      const char* what) {
+  return study::controller_transfer_function(controller_spec_of(controller, what), what);
+}
+
+std::string label_of(const py::handle& sys) {
+  if (py::isinstance<py::str>(sys)) return sys.cast<std::string>();
+  return transfer_function_of(sys).to_string();
+}
+
+py::dict disk_margin_dict(const lti::DiskMargin& d) {
+  py::dict out;
+  out["alpha"] = d.alpha;
+  out["frequency_rad_s"] = d.frequency_rad_s;
+  out["gain_min"] = d.gain_min;
+  out["gain_max"] = d.gain_max;
+  out["phase_margin_deg"] = d.phase_margin_deg;
+  out["skew"] = d.skew;
+  out["closed_loop_stable"] = d.closed_loop_stable;
+  out["message"] = d.message;
+  return out;
+}
+
+namespace {
+
+using lti::StateSpace;
+using lti::TransferFunction;
+
+py::array_t<double> coefficients(const lti::Polynomial& p) { return to_numpy(p.coefficients()); }
 
 // y of a response as numpy: 1-D (N) for one output, else N x p.
 py::object response_output(Eigen::MatrixXd&& y) {
@@ -91,12 +109,14 @@ void check_step_info(const lti::StepInfo& s) {
 }
 
 std::string margins_repr(const lti::StabilityMargins& m) {
-  auto f = [](double x) { return py::repr(py::float_(x)).cast<std::string>(); };
-  return "StabilityMargins(gain_margin=" + f(m.gain_margin) +
-         ", gain_margin_db=" + f(m.gain_margin_db) + ", phase_margin_deg=" + f(m.phase_margin_deg) +
-         ", phase_crossover=" + f(m.phase_crossover) + ", gain_crossover=" + f(m.gain_crossover) +
-         ", stability_margin=" + f(m.stability_margin) + ", sm_frequency=" + f(m.sm_frequency) +
-         ", closed_loop_stable=" + (m.closed_loop_stable ? "True" : "False") + ")";
+  return repr_of("StabilityMargins", {{"gain_margin", py::float_(m.gain_margin)},
+                                      {"gain_margin_db", py::float_(m.gain_margin_db)},
+                                      {"phase_margin_deg", py::float_(m.phase_margin_deg)},
+                                      {"phase_crossover", py::float_(m.phase_crossover)},
+                                      {"gain_crossover", py::float_(m.gain_crossover)},
+                                      {"stability_margin", py::float_(m.stability_margin)},
+                                      {"sm_frequency", py::float_(m.sm_frequency)},
+                                      {"closed_loop_stable", py::bool_(m.closed_loop_stable)}});
 }
 
 void register_transfer_function(py::module_& m) {
@@ -138,7 +158,7 @@ calling at a complex s. Time in s, frequency in rad/s.)doc");
       .def(
           "feedback",
           [](const TransferFunction& a, const py::object& b, int sign) {
-            return lti::feedback(a, as_tf(b, "sys2"), sign);
+            return lti::feedback(a, transfer_function_of(b, "sys2"), sign);
           },
           py::arg("sys2") = 1.0, py::arg("sign") = -1,
           "The closed loop of this system with sys2 in the feedback path (sign -1: negative "
@@ -260,10 +280,7 @@ stability_margins): inf where a margin does not exist (no crossover), NaN for it
       .def_readonly("reduced_tf", &lti::BalancedTruncation::reduced_tf, "its TransferFunction")
       .def_property_readonly(
           "hankel_singular_values",
-          [](const lti::BalancedTruncation& b) {
-            std::vector<double> v = b.hankel_singular_values;
-            return to_numpy(std::move(v));
-          },
+          [](const lti::BalancedTruncation& b) { return to_numpy(b.hankel_singular_values); },
           "of the stable part, descending (float64 array)")
       .def_readonly("unstable_states", &lti::BalancedTruncation::unstable_states, "kept unreduced")
       .def_readonly("stable_order", &lti::BalancedTruncation::stable_order,
@@ -295,7 +312,7 @@ void register_functions(py::module_& m) {
           return TransferFunction(lti::Polynomial(sys.cast<std::vector<double>>()),
                                   lti::Polynomial(den.cast<std::vector<double>>()));
         }
-        return as_tf(sys);
+        return transfer_function_of(sys);
       },
       py::arg("sys"), py::arg("den") = py::none(),
       "tf(sys) -> TransferFunction: of a StateSpace (SISO), a string or a number; tf(num, den) "
@@ -307,7 +324,7 @@ void register_functions(py::module_& m) {
           return StateSpace(a.cast<Eigen::MatrixXd>(), b.cast<Eigen::MatrixXd>(),
                             c.cast<Eigen::MatrixXd>(), d.cast<Eigen::MatrixXd>());
         }
-        return as_ss(a);
+        return state_space_of(a);
       },
       py::arg("sys"), py::arg("B") = py::none(), py::arg("C") = py::none(),
       py::arg("D") = py::none(),
@@ -317,9 +334,11 @@ void register_functions(py::module_& m) {
       "feedback",
       [](const py::object& a, const py::object& b, int sign) -> py::object {
         if (py::isinstance<StateSpace>(a) || py::isinstance<StateSpace>(b)) {
-          return py::cast(lti::feedback(as_ss(a, "sys1"), as_ss(b, "sys2"), sign));
+          return py::cast(
+              lti::feedback(state_space_of(a, "sys1"), state_space_of(b, "sys2"), sign));
         }
-        return py::cast(lti::feedback(as_tf(a, "sys1"), as_tf(b, "sys2"), sign));
+        return py::cast(
+            lti::feedback(transfer_function_of(a, "sys1"), transfer_function_of(b, "sys2"), sign));
       },
       py::arg("sys1"), py::arg("sys2") = 1.0, py::arg("sign") = -1,
       "sys1 / (1 - sign sys1 sys2): the closed loop (negative feedback by default), without "
@@ -329,9 +348,10 @@ void register_functions(py::module_& m) {
       "series",
       [](const py::object& a, const py::object& b) -> py::object {
         if (py::isinstance<StateSpace>(a) || py::isinstance<StateSpace>(b)) {
-          return py::cast(lti::series(as_ss(a, "sys1"), as_ss(b, "sys2")));
+          return py::cast(lti::series(state_space_of(a, "sys1"), state_space_of(b, "sys2")));
         }
-        return py::cast(lti::series(as_tf(a, "sys1"), as_tf(b, "sys2")));
+        return py::cast(
+            lti::series(transfer_function_of(a, "sys1"), transfer_function_of(b, "sys2")));
       },
       py::arg("sys1"), py::arg("sys2"),
       "sys2 * sys1 (sys1 first in the signal path); a StateSpace when either is one.");
@@ -339,13 +359,17 @@ void register_functions(py::module_& m) {
       "parallel",
       [](const py::object& a, const py::object& b) -> py::object {
         if (py::isinstance<StateSpace>(a) || py::isinstance<StateSpace>(b)) {
-          return py::cast(lti::parallel(as_ss(a, "sys1"), as_ss(b, "sys2")));
+          return py::cast(lti::parallel(state_space_of(a, "sys1"), state_space_of(b, "sys2")));
         }
-        return py::cast(lti::parallel(as_tf(a, "sys1"), as_tf(b, "sys2")));
+        return py::cast(
+            lti::parallel(transfer_function_of(a, "sys1"), transfer_function_of(b, "sys2")));
       },
       py::arg("sys1"), py::arg("sys2"), "sys1 + sys2; a StateSpace when either is one.");
   m.def(
-      "minreal", [](const py::object& sys, double tol) { return lti::minreal(as_tf(sys), tol); },
+      "minreal",
+      [](const py::object& sys, double tol) {
+        return lti::minreal(transfer_function_of(sys), tol);
+      },
       py::arg("sys"), py::arg("tol") = 1.4901161193847656e-08,
       "Common pole-zero pairs (within tol, relative) cancelled.");
   m.def(
@@ -356,50 +380,50 @@ void register_functions(py::module_& m) {
         // realization is needed, so none is made (an improper one has none).
         if (py::isinstance<StateSpace>(sys))
           return complex_array(sys.cast<const StateSpace&>().poles());
-        return complex_array(as_tf(sys).poles());
+        return complex_array(transfer_function_of(sys).poles());
       },
       py::arg("sys"), "Poles, rad/s (complex128 array); of an improper transfer function too.");
   m.def(
-      "zeros", [](const py::object& sys) { return complex_array(as_tf(sys).zeros()); },
+      "zeros",
+      [](const py::object& sys) { return complex_array(transfer_function_of(sys).zeros()); },
       py::arg("sys"), "Zeros of a SISO system, rad/s (complex128 array).");
   m.def(
-      "dcgain", [](const py::object& sys) { return as_tf(sys).dcgain(); }, py::arg("sys"),
-      "G(0) of a SISO system (inf for a pole at the origin).");
+      "dcgain", [](const py::object& sys) { return transfer_function_of(sys).dcgain(); },
+      py::arg("sys"), "G(0) of a SISO system (inf for a pole at the origin).");
 
-  m.def(
-      "step_response",
-      [](const py::object& sys, double tfinal, int input, int npoints) {
-        const StateSpace s = as_ss(sys);
-        lti::TimeResponse r;
-        {
-          const py::gil_scoped_release release;
-          r = lti::step_response(s, tfinal, input, npoints);
-        }
-        return time_response(std::move(r));
-      },
-      py::arg("sys"), py::arg("T") = 0.0, py::arg("input") = 0, py::arg("npoints") = 0,
-      "Unit-step response from rest, exact at the samples: returns (t [s], y) as float64 "
-      "arrays, y of shape (N,) for one output, (N, p) else. T: final time, s (0: chosen from "
-      "the poles); npoints: samples (0: automatic).");
-  m.def(
-      "impulse_response",
-      [](const py::object& sys, double tfinal, int input, int npoints) {
-        const StateSpace s = as_ss(sys);
-        lti::TimeResponse r;
-        {
-          const py::gil_scoped_release release;
-          r = lti::impulse_response(s, tfinal, input, npoints);
-        }
-        return time_response(std::move(r));
-      },
-      py::arg("sys"), py::arg("T") = 0.0, py::arg("input") = 0, py::arg("npoints") = 0,
-      "Unit-impulse response (x(0+) = B e_input; D delta(t) not sampled): (t [s], y) as "
-      "step_response.");
+  // The step and the impulse response: one signature (system, final time, input, samples).
+  struct FreeResponse {
+    const char* name;
+    lti::TimeResponse (*response)(const StateSpace&, double, int, int);
+    const char* doc;
+  };
+  const FreeResponse free_responses[] = {
+      {"step_response", &lti::step_response,
+       "Unit-step response from rest, exact at the samples: returns (t [s], y) as float64 "
+       "arrays, y of shape (N,) for one output, (N, p) else. T: final time, s (0: chosen from "
+       "the poles); npoints: samples (0: automatic)."},
+      {"impulse_response", &lti::impulse_response,
+       "Unit-impulse response (x(0+) = B e_input; D delta(t) not sampled): (t [s], y) as "
+       "step_response."}};
+  for (const FreeResponse& f : free_responses) {
+    m.def(
+        f.name,
+        [response = f.response](const py::object& sys, double tfinal, int input, int npoints) {
+          const StateSpace s = state_space_of(sys);
+          lti::TimeResponse r;
+          {
+            const py::gil_scoped_release release;
+            r = response(s, tfinal, input, npoints);
+          }
+          return time_response(std::move(r));
+        },
+        py::arg("sys"), py::arg("T") = 0.0, py::arg("input") = 0, py::arg("npoints") = 0, f.doc);
+  }
   m.def(
       "forced_response",
       [](const py::object& sys, const Eigen::VectorXd& t, const py::array_t<double>& u,
          const py::object& x0) {
-        const StateSpace s = as_ss(sys);
+        const StateSpace s = state_space_of(sys);
         Eigen::MatrixXd um;
         if (u.ndim() == 1) {
           um = py::cast<Eigen::VectorXd>(u);
@@ -422,14 +446,14 @@ void register_functions(py::module_& m) {
   m.def(
       "frequency_response",
       [](const py::object& sys, const Eigen::VectorXd& omega) {
-        return lti::frequency_response(as_tf(sys), omega);
+        return lti::frequency_response(transfer_function_of(sys), omega);
       },
       py::arg("sys"), py::arg("omega"),
       "G(j omega) of a SISO system at the frequencies omega (rad/s): a complex128 array.");
   m.def(
       "bode",
       [](const py::object& sys, const py::object& omega) {
-        const TransferFunction g = as_tf(sys);
+        const TransferFunction g = transfer_function_of(sys);
         const Eigen::VectorXd w =
             omega.is_none() ? lti::default_frequencies(g) : omega.cast<Eigen::VectorXd>();
         lti::Bode b = lti::bode(g, w);
@@ -443,7 +467,7 @@ void register_functions(py::module_& m) {
   m.def(
       "stability_margins",
       [](const py::object& loop) {
-        const TransferFunction l = as_tf(loop, "loop");
+        const TransferFunction l = transfer_function_of(loop, "loop");
         lti::StabilityMargins r;
         {
           const py::gil_scoped_release release;
@@ -460,7 +484,7 @@ void register_functions(py::module_& m) {
   m.def(
       "margin",
       [](const py::object& loop) {
-        const lti::StabilityMargins r = lti::stability_margins(as_tf(loop, "loop"));
+        const lti::StabilityMargins r = lti::stability_margins(transfer_function_of(loop, "loop"));
         if (!r.ok) raise_numerical_error("solver_failure", r.message, py::cast(r));
         return py::make_tuple(r.gain_margin, r.phase_margin_deg, r.phase_crossover,
                               r.gain_crossover);
@@ -469,22 +493,13 @@ void register_functions(py::module_& m) {
   m.def(
       "disk_margin",
       [](const py::object& loop, double skew) {
-        const StateSpace l = as_ss(loop, "loop");
+        const StateSpace l = state_space_of(loop, "loop");
         lti::DiskMargin d;
         {
           const py::gil_scoped_release release;
           d = lti::disk_margin(l, skew);
         }
-        py::dict out;
-        out["alpha"] = d.alpha;
-        out["frequency_rad_s"] = d.frequency_rad_s;
-        out["gain_min"] = d.gain_min;
-        out["gain_max"] = d.gain_max;
-        out["phase_margin_deg"] = d.phase_margin_deg;
-        out["skew"] = d.skew;
-        out["closed_loop_stable"] = d.closed_loop_stable;
-        out["message"] = d.message;
-        return out;
+        return disk_margin_dict(d);
       },
       py::arg("loop"), py::arg("skew") = 0.0,
       "Disk margin of the loop L (a system; a TransferFunction is realized by ss) for the skew "
@@ -501,7 +516,7 @@ void register_functions(py::module_& m) {
         o.rise_low = rise_time_limits.first;
         o.rise_high = rise_time_limits.second;
         o.tfinal = tfinal;
-        const TransferFunction g = as_tf(sys);
+        const TransferFunction g = transfer_function_of(sys);
         lti::StepInfo s;
         {
           const py::gil_scoped_release release;
@@ -520,7 +535,7 @@ void register_functions(py::module_& m) {
   m.def(
       "hinf_norm",
       [](const py::object& sys, double tol) {
-        const StateSpace s = as_ss(sys);
+        const StateSpace s = state_space_of(sys);
         lti::HinfNorm n;
         {
           const py::gil_scoped_release release;
@@ -545,7 +560,7 @@ void register_functions(py::module_& m) {
           // The CLI's controller grammar (a controller file too), realized as discretize does.
           s = *study::parse_controller_spec(sys.cast<std::string>(), "--controller").law;
         } else {
-          s = lti::balanced_realization(as_tf(sys));
+          s = lti::balanced_realization(transfer_function_of(sys));
         }
         return lti::c2d(s, dt, o);
       },
@@ -560,13 +575,13 @@ void register_functions(py::module_& m) {
         if (py::isinstance<StateSpace>(sys)) {
           return lti::balanced_realization(sys.cast<const StateSpace&>());
         }
-        return lti::balanced_realization(as_tf(sys));
+        return lti::balanced_realization(transfer_function_of(sys));
       },
       py::arg("sys"), "A balanced realization (a StateSpace) of a stable system.");
   m.def(
       "routh_reduction",
       [](const py::object& sys, int order) {
-        return lti::routh_table_reduction(as_tf(sys), order).reduced;
+        return lti::routh_table_reduction(transfer_function_of(sys), order).reduced;
       },
       py::arg("sys"), py::arg("order"),
       "Routh approximation (Krishnamurthy-Seshadri, hevctl reduce --method routh) to the "
@@ -574,23 +589,27 @@ void register_functions(py::module_& m) {
   m.def(
       "hutton_friedland_reduction",
       [](const py::object& sys, int order) {
-        return lti::hutton_friedland_reduction(as_tf(sys), order).reduced;
+        return lti::hutton_friedland_reduction(transfer_function_of(sys), order).reduced;
       },
       py::arg("sys"), py::arg("order"),
       "Hutton-Friedland Routh approximation to the given order: a TransferFunction.");
   m.def(
       "balred",
-      [](const py::object& sys, int order) { return lti::balanced_truncation(as_ss(sys), order); },
+      [](const py::object& sys, int order) {
+        return lti::balanced_truncation(state_space_of(sys), order);
+      },
       py::arg("sys"), py::arg("order"),
       "Balanced truncation (SLICOT AB09AD) to the given order: a BalancedTruncation.");
   m.def(
       "hankel_singular_values",
-      [](const py::object& sys) { return to_numpy(lti::hankel_singular_values(as_ss(sys))); },
+      [](const py::object& sys) {
+        return to_numpy(lti::hankel_singular_values(state_space_of(sys)));
+      },
       py::arg("sys"), "Hankel singular values of a stable system, descending (float64).");
   m.def(
       "stable_gain_ranges",
       [](const py::object& sys) {
-        const lti::StableGainRanges r = lti::stable_gain_ranges(as_tf(sys));
+        const lti::StableGainRanges r = lti::stable_gain_ranges(transfer_function_of(sys));
         py::list intervals;
         for (const lti::GainInterval& i : r.intervals) intervals.append(py::make_tuple(i.lo, i.hi));
         return py::make_tuple(intervals, r.max_stable_gain);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The extension hevctl._core: NumericalError, the translation of hevctl's exceptions, and the
-// submodules lti, robust, plant (hevctl/__init__.py re-exports them as hevctl.lti, ...).
+// submodules lti, robust, plant (hevctl/__init__.py re-exports them as hevctl.lti, ...), and the
+// command-level functions and their result classes.
 #include <stdexcept>
 #include <string>
 
@@ -52,6 +53,21 @@ py::object to_python(const nlohmann::json& document) {
   return loads(document.dump());
 }
 
+std::string repr_of(std::string_view name,
+                    std::initializer_list<std::pair<const char*, py::object>> fields) {
+  std::string out(name);
+  out += "(";
+  const char* separator = "";
+  for (const auto& [key, value] : fields) {
+    out += separator;
+    out += key;
+    out += "=";
+    out += py::repr(value).cast<std::string>();
+    separator = ", ";
+  }
+  return out + ")";
+}
+
 }  // namespace hevctl::python
 
 PYBIND11_MODULE(_core, m) {
@@ -82,5 +98,6 @@ PYBIND11_MODULE(_core, m) {
   register_robust(robust);
   py::module_ plant = m.def_submodule("plant", "The paper's plant (hevctl::plant)");
   register_plant(plant);
+  register_analysis(m);
   register_study(m);
 }

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // hevctl.robust: mixed-sensitivity H-inf synthesis (mixsyn with the hinfopt trace, hinfsyn,
-// augw), Kharitonov and interval plants. The documents are the CLI's (report::hinf_json,
-// report::kharitonov_documents).
+// augw), Kharitonov and interval plants, and the Statistics of a Monte Carlo. mixsyn and
+// kharitonov return typed objects built from the study structs the CLI prints from
+// (study::HinfDesign, study::KharitonovStudy), with the CLI's documents (report::hinf_json,
+// report::kharitonov_documents) as `json`.
 #include <cstdio>
 #include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <pybind11/eigen.h>
@@ -22,6 +25,8 @@
 #include "hevctl/robust/hinf.h"
 #include "hevctl/robust/interval_plant.h"
 #include "hevctl/robust/interval_polynomial.h"
+#include "hevctl/robust/lambda_margin.h"
+#include "hevctl/robust/sampling.h"
 #include "hevctl/study/hinf_design.h"
 #include "hevctl/study/kharitonov_study.h"
 #include "hevctl/study/system_spec.h"
@@ -30,12 +35,13 @@ namespace hevctl::python {
 
 namespace {
 
-// A system given as a spec string (the CLI's grammar), a TransferFunction (used as it is,
-// labelled by its text: never printed and parsed back) or None (a weight left out).
+// A system given as a spec string (the CLI's grammar), an object (a TransferFunction, a
+// StateSpace, a number: used as it is, labelled by its text, never printed and parsed back) or
+// None (a weight left out).
 study::SystemChoice system_of(const py::handle& sys) {
   if (sys.is_none()) return {"none", std::nullopt};
   if (py::isinstance<py::str>(sys)) return {sys.cast<std::string>(), std::nullopt};
-  const auto g = sys.cast<lti::TransferFunction>();
+  const lti::TransferFunction g = transfer_function_of(sys);
   return {g.to_string(), g};
 }
 
@@ -53,36 +59,36 @@ py::dict certificate_dict(const robust::HinfCertificate& c) {
   return d;
 }
 
-// The outcome of mixsyn: the design, its trace and the CLI's document.
+// The outcome of mixsyn: the design, its trace, the plant it was designed for and the CLI's
+// document.
 struct MixsynResult {
   study::HinfDesign design;
   std::vector<std::string> z_names;
+  lti::TransferFunction plant;
   py::object document;
 };
 
+const study::HinfDesign& design_of(const MixsynResult& r) { return r.design; }
+
 void register_hinf(py::module_& m) {
-  py::class_<MixsynResult>(m, "MixsynResult", R"doc(
+  py::class_<MixsynResult> mixsyn(m, "MixsynResult", R"doc(
 A mixed-sensitivity design (mixsyn): the controller K (a StateSpace), gamma, the scaling
 vartheta = 1/gamma (hinfopt), the iteration trace (hinfopt's bisection on vartheta, or the
 bisection on gamma), the independent certificate, and `json`, the document `hevctl hinf
---json` prints (without its wall times).)doc")
-      .def_property_readonly(
-          "K", [](const MixsynResult& r) { return r.design.controller; },
-          "the controller, a StateSpace (speed error -> armature voltage for the paper's loop)")
-      .def_property_readonly(
-          "gamma", [](const MixsynResult& r) { return r.design.gamma; },
-          "the achieved bound on ||[W1 S; W2 K S; W3 T]||inf")
-      .def_property_readonly(
-          "vartheta", [](const MixsynResult& r) { return r.design.scaling; },
-          "1/gamma (the hinfopt scaling of eq 54)")
-      .def_property_readonly(
-          "best_iteration", [](const MixsynResult& r) { return r.design.best_iteration; },
-          "1-based index of the best feasible trace row")
+--json` prints (without its wall times), which the object also reads as (a Mapping).)doc");
+  Fields<MixsynResult, study::HinfDesign>(mixsyn, &design_of)
+      .add("K", &study::HinfDesign::controller,
+           "the controller, a StateSpace (speed error -> armature voltage for the paper's loop)")
+      .add("gamma", &study::HinfDesign::gamma, "the achieved bound on ||[W1 S; W2 K S; W3 T]||inf")
+      .add("vartheta", &study::HinfDesign::scaling, "1/gamma (the hinfopt scaling of eq 54)")
+      .add("best_iteration", &study::HinfDesign::best_iteration,
+           "1-based index of the best feasible trace row")
+      .add("message", &study::HinfDesign::message, "why, if not ok")
+      .add("elapsed_s", &study::HinfDesign::elapsed_s, "wall time of the synthesis, s");
+  mixsyn
       .def_property_readonly(
           "status", [](const MixsynResult& r) { return std::string(to_string(r.design.status)); },
           "ok | assumption_failed | no_solution")
-      .def_property_readonly(
-          "message", [](const MixsynResult& r) { return r.design.message; }, "why, if not ok")
       .def_property_readonly(
           "trace",
           [](const MixsynResult& r) {
@@ -104,11 +110,26 @@ bisection on gamma), the independent certificate, and `json`, the document `hevc
           [](const MixsynResult& r) { return certificate_dict(r.design.certificate); },
           "closed_loop_stable, spectral_abscissa (1/s), closed_loop_norm, channel_norms")
       .def_property_readonly(
+          "bound_holds", [](const MixsynResult& r) { return r.design.bound_holds(); },
+          "the certificate's verdict: a stable closed loop with ||M||inf <= gamma (1 + 1e-5)")
+      .def_property_readonly(
+          "closed_loop_poles",
+          [](const MixsynResult& r) {
+            if (r.design.status != robust::HinfStatus::kOk) return complex_array({});
+            return complex_array(lti::feedback(r.design.controller, lti::ss(r.plant)).poles());
+          },
+          "the poles of K and G in unity negative feedback, rad/s (complex128; empty without "
+          "a controller)")
+      .def_property_readonly(
           "z_names", [](const MixsynResult& r) { return r.z_names; }, "the weighted outputs")
       .def_readonly("json", &MixsynResult::document, "the hevctl hinf --json document")
-      .def_property_readonly(
-          "elapsed_s", [](const MixsynResult& r) { return r.design.elapsed_s; },
-          "wall time of the synthesis, s");
+      .def("__repr__", [](const MixsynResult& r) {
+        return repr_of("MixsynResult", {{"status", py::str(to_string(r.design.status))},
+                                        {"gamma", py::float_(r.design.gamma)},
+                                        {"order", py::int_(r.design.controller.nstates())},
+                                        {"bound_holds", py::bool_(r.design.bound_holds())}});
+      });
+  def_mapping(mixsyn, &MixsynResult::document);
 
   m.def(
       "mixsyn",
@@ -130,6 +151,7 @@ bisection on gamma), the independent certificate, and `json`, the document `hevc
         {
           const py::gil_scoped_release release;
           out.z_names = robust::augw(p.g, p.weights).z_names;
+          out.plant = p.g;
           out.design = study::synthesize(p);
           paper = study::paper_hinf_check();
         }
@@ -221,7 +243,130 @@ The result of hinfsyn: K, gamma, every gamma trial and the certificate.)doc")
       "with one measurement and one control, for hinfsyn(P, 1, 1).");
 }
 
+using KharitonovResult = Documented<study::KharitonovStudy>;
+
+py::dict max_robust_gain_dict(const robust::MaxRobustGain& r) {
+  py::dict d;
+  d["status"] = std::string(robust::to_string(r.status));
+  d["gain"] = r.gain;
+  d["bracket"] = py::make_tuple(r.bracket_lo, r.bracket_hi);
+  d["limiting_polynomial"] = r.limiting_polynomial;
+  d["crossing_frequency_rad_s"] = r.crossing_frequency;
+  d["methods_agree"] = r.methods_agree;
+  return d;
+}
+
+// A plant argument of kharitonov: text (the CLI's --plant), an IntervalPlant, or a system
+// (a fixed plant, a degenerate interval plant).
+study::KharitonovPlant kharitonov_plant_of(const py::handle& plant) {
+  if (py::isinstance<py::str>(plant))
+    return study::parse_kharitonov_plant(plant.cast<std::string>());
+  if (py::isinstance<robust::IntervalPlant>(plant)) {
+    return {plant.cast<robust::IntervalPlant>(), false};
+  }
+  const lti::TransferFunction g = transfer_function_of(plant, "--plant");
+  return {robust::IntervalPlant(robust::IntervalPolynomial::point(g.num()),
+                                robust::IntervalPolynomial::point(g.den())),
+          false};
+}
+
+// An optional figure as Python: None when absent.
+template <typename T, typename F>
+py::object optional_of(const std::optional<T>& x, const F& value) {
+  if (!x) return py::none();
+  if constexpr (std::is_base_of_v<py::handle, decltype(value(*x))>) {
+    return value(*x);
+  } else {
+    return py::cast(value(*x));
+  }
+}
+
+void register_kharitonov_result(py::module_& m) {
+  py::class_<KharitonovResult> cls(m, "KharitonovResult", R"doc(
+Interval-polynomial robust stability (kharitonov): the verdict, the four Kharitonov
+polynomials of the characteristic interval polynomial (eq 58) and their Hurwitz tests, the
+fifth-order lambda margin (eqs 59-60), the 16-vertex/32-segment test of a dynamic controller
+and the largest robust gain, each None where the problem has none. From the same
+study::KharitonovStudy the CLI prints; `json` is the `hevctl kharitonov --json` document,
+which the object also reads as (obj["robustly_stable"], keys(), ==).)doc");
+  Fields<KharitonovResult, study::KharitonovStudy>(cls, &study_of<study::KharitonovStudy>)
+      .add("robustly_stable", &study::KharitonovStudy::robustly_stable,
+           "the verdict: every member of the family is Hurwitz (the closed loop is stable)")
+      .add("failing", &study::KharitonovStudy::failing,
+           "the polynomials that fail the test ('p1, p3', 'D1_N2', ...), '' when none");
+  Fields<KharitonovResult, study::KharitonovProblem>(cls,
+                                                     &study_part<&study::KharitonovStudy::problem>)
+      .add("source", &study::KharitonovProblem::source, "'paper:2', 'intervals' or 'plant'")
+      .add("equation", &study::KharitonovProblem::equation,
+           "the paper's equation of the characteristic polynomial ('65'), '' when none")
+      .add("gain", &study::KharitonovProblem::gain, "the proportional controller K, or None")
+      .add("controller", &study::KharitonovProblem::controller,
+           "the controller, a TransferFunction, or None");
+  OptionalFields<KharitonovResult, robust::LambdaMargin>(
+      cls, &study_part<&study::KharitonovStudy::lambda_corrected>)
+      .add("lambda_margin", &robust::LambdaMargin::margin,
+           "eq (60)'s lambda margin min(lambda1, lambda2, lambda3), rad^2/s^2, with "
+           "lambda_r3,4 divided by 2 beta_4 (corrected); None unless fifth order");
+  OptionalFields<KharitonovResult, robust::LambdaMargin>(
+      cls, &study_part<&study::KharitonovStudy::lambda_printed>)
+      .add("lambda_margin_printed", &robust::LambdaMargin::margin,
+           "the same with lambda_r3,4 as printed (divided by 2 alpha_4), rad^2/s^2, or None");
+  OptionalFields<KharitonovResult, robust::GeneralizedKharitonovAnalysis>(
+      cls, &study_part<&study::KharitonovStudy::generalized>)
+      .add("vertices_stable", &robust::GeneralizedKharitonovAnalysis::vertices_stable,
+           "a dynamic controller on an interval plant: the 16 vertex polynomials are Hurwitz "
+           "(necessary only), or None")
+      .add("segments_stable", &robust::GeneralizedKharitonovAnalysis::segments_stable,
+           "the 32 generalized Kharitonov segments are Hurwitz (the verdict), or None");
+  cls.def_property_readonly(
+         "interval",
+         [](const KharitonovResult& r) {
+           return optional_of(r.study.problem.characteristic,
+                              [](const robust::IntervalPolynomial& p) {
+                                return py::make_tuple(p.lower(), p.upper());
+                              });
+         },
+         "the characteristic interval polynomial as (lower, upper) coefficients a_n..a_0, or "
+         "None (a dynamic controller: see vertices_stable)")
+      .def_property_readonly(
+          "polynomials",
+          [](const KharitonovResult& r) {
+            return optional_of(r.study.analysis, [](const robust::KharitonovAnalysis& a) {
+              py::list polys;
+              for (const lti::Polynomial& p : a.polynomials) {
+                polys.append(to_numpy(p.coefficients()));
+              }
+              return polys;
+            });
+          },
+          "the Kharitonov polynomials p1..p4 of eq (58) (float64 arrays, highest power "
+          "first), or None")
+      .def_property_readonly(
+          "hurwitz",
+          [](const KharitonovResult& r) {
+            return optional_of(r.study.analysis, [](const robust::KharitonovAnalysis& a) {
+              return std::vector<bool>(a.hurwitz.begin(), a.hurwitz.end());
+            });
+          },
+          "the exact Routh test of p1..p4 (4 bools), or None")
+      .def_property_readonly(
+          "max_gain",
+          [](const KharitonovResult& r) {
+            return optional_of(r.study.max_gain, &max_robust_gain_dict);
+          },
+          "max_gain=True: IntervalPlant.max_robust_gain's dict (status, gain, bracket, ...), "
+          "else None")
+      .def_readonly("json", &KharitonovResult::document, "the hevctl kharitonov --json document")
+      .def("__repr__", [](const KharitonovResult& r) {
+        return repr_of("KharitonovResult", {{"source", py::str(r.study.problem.source)},
+                                            {"robustly_stable", py::bool_(r.study.robustly_stable)},
+                                            {"failing", py::str(r.study.failing)}});
+      });
+  def_mapping(cls, &KharitonovResult::document);
+}
+
 void register_kharitonov(py::module_& m) {
+  register_kharitonov_result(m);
   m.def(
       "kharitonov",
       [](const std::string& paper_case, const std::vector<double>& lower,
@@ -231,34 +376,23 @@ void register_kharitonov(py::module_& m) {
         if (!paper_case.empty()) q.paper_case = study::parse_kharitonov_case(paper_case);
         if (!lower.empty()) q.lower = lower;
         if (!upper.empty()) q.upper = upper;
-        // A plant or controller as text (the CLI's grammar) or as a TransferFunction object.
-        if (py::isinstance<py::str>(plant)) {
-          if (!plant.cast<std::string>().empty()) {
-            q.plant = study::parse_kharitonov_plant(plant.cast<std::string>());
-          }
-        } else if (!plant.is_none()) {
-          const auto g = plant.cast<lti::TransferFunction>();
-          q.plant = study::KharitonovPlant{
-              robust::IntervalPlant(robust::IntervalPolynomial::point(g.num()),
-                                    robust::IntervalPolynomial::point(g.den())),
-              false};
-        }
-        if (py::isinstance<py::str>(controller)) {
-          if (!controller.cast<std::string>().empty()) {
-            q.controller = study::parse_controller_spec(controller.cast<std::string>());
-          }
-        } else if (!controller.is_none()) {
-          const auto c = controller.cast<lti::TransferFunction>();
-          q.controller = study::lti_controller_spec(c, c.to_string());
-        }
+        // A plant or controller as text (the CLI's grammar; "" leaves it out) or as an object.
+        const auto given = [](const py::object& x) {
+          return !x.is_none() && !(py::isinstance<py::str>(x) && x.cast<std::string>().empty());
+        };
+        if (given(plant)) q.plant = kharitonov_plant_of(plant);
+        if (given(controller)) q.controller = controller_spec_of(controller, "--controller");
         q.max_gain = max_gain;
         q.sweep_points = sweep_points;
+        KharitonovResult out;
         nlohmann::json j;
         {
           const py::gil_scoped_release release;
-          j = report::kharitonov_documents(study::kharitonov_study(q)).json;
+          out.study = study::kharitonov_study(q);
+          j = report::kharitonov_documents(out.study).json;
         }
-        return to_python(j);
+        out.document = to_python(j);
+        return out;
       },
       py::kw_only(), py::arg("case") = "", py::arg("lower") = std::vector<double>{},
       py::arg("upper") = std::vector<double>{}, py::arg("plant") = py::none(),
@@ -266,10 +400,10 @@ void register_kharitonov(py::module_& m) {
       py::arg("sweep_points") = 101,
       "Interval-polynomial robust stability (hevctl kharitonov): exactly one of case "
       "('paper:1', 'paper:2', 'paper:3': the paper's Sec. 5.3), lower/upper (coefficient "
-      "bounds a_n..a_0), or plant ('paper:G_interval' or a fixed plant) with a controller "
-      "('gain:K', 'paper:C_hinf', a transfer function). Returns the document `hevctl "
-      "kharitonov --json` prints (a dict; robustly_stable is the verdict). ValueError for "
-      "bad input, with the CLI's message.");
+      "bounds a_n..a_0), or plant ('paper:G_interval', an IntervalPlant, or a fixed plant as "
+      "text or a TransferFunction) with a controller ('gain:K', 'paper:C_hinf', a transfer "
+      "function as text or an object). Returns a KharitonovResult (robustly_stable is the "
+      "verdict, as data). ValueError for bad input, with the CLI's message.");
   m.def(
       "kharitonov_polynomials",
       [](const std::vector<double>& lower, const std::vector<double>& upper) {
@@ -297,15 +431,7 @@ bounds highest power first).)doc")
       .def(
           "max_robust_gain",
           [](const robust::IntervalPlant& g) {
-            const robust::MaxRobustGain r = robust::max_robust_gain(g);
-            py::dict d;
-            d["status"] = std::string(robust::to_string(r.status));
-            d["gain"] = r.gain;
-            d["bracket"] = py::make_tuple(r.bracket_lo, r.bracket_hi);
-            d["limiting_polynomial"] = r.limiting_polynomial;
-            d["crossing_frequency_rad_s"] = r.crossing_frequency;
-            d["methods_agree"] = r.methods_agree;
-            return d;
+            return max_robust_gain_dict(robust::max_robust_gain(g));
           },
           "The largest K with K N/D robustly stable under unity feedback for every member (a "
           "dict: status ok | unstable_at_zero | unbounded, gain, bracket, ...).")
@@ -326,7 +452,31 @@ bounds highest power first).)doc")
 
 }  // namespace
 
+void register_statistics(py::module_& m) {
+  py::class_<robust::Statistics>(m, "Statistics", R"doc(
+Statistics of one figure over the samples of a Monte Carlo, in the figure's unit: the finite
+values' count, min, max, mean, median, p05 and p95 (numpy-linear percentiles, Hyndman-Fan
+type 7), and how many were left out as NaN or inf (non_finite); NaN when none is finite.)doc")
+      .def_readonly("count", &robust::Statistics::count, "finite values summarized")
+      .def_readonly("non_finite", &robust::Statistics::non_finite,
+                    "NaN / inf values left out (e.g. an infinite gain margin)")
+      .def_readonly("min", &robust::Statistics::min, "smallest finite value")
+      .def_readonly("max", &robust::Statistics::max, "largest finite value")
+      .def_readonly("mean", &robust::Statistics::mean, "mean of the finite values")
+      .def_readonly("median", &robust::Statistics::median, "the 50 % percentile")
+      .def_readonly("p05", &robust::Statistics::p05, "the 5 % percentile")
+      .def_readonly("p95", &robust::Statistics::p95, "the 95 % percentile")
+      .def("__repr__", [](const robust::Statistics& st) {
+        return repr_of("Statistics", {{"count", py::int_(st.count)},
+                                      {"min", py::float_(st.min)},
+                                      {"median", py::float_(st.median)},
+                                      {"max", py::float_(st.max)},
+                                      {"non_finite", py::int_(st.non_finite)}});
+      });
+}
+
 void register_robust(py::module_& m) {
+  register_statistics(m);
   register_hinf(m);
   register_kharitonov(m);
 }
