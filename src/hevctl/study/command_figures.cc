@@ -143,11 +143,8 @@ std::vector<Figure> simulation_figures(const PreparedScenario& scenario,
        {{"armature voltage e_a", &sim::Trajectory::e_a, 1.0, SeriesStyle::kLine, 2}}}};
   std::vector<Figure> out;
   for (const TrajectoryFigure& spec : time_figures) {
-    Figure f;
-    f.id = spec.id;
-    f.title = spec.title;
-    f.paper_number = spec.paper_number;
-    f.caption = "hevctl simulate: " + what + spec.caption_tail;
+    Figure f = make_figure(spec.id, spec.paper_number, spec.title,
+                           "hevctl simulate: " + what + spec.caption_tail);
     FigurePanel p = make_panel("", "time t (s)", spec.ylabel);
     for (const TrajectoryCurve& c : spec.curves) {
       p.series.push_back(
@@ -207,16 +204,15 @@ namespace {
 
 Figure loop_step_figure(const lti::LoopAnalysis& a, const std::string& id,
                         const std::string& caption_prefix) {
-  Figure f;
-  f.id = id;
-  f.title = "Closed-loop unit step response T = L/(1 + L)";
   const lti::StepInfo& s = a.step;
-  f.caption = caption_prefix +
-              " The response is step.csv's (lti::step_response on T's realization), drawn to "
-              "three settling times; rise time "
-              "10 %-90 % of the final value, settling within 2 % (MATLAB stepinfo), overshoot "
-              "relative to the final value. The paper's Figs 13 and 15 draw the same for G_N, "
-              "G_L and G_U (hevctl reproduce).";
+  Figure f = make_figure(
+      id, "", "Closed-loop unit step response T = L/(1 + L)",
+      caption_prefix +
+          " The response is step.csv's (lti::step_response on T's realization), drawn to "
+          "three settling times; rise time "
+          "10 %-90 % of the final value, settling within 2 % (MATLAB stepinfo), overshoot "
+          "relative to the final value. The paper's Figs 13 and 15 draw the same for G_N, "
+          "G_L and G_U (hevctl reproduce).");
   FigurePanel p = make_panel("", "time t (s)", "output y (per unit step)");
   if (!a.stable) {
     p.title = "unstable closed loop: no step response";
@@ -278,15 +274,14 @@ std::vector<Figure> loop_analysis_figures(const lti::LoopAnalysis& a) {
   // Bode of L on bode.csv's grid, the margins at their crossovers.
   const lti::Bode b = lti::bode(a.loop, lti::default_frequencies(a.loop, 1000));
   const std::vector<double> w = to_std_vector(b.omega);
-  Figure bode;
-  bode.id = "fig-bode";
-  bode.title = "Bode diagram of the loop L = C P with its stability margins";
   const lti::StabilityMargins& m = a.margins;
-  bode.caption = loop_text +
-                 " bode.csv's 1000 frequencies. The gain margin GM is drawn at the phase "
-                 "crossover (arg L = -180 deg) from |L| to 0 dB, the phase margin PM at the gain "
-                 "crossover (|L| = 0 dB) from -180 deg to arg L, as MATLAB margin. The paper's "
-                 "Figs 14 and 16 draw the same for G_N, G_L and G_U (hevctl reproduce).";
+  Figure bode = make_figure(
+      "fig-bode", "", "Bode diagram of the loop L = C P with its stability margins",
+      loop_text +
+          " bode.csv's 1000 frequencies. The gain margin GM is drawn at the phase "
+          "crossover (arg L = -180 deg) from |L| to 0 dB, the phase margin PM at the gain "
+          "crossover (|L| = 0 dB) from -180 deg to arg L, as MATLAB margin. The paper's "
+          "Figs 14 and 16 draw the same for G_N, G_L and G_U (hevctl reproduce).");
   FigurePanel mag =
       make_panel("(a) magnitude", "frequency omega (rad/s)", "|L(j omega)| (dB)", true);
   FigurePanel phase =
@@ -344,17 +339,16 @@ std::vector<Figure> loop_analysis_figures(const lti::LoopAnalysis& a) {
   out.push_back(std::move(bode));
 
   // Nyquist near -1 with the disk margin's boundary.
-  Figure nyquist;
-  nyquist.id = "fig-nyquist";
-  nyquist.title = "Nyquist diagram of L near -1 with the disk margin";
   const lti::DiskMargin& dm = a.disk_margin;
-  nyquist.caption =
+  Figure nyquist = make_figure(
+      "fig-nyquist", "", "Nyquist diagram of L near -1 with the disk margin",
       loop_text +
-      " L(j omega) on bode.csv's frequencies (omega > 0; its mirror image for omega < 0 dashed). "
-      "The disk margin (Seiler, Packard & Gahinet 2020; MATLAB diskmargin) alpha = 1/||S + "
-      "(sigma-1)/2||inf: the boundary drawn is |S + (sigma-1)/2| = 1/alpha mapped into the L "
-      "plane, which the curve touches at the disk margin's frequency; loop gain and phase "
-      "variations inside the disk [gain_min, gain_max] x +-phase_margin are tolerated.";
+          " L(j omega) on bode.csv's frequencies (omega > 0; its mirror image for omega < 0 "
+          "dashed). The disk margin (Seiler, Packard & Gahinet 2020; MATLAB diskmargin) alpha = "
+          "1/||S + (sigma-1)/2||inf: the boundary drawn is |S + (sigma-1)/2| = 1/alpha mapped "
+          "into the L plane, which the curve touches at the disk margin's frequency; loop gain "
+          "and phase variations inside the disk [gain_min, gain_max] x +-phase_margin are "
+          "tolerated.");
   FigurePanel np = make_panel("", "Re L(j omega)", "Im L(j omega)");
   std::vector<double> re(w.size());
   std::vector<double> im(w.size());
@@ -430,10 +424,7 @@ int histogram_bins(std::size_t n) {
 
 Figure histogram_figure(const std::string& title, const std::string& caption,
                         const std::vector<HistogramSpec>& specs) {
-  Figure f;
-  f.id = "fig-mc-histograms";
-  f.title = title;
-  f.caption = caption;
+  Figure f = make_figure("fig-mc-histograms", "", title, caption);
   int color = 0;
   for (const HistogramSpec& s : specs) {
     FigurePanel p = make_panel(s.title, s.xlabel, "samples (count)");
@@ -547,16 +538,15 @@ std::vector<Figure> nonlinear_monte_carlo_figures(const NonlinearMonteCarloResul
     std::vector<double> ref(speed_times.size());
     for (std::size_t k = 0; k < speed_times.size(); ++k)
       ref[k] = scenario.profile().value(speed_times[k]);
-    Figure env;
-    env.id = "fig-mc-speed-envelope";
-    env.title = "Envelope of the speed over the Monte Carlo samples (" + controller + ")";
-    env.caption = "hevctl montecarlo --mode nonlinear: " + what +
-                  "; the pointwise minimum and "
-                  "maximum of V over the " +
-                  std::to_string(n_traces) +
-                  " runs that finished, each run's logged trajectory interpolated linearly at " +
-                  std::to_string(speed_times.size()) +
-                  " equally spaced times, and the nominal run.";
+    Figure env = make_figure(
+        "fig-mc-speed-envelope", "",
+        "Envelope of the speed over the Monte Carlo samples (" + controller + ")",
+        "hevctl montecarlo --mode nonlinear: " + what +
+            "; the pointwise minimum and "
+            "maximum of V over the " +
+            std::to_string(n_traces) +
+            " runs that finished, each run's logged trajectory interpolated linearly at " +
+            std::to_string(speed_times.size()) + " equally spaced times, and the nominal run.");
     FigurePanel p = make_panel("", "time t (s)", "speed V (m/s)");
     p.series.push_back(
         make_series("reference v_ref", speed_times, ref, SeriesStyle::kDashed, kGrey));
@@ -577,16 +567,14 @@ std::vector<Figure> hinf_figures(const HinfProblem& problem, const HinfDesign& d
   const Eigen::VectorXd grid = hinf_figure_frequencies();
   const std::vector<double> w = to_std_vector(grid);
   const robust::MixsynWeights& weights = problem.weights;
-  Figure sigma;
-  sigma.id = "fig-hinf-sigma";
-  sigma.title = "Weighted closed-loop singular values of the H-infinity design";
-  sigma.caption =
+  Figure sigma = make_figure(
+      "fig-hinf-sigma", "", "Weighted closed-loop singular values of the H-infinity design",
       "hevctl hinf: G(s) = " + problem.g.to_string() + " (" + problem.plant_spec +
-      "), weights W1 = " + problem.w1_spec + ", W2 = " + problem.w2_spec +
-      ", W3 = " + problem.w3_spec + ", method " + std::string(to_string(problem.method)) +
-      "; the controller K of controller.json, S = 1/(1 + G K), T = G K/(1 + G K), on 401 "
-      "frequencies from 1e-4 to 1e4 rad/s. The design bounds each channel by gamma (eq 53); "
-      "the peaks are the certificate's channel norms. A dropped weight has no curve.";
+          "), weights W1 = " + problem.w1_spec + ", W2 = " + problem.w2_spec +
+          ", W3 = " + problem.w3_spec + ", method " + std::string(to_string(problem.method)) +
+          "; the controller K of controller.json, S = 1/(1 + G K), T = G K/(1 + G K), on 401 "
+          "frequencies from 1e-4 to 1e4 rad/s. The design bounds each channel by gamma (eq 53); "
+          "the peaks are the certificate's channel norms. A dropped weight has no curve.");
   FigurePanel p = make_panel("", "frequency omega (rad/s)", "singular value (dB)", true);
   p.key_position = "bottom left";
   std::vector<double> ws(w.size());
@@ -610,17 +598,16 @@ std::vector<Figure> hinf_figures(const HinfProblem& problem, const HinfDesign& d
                                  {gamma_db, gamma_db}, SeriesStyle::kDashed, kBlack));
   sigma.panels.push_back(std::move(p));
 
-  Figure trace;
-  trace.id = "fig-hinf-iterations";
-  trace.title = "The gamma iteration";
   const bool hinfopt = problem.method == HinfMethod::kHinfopt;
-  trace.caption = std::string("hevctl hinf: every trial of ") +
-                  (hinfopt ? "the hinfopt emulation (bisection on vartheta = 1/gamma, eq 54; "
-                             "the paper: vartheta = 0.76563 at iteration 7 of 9)"
-                           : "the bisection on gamma (mixsyn)") +
-                  ", as iterations.csv: gamma = 1/vartheta for hinfopt; feasible trials "
-                  "(SB10FD, closed-loop stability, bounded-real test) and infeasible ones, the "
-                  "best marked.";
+  Figure trace =
+      make_figure("fig-hinf-iterations", "", "The gamma iteration",
+                  std::string("hevctl hinf: every trial of ") +
+                      (hinfopt ? "the hinfopt emulation (bisection on vartheta = 1/gamma, eq 54; "
+                                 "the paper: vartheta = 0.76563 at iteration 7 of 9)"
+                               : "the bisection on gamma (mixsyn)") +
+                      ", as iterations.csv: gamma = 1/vartheta for hinfopt; feasible trials "
+                      "(SB10FD, closed-loop stability, bounded-real test) and infeasible ones, the "
+                      "best marked.");
   FigurePanel tp = make_panel("", "iteration", "trial gamma (1)");
   FigureSeries all = make_series("trial", {}, {}, SeriesStyle::kLine, kGrey);
   FigureSeries ok = make_series("feasible", {}, {}, SeriesStyle::kPoints, 2);
@@ -660,12 +647,11 @@ std::vector<Figure> reduce_figures(const lti::LoopAnalysis& full, const lti::Loo
   const std::vector<double> w = to_std_vector(grid);
   const lti::Bode bf = lti::bode(full.controller, grid);
   const lti::Bode br = lti::bode(reduced.controller, grid);
-  Figure bode;
-  bode.id = "fig-reduce-bode";
-  bode.title = "Bode diagram of the full and the reduced controller";
-  bode.caption = what +
-                 " The paper's Fig. 17 compares the singular values of eq (56) and its Routh "
-                 "reductions (hevctl reproduce).";
+  Figure bode =
+      make_figure("fig-reduce-bode", "", "Bode diagram of the full and the reduced controller",
+                  what +
+                      " The paper's Fig. 17 compares the singular values of eq (56) and its Routh "
+                      "reductions (hevctl reproduce).");
   FigurePanel mag =
       make_panel("(a) magnitude", "frequency omega (rad/s)", "|C(j omega)| (dB)", true);
   FigurePanel ph = make_panel("(b) phase", "frequency omega (rad/s)", "arg C(j omega) (deg)", true);
@@ -683,12 +669,11 @@ std::vector<Figure> reduce_figures(const lti::LoopAnalysis& full, const lti::Loo
   bode.panels.push_back(std::move(mag));
   bode.panels.push_back(std::move(ph));
 
-  Figure step;
-  step.id = "fig-reduce-step";
-  step.title = "Closed-loop unit steps with the full and the reduced controller";
-  step.caption = what +
-                 " Unity negative feedback of C P and of C_r P (lti::step_response), drawn to "
-                 "three settling times of the slower.";
+  Figure step = make_figure(
+      "fig-reduce-step", "", "Closed-loop unit steps with the full and the reduced controller",
+      what +
+          " Unity negative feedback of C P and of C_r P (lti::step_response), drawn to "
+          "three settling times of the slower.");
   FigurePanel sp = make_panel("", "time t (s)", "output y (per unit step)");
   const lti::LoopAnalysis* loops[] = {&full, &reduced};
   double window = 0.0;
@@ -797,22 +782,20 @@ std::vector<std::pair<double, double>> convex_hull(std::vector<std::pair<double,
 std::vector<Figure> kharitonov_figures(const KharitonovStudy& st) {
   const std::vector<lti::Polynomial> vertices = value_set_vertices(st);
   if (vertices.empty()) return {};
-  Figure f;
-  f.id = "fig-value-sets";
-  f.title = "Value sets of the characteristic polynomial family (zero exclusion)";
   const bool generalized = st.generalized.has_value();
-  f.caption =
+  Figure f = make_figure(
+      "fig-value-sets", "", "Value sets of the characteristic polynomial family (zero exclusion)",
       std::string("hevctl kharitonov (") + st.problem.source + "): the value set {p(j omega)} of " +
-      (generalized
-           ? "the closed-loop family D_c D + N_c N of the interval plant under the "
-             "controller: the convex hull of its 16 vertex polynomials' values (a Minkowski "
-             "sum of two rotated rectangles)"
-           : "the interval polynomial: Kharitonov's rectangle, its corners the four "
-             "Kharitonov polynomials (eq 58) of the JSON's polynomials") +
-      ", at the frequencies where the family's centre crosses an axis, and the origin. The "
-      "family is robustly stable iff one member is and the origin stays outside at every "
-      "omega (the zero-exclusion theorem); the verdict over all omega: " +
-      (st.robustly_stable ? "robustly stable." : "not robustly stable (" + st.failing + ").");
+          (generalized
+               ? "the closed-loop family D_c D + N_c N of the interval plant under the "
+                 "controller: the convex hull of its 16 vertex polynomials' values (a Minkowski "
+                 "sum of two rotated rectangles)"
+               : "the interval polynomial: Kharitonov's rectangle, its corners the four "
+                 "Kharitonov polynomials (eq 58) of the JSON's polynomials") +
+          ", at the frequencies where the family's centre crosses an axis, and the origin. The "
+          "family is robustly stable iff one member is and the origin stays outside at every "
+          "omega (the zero-exclusion theorem); the verdict over all omega: " +
+          (st.robustly_stable ? "robustly stable." : "not robustly stable (" + st.failing + ")."));
   const std::vector<double> freqs = value_set_frequencies(st);
   char letter = 'a';
   for (double w : freqs) {

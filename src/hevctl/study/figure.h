@@ -62,6 +62,17 @@ struct Figure {
   std::vector<FigurePanel> panels;
 };
 
+/// A figure to which the caller adds panels; `paper_number` is empty beyond the paper.
+inline Figure make_figure(std::string id, std::string paper_number, std::string title,
+                          std::string caption) {
+  Figure f;
+  f.id = std::move(id);
+  f.paper_number = std::move(paper_number);
+  f.title = std::move(title);
+  f.caption = std::move(caption);
+  return f;
+}
+
 /// A curve (see FigureSeries for the colour slot).
 inline FigureSeries make_series(std::string label, std::vector<double> x, std::vector<double> y,
                                 SeriesStyle style = SeriesStyle::kLine, int color = -1) {

@@ -128,16 +128,15 @@ NonlinearTable7Result nonlinear_table7(const NonlinearTable7Options& options) {
 }
 
 Figure nonlinear_table7_figure(const NonlinearTable7Result& result) {
-  Figure f;
-  f.id = "nonlinear-table7";
-  f.title = "Table 7's controllers on the nonlinear plant (single loop, nominal, 10 deg grade)";
-  f.caption =
+  Figure f = make_figure(
+      "nonlinear-table7", "",
+      "Table 7's controllers on the nonlinear plant (single loop, nominal, 10 deg grade)",
       "The P controllers (1e-4, 6.82e-5) and the H-infinity controller of eq (56), designed on "
       "G_N (linmod at the origin, eq 28), drive the nonlinear HEV model through the armature "
       "voltage on the paper's drive profile, from the trim of 20 m/s on a 10 deg grade, sampled "
       "at 1 ms. At the trim the plant's gain near crossover is hundreds of times smaller than "
       "G_N's, so these gains barely move the vehicle; the H-infinity design with the same "
-      "weights on the trim linearization is shown beside them. Beyond the paper.";
+      "weights on the trim linearization is shown beside them. Beyond the paper.");
   FigurePanel speed = make_panel("(a) speed", "time t (s)", "speed V (m/s)");
   FigurePanel voltage =
       make_panel("(b) armature voltage", "time t (s)", "armature voltage e_a (V)");

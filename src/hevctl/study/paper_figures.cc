@@ -64,13 +64,11 @@ sim::ClosedLoopResult fig7_throttle_tracking_run() {
 // --- the paper's figures ----------------------------------------------------------------------
 
 Figure fig6c_figure(const FrequencyFigure& data) {
-  Figure f;
-  f.id = "fig06c-singular-values";
-  f.paper_number = "6(c)";
-  f.title = "Singular values of the nominal and perturbed plants and the inverse weights";
-  f.caption =
+  Figure f = make_figure(
+      "fig06c-singular-values", "6(c)",
+      "Singular values of the nominal and perturbed plants and the inverse weights",
       "sigma_max of G_N (eq 28), G_L (eq 29), G_U (eq 30) and of 1/W1, 1/W3 (eq 55) in dB. "
-      "The sensitivity must lie below 1/W1 and the complementary sensitivity below 1/W3.";
+      "The sensitivity must lie below 1/W1 and the complementary sensitivity below 1/W3.");
   FigurePanel p = make_panel("", "frequency w (rad/s)", "singular value (dB)", true);
   int color = 0;
   for (const FrequencySeries& s : data.series) {
@@ -83,14 +81,12 @@ Figure fig6c_figure(const FrequencyFigure& data) {
 }
 
 Figure fig7_figure(const sim::ClosedLoopResult& run) {
-  Figure f;
-  f.id = "fig07-throttle-tracking";
-  f.paper_number = "7";
-  f.title = "Throttle-angle tracking of the inner PI loop" + status_suffix(run);
-  f.caption =
+  Figure f = make_figure(
+      "fig07-throttle-tracking", "7",
+      "Throttle-angle tracking of the inner PI loop" + status_suffix(run),
       "The inner loop alone (PI tuned on the nominal eq 16, phase margin 70 deg, 1-ms "
       "sampling) tracking hevctl's sinusoidal reference 0.75 + 0.7 sin(pi t - pi/2) rad; the "
-      "paper does not give its sinusoid or its PI gains (docs/paper-notes.md).";
+      "paper does not give its sinusoid or its PI gains (docs/paper-notes.md).");
   const sim::Trajectory& tr = run.trajectory;
   FigurePanel a = make_panel("(a) throttle angle", kTime, "throttle angle (rad)");
   a.series.push_back(
@@ -129,11 +125,9 @@ constexpr const char* kFuzzyScenario =
 }  // namespace
 
 Figure fig8_figure(const FuzzyColumnRuns& runs) {
-  Figure f;
-  f.id = "fig08-pid-speed";
-  f.paper_number = "8";
-  f.title = "Speed response with the paper's PID (Kp 9, Ki 0.1, Kd 0.3)";
-  f.caption = std::string(kFuzzyScenario) + " The numbers are Table 4's PID row.";
+  Figure f = make_figure("fig08-pid-speed", "8",
+                         "Speed response with the paper's PID (Kp 9, Ki 0.1, Kd 0.3)",
+                         std::string(kFuzzyScenario) + " The numbers are Table 4's PID row.");
   f.panels.push_back(speed_panel("", runs.pid));
   FigurePanel th = make_panel("throttle angle (nominal)", kTime, "throttle angle theta (rad)");
   const sim::Trajectory& tr = runs.pid[1].result.trajectory;
@@ -144,12 +138,10 @@ Figure fig8_figure(const FuzzyColumnRuns& runs) {
 }
 
 Figure fig9_figure(const FuzzyColumnRuns& runs) {
-  Figure f;
-  f.id = "fig09-stf-pid-speed";
-  f.paper_number = "9";
-  f.title = "Speed response with the self-tuning fuzzy PID";
-  f.caption = std::string(kFuzzyScenario) +
-              " Lower panel: the normalized gains K'_p, K'_i, K'_d (eq 32) of the nominal run.";
+  Figure f = make_figure(
+      "fig09-stf-pid-speed", "9", "Speed response with the self-tuning fuzzy PID",
+      std::string(kFuzzyScenario) +
+          " Lower panel: the normalized gains K'_p, K'_i, K'_d (eq 32) of the nominal run.");
   f.panels.push_back(speed_panel("", runs.stf_pid));
   FigurePanel g = make_panel("fuzzy gains (nominal)", kTime, "normalized gain K' (1)");
   const FuzzyRun& n = runs.stf_pid[1];
@@ -162,11 +154,9 @@ Figure fig9_figure(const FuzzyColumnRuns& runs) {
 }
 
 Figure fig10_figure(const FuzzyColumnRuns& runs) {
-  Figure f;
-  f.id = "fig10-pid-vs-stf-pid";
-  f.paper_number = "10";
-  f.title = "PID and STF-PID at the nominal parameters";
-  f.caption = std::string(kFuzzyScenario) + " Nominal column only; lower panel: speed error.";
+  Figure f =
+      make_figure("fig10-pid-vs-stf-pid", "10", "PID and STF-PID at the nominal parameters",
+                  std::string(kFuzzyScenario) + " Nominal column only; lower panel: speed error.");
   const sim::Trajectory& pid = runs.pid[1].result.trajectory;
   const sim::Trajectory& stf = runs.stf_pid[1].result.trajectory;
   FigurePanel p = make_panel("", kTime, kSpeed);
@@ -194,13 +184,11 @@ constexpr const char* kMrasScenario =
 }  // namespace
 
 Figure fig11_figure(const std::vector<MrasFigureRun>& runs) {
-  Figure f;
-  f.id = "fig11-sm-mras-speed";
-  f.paper_number = "11";
-  f.title = "SM-MRAS speed response for RM-1 and RM-2";
-  f.caption = std::string(kMrasScenario) +
-              " y_m is the reference model's output (Table 3), V the vehicle speed at Table 1's "
-              "lower, nominal and upper columns.";
+  Figure f = make_figure(
+      "fig11-sm-mras-speed", "11", "SM-MRAS speed response for RM-1 and RM-2",
+      std::string(kMrasScenario) +
+          " y_m is the reference model's output (Table 3), V the vehicle speed at Table 1's "
+          "lower, nominal and upper columns.");
   for (const char* model : {"rm1", "rm2"}) {
     FigurePanel p = make_panel(std::string(model == std::string_view("rm1") ? "(a) " : "(b) ") +
                                    std::string(control::paper_reference_model_names(model).label),
@@ -240,14 +228,12 @@ std::vector<MrasFigureRun> fig12_random_grade_runs(std::uint64_t seed, unsigned 
 
 Figure fig12_figure(const std::vector<MrasFigureRun>& runs,
                     const std::vector<MrasFigureRun>& random_grade_runs) {
-  Figure f;
-  f.id = "fig12-adaptation-error";
-  f.paper_number = "12";
-  f.title = "Adaptation error y_m - V and road grade";
-  f.caption = std::string(kMrasScenario) +
-              " Nominal parameters. (a) under the constant 10 deg grade of Tables 4-6; (b) under "
-              "the paper's random grade (variance pi/10 rad^2, clipped to Table 1's +-30 deg, "
-              "seed 1; its spectrum is hevctl's choice, sim/profiles.h), shown in (c).";
+  Figure f = make_figure(
+      "fig12-adaptation-error", "12", "Adaptation error y_m - V and road grade",
+      std::string(kMrasScenario) +
+          " Nominal parameters. (a) under the constant 10 deg grade of Tables 4-6; (b) under "
+          "the paper's random grade (variance pi/10 rad^2, clipped to Table 1's +-30 deg, "
+          "seed 1; its spectrum is hevctl's choice, sim/profiles.h), shown in (c).");
   FigurePanel e = make_panel("(a) adaptation error, constant 10 deg grade", kTime, "y_m - V (m/s)");
   FigurePanel er = make_panel("(b) adaptation error, random grade", kTime, "y_m - V (m/s)");
   FigurePanel g = make_panel("(c) random road grade", kTime, "grade beta (deg)");
@@ -276,14 +262,12 @@ Figure fig12_figure(const std::vector<MrasFigureRun>& runs,
 
 Figure uncertain_step_figure(const UncertainLoopCurves& curves, const std::string& paper_number,
                              const std::string& id, const std::string& controller_label) {
-  Figure f;
-  f.id = id;
-  f.paper_number = paper_number;
-  f.title = "Step response of the uncertain system with " + controller_label;
-  f.caption = std::to_string(curves.step.size()) +
-              " uniform samples of Table 1's box (seed 1; the samples of Table 7 'Uncertain'), "
-              "plant eq (16) x eq (27) with J, B from eq (6); closed-loop unit step of "
-              "C P/(1 + C P).";
+  Figure f = make_figure(
+      id, paper_number, "Step response of the uncertain system with " + controller_label,
+      std::to_string(curves.step.size()) +
+          " uniform samples of Table 1's box (seed 1; the samples of Table 7 'Uncertain'), "
+          "plant eq (16) x eq (27) with J, B from eq (6); closed-loop unit step of "
+          "C P/(1 + C P).");
   FigurePanel p = make_panel("", kTime, "speed V (m/s per m/s)");
   const std::vector<double> t = to_std_vector(curves.t);
   for (std::size_t i = 0; i < curves.step.size(); ++i) {
@@ -296,12 +280,10 @@ Figure uncertain_step_figure(const UncertainLoopCurves& curves, const std::strin
 
 Figure uncertain_bode_figure(const UncertainLoopCurves& curves, const std::string& paper_number,
                              const std::string& id, const std::string& controller_label) {
-  Figure f;
-  f.id = id;
-  f.paper_number = paper_number;
-  f.title = "Bode plot of the uncertain loop with " + controller_label;
-  f.caption = "Open loop L = C P over the same " + std::to_string(curves.step.size()) +
-              " samples as the step figure (phase unwrapped).";
+  Figure f =
+      make_figure(id, paper_number, "Bode plot of the uncertain loop with " + controller_label,
+                  "Open loop L = C P over the same " + std::to_string(curves.step.size()) +
+                      " samples as the step figure (phase unwrapped).");
   FigurePanel m = make_panel("(a) magnitude", "frequency w (rad/s)", "|L(jw)| (dB)", true);
   FigurePanel ph = make_panel("(b) phase", "frequency w (rad/s)", "arg L(jw) (deg)", true);
   const std::vector<double> w = to_std_vector(curves.omega);
@@ -318,13 +300,11 @@ Figure uncertain_bode_figure(const UncertainLoopCurves& curves, const std::strin
 }
 
 Figure fig17_figure(const Fig17Data& data) {
-  Figure f;
-  f.id = "fig17-reduced-controllers";
-  f.paper_number = "17";
-  f.title = "Singular values of the original and reduced H-infinity controllers";
-  f.caption =
+  Figure f = make_figure(
+      "fig17-reduced-controllers", "17",
+      "Singular values of the original and reduced H-infinity controllers",
       "C56 is eq (56); C_ours our hinfopt controller on eqs (28), (55); C_r2, C_r1, C_r0 the "
-      "Routh-table reductions of eq (56) (Appendix). Lower panel: the loops with G_N.";
+      "Routh-table reductions of eq (56) (Appendix). Lower panel: the loops with G_N.");
   FigurePanel c = make_panel("(a) controllers", "frequency w (rad/s)", "singular value (dB)", true);
   FigurePanel l = make_panel("(b) loops G_N C", "frequency w (rad/s)", "singular value (dB)", true);
   int cc = 0;
@@ -375,13 +355,12 @@ FigureSeries histogram_series(const std::vector<double>& values, int bins, std::
 
 Figure monte_carlo_histogram_figure(const LtiMonteCarloResult& result, const std::string& id,
                                     const std::string& controller_label) {
-  Figure f;
-  f.id = id;
-  f.title = "Monte Carlo over Table 1's box: " + controller_label;
-  f.caption = std::to_string(result.samples.size()) +
-              " uniform samples of Table 1's box (seed 1), " + std::to_string(result.stable_count) +
-              " with a stable loop; histograms over the stable ones (30 bins). Beyond the paper, "
-              "which draws 20 (Table 7).";
+  Figure f = make_figure(
+      id, "", "Monte Carlo over Table 1's box: " + controller_label,
+      std::to_string(result.samples.size()) + " uniform samples of Table 1's box (seed 1), " +
+          std::to_string(result.stable_count) +
+          " with a stable loop; histograms over the stable ones (30 bins). Beyond the paper, "
+          "which draws 20 (Table 7).");
   const struct {
     const char* title;
     const char* xlabel;
@@ -406,14 +385,12 @@ Figure monte_carlo_histogram_figure(const LtiMonteCarloResult& result, const std
 }
 
 Figure physical_box_figure(const std::vector<PhysicalBoxResult>& cases) {
-  Figure f;
-  f.id = "physical-box-worst-case";
-  f.title = "Least stable closed loop over the physical parameter box";
-  f.caption =
+  Figure f = make_figure(
+      "physical-box-worst-case", "", "Least stable closed loop over the physical parameter box",
       "For each loop: the closed-loop unit-step response at Table 1 nominal and at the point of "
       "the physical box (J, B derived from eq 6) with the largest closed-loop spectral "
       "abscissa, found over every vertex, 4096 Sobol' samples and compass searches. Beyond the "
-      "paper, whose Kharitonov analysis bounds the polynomial coefficients instead.";
+      "paper, whose Kharitonov analysis bounds the polynomial coefficients instead.");
   const plant::Parameters nominal = plant::nominal_parameters();
   const lti::TransferFunction nominal_plant =
       plant::paper_plant_transfer_function(nominal, plant::derived_lumped_mechanics(nominal));
@@ -441,13 +418,11 @@ Figure physical_box_figure(const std::vector<PhysicalBoxResult>& cases) {
 }
 
 Figure hinfopt_trace_figure(const robust::HinfoptResult& result) {
-  Figure f;
-  f.id = "hinfopt-trace";
-  f.title = "hinfopt's bisection on vartheta = 1/gamma";
-  f.caption =
+  Figure f = make_figure(
+      "hinfopt-trace", "", "hinfopt's bisection on vartheta = 1/gamma",
       "Each iteration of the hinfopt emulation (SB10FD at gamma = 1/vartheta, then the "
       "closed-loop stability and bounded-real-lemma checks) on eqs (28), (55). The paper "
-      "reports vartheta = 0.76563 at iteration 7 of 9.";
+      "reports vartheta = 0.76563 at iteration 7 of 9.");
   FigurePanel p = make_panel("", "iteration", "vartheta = 1/gamma (1)");
   FigureSeries ok = make_series("feasible", {}, {}, SeriesStyle::kPoints, 2);
   FigureSeries bad = make_series("infeasible", {}, {}, SeriesStyle::kPoints, 1);
