@@ -62,11 +62,17 @@ struct StepInfo {
   std::string message;
 };
 
-/// Thresholds as in MATLAB's stepinfo options.
-struct StepInfoOptions {
+/// The thresholds of MATLAB's stepinfo (SettlingTimeThreshold, RiseTimeLimits = [rise_low,
+/// rise_high]), fractions of the step: those of step_info() here and of sim::step_metrics() on
+/// a simulated log.
+struct StepThresholds {
   double settling_threshold = 0.02;
   double rise_low = 0.1;
   double rise_high = 0.9;
+};
+
+/// step_info()'s options: the thresholds, and how far and how hard to look.
+struct StepInfoOptions : StepThresholds {
   /// Horizon; <= 0 uses default_horizon (extended until the response settles).
   double tfinal = 0.0;
   /// Evaluations each refinement may make (>= 1); one that does not converge within them

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "hevctl/core/name_table.h"
+#include "hevctl/lti/step_info.h"
 #include "hevctl/sim/profiles.h"
 #include "hevctl/sim/trajectory.h"
 
@@ -128,11 +129,8 @@ struct StepMetrics {
   std::string message;
 };
 
-struct StepMetricsOptions {
-  double settling_threshold = 0.02;
-  double rise_low = 0.1;
-  double rise_high = 0.9;
-};
+/// step_metrics()' thresholds: MATLAB stepinfo's, as lti::step_info() takes them.
+using StepMetricsOptions = lti::StepThresholds;
 
 /// Throws std::invalid_argument when t and y differ in size, t is not increasing, the window
 /// has t_end <= t_start or non-finite levels, or the options are outside (0, 1) with
