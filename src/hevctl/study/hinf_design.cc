@@ -8,6 +8,7 @@
 #include <string_view>
 #include <utility>
 
+#include "hevctl/core/fields.h"
 #include "hevctl/core/format.h"
 #include "hevctl/plant/paper_data.h"
 #include "hevctl/plant/paper_models.h"
@@ -28,19 +29,18 @@ double default_hinf_tolerance(HinfMethod method) {
 namespace {
 
 // A number of the query: finite (std::nullopt stays the default).
-std::optional<double> checked(const std::optional<double>& x, const char* flag) {
+std::optional<double> checked(const std::optional<double>& x, const char* key) {
   if (x && !std::isfinite(*x)) {
-    throw std::invalid_argument(std::string(flag) + " '" + core::format_value(*x) +
-                                "': not a finite number");
+    throw core::OptionError(key, "'" + core::format_value(*x) + "': not a finite number");
   }
   return x;
 }
 
-std::optional<lti::TransferFunction> resolve_weight(const SystemChoice& w, const char* flag) {
+std::optional<lti::TransferFunction> resolve_weight(const SystemChoice& w, const char* key) {
   if (w.given) return w.given;
   constexpr std::string_view kNoWeight = "none";  // the weight left out (augw's empty entry)
   if (w.text == kNoWeight) return std::nullopt;
-  return resolve_system(w.text, flag);
+  return resolve_system_option(w.text, key);
 }
 
 core::Field<HinfQuery> spec_field(std::string_view key, SystemChoice HinfQuery::*member,
@@ -120,25 +120,25 @@ HinfProblem hinf_problem(const HinfQuery& o) {
   p.w1_spec = o.w1.text;
   p.w2_spec = o.w2.text;
   p.w3_spec = o.w3.text;
-  p.g = o.plant.given ? *o.plant.given : resolve_system(o.plant.text, "--plant");
-  p.weights.w1 = resolve_weight(o.w1, "--w1");
-  p.weights.w2 = resolve_weight(o.w2, "--w2");
-  p.weights.w3 = resolve_weight(o.w3, "--w3");
-  const std::optional<double> tol = checked(o.tol, "--tol");
-  const std::optional<double> gmin = checked(o.gamma_min, "--gamma-min");
-  const std::optional<double> gmax = checked(o.gamma_max, "--gamma-max");
+  p.g = o.plant.given ? *o.plant.given : resolve_system_option(o.plant.text, "plant");
+  p.weights.w1 = resolve_weight(o.w1, "w1");
+  p.weights.w2 = resolve_weight(o.w2, "w2");
+  p.weights.w3 = resolve_weight(o.w3, "w3");
+  const std::optional<double> tol = checked(o.tol, "tol");
+  const std::optional<double> gmin = checked(o.gamma_min, "gamma-min");
+  const std::optional<double> gmax = checked(o.gamma_max, "gamma-max");
   if (tol && !(*tol > 0.0)) {
-    throw std::invalid_argument("--tol " + core::format_value(*tol) + ": must be > 0");
+    throw core::OptionError("tol", core::format_value(*tol) + ": must be > 0");
   }
   if (gmin && *gmin < 0.0) {
-    throw std::invalid_argument("--gamma-min " + core::format_value(*gmin) + ": must be >= 0");
+    throw core::OptionError("gamma-min", core::format_value(*gmin) + ": must be >= 0");
   }
   if (gmax && !(*gmax > 0.0)) {
-    throw std::invalid_argument("--gamma-max " + core::format_value(*gmax) + ": must be > 0");
+    throw core::OptionError("gamma-max", core::format_value(*gmax) + ": must be > 0");
   }
   if (gmin && gmax && !(*gmin < *gmax)) {
-    throw std::invalid_argument("--gamma-min " + core::format_value(*gmin) +
-                                " must be below --gamma-max " + core::format_value(*gmax));
+    throw core::OptionError("gamma-min", core::format_value(*gmin) + " must be below {gamma-max} " +
+                                             core::format_value(*gmax));
   }
   if (p.method == HinfMethod::kBisection) {
     p.tol = tol.value_or(default_hinf_tolerance(p.method));
@@ -151,17 +151,18 @@ HinfProblem hinf_problem(const HinfQuery& o) {
     p.hinfopt.tol = p.tol;
     if (gmin) {
       if (*gmin == 0.0) {
-        throw std::invalid_argument(
-            "--gamma-min 0 with --method hinfopt: the largest scaling vartheta = 1/gamma_min "
-            "would be infinite; give gamma_min > 0 (default 1, i.e. vartheta <= 1)");
+        throw core::OptionError(
+            "gamma-min",
+            "0 with {method} hinfopt: the largest scaling vartheta = 1/gamma_min would be "
+            "infinite; give gamma_min > 0 (default 1, i.e. vartheta <= 1)");
       }
       p.hinfopt.vartheta_max = 1.0 / *gmin;
     }
     if (gmax) p.hinfopt.vartheta_min = 1.0 / *gmax;
     if (!(p.hinfopt.vartheta_min < p.hinfopt.vartheta_max)) {
-      throw std::invalid_argument("--gamma-max " + core::format_value(*gmax) +
-                                  " must be above gamma_min = 1/vartheta_max = " +
-                                  core::format_number(1.0 / p.hinfopt.vartheta_max));
+      throw core::OptionError("gamma-max", core::format_value(*gmax) +
+                                               " must be above gamma_min = 1/vartheta_max = " +
+                                               core::format_number(1.0 / p.hinfopt.vartheta_max));
     }
   }
   return p;

@@ -53,7 +53,7 @@ std::vector<double> parse_coefficients(std::string_view text, std::string_view k
 
 KharitonovPlant parse_kharitonov_plant(std::string_view text) {
   if (core::lookup_name(kNamedPlants, text)) return {paper_interval_plant(), true};
-  const lti::TransferFunction g = resolve_system(text, "--plant");
+  const lti::TransferFunction g = resolve_system_option(text, "plant");
   return {robust::IntervalPlant(robust::IntervalPolynomial::point(g.num()),
                                 robust::IntervalPolynomial::point(g.den())),
           false};
@@ -103,7 +103,7 @@ KharitonovProblem kharitonov_problem(const KharitonovQuery& o) {
   if (o.plant->paper_interval) p.plant_equation = "61";
   p.plant = o.plant->plant;
   const ControllerSpec cspec = o.controller ? *o.controller : parse_controller_spec("gain:1");
-  p.controller = controller_transfer_function(cspec, "--controller");
+  p.controller = controller_transfer_function(cspec, core::OptionError::render("controller", ""));
   if (p.controller->num().degree() <= 0 && p.controller->den().degree() == 0) {
     p.gain = p.controller->num().is_zero()
                  ? 0.0

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hevctl/core/fields.h"
 #include "hevctl/core/format.h"
 #include "hevctl/core/limits.h"
 #include "hevctl/lti/frequency.h"
@@ -69,6 +70,14 @@ lti::TransferFunction resolve_system(std::string_view spec, std::string_view wha
         "): give it in factors of lower order, or in state space");
   }
   return g;
+}
+
+lti::TransferFunction resolve_system_option(std::string_view spec, const std::string& key) {
+  try {
+    return resolve_system(spec, core::OptionError::render(key, ""));
+  } catch (const std::invalid_argument& e) {
+    throw core::OptionError(key, e.what(), core::OptionError::Verbatim{});
+  }
 }
 
 }  // namespace hevctl::study

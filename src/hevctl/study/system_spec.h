@@ -22,6 +22,10 @@ namespace hevctl::study {
 /// naming its order.
 lti::TransferFunction resolve_system(std::string_view spec, std::string_view what);
 
+/// resolve_system for the option `key` ("plant", "w1"): its errors are core::OptionError about
+/// the key, worded as resolve_system words them for the key's flag ("--plant 'x': ...").
+lti::TransferFunction resolve_system_option(std::string_view spec, const std::string& key);
+
 /// The largest condition number of a transfer function's response in its coefficients
 /// (lti::response_conditioning) that a transfer-function string may have: 1e8, 8 of double
 /// precision's 16 digits.
