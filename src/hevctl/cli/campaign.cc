@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/common_options.h"
 #include "hevctl/core/name_table.h"
 #include "hevctl/report/montecarlo_shard.h"
 #include "hevctl/study/system_spec.h"
@@ -223,9 +224,13 @@ int run_campaign(const CampaignOptions& flags) {
 
 void register_campaign(CLI::App& app, std::function<int()>& run) {
   auto options = std::make_shared<CampaignOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "campaign",
-      "Print a bash script that runs a sharded montecarlo on Slurm or GNU parallel and merges it");
+  CLI::App* cmd = add_command(
+      app, run, "campaign",
+      "Print a bash script that runs a sharded montecarlo on Slurm or GNU parallel and merges it",
+      [options](const CLI::App& c) {
+        options->montecarlo = c.remaining();
+        return run_campaign(*options);
+      });
   cmd->add_option("engine", options->engine, "slurm | parallel")->required();
   cmd->add_option("--shards", options->shards, "number of shards N")->required();
   cmd->add_option("--out", options->out, "campaign directory: shards/, logs/, merged/")->required();
@@ -233,10 +238,6 @@ void register_campaign(CLI::App& app, std::function<int()>& run) {
                   "parallel: GNU parallel's --sshlogin (repeatable), e.g. 4/host1,8/host2");
   cmd->add_option("--partition", options->partition, "slurm: the partition to submit to");
   cmd->allow_extras();
-  cmd->callback([options, cmd, &run] {
-    options->montecarlo = cmd->remaining();
-    run = [options] { return run_campaign(*options); };
-  });
 }
 
 }  // namespace hevctl::cli

@@ -15,11 +15,6 @@
 namespace hevctl::cli {
 namespace {
 
-struct CyclesOptions {
-  bool json = false;
-  std::string out;
-};
-
 std::string fixed(double x, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
@@ -32,7 +27,7 @@ std::string padded(std::string text, std::size_t width, bool right) {
   return right ? pad + text : text + pad;
 }
 
-int run_cycles(const CyclesOptions& o) {
+int run_cycles(const OutputOptions& o) {
   const std::vector<sim::CycleInfo> cycles = sim::cycle_infos();
   write_out_files(o.out, {{"cycles.json", report::cycles_json(cycles).dump(2) + "\n"},
                           {"cycles.csv", report::cycles_csv(cycles)}});
@@ -57,15 +52,14 @@ int run_cycles(const CyclesOptions& o) {
 }  // namespace
 
 void register_cycles(CLI::App& app, std::function<int()>& run) {
-  auto options = std::make_shared<CyclesOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "cycles",
+  auto options = std::make_shared<OutputOptions>();
+  CLI::App* cmd = add_command(
+      app, run, "cycles",
       "the built-in drive cycles (nedc, ftp75, udds, hwfet, us06, wltc3b) with their duration, "
-      "distance, maximum and mean speed and regulatory source");
-  add_json_flag(*cmd, options->json);
-  add_out_option(*cmd, options->out,
-                 "cycles.json (the --json document) and cycles.csv (the table)");
-  cmd->callback([options, &run] { run = [options] { return run_cycles(*options); }; });
+      "distance, maximum and mean speed and regulatory source",
+      [options](const CLI::App&) { return run_cycles(*options); });
+  add_output_options(*cmd, *options, "cycles.json (the --json document) and cycles.csv (the table)",
+                     Figures::kNone);
 }
 
 }  // namespace hevctl::cli

@@ -35,8 +35,7 @@ struct DriveQualityCliOptions {
   std::string f2;
   std::string test_mass;
   double max_samples = core::kMaxDriveQualitySamples;
-  bool json = false;
-  std::string out;
+  OutputOptions output;
 };
 
 std::optional<double> parse_number(const std::string& text, const char* flag) {
@@ -98,8 +97,8 @@ int run_drive_quality(const DriveQualityCliOptions& o) {
 
   const nlohmann::json j = report::drive_quality_document_json(
       r, road_load, defaults ? "vehicle model, Table 1 nominal" : "given");
-  write_out_files(o.out, {{"drive-quality.json", j.dump(2) + "\n"}});
-  if (o.json) {
+  write_out_files(o.output.out, {{"drive-quality.json", j.dump(2) + "\n"}});
+  if (o.output.json) {
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
@@ -137,8 +136,9 @@ int run_drive_quality(const DriveQualityCliOptions& o) {
 
 void register_drive_quality(CLI::App& app, std::function<int()>& run) {
   auto o = std::make_shared<DriveQualityCliOptions>();
-  CLI::App* cmd = app.add_subcommand("drive-quality",
-                                     "SAE J2951 ratings and EPA trace tolerance of a driven trace");
+  CLI::App* cmd = add_command(app, run, "drive-quality",
+                              "SAE J2951 ratings and EPA trace tolerance of a driven trace",
+                              [o](const CLI::App&) { return run_drive_quality(*o); });
   cmd->add_option("--cycle", o->cycle, "the target: a CSV file t,v_ref (s, m/s) or a cycle name")
       ->required();
   cmd->add_option("--trace", o->trace, "the driven trace: a CSV file t,v (s, m/s)")->required();
@@ -151,9 +151,7 @@ void register_drive_quality(CLI::App& app, std::function<int()>& run) {
                   "about 24 bytes each; docs/cli.md, Limits)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  add_json_flag(*cmd, o->json);
-  add_out_option(*cmd, o->out, "drive-quality.json (the --json document)");
-  cmd->callback([o, &run] { run = [o] { return run_drive_quality(*o); }; });
+  add_output_options(*cmd, o->output, "drive-quality.json (the --json document)", Figures::kNone);
 }
 
 }  // namespace hevctl::cli

@@ -28,9 +28,7 @@ struct KharitonovOptions {
   std::string upper;
   std::string plant;
   std::string controller;
-  bool json = false;
-  std::string out;
-  bool no_figures = false;
+  OutputOptions output;
 };
 
 study::KharitonovQuery typed_query(const KharitonovOptions& o) {
@@ -47,15 +45,16 @@ int run_kharitonov(const KharitonovOptions& o) {
   const study::KharitonovStudy st = study::kharitonov_study(typed_query(o));
   const report::KharitonovDocuments d = report::kharitonov_documents(st);
   // Every input is valid by now (and gnuplot there when it draws): only then --out.
-  const bool draw = figures_wanted(o.out, o.no_figures);
-  if (!o.out.empty()) {
-    report::prepare_output_directory(o.out);
+  const OutputOptions& out = o.output;
+  const bool draw = figures_wanted(out.out, out.no_figures);
+  if (!out.out.empty()) {
+    report::prepare_output_directory(out.out);
     report::FileBatch batch;
-    batch.add(std::filesystem::path(o.out) / "kharitonov.json", d.json.dump(2) + "\n");
-    if (draw) write_figures(study::kharitonov_figures(st), o.out, "hevctl kharitonov");
+    batch.add(std::filesystem::path(out.out) / "kharitonov.json", d.json.dump(2) + "\n");
+    if (draw) write_figures(study::kharitonov_figures(st), out.out, "hevctl kharitonov");
     batch.commit();
   }
-  if (o.json) {
+  if (out.json) {
     std::cout << d.json.dump(2) << "\n";
   } else {
     std::cout << d.text;
@@ -71,10 +70,11 @@ int run_kharitonov(const KharitonovOptions& o) {
 
 void register_kharitonov(CLI::App& app, std::function<int()>& run) {
   auto options = std::make_shared<KharitonovOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "kharitonov",
+  CLI::App* cmd = add_command(
+      app, run, "kharitonov",
       "Interval-polynomial robust stability (Kharitonov), the paper's lambda margin (eqs 59-60) "
-      "and robust gains; exit 1 when the family is not robustly stable");
+      "and robust gains; exit 1 when the family is not robustly stable",
+      [options](const CLI::App&) { return run_kharitonov(*options); });
   cmd->add_option("--case", options->paper_case,
                   "a case of the paper's Sec. 5.3: paper:1 (eq 63), paper:2 (eq 65), paper:3 "
                   "(eq 67)");
@@ -91,12 +91,10 @@ void register_kharitonov(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--sweep-points", options->query.sweep_points,
                   "lambda grid points of the segment cross-check (dynamic controller)")
       ->capture_default_str();
-  add_json_flag(*cmd, options->json);
-  add_out_option(*cmd, options->out,
-                 "kharitonov.json (the --json document; also when the family is not robustly "
-                 "stable) and the figure (fig-value-sets, figures.html)");
-  add_no_figures_flag(*cmd, options->no_figures);
-  cmd->callback([options, &run] { run = [options] { return run_kharitonov(*options); }; });
+  add_output_options(*cmd, options->output,
+                     "kharitonov.json (the --json document; also when the family is not robustly "
+                     "stable) and the figure (fig-value-sets, figures.html)",
+                     Figures::kUnlessNoFigures);
 }
 
 }  // namespace hevctl::cli

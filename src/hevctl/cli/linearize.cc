@@ -24,8 +24,7 @@ struct LinearizeOptions {
   std::string method = "linmod";
   std::string params = "nominal";
   std::string engine_map = "idle-as-braking";
-  bool json = false;
-  std::string out;
+  OutputOptions output;
 };
 
 int run_linearize(const LinearizeOptions& o) {
@@ -35,16 +34,11 @@ int run_linearize(const LinearizeOptions& o) {
   plant::HevOptions options;
   options.vehicle.engine_map = plant::engine_map_from_string(o.engine_map);
   const plant::HevModel model(params, options);
-  plant::OperatingPoint point;
-  try {
-    point = study::operating_point_from_spec(model, o.at);
-  } catch (const study::NumericalSetupError& e) {
-    throw NumericalFailure(e.what());
-  }
+  const plant::OperatingPoint point = study::operating_point_from_spec(model, o.at);
   const plant::Linearization lin = plant::linearize(model, subsystem, point, method);
   const nlohmann::json j = report::linearization_json(lin, o.params, options.vehicle.engine_map);
-  write_out_files(o.out, {{"linearize.json", j.dump(2) + "\n"}});
-  if (o.json) {
+  write_out_files(o.output.out, {{"linearize.json", j.dump(2) + "\n"}});
+  if (o.output.json) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "subsystem  " << plant::to_string(subsystem) << " (" << lin.input_name << " -> "
@@ -60,7 +54,9 @@ int run_linearize(const LinearizeOptions& o) {
 
 void register_linearize(CLI::App& app, std::function<int()>& run) {
   auto o = std::make_shared<LinearizeOptions>();
-  CLI::App* cmd = app.add_subcommand("linearize", "Jacobian linearization of the nonlinear models");
+  CLI::App* cmd =
+      add_command(app, run, "linearize", "Jacobian linearization of the nonlinear models",
+                  [o](const CLI::App&) { return run_linearize(*o); });
   cmd->add_option("--subsystem", o->subsystem, "throttle|vehicle|plant")->capture_default_str();
   cmd->add_option("--at", o->at, "origin|trim:speed=V,grade=DEG")->capture_default_str();
   cmd->add_option("--method", o->method, "linmod|central|exact")->capture_default_str();
@@ -68,9 +64,7 @@ void register_linearize(CLI::App& app, std::function<int()>& run) {
       ->capture_default_str();
   cmd->add_option("--engine-map", o->engine_map, "as-written|idle-as-braking|regenerative")
       ->capture_default_str();
-  add_json_flag(*cmd, o->json);
-  add_out_option(*cmd, o->out, "linearize.json (the --json document)");
-  cmd->callback([o, &run] { run = [o] { return run_linearize(*o); }; });
+  add_output_options(*cmd, o->output, "linearize.json (the --json document)", Figures::kNone);
 }
 
 }  // namespace hevctl::cli

@@ -152,8 +152,10 @@ int run_merge(const MergeOptions& m) {
 
 void register_merge(CLI::App& app, std::function<int()>& run) {
   auto options = std::make_shared<MergeOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "merge", "Combine the shard files of a sharded montecarlo into the unsharded run's output");
+  CLI::App* cmd =
+      add_command(app, run, "merge",
+                  "Combine the shard files of a sharded montecarlo into the unsharded run's output",
+                  [options](const CLI::App&) { return run_merge(*options); });
   cmd->add_option("shards", options->shards, "shard files (montecarlo --shard I/N --out DIR)");
   cmd->add_option("--from-dir", options->from_dir,
                   "also every shard-I-of-N.json in DIR (no argv limit: 100,000 shards and more)");
@@ -174,7 +176,6 @@ void register_merge(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--alpha", options->alpha, "--streaming: the quantiles' relative accuracy")
       ->capture_default_str()
       ->check(CLI::Range(1e-6, 0.5));
-  cmd->callback([options, &run] { run = [options] { return run_merge(*options); }; });
 }
 
 }  // namespace hevctl::cli

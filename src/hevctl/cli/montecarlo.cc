@@ -157,12 +157,12 @@ void apply_config(MonteCarloFlags& f, const CLI::App& cmd) {
   s.grade = defaults.grade;  // the run's grade is --grade's, as without --config
 }
 
-// montecarlo's flags on a new subcommand of `app`, into `f`.
-CLI::App* add_montecarlo_command(CLI::App& app, MonteCarloFlags& f) {
+constexpr const char* kMonteCarloHelp =
+    "Uncertain-parameter sweeps over Table 1's box: Table 7's statistics, IAE/ISE, worst cases";
+
+// montecarlo's flags on `cmd`, into `f`.
+void add_montecarlo_flags(CLI::App* cmd, MonteCarloFlags& f) {
   MonteCarloRequest& r = f.request;
-  CLI::App* cmd = app.add_subcommand(
-      "montecarlo",
-      "Uncertain-parameter sweeps over Table 1's box: Table 7's statistics, IAE/ISE, worst cases");
   cmd->add_option("--controller", r.run.controller,
                   "controller (one grammar with simulate): gain:K, paper:NAME, a transfer "
                   "function, FILE.json from hinf/reduce --out; nonlinear mode also pid, "
@@ -206,27 +206,26 @@ CLI::App* add_montecarlo_command(CLI::App& app, MonteCarloFlags& f) {
                   "each: a larger -n is refused before it starts")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  return cmd;
 }
 
 }  // namespace
 
 void register_montecarlo(CLI::App& app, std::function<int()>& run) {
   auto flags = std::make_shared<MonteCarloFlags>();
-  CLI::App* cmd = add_montecarlo_command(app, *flags);
-  cmd->callback([flags, cmd, &run] {
-    run = [flags, cmd] {
-      apply_config(*flags, *cmd);
-      return run_flags(*flags);
-    };
-  });
+  add_montecarlo_flags(add_command(app, run, "montecarlo", kMonteCarloHelp,
+                                   [flags](const CLI::App& c) {
+                                     apply_config(*flags, c);
+                                     return run_flags(*flags);
+                                   }),
+                       *flags);
 }
 
 void check_montecarlo_shards(const std::vector<std::string>& args, std::size_t shards,
                              const std::string& out) {
   CLI::App app;
   MonteCarloFlags flags;
-  const CLI::App* cmd = add_montecarlo_command(app, flags);
+  CLI::App* cmd = app.add_subcommand("montecarlo", kMonteCarloHelp);
+  add_montecarlo_flags(cmd, flags);
   std::vector<std::string> argv = {"montecarlo"};
   argv.insert(argv.end(), args.begin(), args.end());
   std::reverse(argv.begin(), argv.end());  // CLI11 parses a reversed vector

@@ -221,12 +221,9 @@ int run_monte_carlo(const MonteCarloRequest& r, const study::MergedSamples* merg
   study::NonlinearOptions nl;
   std::optional<study::PreparedScenario> scenario;
   if (r.run.mode == study::MonteCarloMode::kNonlinear) {
-    try {
-      scenario.emplace(study::nonlinear_monte_carlo_scenario(
-          r.run.scenario, r.run.controller, r.run.grade, nl.random_grade_per_sample));
-    } catch (const study::NumericalSetupError& e) {
-      throw NumericalFailure(e.what());
-    }
+    // An inner PI that cannot be tuned is a numerical failure (exit 1): cli::add_command.
+    scenario.emplace(study::nonlinear_monte_carlo_scenario(
+        r.run.scenario, r.run.controller, r.run.grade, nl.random_grade_per_sample));
   } else {
     controller = study::controller_transfer_function(
         study::parse_controller_spec(r.run.controller, "--controller"), "--controller");

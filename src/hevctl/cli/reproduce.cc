@@ -110,11 +110,12 @@ int run_reproduce(const ReproduceCliOptions& o) {
 
 void register_reproduce(CLI::App& app, std::function<int()>& run) {
   auto options = std::make_shared<ReproduceCliOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "reproduce",
+  CLI::App* cmd = add_command(
+      app, run, "reproduce",
       "Regenerate the paper's tables and figures: the paper's value beside ours with a status "
       "(reproduced / differs / not_comparable) and the reason where they differ; writes "
-      "results.json, report.html, report.md, tables/*.csv and figures/ under --out");
+      "results.json, report.html, report.md, tables/*.csv and figures/ under --out",
+      [options](const CLI::App&) { return run_reproduce(*options); });
   add_out_option(*cmd, options->out,
                  "results.json, report.html, report.md, tables/*.csv, figures/ and timings.json")
       ->capture_default_str();
@@ -127,7 +128,6 @@ void register_reproduce(CLI::App& app, std::function<int()>& run) {
   cmd->add_flag("--no-figures", options->no_figures,
                 "skip the figures (no gnuplot needed): tables, results.json and reports only");
   add_threads_option(*cmd, options->threads);
-  cmd->callback([options, &run] { run = [options] { return run_reproduce(*options); }; });
 }
 
 }  // namespace hevctl::cli

@@ -18,6 +18,7 @@
 #include <toml++/toml.h>
 
 #include "hevctl/cli/commands.h"
+#include "hevctl/cli/common_options.h"
 #include "hevctl/cli/config_file.h"
 #include "hevctl/cli/figure_options.h"
 #include "hevctl/cli/scenario_options.h"
@@ -36,11 +37,9 @@ namespace {
 
 struct SimulateOptions {
   study::Scenario scenario;
-  bool json = false;
-  std::string out;
   std::string config;
   int repeat = 1;
-  bool no_figures = false;
+  OutputOptions output;
 };
 
 // Applies a TOML config (the scenario's keys, plus out and json; '-' or '_'): values given on
@@ -63,13 +62,13 @@ void apply_config(SimulateOptions& o, const CLI::App& cmd) {
     if (key == "out" && node != nullptr && !given.contains("out")) {
       const std::optional<std::string> v = node->value<std::string>();
       if (!v) throw std::invalid_argument("--config " + o.config + ": 'out' must be a string");
-      o.out = *v;
+      o.output.out = *v;
     } else if (key == "json" && node != nullptr && !given.contains("json")) {
       const std::optional<bool> v = node->value<bool>();
       if (!v || !node->is_boolean()) {
         throw std::invalid_argument("--config " + o.config + ": 'json' must be true or false");
       }
-      o.json = *v;
+      o.output.json = *v;
     } else if (key != "out" && key != "json") {
       throw std::invalid_argument("--config " + o.config + ": unknown key '" + core::excerpt(key) +
                                   "'");
@@ -128,19 +127,14 @@ void print_summary(const study::SimulationResult& res) {
             << " rhs evaluations, " << core::format_number(r.elapsed_s) << " s\n";
 }
 
-int run_simulate(const SimulateOptions& o) {
-  const study::Scenario& sc = o.scenario;
-  std::optional<study::PreparedScenario> prepared;
-  try {
-    prepared.emplace(sc);
-  } catch (const study::NumericalSetupError& e) {
-    throw NumericalFailure(e.what());
-  }
-  const study::PreparedScenario& p = *prepared;
+int run_simulate(const SimulateOptions& options) {
+  const study::Scenario& sc = options.scenario;
+  const OutputOptions& o = options.output;
+  const study::PreparedScenario p(sc);
   // --repeat runs the whole scenario N times: the steps of all of them are bounded together.
-  const double steps = p.scenario().t_final / p.scenario().sample_period * o.repeat;
+  const double steps = p.scenario().t_final / p.scenario().sample_period * options.repeat;
   if (steps > sc.max_steps) {
-    throw std::invalid_argument("--repeat " + std::to_string(o.repeat) + ": " +
+    throw std::invalid_argument("--repeat " + std::to_string(options.repeat) + ": " +
                                 core::format_value(std::ceil(steps)) +
                                 " samples in all, beyond the limit of " +
                                 core::format_value(sc.max_steps) + " (--max-steps N lifts it)");
@@ -150,7 +144,7 @@ int run_simulate(const SimulateOptions& o) {
   const bool draw = figures_wanted(o.out, o.no_figures);
   if (!o.out.empty()) report::prepare_output_directory(o.out);
   // --repeat: the same run again (identical results); the median of the integration times.
-  const study::SimulationResult result = study::simulate(p, o.repeat);
+  const study::SimulationResult result = study::simulate(p, options.repeat);
   const sim::ClosedLoopResult& r = result.run.result;
 
   nlohmann::json j = report::simulation_json(result);
@@ -180,26 +174,23 @@ int run_simulate(const SimulateOptions& o) {
 
 void register_simulate(CLI::App& app, std::function<int()>& run) {
   auto o = std::make_shared<SimulateOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "simulate", "One nonlinear closed-loop run (cascade or single loop) of any controller");
-  cmd->add_option("--config", o->config,
-                  "TOML file with the same keys as the flags (e.g. solver = \"rk4\"); flags win");
+  CLI::App* cmd =
+      add_command(app, run, "simulate",
+                  "One nonlinear closed-loop run (cascade or single loop) of any controller",
+                  [o](const CLI::App& c) {
+                    if (!o->config.empty()) apply_config(*o, c);
+                    return run_simulate(*o);
+                  });
+  add_config_option(*cmd, o->config);
   add_scenario_options(*cmd, o->scenario);
-  cmd->add_flag("--json", o->json, "machine-readable JSON on stdout");
   cmd->add_option("--repeat", o->repeat,
                   "timing studies: run N times and report the median integration time as "
                   "solver.elapsed_s (the results are identical)")
       ->check(CLI::Range(1, 1000));
-  cmd->add_option("--out", o->out,
-                  "write trajectory.csv, metrics.json and the figures (fig-*, figures.html) "
-                  "under this directory");
-  add_no_figures_flag(*cmd, o->no_figures);
-  cmd->callback([o, cmd, &run] {
-    run = [o, cmd] {
-      if (!o->config.empty()) apply_config(*o, *cmd);
-      return run_simulate(*o);
-    };
-  });
+  add_output_options(*cmd, o->output,
+                     "trajectory.csv, metrics.json, timings.json and the figures (fig-*, "
+                     "figures.html)",
+                     Figures::kUnlessNoFigures);
 }
 
 }  // namespace hevctl::cli
