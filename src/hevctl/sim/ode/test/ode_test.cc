@@ -3,11 +3,16 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <numbers>
+#include <span>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "hevctl/lti/state_space.h"
@@ -18,7 +23,9 @@
 namespace hevctl::sim {
 namespace {
 
+using ::testing::HasSubstr;
 using testing::StiffTestSystem;
+using ::testing::ThrowsMessage;
 
 // ---- RK4 convergence order ---------------------------------------------------------------
 // The classical RK4 has global error C h⁴ + O(h⁵) (Hairer–Nørsett–Wanner I, Section II.3), so
@@ -484,43 +491,29 @@ TEST(Ode, BadInputThrowsNamingTheValue) {
   const double y0 = 1.0;
   const std::array<double, 2> two = {1.0, 2.0};
   const auto f = [](double, const double* y, double* d) { d[0] = -y[0]; };
-  const auto message_of = [](auto&& fn) {
-    try {
-      fn();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no exception");
-  };
-  EXPECT_NE(message_of([&] { CvodeIntegrator(0, 0.0, {}); }).find("got 0"), std::string::npos);
-  EXPECT_NE(message_of([&] { CvodeIntegrator(1, 0.0, two); }).find("2 entries"), std::string::npos);
-  EXPECT_NE(message_of([&] {
-              CvodeIntegrator(1, 0.0, {&y0, 1}, {.rtol = -1.0});
-            }).find("rtol = -1"),
-            std::string::npos);
-  EXPECT_NE(message_of([&] {
-              CvodeIntegrator(1, 0.0, {&y0, 1}, {.max_order = 7});
-            }).find("max_order = 7"),
-            std::string::npos);
-  EXPECT_NE(message_of([&] {
-              CvodeIntegrator(1, 0.0, {&y0, 1}, {.atol_per_state = {1.0, 2.0}});
-            }).find("atol_per_state has 2"),
-            std::string::npos);
-  EXPECT_NE(message_of([&] {
-              Rk4Integrator(1, 0.0, {&y0, 1}, {.step = 0.0});
-            }).find("step = 0"),
-            std::string::npos);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(message_of([&] {
-              Rk4Integrator(1, 0.0, {&nan, 1});
-            }).find("not finite"),
-            std::string::npos);
   CvodeIntegrator cv(1, 1.0, {&y0, 1});
-  EXPECT_NE(message_of([&] { (void)cv.advance_to(f, 0.5); }).find("t_out = 0.5"),
-            std::string::npos);
   Rk4Integrator rk4(1, 1.0, {&y0, 1});
-  EXPECT_NE(message_of([&] { (void)rk4.advance_to(f, 0.5); }).find("before the current time 1"),
-            std::string::npos);
+  const std::span<const double> one{&y0, 1};
+  const CvodeOptions negative_rtol{.rtol = -1.0};
+  const CvodeOptions order_7{.max_order = 7};
+  const CvodeOptions two_atols{.atol_per_state = {1.0, 2.0}};
+  const Rk4Options zero_step{.step = 0.0};
+  // What each call's std::invalid_argument says, and the call.
+  const std::pair<const char*, std::function<void()>> cases[] = {
+      {"got 0", [&] { CvodeIntegrator(0, 0.0, {}); }},
+      {"2 entries", [&] { CvodeIntegrator(1, 0.0, two); }},
+      {"rtol = -1", [&] { CvodeIntegrator(1, 0.0, one, negative_rtol); }},
+      {"max_order = 7", [&] { CvodeIntegrator(1, 0.0, one, order_7); }},
+      {"atol_per_state has 2", [&] { CvodeIntegrator(1, 0.0, one, two_atols); }},
+      {"step = 0", [&] { Rk4Integrator(1, 0.0, one, zero_step); }},
+      {"not finite", [&] { Rk4Integrator(1, 0.0, std::span<const double>(&nan, 1)); }},
+      {"t_out = 0.5", [&] { (void)cv.advance_to(f, 0.5); }},
+      {"before the current time 1", [&] { (void)rk4.advance_to(f, 0.5); }},
+  };
+  for (const auto& [fragment, call] : cases) {
+    EXPECT_THAT(call, ThrowsMessage<std::invalid_argument>(HasSubstr(fragment))) << fragment;
+  }
   EXPECT_TRUE(cv.advance_to(f, 1.0).ok());  // an empty interval is fine
 }
 
