@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
-#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -223,21 +222,20 @@ int run_campaign(const CampaignOptions& flags) {
 }  // namespace
 
 void register_campaign(CLI::App& app, std::function<int()>& run) {
-  auto options = std::make_shared<CampaignOptions>();
-  CLI::App* cmd = add_command(
+  const auto [cmd, options] = add_command<CampaignOptions>(
       app, run, "campaign",
       "Print a bash script that runs a sharded montecarlo on Slurm or GNU parallel and merges it",
-      [options](const CLI::App& c) {
-        options->montecarlo = c.remaining();
-        return run_campaign(*options);
+      [](CampaignOptions& o, const CLI::App& c) {
+        o.montecarlo = c.remaining();
+        return run_campaign(o);
       });
-  cmd->add_option("engine", options->engine, "slurm | parallel")->required();
-  cmd->add_option("--shards", options->shards, "number of shards N")->required();
-  cmd->add_option("--out", options->out, "campaign directory: shards/, logs/, merged/")->required();
-  cmd->add_option("--sshlogin", options->sshlogin,
-                  "parallel: GNU parallel's --sshlogin (repeatable), e.g. 4/host1,8/host2");
-  cmd->add_option("--partition", options->partition, "slurm: the partition to submit to");
-  cmd->allow_extras();
+  cmd.add_option("engine", options.engine, "slurm | parallel")->required();
+  cmd.add_option("--shards", options.shards, "number of shards N")->required();
+  cmd.add_option("--out", options.out, "campaign directory: shards/, logs/, merged/")->required();
+  cmd.add_option("--sshlogin", options.sshlogin,
+                 "parallel: GNU parallel's --sshlogin (repeatable), e.g. 4/host1,8/host2");
+  cmd.add_option("--partition", options.partition, "slurm: the partition to submit to");
+  cmd.allow_extras();
 }
 
 }  // namespace hevctl::cli

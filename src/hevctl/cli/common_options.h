@@ -7,8 +7,10 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -24,6 +26,31 @@ namespace hevctl::cli {
 /// the subcommand, for its flags.
 CLI::App* add_command(CLI::App& app, std::function<int()>& run, const std::string& name,
                       const std::string& description, std::function<int(const CLI::App&)> action);
+
+/// A subcommand and the options its flags write into (alive as long as the app).
+template <typename Options>
+struct Command {
+  CLI::App& cmd;
+  Options& options;
+};
+
+/// add_command for a command that reads one `Options`, default-constructed and kept with the
+/// subcommand: its flags write into it, and the command runs `action(options)` or, for an
+/// `action` that also reads the command line (which flags were given), `action(options,
+/// subcommand)`.
+template <typename Options, typename Action>
+Command<Options> add_command(CLI::App& app, std::function<int()>& run, const std::string& name,
+                             const std::string& description, Action action) {
+  auto options = std::make_shared<Options>();
+  CLI::App* cmd = add_command(app, run, name, description, [options, action](const CLI::App& c) {
+    if constexpr (std::is_invocable_r_v<int, Action, Options&, const CLI::App&>) {
+      return action(*options, c);
+    } else {
+      return action(*options);
+    }
+  });
+  return {*cmd, *options};
+}
 
 /// Whether a command draws figures under --out (and so takes --no-figures).
 enum class Figures { kNone, kUnlessNoFigures };

@@ -5,7 +5,6 @@
 
 #include <cstdio>
 #include <iostream>
-#include <memory>
 #include <string>
 
 #include "hevctl/cli/commands.h"
@@ -52,13 +51,12 @@ int run_cycles(const OutputOptions& o) {
 }  // namespace
 
 void register_cycles(CLI::App& app, std::function<int()>& run) {
-  auto options = std::make_shared<OutputOptions>();
-  CLI::App* cmd = add_command(
+  const auto [cmd, options] = add_command<OutputOptions>(
       app, run, "cycles",
       "the built-in drive cycles (nedc, ftp75, udds, hwfet, us06, wltc3b) with their duration, "
       "distance, maximum and mean speed and regulatory source",
-      [options](const CLI::App&) { return run_cycles(*options); });
-  add_output_options(*cmd, *options, "cycles.json (the --json document) and cycles.csv (the table)",
+      run_cycles);
+  add_output_options(cmd, options, "cycles.json (the --json document) and cycles.csv (the table)",
                      Figures::kNone);
 }
 

@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <memory>
 #include <optional>
 #include <string>
 #include <system_error>
@@ -135,23 +134,22 @@ int run_drive_quality(const DriveQualityCliOptions& o) {
 }  // namespace
 
 void register_drive_quality(CLI::App& app, std::function<int()>& run) {
-  auto o = std::make_shared<DriveQualityCliOptions>();
-  CLI::App* cmd = add_command(app, run, "drive-quality",
-                              "SAE J2951 ratings and EPA trace tolerance of a driven trace",
-                              [o](const CLI::App&) { return run_drive_quality(*o); });
-  cmd->add_option("--cycle", o->cycle, "the target: a CSV file t,v_ref (s, m/s) or a cycle name")
+  const auto [cmd, o] = add_command<DriveQualityCliOptions>(
+      app, run, "drive-quality", "SAE J2951 ratings and EPA trace tolerance of a driven trace",
+      run_drive_quality);
+  cmd.add_option("--cycle", o.cycle, "the target: a CSV file t,v_ref (s, m/s) or a cycle name")
       ->required();
-  cmd->add_option("--trace", o->trace, "the driven trace: a CSV file t,v (s, m/s)")->required();
-  cmd->add_option("--f0", o->f0, "road load F0, N (default: mu m g of Table 1 nominal)");
-  cmd->add_option("--f1", o->f1, "road load F1, N/(m/s) (default: b_w / r_tire)");
-  cmd->add_option("--f2", o->f2, "road load F2, N/(m/s)^2 (default: alpha)");
-  cmd->add_option("--test-mass", o->test_mass, "test mass, kg (default: m)");
-  cmd->add_option("--max-samples", o->max_samples,
-                  "the most grid points the evaluation may take (0.01 s over the traces' span, "
-                  "about 24 bytes each; docs/cli.md, Limits)")
+  cmd.add_option("--trace", o.trace, "the driven trace: a CSV file t,v (s, m/s)")->required();
+  cmd.add_option("--f0", o.f0, "road load F0, N (default: mu m g of Table 1 nominal)");
+  cmd.add_option("--f1", o.f1, "road load F1, N/(m/s) (default: b_w / r_tire)");
+  cmd.add_option("--f2", o.f2, "road load F2, N/(m/s)^2 (default: alpha)");
+  cmd.add_option("--test-mass", o.test_mass, "test mass, kg (default: m)");
+  cmd.add_option("--max-samples", o.max_samples,
+                 "the most grid points the evaluation may take (0.01 s over the traces' span, "
+                 "about 24 bytes each; docs/cli.md, Limits)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  add_output_options(*cmd, o->output, "drive-quality.json (the --json document)", Figures::kNone);
+  add_output_options(cmd, o.output, "drive-quality.json (the --json document)", Figures::kNone);
 }
 
 }  // namespace hevctl::cli

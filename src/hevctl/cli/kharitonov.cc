@@ -4,7 +4,6 @@
 // and the 16-plant / 32-segment generalized Kharitonov test for a dynamic controller.
 #include <filesystem>
 #include <iostream>
-#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -69,29 +68,28 @@ int run_kharitonov(const KharitonovOptions& o) {
 }  // namespace
 
 void register_kharitonov(CLI::App& app, std::function<int()>& run) {
-  auto options = std::make_shared<KharitonovOptions>();
-  CLI::App* cmd = add_command(
+  const auto [cmd, options] = add_command<KharitonovOptions>(
       app, run, "kharitonov",
       "Interval-polynomial robust stability (Kharitonov), the paper's lambda margin (eqs 59-60) "
       "and robust gains; exit 1 when the family is not robustly stable",
-      [options](const CLI::App&) { return run_kharitonov(*options); });
-  cmd->add_option("--case", options->paper_case,
-                  "a case of the paper's Sec. 5.3: paper:1 (eq 63), paper:2 (eq 65), paper:3 "
-                  "(eq 67)");
-  cmd->add_option("--lower", options->lower, "lower coefficient bounds a_n,...,a_0");
-  cmd->add_option("--upper", options->upper, "upper coefficient bounds a_n,...,a_0");
-  cmd->add_option("--plant", options->plant,
-                  "interval plant: paper:G_interval (eq 61), or a fixed plant (paper:G_N, "
-                  "transfer function string)");
-  cmd->add_option("--controller", options->controller,
-                  "controller with --plant: gain:K (default gain:1), paper:C_hinf, or a transfer "
-                  "function string (dynamic: 16-plant/segment test)");
-  cmd->add_flag("--max-gain", options->query.max_gain,
-                "largest robust proportional gain for the interval plant (bisection + exact)");
-  cmd->add_option("--sweep-points", options->query.sweep_points,
-                  "lambda grid points of the segment cross-check (dynamic controller)")
+      run_kharitonov);
+  cmd.add_option("--case", options.paper_case,
+                 "a case of the paper's Sec. 5.3: paper:1 (eq 63), paper:2 (eq 65), paper:3 "
+                 "(eq 67)");
+  cmd.add_option("--lower", options.lower, "lower coefficient bounds a_n,...,a_0");
+  cmd.add_option("--upper", options.upper, "upper coefficient bounds a_n,...,a_0");
+  cmd.add_option("--plant", options.plant,
+                 "interval plant: paper:G_interval (eq 61), or a fixed plant (paper:G_N, "
+                 "transfer function string)");
+  cmd.add_option("--controller", options.controller,
+                 "controller with --plant: gain:K (default gain:1), paper:C_hinf, or a transfer "
+                 "function string (dynamic: 16-plant/segment test)");
+  cmd.add_flag("--max-gain", options.query.max_gain,
+               "largest robust proportional gain for the interval plant (bisection + exact)");
+  cmd.add_option("--sweep-points", options.query.sweep_points,
+                 "lambda grid points of the segment cross-check (dynamic controller)")
       ->capture_default_str();
-  add_output_options(*cmd, options->output,
+  add_output_options(cmd, options.output,
                      "kharitonov.json (the --json document; also when the family is not robustly "
                      "stable) and the figure (fig-value-sets, figures.html)",
                      Figures::kUnlessNoFigures);

@@ -3,7 +3,6 @@
 #include "hevctl/plant/linearize.h"
 
 #include <iostream>
-#include <memory>
 #include <string>
 
 #include "hevctl/cli/commands.h"
@@ -53,18 +52,16 @@ int run_linearize(const LinearizeOptions& o) {
 }  // namespace
 
 void register_linearize(CLI::App& app, std::function<int()>& run) {
-  auto o = std::make_shared<LinearizeOptions>();
-  CLI::App* cmd =
-      add_command(app, run, "linearize", "Jacobian linearization of the nonlinear models",
-                  [o](const CLI::App&) { return run_linearize(*o); });
-  cmd->add_option("--subsystem", o->subsystem, "throttle|vehicle|plant")->capture_default_str();
-  cmd->add_option("--at", o->at, "origin|trim:speed=V,grade=DEG")->capture_default_str();
-  cmd->add_option("--method", o->method, "linmod|central|exact")->capture_default_str();
-  cmd->add_option("--params", o->params, "nominal|lower|upper|sample:SEED|FILE.toml")
+  const auto [cmd, o] = add_command<LinearizeOptions>(
+      app, run, "linearize", "Jacobian linearization of the nonlinear models", run_linearize);
+  cmd.add_option("--subsystem", o.subsystem, "throttle|vehicle|plant")->capture_default_str();
+  cmd.add_option("--at", o.at, "origin|trim:speed=V,grade=DEG")->capture_default_str();
+  cmd.add_option("--method", o.method, "linmod|central|exact")->capture_default_str();
+  cmd.add_option("--params", o.params, "nominal|lower|upper|sample:SEED|FILE.toml")
       ->capture_default_str();
-  cmd->add_option("--engine-map", o->engine_map, "as-written|idle-as-braking|regenerative")
+  cmd.add_option("--engine-map", o.engine_map, "as-written|idle-as-braking|regenerative")
       ->capture_default_str();
-  add_output_options(*cmd, o->output, "linearize.json (the --json document)", Figures::kNone);
+  add_output_options(cmd, o.output, "linearize.json (the --json document)", Figures::kNone);
 }
 
 }  // namespace hevctl::cli

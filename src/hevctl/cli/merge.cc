@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -151,29 +150,27 @@ int run_merge(const MergeOptions& m) {
 }  // namespace
 
 void register_merge(CLI::App& app, std::function<int()>& run) {
-  auto options = std::make_shared<MergeOptions>();
-  CLI::App* cmd =
-      add_command(app, run, "merge",
-                  "Combine the shard files of a sharded montecarlo into the unsharded run's output",
-                  [options](const CLI::App&) { return run_merge(*options); });
-  cmd->add_option("shards", options->shards, "shard files (montecarlo --shard I/N --out DIR)");
-  cmd->add_option("--from-dir", options->from_dir,
-                  "also every shard-I-of-N.json in DIR (no argv limit: 100,000 shards and more)");
-  cmd->add_option("--list", options->list, "also the shard files listed in FILE, one a line");
-  cmd->add_option("--out", options->out,
-                  "write samples.csv and the figures here, as montecarlo --out does");
-  add_no_figures_flag(*cmd, options->no_figures);
-  cmd->add_option("--max-mc-samples", options->max_samples,
-                  "the most samples the exact merge holds (about 2 kB each)")
+  const auto [cmd, options] = add_command<MergeOptions>(
+      app, run, "merge",
+      "Combine the shard files of a sharded montecarlo into the unsharded run's output", run_merge);
+  cmd.add_option("shards", options.shards, "shard files (montecarlo --shard I/N --out DIR)");
+  cmd.add_option("--from-dir", options.from_dir,
+                 "also every shard-I-of-N.json in DIR (no argv limit: 100,000 shards and more)");
+  cmd.add_option("--list", options.list, "also the shard files listed in FILE, one a line");
+  cmd.add_option("--out", options.out,
+                 "write samples.csv and the figures here, as montecarlo --out does");
+  add_no_figures_flag(cmd, options.no_figures);
+  cmd.add_option("--max-mc-samples", options.max_samples,
+                 "the most samples the exact merge holds (about 2 kB each)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  add_json_flag(*cmd, options->json);  // montecarlo --json's document
-  cmd->add_flag("--allow-missing", options->allow_missing,
-                "merge the shards that are there and report the coverage");
-  cmd->add_flag("--streaming", options->streaming,
-                "statistics without holding the samples (past 10^7): exact counts, extremes and "
-                "means, quantiles within --alpha relative (DDSketch)");
-  cmd->add_option("--alpha", options->alpha, "--streaming: the quantiles' relative accuracy")
+  add_json_flag(cmd, options.json);  // montecarlo --json's document
+  cmd.add_flag("--allow-missing", options.allow_missing,
+               "merge the shards that are there and report the coverage");
+  cmd.add_flag("--streaming", options.streaming,
+               "statistics without holding the samples (past 10^7): exact counts, extremes and "
+               "means, quantiles within --alpha relative (DDSketch)");
+  cmd.add_option("--alpha", options.alpha, "--streaming: the quantiles' relative accuracy")
       ->capture_default_str()
       ->check(CLI::Range(1e-6, 0.5));
 }

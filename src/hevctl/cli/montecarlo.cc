@@ -6,7 +6,6 @@
 #include "hevctl/cli/montecarlo.h"
 
 #include <algorithm>
-#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -161,49 +160,49 @@ constexpr const char* kMonteCarloHelp =
     "Uncertain-parameter sweeps over Table 1's box: Table 7's statistics, IAE/ISE, worst cases";
 
 // montecarlo's flags on `cmd`, into `f`.
-void add_montecarlo_flags(CLI::App* cmd, MonteCarloFlags& f) {
+void add_montecarlo_flags(CLI::App& cmd, MonteCarloFlags& f) {
   MonteCarloRequest& r = f.request;
-  cmd->add_option("--controller", r.run.controller,
-                  "controller (one grammar with simulate): gain:K, paper:NAME, a transfer "
-                  "function, FILE.json from hinf/reduce --out; nonlinear mode also pid, "
-                  "stf-pid, sm-mras")
+  cmd.add_option("--controller", r.run.controller,
+                 "controller (one grammar with simulate): gain:K, paper:NAME, a transfer "
+                 "function, FILE.json from hinf/reduce --out; nonlinear mode also pid, "
+                 "stf-pid, sm-mras")
       ->required();
-  cmd->add_option("--mode", f.mode, "lti (eq 16 x eq 27 plants) or nonlinear (simulator)")
+  cmd.add_option("--mode", f.mode, "lti (eq 16 x eq 27 plants) or nonlinear (simulator)")
       ->capture_default_str();
-  cmd->add_option("-n,--samples", f.samples, "number of samples (positive)")->capture_default_str();
-  cmd->add_option("--seed", f.seed, "seed (non-negative integer)")->capture_default_str();
-  add_threads_option(*cmd, r.threads);
-  cmd->add_option("--sampling", f.sampling, "uniform | lhs | sobol")->capture_default_str();
-  cmd->add_option("--grade", r.run.grade,
-                  "nonlinear mode: none | const:DEG | DEG | random:SEED | random:per-sample (a "
-                  "random grade per sample, seeded from the sample) | FILE.csv")
+  cmd.add_option("-n,--samples", f.samples, "number of samples (positive)")->capture_default_str();
+  cmd.add_option("--seed", f.seed, "seed (non-negative integer)")->capture_default_str();
+  add_threads_option(cmd, r.threads);
+  cmd.add_option("--sampling", f.sampling, "uniform | lhs | sobol")->capture_default_str();
+  cmd.add_option("--grade", r.run.grade,
+                 "nonlinear mode: none | const:DEG | DEG | random:SEED | random:per-sample (a "
+                 "random grade per sample, seeded from the sample) | FILE.csv")
       ->capture_default_str();
-  add_config_option(*cmd, f.config);
-  add_renamed_flag(*cmd, "--integrator", "--solver");  // removed (issue 29): exit 2
+  add_config_option(cmd, f.config);
+  add_renamed_flag(cmd, "--integrator", "--solver");  // removed (issue 29): exit 2
   // The nonlinear mode takes every simulate option (the scenario); it varies the parameters.
-  add_scenario_options(*cmd, r.run.scenario, {"--controller", "--grade", "--params"});
-  cmd->add_flag("--worst-case", f.worst_case,
-                "search the physical Table 1 box for the least stable closed loop instead");
-  cmd->add_option("--box", f.box,
-                  "worst-case box: derived (J, B from eq 6) or printed (J, B in Table 1's "
-                  "printed intervals)")
+  add_scenario_options(cmd, r.run.scenario, {"--controller", "--grade", "--params"});
+  cmd.add_flag("--worst-case", f.worst_case,
+               "search the physical Table 1 box for the least stable closed loop instead");
+  cmd.add_option("--box", f.box,
+                 "worst-case box: derived (J, B from eq 6) or printed (J, B in Table 1's "
+                 "printed intervals)")
       ->capture_default_str();
-  cmd->add_option("--box-samples", f.box_samples, "worst-case Sobol' samples")
+  cmd.add_option("--box-samples", f.box_samples, "worst-case Sobol' samples")
       ->capture_default_str();
-  cmd->add_flag("--progress", r.progress,
-                "progress lines on stderr (default: only when stderr is a terminal)");
-  add_json_flag(*cmd, r.json);
-  cmd->add_option("--out", r.out,
-                  "write samples.csv (or worst_case.csv) here, and the figures (fig-mc-histograms; "
-                  "nonlinear mode also fig-mc-speed-envelope; figures.html) but for --shard and "
-                  "--worst-case");
-  add_no_figures_flag(*cmd, r.no_figures);
-  cmd->add_option("--shard", f.shard,
-                  "I/N: compute only shard I (from 0) of N, a contiguous range of the samples, "
-                  "and write DIR/shard-I-of-N.json to --out (hevctl merge combines them)");
-  cmd->add_option("--max-mc-samples", f.max_samples,
-                  "the most samples this process holds (the run, or its shard), about 2 kB "
-                  "each: a larger -n is refused before it starts")
+  cmd.add_flag("--progress", r.progress,
+               "progress lines on stderr (default: only when stderr is a terminal)");
+  add_json_flag(cmd, r.json);
+  cmd.add_option("--out", r.out,
+                 "write samples.csv (or worst_case.csv) here, and the figures (fig-mc-histograms; "
+                 "nonlinear mode also fig-mc-speed-envelope; figures.html) but for --shard and "
+                 "--worst-case");
+  add_no_figures_flag(cmd, r.no_figures);
+  cmd.add_option("--shard", f.shard,
+                 "I/N: compute only shard I (from 0) of N, a contiguous range of the samples, "
+                 "and write DIR/shard-I-of-N.json to --out (hevctl merge combines them)");
+  cmd.add_option("--max-mc-samples", f.max_samples,
+                 "the most samples this process holds (the run, or its shard), about 2 kB "
+                 "each: a larger -n is refused before it starts")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
 }
@@ -211,13 +210,12 @@ void add_montecarlo_flags(CLI::App* cmd, MonteCarloFlags& f) {
 }  // namespace
 
 void register_montecarlo(CLI::App& app, std::function<int()>& run) {
-  auto flags = std::make_shared<MonteCarloFlags>();
-  add_montecarlo_flags(add_command(app, run, "montecarlo", kMonteCarloHelp,
-                                   [flags](const CLI::App& c) {
-                                     apply_config(*flags, c);
-                                     return run_flags(*flags);
-                                   }),
-                       *flags);
+  const auto [cmd, flags] = add_command<MonteCarloFlags>(app, run, "montecarlo", kMonteCarloHelp,
+                                                         [](MonteCarloFlags& f, const CLI::App& c) {
+                                                           apply_config(f, c);
+                                                           return run_flags(f);
+                                                         });
+  add_montecarlo_flags(cmd, flags);
 }
 
 void check_montecarlo_shards(const std::vector<std::string>& args, std::size_t shards,
@@ -225,7 +223,7 @@ void check_montecarlo_shards(const std::vector<std::string>& args, std::size_t s
   CLI::App app;
   MonteCarloFlags flags;
   CLI::App* cmd = app.add_subcommand("montecarlo", kMonteCarloHelp);
-  add_montecarlo_flags(cmd, flags);
+  add_montecarlo_flags(*cmd, flags);
   std::vector<std::string> argv = {"montecarlo"};
   argv.insert(argv.end(), args.begin(), args.end());
   std::reverse(argv.begin(), argv.end());  // CLI11 parses a reversed vector

@@ -5,7 +5,6 @@
 // the command adds --json, --out DIR and, when it draws, --no-figures.
 
 #include <functional>
-#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -39,16 +38,16 @@ CLI::App* add_query_command(CLI::App& app, std::function<int()>& run, const Comm
     std::string config;
     OutputOptions output;
   };
-  auto state = std::make_shared<State>();
-  CLI::App* cmd = add_command(app, run, help.name, help.description,
-                              [state, &table, action = std::move(action)](const CLI::App& c) {
-                                apply_config_file(table, state->query, state->config, c);
-                                return action(state->query, state->output);
-                              });
-  add_field_options(*cmd, table, state->query);
-  add_config_option(*cmd, state->config);
-  add_output_options(*cmd, state->output, help.files, help.figures);
-  return cmd;
+  const auto [cmd, state] =
+      add_command<State>(app, run, help.name, help.description,
+                         [&table, action = std::move(action)](State& s, const CLI::App& c) {
+                           apply_config_file(table, s.query, s.config, c);
+                           return action(s.query, s.output);
+                         });
+  add_field_options(cmd, table, state.query);
+  add_config_option(cmd, state.config);
+  add_output_options(cmd, state.output, help.files, help.figures);
+  return &cmd;
 }
 
 /// Refuses a required option that neither the command line nor --config gave:

@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -109,25 +108,24 @@ int run_reproduce(const ReproduceCliOptions& o) {
 }  // namespace
 
 void register_reproduce(CLI::App& app, std::function<int()>& run) {
-  auto options = std::make_shared<ReproduceCliOptions>();
-  CLI::App* cmd = add_command(
+  const auto [cmd, options] = add_command<ReproduceCliOptions>(
       app, run, "reproduce",
       "Regenerate the paper's tables and figures: the paper's value beside ours with a status "
       "(reproduced / differs / not_comparable) and the reason where they differ; writes "
       "results.json, report.html, report.md, tables/*.csv and figures/ under --out",
-      [options](const CLI::App&) { return run_reproduce(*options); });
-  add_out_option(*cmd, options->out,
+      run_reproduce);
+  add_out_option(cmd, options.out,
                  "results.json, report.html, report.md, tables/*.csv, figures/ and timings.json")
       ->capture_default_str();
-  add_json_flag(*cmd, options->json);
-  cmd->add_option("--only", options->only,
-                  "only the entries and figures whose id starts with this prefix (e.g. table7, "
-                  "hinf., fig13)");
-  cmd->add_flag("--full", options->full,
-                "the Monte Carlo beyond the paper with 10,000 samples instead of 1,000");
-  cmd->add_flag("--no-figures", options->no_figures,
-                "skip the figures (no gnuplot needed): tables, results.json and reports only");
-  add_threads_option(*cmd, options->threads);
+  add_json_flag(cmd, options.json);
+  cmd.add_option("--only", options.only,
+                 "only the entries and figures whose id starts with this prefix (e.g. table7, "
+                 "hinf., fig13)");
+  cmd.add_flag("--full", options.full,
+               "the Monte Carlo beyond the paper with 10,000 samples instead of 1,000");
+  cmd.add_flag("--no-figures", options.no_figures,
+               "skip the figures (no gnuplot needed): tables, results.json and reports only");
+  add_threads_option(cmd, options.threads);
 }
 
 }  // namespace hevctl::cli

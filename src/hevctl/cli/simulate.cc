@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -173,21 +172,20 @@ int run_simulate(const SimulateOptions& options) {
 }  // namespace
 
 void register_simulate(CLI::App& app, std::function<int()>& run) {
-  auto o = std::make_shared<SimulateOptions>();
-  CLI::App* cmd =
-      add_command(app, run, "simulate",
-                  "One nonlinear closed-loop run (cascade or single loop) of any controller",
-                  [o](const CLI::App& c) {
-                    if (!o->config.empty()) apply_config(*o, c);
-                    return run_simulate(*o);
-                  });
-  add_config_option(*cmd, o->config);
-  add_scenario_options(*cmd, o->scenario);
-  cmd->add_option("--repeat", o->repeat,
-                  "timing studies: run N times and report the median integration time as "
-                  "solver.elapsed_s (the results are identical)")
+  const auto [cmd, o] = add_command<SimulateOptions>(
+      app, run, "simulate",
+      "One nonlinear closed-loop run (cascade or single loop) of any controller",
+      [](SimulateOptions& options, const CLI::App& c) {
+        if (!options.config.empty()) apply_config(options, c);
+        return run_simulate(options);
+      });
+  add_config_option(cmd, o.config);
+  add_scenario_options(cmd, o.scenario);
+  cmd.add_option("--repeat", o.repeat,
+                 "timing studies: run N times and report the median integration time as "
+                 "solver.elapsed_s (the results are identical)")
       ->check(CLI::Range(1, 1000));
-  add_output_options(*cmd, o->output,
+  add_output_options(cmd, o.output,
                      "trajectory.csv, metrics.json, timings.json and the figures (fig-*, "
                      "figures.html)",
                      Figures::kUnlessNoFigures);
