@@ -88,6 +88,13 @@ struct Diagnostics {
   double adaptation_error = kNotApplicable;    ///< y_e = y_m − y (paper eq 36)
   double equivalent_control = kNotApplicable;  ///< u_eq (paper eq 50)
   double switching_control = kNotApplicable;   ///< u_s (paper eq 51)
+
+  /// Records a sample's output stage: v before the limits, u = sat(v) what update() returns.
+  void record_output(double v, double u) {
+    unsaturated_output = v;
+    output = u;
+    saturated = u != v;
+  }
 };
 
 /// A sampled-data control law. The simulator owns time and the plant's integrator; it calls

@@ -124,9 +124,7 @@ double LtiController::update(const ControllerInput& input) {
     x_.swap(next_);
   }
   diagnostics_.error = e;
-  diagnostics_.unsaturated_output = v;
-  diagnostics_.output = u;
-  diagnostics_.saturated = u != v;
+  diagnostics_.record_output(v, u);
   diagnostics_.integration_stopped = mode.holding;
   return u;
 }

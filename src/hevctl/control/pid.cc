@@ -268,9 +268,7 @@ double PidController::update(const ControllerInput& input) {
   diagnostics_.proportional = proportional;
   diagnostics_.integral = integral;
   diagnostics_.derivative = derivative;
-  diagnostics_.unsaturated_output = v;
-  diagnostics_.output = u;
-  diagnostics_.saturated = u != v;
+  diagnostics_.record_output(v, u);
   diagnostics_.integration_stopped = stopped;
   return u;
 }

@@ -171,9 +171,7 @@ double SmMrasController::update(const ControllerInput& input) {
   diagnostics_.adaptation_error = y_e;
   diagnostics_.equivalent_control = u_eq;
   diagnostics_.switching_control = u_s;
-  diagnostics_.unsaturated_output = v;
-  diagnostics_.output = u;
-  diagnostics_.saturated = u != v;
+  diagnostics_.record_output(v, u);
   return u;
 }
 
