@@ -362,7 +362,7 @@ ShardHeader parse_header(const nlohmann::json& h, const ShardLimits& limits) {
 
 // A sample's index and point x (with `dimension` parameters).
 template <class Sample>
-Sample sample_point(const nlohmann::json& s, std::size_t index, std::size_t dimension) {
+Sample read_point(const nlohmann::json& s, std::size_t index, std::size_t dimension) {
   Sample x;
   x.index = index;
   x.x = read_vector(s, "x");
@@ -374,7 +374,7 @@ Sample sample_point(const nlohmann::json& s, std::size_t index, std::size_t dime
 }
 
 study::LtiSample lti_sample(const nlohmann::json& s, std::size_t index, std::size_t dimension) {
-  auto x = sample_point<study::LtiSample>(s, index, dimension);
+  auto x = read_point<study::LtiSample>(s, index, dimension);
   study::LoopFigures& fig = x.figures;
   fig.stable = bool_field(s, "stable");
   read_exact_fields(s, fig, kLoopFigureFields);
@@ -389,7 +389,7 @@ study::LtiSample lti_sample(const nlohmann::json& s, std::size_t index, std::siz
 
 study::NonlinearSample nonlinear_sample(const nlohmann::json& s, std::size_t index,
                                         std::size_t dimension) {
-  auto x = sample_point<study::NonlinearSample>(s, index, dimension);
+  auto x = read_point<study::NonlinearSample>(s, index, dimension);
   x.ok = bool_field(s, "ok");
   x.status = string_field(s, "status");
   if (x.status.empty() || x.status.size() > 64 ||

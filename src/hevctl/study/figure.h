@@ -65,12 +65,7 @@ struct Figure {
 /// A figure to which the caller adds panels; `paper_number` is empty beyond the paper.
 inline Figure make_figure(std::string id, std::string paper_number, std::string title,
                           std::string caption) {
-  Figure f;
-  f.id = std::move(id);
-  f.paper_number = std::move(paper_number);
-  f.title = std::move(title);
-  f.caption = std::move(caption);
-  return f;
+  return {std::move(id), std::move(paper_number), std::move(title), std::move(caption), {}};
 }
 
 /// A curve (see FigureSeries for the colour slot).
@@ -82,12 +77,7 @@ inline FigureSeries make_series(std::string label, std::vector<double> x, std::v
 /// Axes with a title (may be empty) and labels with their units; log_x for a frequency axis.
 inline FigurePanel make_panel(std::string title, std::string xlabel, std::string ylabel,
                               bool log_x = false) {
-  FigurePanel p;
-  p.title = std::move(title);
-  p.xlabel = std::move(xlabel);
-  p.ylabel = std::move(ylabel);
-  p.log_x = log_x;
-  return p;
+  return {std::move(title), std::move(xlabel), std::move(ylabel), log_x, {}, {}, {}, {}};
 }
 
 /// The values of a grid or a response (Eigen) as a series' x or y.
