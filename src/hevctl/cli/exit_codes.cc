@@ -3,6 +3,8 @@
 
 #include <new>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "hevctl/cli/commands.h"
 #include "hevctl/report/atomic_file.h"
@@ -27,59 +29,56 @@ std::string first_line(const char* what) {
   return s;
 }
 
-int exit_code_for(const std::exception_ptr& error, std::ostream& err) {
+namespace {
+
+// What an error is (../shared/DESIGN.md, "Command-line contract"): the exit code, the words
+// before its message, and whether it is a numerical outcome, by the one order of the catches.
+struct ErrorKind {
+  int code;
+  const char* prefix;  // "" for bad input, whose line is its message
+  bool numerical;
+};
+constexpr ErrorKind kNumerical{kExitNumericalFailure, "numerical failure: ", true};
+constexpr ErrorKind kIoFailure{kExitNumericalFailure, "I/O failure: ", false};
+constexpr ErrorKind kBadInput{kExitBadInput, "", false};
+constexpr ErrorKind kInternal{kExitInternalError, "internal error (please report it): ", false};
+
+// The kind of `error` and its message (the first line: first_line).
+std::pair<ErrorKind, std::string> classify(const std::exception_ptr& error) {
   try {
     std::rethrow_exception(error);
   } catch (const NumericalFailure& e) {
-    err << "hevctl: numerical failure: " << first_line(e.what()) << "\n";
-    return kExitNumericalFailure;
+    return {kNumerical, first_line(e.what())};
   } catch (const report::OutputIoError& e) {
     // A full disk or a failing device: the command's work is lost, but the input was fine.
-    err << "hevctl: I/O failure: " << first_line(e.what()) << "\n";
-    return kExitNumericalFailure;
+    return {kIoFailure, first_line(e.what())};
   } catch (const std::invalid_argument& e) {
-    err << "hevctl: " << first_line(e.what()) << "\n";
-    return kExitBadInput;
+    return {kBadInput, first_line(e.what())};
   } catch (const std::domain_error& e) {
-    err << "hevctl: numerical failure: " << first_line(e.what()) << "\n";
-    return kExitNumericalFailure;
+    return {kNumerical, first_line(e.what())};
   } catch (const std::logic_error& e) {
     // out_of_range, length_error, a failed precondition: hevctl's bug, not the user's input.
-    err << "hevctl: internal error (please report it): " << first_line(e.what()) << "\n";
-    return kExitInternalError;
+    return {kInternal, first_line(e.what())};
   } catch (const std::bad_alloc&) {
-    err << "hevctl: internal error (please report it): out of memory\n";
-    return kExitInternalError;
+    return {kInternal, "out of memory"};
   } catch (const std::exception& e) {
     // std::runtime_error and its kin: a computation that could not be completed.
-    err << "hevctl: numerical failure: " << first_line(e.what()) << "\n";
-    return kExitNumericalFailure;
+    return {kNumerical, first_line(e.what())};
   } catch (...) {
-    err << "hevctl: internal error (please report it): an exception of unknown type\n";
-    return kExitInternalError;
+    return {kInternal, "an exception of unknown type"};
   }
 }
 
+}  // namespace
+
+int exit_code_for(const std::exception_ptr& error, std::ostream& err) {
+  const auto [kind, message] = classify(error);
+  err << "hevctl: " << kind.prefix << message << "\n";
+  return kind.code;
+}
+
 bool is_numerical_outcome(const std::exception_ptr& error) {
-  try {
-    std::rethrow_exception(error);
-  } catch (const NumericalFailure&) {
-    return true;
-  } catch (const report::OutputIoError&) {
-    return false;
-  } catch (const std::invalid_argument&) {
-    return false;
-  } catch (const std::domain_error&) {
-    return true;
-  } catch (const std::logic_error&) {
-    return false;
-  } catch (const std::bad_alloc&) {
-    return false;
-  } catch (const std::exception&) {
-    return true;
-  } catch (...) {
-    return false;
-  }
+  return classify(error).first.numerical;
 }
 
 }  // namespace hevctl::cli

@@ -3,7 +3,8 @@
 // (cli/query_command.h; issue 29 item 6: --config on every command that takes a design): the
 // file gives the document the same options as flags give; a flag beside the file wins over
 // it; an unknown key, a value of the wrong type and a value its field refuses are bad input
-// (exit 2, one line naming --config FILE and the key, nothing on stdout).
+// (exit 2, one line naming --config FILE and the key, nothing on stdout: bad_input_test's
+// Config* rows).
 #include <filesystem>
 #include <fstream>
 #include <ostream>
@@ -94,59 +95,6 @@ INSTANTIATE_TEST_SUITE_P(
     [](const testing::TestParamInfo<ConfigCase>& p) {
       const std::string_view command(p.param.command);
       return std::string(command.substr(0, command.find(' ')));
-    });
-
-struct BadConfig {
-  const char* command;
-  const char* toml;
-  const char* key;  // the line names --config FILE and this
-};
-void PrintTo(const BadConfig& c, std::ostream* os) { *os << c.command << ": " << c.toml; }
-
-class BadConfigFile : public testing::TestWithParam<BadConfig> {};
-
-TEST_P(BadConfigFile, IsOneLineExitTwoNamingTheFileAndTheKey) {
-  const BadConfig& c = GetParam();
-  const hevctl::test_support::ScratchDir dir("cli_bad_config");
-  const std::string config = write_config(dir, "bad.toml", c.toml);
-  const CommandResult r = run(with_out(c.command, dir, "out") + " --config " + config);
-  expect_usage_error(r, "--config " + config + ": ");
-  EXPECT_NE(r.err.find(c.key), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(dir / "out"));
-}
-
-INSTANTIATE_TEST_SUITE_P(
-    Commands, BadConfigFile,
-    testing::Values(
-        // An unknown key, listing the table's.
-        BadConfig{"reduce", "order = 2\nordr = 2\n",
-                  "unknown key 'ordr'; the keys are controller, method, order, plant"},
-        BadConfig{"discretize", "controler = \"paper:C_hinf\"\n", "unknown key 'controler'"},
-        BadConfig{"codegen", "controller = \"pid\"\nsample_period = 1e-3\nprecison = \"float\"\n",
-                  "unknown key 'precison'"},
-        // A value of the wrong type.
-        BadConfig{"reduce", "order = \"two\"\n", "'order' must be a number"},
-        BadConfig{"discretize", "controller = 5\n", "'controller' must be a string"},
-        BadConfig{"codegen", "controller = \"pid\"\nsample_period = \"fast\"\n",
-                  "'sample_period' must be a number"},
-        // A value its field refuses, by its grammar or its range.
-        BadConfig{"reduce", "order = 1.5\n", "--order '1.5': not an integer"},
-        BadConfig{"reduce", "order = 1\nmethod = \"pade\"\n",
-                  "--method: unknown reduction method 'pade'"},
-        BadConfig{"discretize", "controller = \"paper:C_hinf\"\nsample-period = -1e-3\n",
-                  "--sample-period '-0.001': must be a finite number of seconds > 0"},
-        BadConfig{"discretize",
-                  "controller = \"paper:C_hinf\"\nsample-period = 1e-3\n"
-                  "discretization = \"bilinear\"\n",
-                  "unknown discretization method 'bilinear'"},
-        BadConfig{"codegen", "controller = \"pid\"\nsample_period = 1e-3\nprecision = \"half\"\n",
-                  "--precision 'half'"},
-        BadConfig{"codegen", "controller = \"pid\"\nsample_period = 1e-3\nlimits = \"1\"\n",
-                  "--limits '1': expected LO,HI"},
-        BadConfig{"codegen", "controller = \"pid\"\nsample_period = 1e-3\nmax-samples = 0\n",
-                  "--max-samples 0: expected a number > 0"}),
-    [](const testing::TestParamInfo<BadConfig>& p) {
-      return hevctl::test_support::test_name(std::string(p.param.command) + " " + p.param.toml);
     });
 
 // A required option may come from the file or the command line; with neither it is refused,
