@@ -25,13 +25,7 @@
 
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
-
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::expect_usage_error;
-using hevctl::cli::testing::lines;
-using hevctl::cli::testing::run;
+using namespace hevctl::cli::testing;
 
 TEST(AnalyzeCli, PaperLoopJsonShapeAndValues) {
   const CommandResult r = run("analyze --plant paper:G_N --controller gain:1e-4 --json");

@@ -26,12 +26,7 @@
 
 namespace {
 
-namespace fs = std::filesystem;
-
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::lines;
-using hevctl::cli::testing::run;
-using hevctl::test_support::read_file;
+using namespace hevctl::cli::testing;
 
 // The input files the table refers to as {in}/NAME: each near a valid one, broken in one way.
 const std::vector<std::pair<std::string, std::string>>& input_files() {

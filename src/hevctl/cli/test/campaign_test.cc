@@ -23,11 +23,7 @@
 
 namespace {
 
-namespace fs = std::filesystem;
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::lines;
-using hevctl::cli::testing::run;
-using hevctl::test_support::read_file;
+using namespace hevctl::cli::testing;
 using ::testing::HasSubstr;
 
 class Campaign : public ::testing::Test {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Runs the hevctl binary (HEVCTL_BINARY, set by CMake) and captures exit status, stdout and
-// stderr, for the end-to-end CLI tests.
+// stderr, for the end-to-end CLI tests; and the names those tests share.
 #pragma once
 
 #include <sys/wait.h>
@@ -15,8 +15,19 @@
 #include <string_view>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "hevctl/test_support/files.h"
 
 namespace hevctl::cli::testing {
+
+// The vocabulary every CLI test uses, for its `using namespace hevctl::cli::testing;`: the
+// runner below, JSON documents, paths, and the files of test_support/files.h.
+using nlohmann::json;
+namespace fs = std::filesystem;
+using test_support::fresh_path;
+using test_support::read_file;
+using test_support::ScratchDir;
 
 struct CommandResult {
   int status = -1;

@@ -24,12 +24,7 @@
 
 namespace {
 
-namespace fs = std::filesystem;
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::lines;
-using hevctl::cli::testing::run;
-using hevctl::test_support::read_file;
-using nlohmann::json;
+using namespace hevctl::cli::testing;
 
 fs::path scratch(const std::string& tag) {
   return hevctl::test_support::fresh_path("cli_codegen_" + tag);

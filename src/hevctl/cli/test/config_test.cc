@@ -20,10 +20,7 @@
 
 namespace {
 
-namespace fs = std::filesystem;
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::expect_usage_error;
-using hevctl::cli::testing::run;
+using namespace hevctl::cli::testing;
 
 // `text` as the file NAME under `dir`; its path.
 std::string write_config(const hevctl::test_support::ScratchDir& dir, std::string_view name,

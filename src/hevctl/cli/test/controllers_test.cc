@@ -17,12 +17,7 @@
 
 namespace {
 
-namespace fs = std::filesystem;
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::lines;
-using hevctl::cli::testing::run;
-using hevctl::test_support::fresh_path;
-using nlohmann::json;
+using namespace hevctl::cli::testing;
 
 json simulate(const std::string& controller, const std::string& realization) {
   const CommandResult r =

@@ -17,9 +17,7 @@
 
 namespace {
 
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::run;
-using nlohmann::json;
+using namespace hevctl::cli::testing;
 using ::testing::HasSubstr;
 
 TEST(CyclesCli, JsonListsEveryCycleWithTheLibrarysFigures) {

@@ -18,10 +18,7 @@
 
 namespace {
 
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::lines;
-using hevctl::cli::testing::run;
-using nlohmann::json;
+using namespace hevctl::cli::testing;
 namespace lti = hevctl::lti;
 
 Eigen::MatrixXd matrix(const json& rows) {

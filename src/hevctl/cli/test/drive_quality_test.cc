@@ -27,12 +27,8 @@
 
 namespace {
 
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::lines;
-using hevctl::cli::testing::run;
-using nlohmann::json;
+using namespace hevctl::cli::testing;
 namespace sim = hevctl::sim;
-namespace fs = std::filesystem;
 
 class DriveQualityCli : public ::testing::Test {
  protected:

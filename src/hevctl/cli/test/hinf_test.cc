@@ -23,13 +23,9 @@
 
 namespace {
 
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::lines;
-using hevctl::cli::testing::run;
+using namespace hevctl::cli::testing;
 using hevctl::test_support::polynomial_response;
-using hevctl::test_support::read_file;
 using hevctl::test_support::realization_response;
-using nlohmann::json;
 
 const json& octave_reference() {
   return hevctl::test_support::reference_json("tools/reference/hinf_reference.json");

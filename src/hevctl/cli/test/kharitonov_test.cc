@@ -17,12 +17,7 @@
 
 namespace {
 
-using nlohmann::json;
-
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::expect_usage_error;
-using hevctl::cli::testing::lines;
-using hevctl::cli::testing::run;
+using namespace hevctl::cli::testing;
 
 TEST(KharitonovCli, PaperCase2Json) {
   const CommandResult r = run("kharitonov --case paper:2 --json");

@@ -15,11 +15,7 @@
 
 namespace {
 
-namespace fs = std::filesystem;
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::lines;
-using hevctl::cli::testing::run;
-using nlohmann::json;
+using namespace hevctl::cli::testing;
 
 TEST(MonteCarloCli, LtiJsonShape) {
   const CommandResult r = run("montecarlo --controller gain:1e-4 -n 20 --seed 1 --json");

@@ -17,10 +17,7 @@
 
 namespace {
 
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::lines;
-using hevctl::cli::testing::run;
-using nlohmann::json;
+using namespace hevctl::cli::testing;
 
 struct NumericalCase {
   const char* name;

@@ -28,13 +28,9 @@
 
 namespace {
 
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::lines;
-using hevctl::cli::testing::run;
+using namespace hevctl::cli::testing;
 using hevctl::test_support::polynomial_response;
-using hevctl::test_support::read_file;
 using hevctl::test_support::realization_response;
-using nlohmann::json;
 namespace lti = hevctl::lti;
 namespace plant = hevctl::plant;
 

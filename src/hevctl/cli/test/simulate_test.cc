@@ -35,13 +35,7 @@
 
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
-
-using hevctl::cli::testing::CommandResult;
-using hevctl::cli::testing::expect_usage_error;
-using hevctl::cli::testing::lines;
-using hevctl::cli::testing::run;
+using namespace hevctl::cli::testing;
 
 TEST(SimulateCli, PaperScenarioJsonAndFiles) {
   const fs::path dir = hevctl::test_support::fresh_path("sim_out");
