@@ -20,9 +20,9 @@ Scenario short_run(const std::string& controller) {
 }
 
 // Preparing s throws std::invalid_argument with `needle` in its message.
-void throws_with(Scenario s, const std::string& needle) {
+void throws_with(const Scenario& s, const std::string& needle) {
   try {
-    const PreparedScenario p(std::move(s));
+    const PreparedScenario p(s);
     ADD_FAILURE() << "no exception for " << needle;
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
