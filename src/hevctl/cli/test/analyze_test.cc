@@ -17,10 +17,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "hevctl/test_support/bad_input.h"
 #include "hevctl/test_support/files.h"
 #include "hevctl/test_support/test_name.h"
 
+#include "bad_input_table.h"
 #include "cli_runner.h"
 
 namespace {
@@ -154,16 +154,8 @@ TEST(AnalyzeCli, UnstableLoopExitsOneWithOneLine) {
   EXPECT_TRUE(dm.at("frequency_rad_s").is_null());
 }
 
-using hevctl::test_support::BadInput;
-
-class AnalyzeBadInput : public ::testing::TestWithParam<BadInput> {};
-
-TEST_P(AnalyzeBadInput, ExitsTwoWithOneLineNamingTheValue) {
-  expect_usage_error(run(GetParam().args), GetParam().needle);
-}
-
 INSTANTIATE_TEST_SUITE_P(
-    Table, AnalyzeBadInput,
+    Analyze, CommandBadInput,
     ::testing::Values(BadInput{"analyze --plant \"2/(s^2+s\"", "column 9"},
                       BadInput{"analyze --plant \"2/(s^2+s+0.01\" --controller gain:1",
                                "expected ')'"},

@@ -9,10 +9,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "hevctl/test_support/bad_input.h"
 #include "hevctl/test_support/golden.h"
 #include "hevctl/test_support/test_name.h"
 
+#include "bad_input_table.h"
 #include "cli_runner.h"
 
 namespace {
@@ -146,16 +146,8 @@ TEST(KharitonovCli, HumanTablesMatchGolden) {
       text, "src/hevctl/cli/test/data/kharitonov.golden.txt", {.digits = 6}));
 }
 
-using hevctl::test_support::BadInput;
-
-class KharitonovBadInput : public ::testing::TestWithParam<BadInput> {};
-
-TEST_P(KharitonovBadInput, ExitsTwoWithOneLineNamingTheValue) {
-  expect_usage_error(run(GetParam().args), GetParam().needle);
-}
-
 INSTANTIATE_TEST_SUITE_P(
-    Table, KharitonovBadInput,
+    Kharitonov, CommandBadInput,
     ::testing::Values(BadInput{"kharitonov --case paper:4", "paper:4"},
                       BadInput{"kharitonov --lower 1,x --upper 1,2", "'x'"},
                       BadInput{"kharitonov --lower 1,3 --upper 1,2", "3 > upper bound 2"},

@@ -26,11 +26,11 @@
 #include "hevctl/study/mras_tables.h"
 #include "hevctl/study/options_toml.h"
 #include "hevctl/study/scenario_fields.h"
-#include "hevctl/test_support/bad_input.h"
 #include "hevctl/test_support/files.h"
 #include "hevctl/test_support/source_tree.h"
 #include "hevctl/test_support/test_name.h"
 
+#include "bad_input_table.h"
 #include "cli_runner.h"
 
 namespace {
@@ -201,16 +201,8 @@ TEST(SimulateCli, FuzzyPidAndSlidingModeMras) {
   EXPECT_EQ(jm["assumptions"]["controller"]["reference_model"], "rm2");
 }
 
-using hevctl::test_support::BadInput;
-
-class SimulateBadInput : public ::testing::TestWithParam<BadInput> {};
-
-TEST_P(SimulateBadInput, ExitsTwoWithOneLine) {
-  expect_usage_error(run(GetParam().args), GetParam().needle);
-}
-
 INSTANTIATE_TEST_SUITE_P(
-    Table, SimulateBadInput,
+    Simulate, CommandBadInput,
     ::testing::Values(
         BadInput{"simulate --controller fuzzy", "fuzzy"},
         BadInput{"simulate --grade const:95", "const:95"},
