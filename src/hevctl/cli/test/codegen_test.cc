@@ -88,16 +88,28 @@ TEST(CodegenCli, CascadeInFloatCompilesWithConversionWarnings) {
   fs::remove_all(dir);
 }
 
-// README: the three-line path from a synthesis to a compiled controller.
-TEST(CodegenCli, FromHinfToACompiledController) {
-  const fs::path dir = scratch("path");
-  ASSERT_EQ(run("hinf --no-figures --out " + (dir / "design").string()).status, 0);
-  const CommandResult r =
-      run("codegen --controller " + (dir / "design" / "controller.json").string() +
-          " --sample-period 1e-3 --out " + (dir / "ecu").string() + " --json");
-  ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(compile(dir / "ecu" / "hevctl_controller.c"), "");
-  const json j = json::parse(r.out);
+// README: the three-line path from a design to a compiled controller: `design` (a command that
+// writes DIR/controller.json) under a scratch directory, then codegen of that file, at 1 ms
+// with `flags`, which must compile.
+class CodegenFromADesign : public ::testing::Test {
+ protected:
+  void generate(const std::string& design, const std::string& flags) {
+    ASSERT_EQ(run(design + " --no-figures --out " + (dir_ / "design").string()).status, 0);
+    codegen_ = run("codegen --controller " + (dir_ / "design" / "controller.json").string() +
+                   " --sample-period 1e-3 --out " + (dir_ / "ecu").string() + flags);
+    ASSERT_EQ(codegen_.status, 0) << codegen_.err;
+    EXPECT_EQ(compile(dir_ / "ecu" / "hevctl_controller.c"), "");
+    header_ = read_file(dir_ / "ecu" / "hevctl_controller.h");
+  }
+
+  const ScratchDir dir_{"cli_codegen_design"};
+  CommandResult codegen_;
+  std::string header_;  // hevctl_controller.h
+};
+
+TEST_F(CodegenFromADesign, FromHinfToACompiledController) {
+  ASSERT_NO_FATAL_FAILURE(generate("hinf", " --json"));
+  const json j = json::parse(codegen_.out);
   EXPECT_EQ(j.at("kind"), "lti");
   EXPECT_EQ(j.at("loop"), "single");
   EXPECT_EQ(j.at("files").size(), 3u);
@@ -106,25 +118,15 @@ TEST(CodegenCli, FromHinfToACompiledController) {
   EXPECT_LE(j.at("arithmetic").at("float_max_abs_error").get<double>(),
             j.at("arithmetic").at("float_bound").get<double>());
   // The file's design problem is recorded in the header comment.
-  EXPECT_NE(read_file(dir / "ecu" / "hevctl_controller.h")
-                .find("Designed by: mixed-sensitivity H-inf synthesis (hevctl hinf), plant = "),
+  EXPECT_NE(header_.find("Designed by: mixed-sensitivity H-inf synthesis (hevctl hinf), plant = "),
             std::string::npos);
-  fs::remove_all(dir);
 }
 
-TEST(CodegenCli, FromAReducedController) {
-  const fs::path dir = scratch("reduce");
-  ASSERT_EQ(run("reduce --order 2 --no-figures --out " + (dir / "reduced").string()).status, 0);
-  const CommandResult r =
-      run("codegen --controller " + (dir / "reduced" / "controller.json").string() +
-          " --sample-period 1e-3 --precision float --out " + (dir / "ecu").string());
-  ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(compile(dir / "ecu" / "hevctl_controller.c"), "");
-  const std::string header = read_file(dir / "ecu" / "hevctl_controller.h");
-  EXPECT_NE(header.find("Designed by: order reduction (hevctl reduce)"), std::string::npos)
-      << header;
-  EXPECT_NE(header.find("Law: order 2"), std::string::npos) << header;
-  fs::remove_all(dir);
+TEST_F(CodegenFromADesign, FromAReducedController) {
+  ASSERT_NO_FATAL_FAILURE(generate("reduce --order 2", " --precision float"));
+  EXPECT_NE(header_.find("Designed by: order reduction (hevctl reduce)"), std::string::npos)
+      << header_;
+  EXPECT_NE(header_.find("Law: order 2"), std::string::npos) << header_;
 }
 
 struct BadCodegen {
