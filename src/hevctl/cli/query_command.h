@@ -47,6 +47,9 @@ CLI::App* add_query_command(CLI::App& app, std::function<int()>& run, const Comm
   add_field_options(cmd, table, state.query);
   add_config_option(cmd, state.config);
   add_output_options(cmd, state.output, help.files, help.figures);
+  // `cmd` is a reference (Command<State>::cmd) to the subcommand, which `app` owns; cppcheck
+  // 2.10 takes the structured binding for a local object.
+  // cppcheck-suppress returnDanglingLifetime
   return &cmd;
 }
 
