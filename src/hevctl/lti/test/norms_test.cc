@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "hevctl/test_support/linear_algebra.h"
 #include "hevctl/test_support/random.h"
 
 namespace hevctl::lti {
@@ -20,7 +21,7 @@ using Complex = std::complex<double>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double sigma_max(const StateSpace& sys, double omega) {
-  return Eigen::JacobiSVD<Eigen::MatrixXcd>(sys({0.0, omega})).singularValues()(0);
+  return test_support::largest_singular_value(sys({0.0, omega}));
 }
 
 using test_support::random_matrix;
@@ -174,7 +175,7 @@ TEST(HinfNormTest, RandomStableSystemAgreesWithFrequencyGrid) {
   std::mt19937 gen(20240601);
   const int n = 6;
   Eigen::MatrixXd a = random_matrix(gen, n, n);
-  const Eigen::VectorXcd eig = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
+  const Eigen::VectorXcd eig = test_support::eigenvalues(a);
   a -= (eig.real().maxCoeff() + 0.1) * Eigen::MatrixXd::Identity(n, n);
   const StateSpace sys(a, random_matrix(gen, n, 2), random_matrix(gen, 3, n),
                        0.1 * random_matrix(gen, 3, 2));

@@ -10,6 +10,7 @@
 
 #include "hevctl/lti/norms.h"
 #include "hevctl/lti/state_space.h"
+#include "hevctl/test_support/linear_algebra.h"
 #include "hevctl/test_support/source_tree.h"
 
 namespace hevctl::robust {
@@ -42,7 +43,7 @@ double grid_peak(const lti::StateSpace& sys, double w_lo, double w_hi, int point
   for (int i = 0; i <= points; ++i) {
     const double w = w_lo * std::pow(w_hi / w_lo, static_cast<double>(i) / points);
     const Eigen::MatrixXcd h = sys(std::complex<double>(0.0, w));
-    best = std::max(best, Eigen::JacobiSVD<Eigen::MatrixXcd>(h).singularValues()(0));
+    best = std::max(best, test_support::largest_singular_value(h));
   }
   return best;
 }
