@@ -29,7 +29,10 @@ while getopts "b:t:j:nh" opt; do
 done
 shift $((OPTIND - 1))
 targets=("$@")
-((${#targets[@]} > 0)) || targets=(tf_parser params_toml profile_csv controller_file shard_reader)
+# The longest build first (controller_file, 47 s alone; the others 6-17 s): with two builds at a
+# time the other four fit beside it, and the build phase lasts about as long as it does (59 s
+# in the order tf_parser, params_toml, profile_csv, controller_file, shard_reader).
+((${#targets[@]} > 0)) || targets=(controller_file shard_reader params_toml profile_csv tf_parser)
 
 cxx="${HEVCTL_FUZZ_CXX:-clang++}"
 command -v "$cxx" >/dev/null || { echo "run-fuzzers: $cxx not found (needs clang)" >&2; exit 2; }
