@@ -5,7 +5,9 @@
 # BUILD_DIR (default build/) must hold compile_commands.json: configure first, e.g.
 # `cmake --preset default`. Without FILEs, every .cc under src/ and bench/ that the
 # compilation database lists (generated sources in the build directory are skipped);
-# -T leaves out the tests (src/hevctl/*/test/, about 45 % of the files and of the time).
+# -T leaves out the tests (src/hevctl/*/test/, about 45 % of the files and of the time) and their
+# support library (src/hevctl/test_support/: its reference SVD and eigen-solver,
+# linear_algebra.cc, cost clang-tidy 19 s alone).
 # A unity batch (CMake's Unity/unity_N_cxx.cxx, HEVCTL_UNITY_BUILD) is checked as one
 # translation unit for the sources it includes, parsing the headers they share once: the batches
 # of UNITY_BUILD_DIR's database with -u (what CI does: -u build-tidy, `cmake --preset tidy`,
@@ -46,7 +48,7 @@ is_batch() { [[ "$1" =~ /Unity/unity_[0-9]+_cxx\.cxx$ ]]; }
 is_project_source() {
   [[ "$1" =~ ^"$root"/(src|bench)/.*\.cc$ ]] &&
     ! [[ "$1" =~ ^"$root"/src/hevctl/python/ ]] &&
-    ! { ((skip_tests == 1)) && [[ "$1" =~ ^"$root"/src/.*/test/ ]]; }
+    ! { ((skip_tests == 1)) && [[ "$1" =~ ^"$root"/src/(.*/test/|hevctl/test_support/) ]]; }
 }
 declare -A batch_of=()
 batches=()
