@@ -149,7 +149,8 @@ std::vector<std::string> expect_figures_render(const fs::path& dir, std::size_t 
 }
 
 TEST(CliFigures, SimulateDrawsTheTrajectoryCsvRows) {
-  const fs::path dir = fresh_dir("simulate");
+  const test_support::ScratchDir scratch("figures_simulate");  // removed also on a failure
+  const fs::path dir = scratch / "out";
   const CommandResult r = run("simulate --t-final 8 --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   expect_figures_render(dir, 4);
@@ -177,12 +178,12 @@ TEST(CliFigures, SimulateDrawsTheTrajectoryCsvRows) {
   }
   // The paper's profile with the PID: Fig. 8.
   EXPECT_NE(read_file(dir / "figures.html").find("Fig. 8: Vehicle speed"), std::string::npos);
-  fs::remove_all(dir);
 }
 
 TEST(CliFigures, SimulateDrawsTheCycleBandAndTheGradeByDistance) {
-  const fs::path dir = fresh_dir("cycle");
-  const fs::path grade = fresh_dir("grade.csv");
+  const test_support::ScratchDir scratch("figures_cycle");  // removed also on a failure
+  const fs::path dir = scratch / "out";
+  const fs::path grade = scratch / "grade.csv";
   { std::ofstream(grade) << "x,beta_deg\n0,0\n50,2\n150,-1\n400,1\n"; }
   const CommandResult r = run("simulate --profile cycle:nedc --t-final 60 --grade " +
                               grade.string() + " --out " + dir.string());
@@ -215,12 +216,11 @@ TEST(CliFigures, SimulateDrawsTheCycleBandAndTheGradeByDistance) {
     ASSERT_TRUE(close(g[i / stride].second, kDegPerRad * tr["beta"][i], 1e-15)) << i;
   }
   EXPECT_GT(x, 50.0);  // the grade's first knots are passed
-  fs::remove_all(dir);
-  fs::remove(grade);
 }
 
 TEST(CliFigures, AnalyzeDrawsStepCsvAndBodeCsvWithTheMargins) {
-  const fs::path dir = fresh_dir("analyze");
+  const test_support::ScratchDir scratch("figures_analyze");  // removed also on a failure
+  const fs::path dir = scratch / "out";
   const CommandResult r =
       run("analyze --plant paper:G_N --controller paper:C_hinf --json --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
@@ -266,11 +266,11 @@ TEST(CliFigures, AnalyzeDrawsStepCsvAndBodeCsvWithTheMargins) {
   const Points& pm = series_starting(bf, 2, "PM = ");
   EXPECT_EQ(pm[0].first, m["gain_crossover_rad_s"].get<double>());
   EXPECT_NEAR(pm[1].second - pm[0].second, m["phase_margin_deg"].get<double>(), 1e-6);
-  fs::remove_all(dir);
 }
 
 TEST(CliFigures, MonteCarloHistogramsAreSamplesCsvWithTheNominal) {
-  const fs::path dir = fresh_dir("mc");
+  const test_support::ScratchDir scratch("figures_mc");  // removed also on a failure
+  const fs::path dir = scratch / "out";
   const CommandResult r =
       run("montecarlo --controller paper:C_hinf -n 20 --threads 2 --json --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
@@ -298,12 +298,12 @@ TEST(CliFigures, MonteCarloHistogramsAreSamplesCsvWithTheNominal) {
               j["nominal"][column].get<double>())
         << column;
   }
-  fs::remove_all(dir);
 }
 
 TEST(CliFigures, NonlinearMonteCarloDrawsHistogramsAndTheSpeedEnvelope) {
-  const fs::path dir = fresh_dir("mcn");
-  const fs::path sim = fresh_dir("mcn_nominal");
+  const test_support::ScratchDir scratch("figures_mcn");  // removed also on a failure
+  const fs::path dir = scratch / "out";
+  const fs::path sim = scratch / "nominal";
   const CommandResult r = run(
       "montecarlo --controller pid --mode nonlinear -n 3 --t-final 8 --threads 2 --json --out " +
       dir.string());
@@ -338,12 +338,11 @@ TEST(CliFigures, NonlinearMonteCarloDrawsHistogramsAndTheSpeedEnvelope) {
         << t;
     EXPECT_LE(lo[k].second, hi[k].second) << t;
   }
-  fs::remove_all(dir);
-  fs::remove_all(sim);
 }
 
 TEST(CliFigures, HinfDrawsTheCertifiedChannelsAndIterationsCsv) {
-  const fs::path dir = fresh_dir("hinf");
+  const test_support::ScratchDir scratch("figures_hinf");  // removed also on a failure
+  const fs::path dir = scratch / "out";
   const CommandResult r = run("hinf --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   expect_figures_render(dir, 2);
@@ -370,11 +369,11 @@ TEST(CliFigures, HinfDrawsTheCertifiedChannelsAndIterationsCsv) {
     EXPECT_EQ(trial[k].first, it["iteration"][k]);
     EXPECT_TRUE(close(trial[k].second, it["gamma"][k], 1e-15)) << k;
   }
-  fs::remove_all(dir);
 }
 
 TEST(CliFigures, ReduceDrawsTheControllersOfControllerJson) {
-  const fs::path dir = fresh_dir("reduce");
+  const test_support::ScratchDir scratch("figures_reduce");  // removed also on a failure
+  const fs::path dir = scratch / "out";
   const CommandResult r = run("reduce --order 2 --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   expect_figures_render(dir, 2);
@@ -407,11 +406,11 @@ TEST(CliFigures, ReduceDrawsTheControllersOfControllerJson) {
         << prefix;
     EXPECT_TRUE(j[key]["stable"].get<bool>()) << key;
   }
-  fs::remove_all(dir);
 }
 
 TEST(CliFigures, KharitonovDrawsTheValueSetsOfTheJsonPolynomials) {
-  const fs::path dir = fresh_dir("kharitonov");
+  const test_support::ScratchDir scratch("figures_kharitonov");  // removed also on a failure
+  const fs::path dir = scratch / "out";
   const CommandResult r = run("kharitonov --case paper:2 --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   expect_figures_render(dir, 1);
@@ -438,7 +437,6 @@ TEST(CliFigures, KharitonovDrawsTheValueSetsOfTheJsonPolynomials) {
     EXPECT_EQ(series(d, panel, "origin"), (Points{{0.0, 0.0}}));
   }
   EXPECT_TRUE(j["robustly_stable"].get<bool>());
-  fs::remove_all(dir);
 }
 
 // Without gnuplot every drawing command fails with exit 1 naming it, before --out exists.
